@@ -1,0 +1,106 @@
+# fivehand hand data: the one source of the numbers the xacro template uses.
+# Sources: ../shared/design/hand-model.md (seed paper Tables 1-2; Buchholz et al.
+# 1992; An et al. 1979; clinical joint ranges). Right-hand frame: x distal,
+# y radial (toward the thumb), z dorsal (out of the back of the hand).
+#
+# Lengths are fractions of hand length HL; palm y coordinates fractions of
+# hand breadth HB; angles in degrees; radii fractions of HB; density kg/m^3.
+
+fingers: [thumb, index, middle, ring, little]
+
+# Phalanx lengths, fractions of HL (paper Table 2). Thumb: proximal, distal.
+phalanges:
+  paper:
+    thumb:  [0.196, 0.158]
+    index:  [0.265, 0.143, 0.097]
+    middle: [0.277, 0.170, 0.108]
+    ring:   [0.259, 0.165, 0.107]
+    little: [0.206, 0.117, 0.093]
+  # Buchholz et al. 1992 proximal phalanges; the rest as the paper.
+  buchholz:
+    thumb:  [0.196, 0.158]
+    index:  [0.245, 0.143, 0.097]
+    middle: [0.266, 0.170, 0.108]
+    ring:   [0.244, 0.165, 0.107]
+    little: [0.204, 0.117, 0.093]
+
+# Palm layout. base: carpal base point (x [HL], y [HB]); mcp: MCP centre.
+# The metacarpal of Table 1 is the vector base -> mcp. The thumb metacarpal
+# (0.251 HL) leaves its base along the rest direction given below.
+palm:
+  base:
+    thumb:  [0.073,  0.196]
+    index:  [0.073,  0.126]
+    middle: [0.073,  0.000]
+    ring:   [0.073, -0.129]
+    little: [0.073, -0.223]
+  mcp:
+    index:  [0.447,  0.252]
+    middle: [0.446,  0.000]
+    ring:   [0.409, -0.206]
+    little: [0.368, -0.402]
+  thumb_metacarpal: 0.251
+  # Palm collision box: x range [HL], y range [HB], half thickness [HB].
+  box_x: [0.030, 0.310]
+  box_y: [-0.360, 0.260]
+  box_half_thickness: 0.150
+
+# Rest orientation of the thumb's TM frame, as roll-pitch-yaw in degrees
+# (R = Rz(yaw) Ry(pitch) Rx(roll)): the metacarpal points distally and
+# radially (yaw), dips toward the palm (pitch) and is pronated (roll) so that
+# flexion curls the thumb across the palm toward the finger pads. Not given
+# by the paper: chosen so the thumb tip reaches the index and middle
+# fingertips within the joint limits (tested).
+thumb_rest_rpy_deg: [-60.0, 30.0, 45.0]
+
+# Joint limits, degrees [lower, upper]; flexion and abduction positive.
+limits:
+  thumb_tm_abd:    [-15, 60]
+  thumb_tm_flex:   [-25, 35]
+  thumb_mcp_abd:   [-10, 10]
+  thumb_mcp_flex:  [-10, 60]
+  thumb_ip_flex:   [-15, 80]
+  index_mcp_abd:   [-20, 20]
+  index_mcp_flex:  [-30, 90]
+  index_pip_flex:  [0, 110]
+  index_dip_flex:  [-10, 90]
+  middle_mcp_abd:  [-15, 15]
+  middle_mcp_flex: [-30, 90]
+  middle_pip_flex: [0, 110]
+  middle_dip_flex: [-10, 90]
+  ring_cmc_abd:    [-5, 5]
+  ring_cmc_flex:   [0, 15]
+  ring_mcp_abd:    [-15, 15]
+  ring_mcp_flex:   [-30, 90]
+  ring_pip_flex:   [0, 110]
+  ring_dip_flex:   [-10, 90]
+  little_cmc_abd:  [-10, 10]
+  little_cmc_flex: [0, 30]
+  little_mcp_abd:  [-30, 20]
+  little_mcp_flex: [-30, 90]
+  little_pip_flex: [0, 110]
+  little_dip_flex: [-10, 90]
+
+# Sign of each digit's abduction axis about its local z: +1 when positive
+# abduction turns the digit radially (toward +y), -1 ulnarly. Positive
+# abduction moves a digit away from the middle finger's axis; the middle
+# finger itself abducts radially.
+abduction_sign:
+  thumb: 1
+  index: 1
+  middle: 1
+  ring: -1
+  little: -1
+
+# Collision radii, fractions of HB (times the radius_scale argument), per
+# segment in chain order: metacarpal, proximal, [middle,] distal.
+radius:
+  thumb:  [0.130, 0.115, 0.100]
+  index:  [0.100, 0.100, 0.090, 0.080]
+  middle: [0.100, 0.100, 0.090, 0.080]
+  ring:   [0.095, 0.095, 0.085, 0.075]
+  little: [0.085, 0.085, 0.075, 0.065]
+
+# Joint torque and speed limits written to the URDF <limit> tags.
+effort: 1.0      # N m
+velocity: 6.0    # rad/s
