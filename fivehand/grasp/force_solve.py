@@ -178,6 +178,15 @@ def configure(settings, eps_abs: float = EPS_ABS, max_iter: int = 1000) -> None:
     settings.eps_abs = eps_abs
     settings.eps_rel = 0.0
     settings.max_iter = max_iter
+    # ProxQP's default infeasibility test (1e-4) fires falsely on the nearly-linear
+    # "normal" objective; infeasibility is confirmed by an exact LP instead.
+    settings.eps_primal_inf = 1e-12
+    settings.eps_dual_inf = 1e-12
+    # A small dual residual alone can leave the objective 1e-5 off on these problems;
+    # also require the duality gap to close.
+    settings.check_duality_gap = True
+    settings.eps_duality_gap_abs = 1e-9
+    settings.eps_duality_gap_rel = 0.0
     settings.verbose = False
 
 
@@ -202,19 +211,42 @@ def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
     solver = setup_reduced(red, eps_abs, max_iter)
     solver.solve()
     status = _STATUS.get(solver.results.info.status, "not_run")
-    return _finish(qp, red, solver.results.x, status, int(solver.results.info.iter), t0)
+
+    def retry() -> GraspForceResult:
+        again = setup_reduced(red, eps_abs, 50 * max_iter)
+        again.settings.default_mu_eq = again.settings.default_mu_in = 1e-2
+        again.init(red.H, red.g, None, None, red.C, red.l, red.u)
+        again.solve()
+        st2 = _STATUS.get(again.results.info.status, "not_run")
+        return _finish(qp, red, again.results.x, st2,
+                       int(solver.results.info.iter + again.results.info.iter), t0)
+
+    return _finish(qp, red, solver.results.x, status, int(solver.results.info.iter), t0, retry)
 
 
-def _finish(qp, red, y, status, iters, t0) -> GraspForceResult:
-    elapsed = time.perf_counter() - t0
+def lp_feasible(red: ReducedQP) -> bool:
+    """Exact check (HiGHS LP) that some y satisfies l <= C y <= u."""
+    from scipy.optimize import linprog
+
+    n = red.C.shape[1]
+    fu, fl = np.isfinite(red.u), np.isfinite(red.l)
+    A_ub = np.vstack([red.C[fu], -red.C[fl]])
+    b_ub = np.r_[red.u[fu], -red.l[fl]]
+    r = linprog(np.zeros(n), A_ub=A_ub, b_ub=b_ub, bounds=[(None, None)] * n, method="highs")
+    return r.status == 0
+
+
+def _finish(qp, red, y, status, iters, t0, retry=None) -> GraspForceResult:
+    """Turn ProxQP's answer into a result; confirm infeasibility before reporting it."""
     x = red.x0 + red.Z @ y
-    if status == "solved" or (status != "infeasible" and qp.inequality_violation(x) <= CHECK_TOL):
-        return make_result(qp, x, "solved" if status == "solved" else status,
-                           "" if status == "solved" else f"ProxQP stopped with {status}",
-                           iters, elapsed)
-    if status == "infeasible" or qp.inequality_violation(x) > 1e-6:
-        return make_result(qp, None, "infeasible", _reason(qp), iters, elapsed)
-    return make_result(qp, x, status, f"ProxQP stopped with {status}", iters, elapsed)
+    if status == "solved":
+        return make_result(qp, x, status, "", iters, time.perf_counter() - t0)
+    if not lp_feasible(red):
+        return make_result(qp, None, "infeasible", _reason(qp), iters, time.perf_counter() - t0)
+    if retry is not None:  # feasible after all: solve again, longer and from scratch
+        return retry()
+    elapsed = time.perf_counter() - t0
+    return make_result(qp, x, status, f"ProxQP stopped with status {status}", iters, elapsed)
 
 
 def solve_batch(qps: Sequence[GraspForceQP], num_threads: int = 1, *,
