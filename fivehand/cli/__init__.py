@@ -19,6 +19,9 @@ from ..errors import FivehandError
 COMMANDS: tuple[str, ...] = (
     "urdf",
     "info",
+    "view",
+    "analyze",
+    "paper",
 )
 
 

@@ -1,0 +1,72 @@
+"""``fivehand view``: the hand in meshcat, served on this machine or saved as HTML.
+
+Without ``--html`` it serves the scene on 127.0.0.1 (``--host`` to change),
+prints the URL and serves until Ctrl-C. With ``--html OUT`` it writes one
+self-contained page (no network needed to open it) and exits. The ``--grasp``
+and ``--q`` file formats are documented in :mod:`fivehand.viewer.grasp_file`.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from .common import add_hand_arguments, hand_parameters
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "view", help="show the hand in a 3-D meshcat viewer (server or HTML file)",
+        description=__doc__.split("\n\n")[1],
+    )
+    add_hand_arguments(p)
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--pose", help="named pose: open | fist | pinch | power (default open)")
+    which.add_argument("--q", metavar="FILE", help="JSON configuration: 25 angles [rad] or {joint: angle}")
+    p.add_argument("--grasp", metavar="FILE", help="JSON grasp: q, optional object and contacts")
+    p.add_argument("--geometry", default="visual", help="visual | collision (default visual)")
+    p.add_argument("--workspace", action="store_true", help="add fingertip clouds, one colour per finger")
+    p.add_argument("--host", default="127.0.0.1", help="interface to serve on (default 127.0.0.1)")
+    p.add_argument("--port", type=int, default=None, help="web port (default: first free from 7000)")
+    p.add_argument("--html", metavar="OUT", help="write a self-contained HTML page and exit")
+    p.set_defaults(func=run)
+
+
+def build_scene(args: argparse.Namespace):
+    """The :class:`~fivehand.viewer.Scene` the arguments describe."""
+    from ..errors import InvalidParameter
+    from ..hand import load_hand
+    from ..poses import pose_q
+    from ..viewer import Scene, load_grasp, load_q
+    from ..viewer.clouds import sample_tip_clouds
+
+    hand = load_hand(hand_parameters(args))
+    grasp = load_grasp(hand, args.grasp) if args.grasp else None
+    if args.q:
+        q = load_q(hand, args.q)
+    elif args.pose:
+        q = pose_q(hand, args.pose)
+    elif grasp is not None:
+        q = grasp.q
+    else:
+        q = pose_q(hand, "open")
+    if args.port is not None and not 0 < args.port < 65536:
+        raise InvalidParameter("--port", args.port, "[1, 65535]")
+    scene = Scene()
+    scene.show_hand(hand, q, geometry=args.geometry)
+    if grasp is not None:
+        scene.show_grasp(grasp)
+    if args.workspace:
+        scene.show_workspace(sample_tip_clouds(hand))
+    return scene
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..viewer import serve
+
+    scene = build_scene(args)
+    if args.html:
+        scene.save_html(args.html)
+        print(f"wrote {args.html}")
+        return 0
+    serve(scene.vis.window, host=args.host, port=args.port)
+    return 0

@@ -1,0 +1,127 @@
+"""A meshcat window that needs no server: the scene is kept in this process.
+
+:class:`OfflineWindow` stands in for ``meshcat.visualizer.ViewerWindow``. It
+feeds each command to meshcat's own scene-tree bookkeeping
+(``ZMQWebSocketBridge.handle_zmq``) instead of a ZeroMQ socket, so
+``meshcat.Visualizer(window=OfflineWindow()).static_html()`` gives the very
+page ``meshcat-server`` would, with no process, port or network involved.
+:func:`serve` later hands the recorded tree to a real bridge bound to one host.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import sys
+
+import meshcat
+import umsgpack
+from meshcat.servers.tree import SceneTree
+from meshcat.servers.zmqserver import ZMQWebSocketBridge
+
+from ..errors import FivehandError
+
+
+class ServerError(FivehandError):
+    """The meshcat server could not start (e.g. its port is in use)."""
+
+
+class OfflineWindow:
+    """In-process replacement for meshcat's ``ViewerWindow`` (no sockets).
+
+    Attributes:
+        tree: meshcat's ``SceneTree`` of every object, transform and property sent.
+    """
+
+    web_url = None
+    server_proc = None
+
+    def __init__(self) -> None:
+        self.tree = SceneTree()
+        self.websocket_pool: set = set()
+        self._reply = b""
+
+    # The bridge calls self.zmq_socket.send(reply) and forwards to websockets.
+    @property
+    def zmq_socket(self) -> "OfflineWindow":
+        return self
+
+    def forward_to_websockets(self, frames) -> None:
+        pass
+
+    def _handle(self, frames: list[bytes]) -> bytes:
+        self._reply = b""
+        ZMQWebSocketBridge.handle_zmq(self, frames)  # duck-typed self
+        return self._reply
+
+    def send(self, command) -> None:
+        """Apply one meshcat command (``SetObject``, ``SetTransform``, ...)."""
+        if isinstance(command, bytes):  # the bridge's reply
+            self._reply = command
+            return
+        data = command.lower()
+        reply = self._handle([
+            data["type"].encode("utf-8"), data["path"].encode("utf-8"), umsgpack.packb(data)
+        ])
+        if reply != b"ok":
+            raise FivehandError(f"meshcat rejected {data['type']} {data['path']}: {reply!r}")
+
+    def get_scene(self) -> str:
+        """The self-contained HTML page of the scene (meshcat's ``static_html``)."""
+        return self._handle([b"get_scene"]).decode("utf-8")
+
+    def close(self) -> None:
+        """Nothing to release (meshcat's ``Visualizer.close`` calls this)."""
+
+
+def offline_visualizer() -> meshcat.Visualizer:
+    """A ``meshcat.Visualizer`` recording into an :class:`OfflineWindow`."""
+    return meshcat.Visualizer(window=OfflineWindow())
+
+
+class _HostBridge(ZMQWebSocketBridge):
+    """meshcat's bridge with its web server bound to ``host`` only.
+
+    meshcat binds ZeroMQ to ``host`` but calls ``app.listen(port)``, which
+    listens on every interface; this passes ``address=host`` through.
+    """
+
+    def make_app(self):
+        app = super().make_app()
+        listen = app.listen
+        app.listen = lambda port, **kw: listen(port, address=self.host, **kw)
+        return app
+
+
+def start_bridge(tree: SceneTree, host: str = "127.0.0.1", port: int | None = None) -> ZMQWebSocketBridge:
+    """A meshcat web server for ``tree`` bound to ``host``; not yet running.
+
+    Args:
+        tree: The scene to serve (``OfflineWindow.tree``).
+        host: Interface to bind; the default keeps it on this machine.
+        port: Web port; ``None`` takes the first free one from 7000.
+
+    Raises:
+        ServerError: ``port`` is in use or ``host`` cannot be bound.
+    """
+    try:
+        with contextlib.redirect_stderr(io.StringIO()):  # meshcat's "Port in use" chatter
+            bridge = _HostBridge(host=host, port=port)
+    except OSError as exc:
+        raise ServerError(f"cannot serve on {host}:{port}: {exc.strerror or exc}") from None
+    except Exception as exc:  # zmq.ZMQError for a bad host, meshcat's "no port"
+        raise ServerError(f"cannot serve on {host}:{port}: {exc}") from None
+    bridge.tree = tree
+    return bridge
+
+
+def serve(window: OfflineWindow, host: str = "127.0.0.1", port: int | None = None, out=sys.stdout) -> None:
+    """Serve the recorded scene until Ctrl-C (blocks); prints the URL to ``out``."""
+    bridge = start_bridge(window.tree, host, port)
+    print(f"open {bridge.web_url} in a browser (Ctrl-C to stop)", file=out, flush=True)
+    try:
+        bridge.run()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        bridge.zmq_socket.close(linger=0)
