@@ -20,8 +20,6 @@ COMMANDS: tuple[str, ...] = (
     "urdf",
     "info",
     "view",
-    "analyze",
-    "paper",
 )
 
 
