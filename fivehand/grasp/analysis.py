@@ -1,0 +1,71 @@
+"""One-call analysis of a grasp description: force closure, ε, volume and forces.
+
+This is what ``fivehand analyze`` prints; the fields are those of the issue's
+JSON output (``force_closure``, ``epsilon``, ``rank``, ``forces``,
+``normal_forces``, ``total_normal_force``, ``equilibrium_residual``, ``status``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .force_closure import force_closure_test
+from .force_qp import build_grasp_force_qp
+from .force_solve import GraspForceResult, solve_grasp_force_qp
+from .grasp_file import GraspSpec
+from .quality import epsilon_l1, gws_volume
+from .wrench import primitive_wrenches
+
+
+@dataclass(frozen=True)
+class GraspAnalysis:
+    """Force closure, quality and optimal forces of one grasp."""
+
+    force_closure: bool
+    epsilon: float
+    rank: int
+    margin: float
+    volume: float
+    forces: GraspForceResult
+
+    def as_dict(self) -> dict:
+        """JSON-ready dictionary (NaN becomes null)."""
+        f = self.forces
+
+        def clean(a):
+            return [None if not np.isfinite(v) else float(v) for v in np.ravel(a)]
+
+        def num(v):
+            return float(v) if np.isfinite(v) else None
+
+        return {
+            "force_closure": bool(self.force_closure),
+            "epsilon": float(self.epsilon),
+            "rank": int(self.rank),
+            "margin": float(self.margin),
+            "volume": float(self.volume),
+            "forces": [clean(row) for row in f.forces],
+            "normal_forces": clean(f.normal_forces),
+            "total_normal_force": num(f.total_normal_force),
+            "equilibrium_residual": num(f.equilibrium_residual),
+            "cone_margin": num(f.cone_margin),
+            "status": f.status,
+            "reason": f.reason,
+            "iterations": int(f.iterations),
+        }
+
+
+def analyze_grasp(spec: GraspSpec) -> GraspAnalysis:
+    """Analyse a validated :class:`GraspSpec`."""
+    W = primitive_wrenches(spec.contacts, spec.friction_edges, spec.center, spec.torque_length)
+    fc = force_closure_test(W)
+    eps = epsilon_l1(W) if fc.is_force_closure else 0.0
+    qp = build_grasp_force_qp(
+        spec.contacts, spec.external_wrench, friction_edges=spec.friction_edges,
+        center=spec.center, objective=spec.objective, min_normal_force=spec.min_normal_force,
+        max_normal_force=spec.max_normal_force,
+    )
+    return GraspAnalysis(fc.is_force_closure, eps, fc.rank, fc.margin, gws_volume(W),
+                         solve_grasp_force_qp(qp))
