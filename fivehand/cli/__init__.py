@@ -20,6 +20,8 @@ COMMANDS: tuple[str, ...] = (
     "urdf",
     "info",
     "view",
+    "analyze",
+    "paper",
 )
 
 
