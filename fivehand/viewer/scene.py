@@ -23,6 +23,7 @@ import meshcat.transformations as tf
 import numpy as np
 from pinocchio.visualize import MeshcatVisualizer
 
+from ..errors import UnknownName
 from ..names import FINGERS
 from ..validation import choice, positive_number
 from . import markers
@@ -204,7 +205,8 @@ class Scene:
         layer = self.root[name]
         layer.delete()
         for finger, pts in clouds.items():
-            choice("finger", finger, FINGERS)
+            if finger not in FINGERS:
+                raise UnknownName("finger", finger, FINGERS)
             pts = markers.points_array(f"workspace[{finger}]", pts)
             color = np.tile(_rgb(FINGER_COLORS[finger])[:, None], (1, len(pts)))
             layer[finger].set_object(mg.PointCloud(pts.T.astype(np.float32), color.astype(np.float32),

@@ -1,0 +1,297 @@
+"""Scene building of fivehand.viewer, read back from meshcat's own scene tree."""
+
+from __future__ import annotations
+
+import html.parser
+import json
+import re
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import umsgpack
+from meshcat.servers.tree import find_node
+
+from fivehand.errors import InvalidParameter, UnknownName
+from fivehand.names import FINGERS, JOINTS
+from fivehand.poses import POSE_NAMES, pose_angles, pose_q
+from fivehand.viewer import InputFileError, Scene, load_grasp, load_q, parse_grasp, parse_object
+from fivehand.viewer.clouds import sample_tip_clouds
+from fivehand.viewer.markers import HEAD_FRACTION, y_to
+
+
+def node(scene: Scene, path: str):
+    return find_node(scene.vis.window.tree, ["meshcat", "fivehand", *path.split("/")])
+
+
+def geometry(scene: Scene, path: str) -> dict:
+    return umsgpack.unpackb(node(scene, path).object)["object"]["geometries"][0]
+
+
+def transform(scene: Scene, path: str) -> np.ndarray:
+    return np.array(umsgpack.unpackb(node(scene, path).transform)["matrix"]).reshape(4, 4).T
+
+
+def array(value) -> np.ndarray:
+    """A meshcat typed array (msgpack Ext 0x17: Float32Array, 0x12: Uint32Array) as numpy."""
+    if isinstance(value, umsgpack.Ext):
+        return np.frombuffer(value.data, dtype={0x17: np.float32, 0x12: np.uint32}[value.type])
+    return np.asarray(value)
+
+
+def end(T: np.ndarray, height: float, sign: int) -> np.ndarray:
+    """The +y (sign 1) or -y (sign -1) end of a meshcat cylinder of ``height``."""
+    return T[:3, 3] + sign * T[:3, 1] * height / 2
+
+
+# -- force arrows -----------------------------------------------------------
+POINTS = np.array([[0.10, 0.01, -0.02], [0.12, -0.03, -0.01], [0.08, 0.0, 0.0]])
+FORCES = np.array([[0.0, 0.0, 4.0], [1.0, -2.0, 0.5], [-0.3, 0.0, 0.0]])
+
+
+def test_arrows_end_at_contacts_with_length_proportional_to_force():
+    scene = Scene()
+    scene.show_forces(POINTS, FORCES, scale=0.01)
+    for i, (p, f) in enumerate(zip(POINTS, FORCES)):
+        shaft, head = geometry(scene, f"forces/{i}/shaft"), geometry(scene, f"forces/{i}/head")
+        Ts, Th = transform(scene, f"forces/{i}/shaft"), transform(scene, f"forces/{i}/head")
+        length = 0.01 * np.linalg.norm(f)
+        assert shaft["height"] + head["height"] == pytest.approx(length, rel=1e-9)
+        assert head["height"] == pytest.approx(HEAD_FRACTION * length)
+        assert head["radiusTop"] == 0.0  # the point of the head
+        np.testing.assert_allclose(end(Th, head["height"], +1), p, atol=1e-12)  # head at contact
+        np.testing.assert_allclose(end(Ts, shaft["height"], -1), p - 0.01 * f, atol=1e-12)  # tail
+        np.testing.assert_allclose(Ts[:3, 1], f / np.linalg.norm(f), atol=1e-12)
+
+
+def test_arrow_lengths_scale_with_magnitude_and_zero_force_draws_nothing():
+    scene = Scene()
+    forces = np.array([[0, 0, 1.0], [0, 0, 3.0], [0, 0, 0.0]])
+    scene.show_forces(POINTS, forces, scale=0.02)
+    total = [geometry(scene, f"forces/{i}/shaft")["height"] + geometry(scene, f"forces/{i}/head")["height"]
+             for i in range(2)]
+    assert total == pytest.approx([0.02, 0.06])
+    assert node(scene, "forces/2/shaft").object is None
+    with pytest.raises(InvalidParameter, match="forces.shape"):
+        scene.show_forces(POINTS, forces[:2])
+    with pytest.raises(InvalidParameter, match="scale"):
+        scene.show_forces(POINTS, forces, scale=-1)
+
+
+@pytest.mark.parametrize("d", [[0, 1, 0], [0, -1, 0], [1, 0, 0], [0.3, -0.4, 0.866]])
+def test_y_to_is_a_rotation_onto_the_direction(d):
+    R = y_to(np.array(d, float))
+    np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+    assert np.linalg.det(R) == pytest.approx(1.0)
+    np.testing.assert_allclose(R[:, 1], np.array(d) / np.linalg.norm(d), atol=1e-12)
+
+
+# -- friction cones -------------------------------------------------------------
+def test_friction_cones_open_away_from_the_object_with_half_angle_atan_mu():
+    scene = Scene()
+    normals = np.array([[0, 0, 1.0], [0, 2.0, 0], [-1.0, 0, 0]])
+    scene.show_friction_cones(POINTS, normals, mu=[0.5, 0.8, 0.3], height=0.03)
+    for i, (p, n, mu) in enumerate(zip(POINTS, normals, [0.5, 0.8, 0.3])):
+        g, T = geometry(scene, f"cones/{i}"), transform(scene, f"cones/{i}")
+        assert g["height"] == 0.03 and g["radiusBottom"] == 0.0
+        assert g["radiusTop"] / g["height"] == pytest.approx(mu)
+        np.testing.assert_allclose(end(T, 0.03, -1), p, atol=1e-12)  # apex at the contact
+        np.testing.assert_allclose(T[:3, 1], -n / np.linalg.norm(n), atol=1e-12)
+    with pytest.raises(InvalidParameter, match="mu"):
+        scene.show_friction_cones(POINTS, normals, mu=-0.1)
+
+
+def test_force_inside_its_cone_draws_an_arrow_inside_the_drawn_cone():
+    scene = Scene()
+    p, n, mu = np.zeros(3), np.array([0, 0, 1.0]), 0.5
+    f = np.array([0.3, 0.0, 1.0])  # tangential / normal = 0.3 < mu
+    scene.show_forces([p], [f], scale=0.01)
+    scene.show_friction_cones([p], [n], mu)
+    axis = transform(scene, "cones/0")[:3, 1]
+    tail = end(transform(scene, "forces/0/shaft"), geometry(scene, "forces/0/shaft")["height"], -1) - p
+    angle = np.arccos(tail @ axis / np.linalg.norm(tail))
+    assert angle < np.arctan(mu)
+
+
+# -- objects ------------------------------------------------------------------
+def test_objects_of_every_type_keep_their_dimensions_and_pose(tmp_path):
+    pose = {"position": [0.1, 0.0, -0.04], "quaternion": [0.0, 0.0, np.sin(0.3), np.cos(0.3)]}
+    stl = tmp_path / "tri.stl"
+    stl.write_text("solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.01 0 0\n"
+                   "vertex 0 0.01 0\nendloop\nendfacet\nendsolid t\n")
+    scene = Scene()
+    scene.show_object({"type": "box", "size": [0.05, 0.04, 0.03], "pose": pose}, name="box")
+    scene.show_object({"type": "sphere", "radius": 0.02}, name="sphere")
+    scene.show_object({"type": "cylinder", "radius": 0.02, "height": 0.1, "pose": pose}, name="cyl")
+    scene.show_object({"type": "pyramid", "size": [0.04, 0.02], "height": 0.05}, name="pyr")
+    scene.show_object(parse_object({"type": "mesh", "path": "tri.stl", "scale": 2}, tmp_path), name="mesh")
+    box = geometry(scene, "box")
+    assert box["type"] == "BoxGeometry"
+    assert [box["width"], box["height"], box["depth"]] == pytest.approx([0.05, 0.04, 0.03])
+    T = transform(scene, "box")
+    np.testing.assert_allclose(T[:3, 3], [0.1, 0.0, -0.04])
+    np.testing.assert_allclose(T[:3, 0], [np.cos(0.6), np.sin(0.6), 0], atol=1e-9)  # yaw 0.6 rad
+    assert geometry(scene, "sphere")["radius"] == 0.02
+    cyl, Tc = geometry(scene, "cyl"), transform(scene, "cyl")
+    assert (cyl["height"], cyl["radiusTop"]) == pytest.approx((0.1, 0.02))
+    np.testing.assert_allclose(Tc[:3, 1], [0, 0, 1], atol=1e-9)  # meshcat y = object z axis
+    pyr = geometry(scene, "pyr")
+    assert pyr["type"] == "BufferGeometry"
+    assert array(pyr["data"]["attributes"]["position"]["array"]).reshape(-1, 3)[:, 2].max() == pytest.approx(0.05)
+    mesh = geometry(scene, "mesh")
+    assert mesh["format"] == "stl" and b"vertex 0.01 0 0" in bytes(mesh["data"].data)
+    np.testing.assert_allclose(np.diag(transform(scene, "mesh"))[:3], [2, 2, 2])
+
+
+@pytest.mark.parametrize("spec, match", [
+    ({"type": "torus"}, "object.type"),
+    ({"type": "box", "size": [0.1, 0.1]}, "object.size"),
+    ({"type": "box", "size": [0.1, -0.1, 0.1]}, r"object.size\[1\]"),
+    ({"type": "sphere"}, "object.radius"),
+    ({"type": "cylinder", "radius": 0.01, "height": 0}, "object.height"),
+    ({"type": "sphere", "radius": 1, "pose": np.diag([2, 1, 1, 1]).tolist()}, "rigid"),
+    ({"type": "sphere", "radius": 1, "pose": {"quaternion": [0, 0, 0, 2]}}, "unit quaternion"),
+    ({"type": "mesh", "path": "missing.stl"}, "existing mesh"),
+    ({"type": "mesh", "vertices": [[0, 0, 0]], "faces": [[0, 1, 2]]}, "object.faces"),
+])
+def test_bad_objects_name_the_value_and_what_is_allowed(spec, match):
+    with pytest.raises(InvalidParameter, match=match):
+        parse_object(spec)
+
+
+# -- hand, poses, clouds ------------------------------------------------------------
+def test_hand_geometry_is_placed_by_forward_kinematics(right_hand):
+    scene = Scene()
+    q = pose_q(right_hand, "fist")
+    scene.show_hand(right_hand, q)
+    data, gdata = right_hand.model.createData(), right_hand.visual_model.createData()
+    pin.forwardKinematics(right_hand.model, data, q)
+    pin.updateGeometryPlacements(right_hand.model, data, right_hand.visual_model, gdata)
+    objects = right_hand.visual_model.geometryObjects
+    assert len(objects) > 30
+    for k, g in enumerate(objects):
+        np.testing.assert_allclose(transform(scene, f"hand/visuals/{g.name}"), gdata.oMg[k].homogeneous,
+                                   atol=1e-6)
+
+
+def test_collision_geometry_is_drawn_in_its_own_colour(right_hand):
+    scene = Scene()
+    scene.show_hand(right_hand, geometry="collision")
+    g = right_hand.collision_model.geometryObjects[0]
+    mat = umsgpack.unpackb(node(scene, f"hand/visuals/{g.name}").object)["object"]["materials"][0]
+    assert mat["color"] == int(0.55 * 255) * 65536 + int(0.7 * 255) * 256 + int(0.9 * 255)
+    with pytest.raises(InvalidParameter, match="geometry"):
+        scene.show_hand(right_hand, geometry="mesh")
+
+
+def test_named_poses_lie_within_the_joint_limits(right_hand):
+    for name in POSE_NAMES:
+        q = pose_q(right_hand, name)
+        assert np.all(q >= right_hand.lower) and np.all(q <= right_hand.upper), name
+        assert set(pose_angles(name)) <= set(JOINTS)
+    with pytest.raises(UnknownName, match="open, fist, pinch, power"):
+        pose_q(right_hand, "wave")
+
+
+def test_named_poses_do_what_their_names_say(right_hand):
+    tips = {n: right_hand.tip_positions(pose_q(right_hand, n)) for n in POSE_NAMES}
+    # A fist pulls every fingertip at least 6 cm back toward the wrist.
+    for f in ("index", "middle", "ring", "little"):
+        assert tips["open"][f][0] - tips["fist"][f][0] > 0.06, f
+    assert np.linalg.norm(tips["pinch"]["thumb"] - tips["pinch"]["index"]) < 0.005
+    assert np.linalg.norm(tips["open"]["thumb"] - tips["open"]["index"]) > 0.1
+
+
+def test_workspace_clouds_keep_points_and_get_one_colour_per_finger(right_hand):
+    clouds = sample_tip_clouds(right_hand, n=50, seed=1)
+    assert set(clouds) == set(FINGERS) and all(c.shape == (50, 3) for c in clouds.values())
+    scene = Scene()
+    scene.show_workspace(clouds)
+    colours = set()
+    for f in FINGERS:
+        attrs = geometry(scene, f"workspace/{f}")["data"]["attributes"]
+        pos = array(attrs["position"]["array"]).reshape(-1, 3)
+        np.testing.assert_allclose(pos, clouds[f], atol=1e-6)
+        col = array(attrs["color"]["array"]).reshape(-1, 3)
+        assert np.all(col == col[0])
+        colours.add(tuple(col[0]))
+    assert len(colours) == 5
+    with pytest.raises(UnknownName):
+        scene.show_workspace({"pinky": clouds["little"]})
+
+
+# -- self-contained HTML --------------------------------------------------------
+class _Refs(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.refs, self.scripts = [], 0
+
+    def handle_starttag(self, tag, attrs):
+        self.scripts += tag == "script"
+        self.refs += [(tag, k, v) for k, v in attrs if k in ("src", "href", "data")]
+
+
+def test_static_html_embeds_everything(right_hand):
+    scene = Scene()
+    scene.show_hand(right_hand, pose_q(right_hand, "power"))
+    scene.show_object({"type": "cylinder", "radius": 0.02, "height": 0.1})
+    page = scene.static_html()
+    refs = _Refs()
+    refs.feed(page)
+    assert refs.scripts >= 2 and refs.refs == []  # inline scripts only, nothing loaded
+    assert len(page) > 500_000  # the viewer's JavaScript is inside
+    urls = set(re.findall(r"https?://[^\s\"'<>)]+", page))
+    assert all(u.startswith("http://www.w3.org/") for u in urls), urls
+    # One drawing command per geometry (+ its transform) is embedded.
+    assert page.count("handle_command") >= 2 * len(right_hand.visual_model.geometryObjects)
+    iframe = scene.iframe(300)
+    assert iframe.startswith("<iframe srcdoc=") and "<script>" not in iframe  # escaped
+
+
+# -- grasp and q files --------------------------------------------------------------
+def test_q_as_list_follows_fivehand_joint_order_and_equals_the_dict_form(right_hand, tmp_path):
+    angles = {j: 0.01 * (k % 7) for k, j in enumerate(JOINTS)}
+    (tmp_path / "list.json").write_text(json.dumps([angles[j] for j in JOINTS]))
+    (tmp_path / "dict.json").write_text(json.dumps({"q": angles}))
+    q_list, q_dict = load_q(right_hand, tmp_path / "list.json"), load_q(right_hand, tmp_path / "dict.json")
+    np.testing.assert_array_equal(q_list, q_dict)
+    for j, a in angles.items():
+        assert q_list[right_hand.q_index[j]] == a
+
+
+@pytest.mark.parametrize("content, match", [
+    ("[0.0, 0.1]", "len.q.=2"),
+    ('{"index_mcp_flex": 2.0}', r"index_mcp_flex=2.0 is invalid: allowed \[-0.523599, 1.5708\] rad"),
+    ('{"index_knuckle": 0.1}', "unknown joint 'index_knuckle'"),
+    ("{not json", "not valid JSON"),
+    ('"q"', "q="),
+])
+def test_bad_q_files_raise_naming_file_and_value(right_hand, tmp_path, content, match):
+    path = tmp_path / "q.json"
+    path.write_text(content)
+    with pytest.raises(InputFileError, match=match) as err:
+        load_q(right_hand, path)
+    assert str(path) in str(err.value)
+
+
+def test_grasp_file_with_contacts_in_the_object_frame(right_hand, tmp_path):
+    grasp = {
+        "q": {"index_mcp_flex": 0.5},
+        "object": {"type": "sphere", "radius": 0.03, "pose": {"position": [0.1, 0, -0.05]}},
+        "contacts_frame": "object", "mu": 0.4,
+        "contacts": [{"position": [0, 0, 0.03], "normal": [0, 0, -2], "force": [0, 0, -1.5]},
+                     {"position": [0.03, 0, 0], "normal": [-1, 0, 0], "mu": 0.9}],
+    }
+    (tmp_path / "g.json").write_text(json.dumps(grasp))
+    g = load_grasp(right_hand, tmp_path / "g.json")
+    np.testing.assert_allclose(g.points, [[0.1, 0, -0.02], [0.13, 0, -0.05]])
+    np.testing.assert_allclose(g.normals, [[0, 0, -1], [-1, 0, 0]])
+    np.testing.assert_allclose(g.forces, [[0, 0, -1.5], [0, 0, 0]])
+    np.testing.assert_allclose(g.mu, [0.4, 0.9])
+    assert g.q[right_hand.q_index["index_mcp_flex"]] == 0.5
+    scene = Scene()
+    scene.show_grasp(g)
+    assert node(scene, "object").object is not None and node(scene, "cones/1").object is not None
+    assert node(scene, "forces/0/head").object is not None and node(scene, "forces/1/head").object is None
+    with pytest.raises(InvalidParameter, match="normal"):
+        parse_grasp(right_hand, {**grasp, "contacts": [{"position": [0, 0, 0], "normal": [0, 0, 0]}]})
