@@ -1,0 +1,75 @@
+"""Contact Jacobians of points on the hand, expressed in the wrist frame.
+
+For a point p fixed on a link, ``J`` maps joint velocities to the velocity of
+the point, written in wrist axes (Pinocchio's ``LOCAL_WORLD_ALIGNED`` at p):
+
+    v_p = J_lin qdot,       J_lin = J_v(o) - [p - o]_x J_w
+
+where o is the origin of the link's parent joint, J_v(o), J_w are its linear
+and angular Jacobians and [r]_x the cross-product matrix. The spatial
+Jacobian stacks [J_lin; J_w] (linear first, as Pinocchio does).
+"""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+import numpy as np
+import pinocchio as pin
+
+from ..validation import choice
+from .points import as_link_point, joint_anchor
+
+#: ``"linear"``: 3 x 25 point-velocity Jacobian; ``"spatial"``: 6 x 25, [linear; angular].
+JACOBIAN_KINDS: tuple[str, ...] = ("linear", "spatial")
+
+
+def point_jacobian(hand, q: np.ndarray, point, kind: str = "linear") -> np.ndarray:
+    """Jacobian of one link point at configuration ``q`` (25,) [rad].
+
+    Args:
+        point: A :class:`~fivehand.kinematics.LinkPoint`, a link name (its
+            origin), or ``(link, offset)`` with the offset [m] in the link frame.
+        kind: ``"linear"`` -> shape (3, 25) [m/rad]; ``"spatial"`` -> (6, 25),
+            rows 3-5 the angular part [rad/rad].
+    """
+    return hand_jacobian(hand, q, [point], kind)
+
+
+def hand_jacobian(hand, q: np.ndarray, points: Iterable, kind: str = "linear") -> np.ndarray:
+    """Stacked Jacobian of k link points, shape (3k, 25) or (6k, 25), wrist axes.
+
+    Block i (rows ``3i:3i+3``, or ``6i:6i+6`` for ``"spatial"``) belongs to
+    ``points[i]``; columns follow Pinocchio's q order.
+    """
+    kind = choice("kind", kind, JACOBIAN_KINDS)
+    q = hand.check_configuration(q)
+    points = [as_link_point(p) for p in points]
+    data = hand.model.createData()
+    pin.computeJointJacobians(hand.model, data, q)
+    return jacobian_from_data(hand.model, data, points, kind)
+
+
+def jacobian_from_data(model: pin.Model, data: pin.Data, points, kind: str = "linear") -> np.ndarray:
+    """As :func:`hand_jacobian`, with ``computeJointJacobians`` already run on ``data``.
+
+    ``points`` must be :class:`~fivehand.kinematics.LinkPoint` s.
+    """
+    rows = 3 if kind == "linear" else 6
+    J = np.zeros((rows * len(points), model.nv))
+    for k, p in enumerate(points):
+        joint, local = joint_anchor(model, p)
+        Jj = pin.getJointJacobian(model, data, joint, pin.LOCAL_WORLD_ALIGNED)
+        oMi = data.oMi[joint]
+        r = oMi.rotation @ local
+        block = J[rows * k : rows * k + rows]
+        block[:3] = Jj[:3] - skew(r) @ Jj[3:]
+        if rows == 6:
+            block[3:] = Jj[3:]
+    return J
+
+
+def skew(r: np.ndarray) -> np.ndarray:
+    """Cross-product matrix of ``r`` (3,): ``skew(r) @ w == cross(r, w)``, shape (3, 3)."""
+    x, y, z = r
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
