@@ -59,3 +59,17 @@ class RenderError(FivehandError):
 
 class ModelError(FivehandError):
     """A URDF could not be turned into a consistent kinematic model."""
+
+
+class ObjectError(FivehandError):
+    """An object model (e.g. a mesh file) cannot be used.
+
+    Attributes:
+        path: The mesh file (or other source) concerned.
+        reason: What is wrong with it, and how to fix it where known.
+    """
+
+    def __init__(self, path: str, reason: str) -> None:
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"object {self.path!r} cannot be used: {reason}")
