@@ -88,6 +88,17 @@ def test_bad_pose_and_bad_output_directory_exit_2(run, tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
 
 
+def _other_addresses() -> list[str]:
+    """This machine's non-loopback IPv4 addresses (the outgoing one; no packet is sent)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        try:
+            s.connect(("10.254.254.254", 1))
+        except OSError:
+            return []
+        addr = s.getsockname()[0]
+    return [] if addr.startswith("127.") or addr == "0.0.0.0" else [addr]
+
+
 def _serve(*argv) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-c", PRELUDE, "view", *argv], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
@@ -114,9 +125,7 @@ def test_server_binds_127_0_0_1_serves_the_viewer_and_stops_on_ctrl_c():
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/static/", timeout=10) as resp:
             assert resp.status == 200 and b"MeshCat" in resp.read()
         # Nothing listens on the other interfaces of this machine.
-        other = [a for a in {i[4][0] for i in socket.getaddrinfo(socket.gethostname(), None, socket.AF_INET)}
-                 if not a.startswith("127.")]
-        for addr in other:
+        for addr in _other_addresses():
             with socket.socket() as s, pytest.raises(OSError):
                 s.settimeout(2)
                 s.connect((addr, port))
