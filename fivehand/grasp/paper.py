@@ -168,9 +168,10 @@ def _force_table(res: GraspForceResult) -> list[str]:
     rows = ["| finger | y [m] | f_x [N] | f_y [N] | normal N_i [N] | ‖F_i‖ [N] | angle [deg] |",
             "|---|---|---|---|---|---|---|"]
     for i, (ct, f, n) in enumerate(zip(res.qp.contacts, res.forces, res.normal_forces)):
-        ang = math.degrees(math.atan2(f[1], n)) if n > 1e-12 else float("nan")
+        # A finger the optimum leaves idle has no force direction: print a dash.
+        ang = f"{math.degrees(math.atan2(f[1], n)):.2f}" if n > 1e-12 else "–"
         rows.append(f"| F{i + 1} | {ct.position[1]:.3f} | {f[0]:.4f} | {f[1]:.4f} | {n:.4f} | "
-                    f"{np.linalg.norm(f):.4f} | {ang:.2f} |")
+                    f"{np.linalg.norm(f):.4f} | {ang} |")
     return rows
 
 
@@ -186,7 +187,7 @@ def report(out_dir: Path) -> str:
         "",
         *[f"{i + 1}. {a}" for i, a in enumerate(ASSUMPTIONS)],
         "",
-        "## 1. Required normal force",
+        "## Required normal force",
         "",
         f"Closed form: 2 μ N ≥ W, so N ≥ W/(2μ) = {WEIGHT / (2 * MU):.2f} N per face, "
         f"{WEIGHT / MU:.2f} N in all.",
@@ -196,7 +197,7 @@ def report(out_dir: Path) -> str:
     for shape in ("rectangle", "pyramid"):
         chk = check_paper_forces(shape)
         lines += [
-            f"## 2. The paper's forces, {shape}",
+            f"## The paper's forces, {shape}",
             "",
             "| finger | F [N] | θ [deg] | f_x [N] | f_y [N] | f_t / f_n | inside cone (μ = 0.25) |",
             "|---|---|---|---|---|---|---|",
@@ -215,7 +216,7 @@ def report(out_dir: Path) -> str:
             "",
         ]
         res = optimal_forces(shape)
-        lines += [f"## 3. QP-optimal forces, {shape}", "", f"Status: {res.status}; iterations {res.iterations}.", ""]
+        lines += [f"## QP-optimal forces, {shape}", "", f"Status: {res.status}; iterations {res.iterations}.", ""]
         if res.solved:
             lines += _force_table(res)
             lines += [
@@ -228,7 +229,7 @@ def report(out_dir: Path) -> str:
         else:
             lines += [f"Reason: {res.reason}", ""]
     lines += [
-        "## 4. Figures",
+        "## Figures",
         "",
         "![Fig. 6a](fig6a_force_vs_angle.png)",
         "",
