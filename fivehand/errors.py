@@ -61,6 +61,27 @@ class ModelError(FivehandError):
     """A URDF could not be turned into a consistent kinematic model."""
 
 
+class NotWithinJointLimits(FivehandError, ValueError):
+    """A joint angle lies outside its limits.
+
+    Attributes:
+        joint: Joint name.
+        value: The angle received [rad].
+        lower: Lower limit [rad].
+        upper: Upper limit [rad].
+    """
+
+    def __init__(self, joint: str, value: float, lower: float, upper: float) -> None:
+        self.joint = joint
+        self.value = float(value)
+        self.lower = float(lower)
+        self.upper = float(upper)
+        super().__init__(
+            f"{joint}={self.value:.6g} rad is outside its limits [{self.lower:.6g}, {self.upper:.6g}] rad"
+            " (clip the configuration with fivehand.kinematics.clip_to_limits)"
+        )
+
+
 class ObjectError(FivehandError):
     """An object model (e.g. a mesh file) cannot be used.
 
