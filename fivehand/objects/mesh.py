@@ -1,0 +1,143 @@
+"""Objects from triangle meshes (STL, OBJ, PLY), loaded with trimesh into coal."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import coal
+import numpy as np
+import trimesh
+
+from ..errors import ObjectError
+from ..validation import positive_number
+from .base import RigidObject, SurfaceSamples, farthest_distance, sample_count
+from .polyhedron import coal_bvh, coal_convex
+
+#: File extensions :func:`load_mesh` reads.
+MESH_FORMATS = ("stl", "obj", "ply")
+
+
+@dataclass(frozen=True, eq=False)
+class MeshObject(RigidObject):
+    """A closed (watertight) triangle mesh of uniform density, in its file's frame.
+
+    Attributes:
+        vertices: shape=(k, 3) [m], read-only.
+        faces: shape=(f, 3) vertex indices, wound outward (an inside-out mesh is flipped).
+        source: where the mesh came from (a path, or ``"<arrays>"``), for messages.
+
+    Volume, COM and the surface sampler come from trimesh; max radius is the
+    farthest vertex from the COM. Two coal geometries are offered:
+    :meth:`bvh` (the exact surface; distances >= 0, 0 on overlap) and
+    :meth:`convex_hull` (signed distances, and faster GJK queries);
+    :meth:`collision_geometry` returns the hull when the mesh is convex, else the BVH.
+    Objects compare by identity (``eq=False``): arrays have no useful ``==``.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    source: str = "<arrays>"
+    _mesh: trimesh.Trimesh = field(init=False, repr=False)
+
+    def _validate(self) -> None:
+        try:
+            mesh = trimesh.Trimesh(
+                np.asarray(self.vertices, dtype=float), np.asarray(self.faces, dtype=np.int64), process=True
+            )
+        except (ValueError, IndexError, TypeError) as exc:
+            raise ObjectError(self.source, f"not a triangle mesh ({exc})") from None
+        if len(mesh.faces) == 0:
+            raise ObjectError(self.source, "the mesh has no triangles")
+        if not np.all(np.isfinite(mesh.vertices)):
+            raise ObjectError(self.source, "the mesh has non-finite vertex coordinates")
+        if not mesh.is_watertight:
+            raise ObjectError(
+                self.source,
+                "the mesh is not watertight (it has holes or open edges), so it encloses no volume;"
+                " close it, e.g. with trimesh.repair.fill_holes",
+            )
+        if not mesh.is_winding_consistent:
+            raise ObjectError(self.source, "the triangle winding is inconsistent")
+        if mesh.volume < 0.0:
+            mesh.invert()
+        if mesh.volume <= 0.0:
+            raise ObjectError(self.source, "the mesh encloses zero volume")
+        v, f = mesh.vertices.copy(), mesh.faces.copy()
+        v.flags.writeable = False
+        f.flags.writeable = False
+        object.__setattr__(self, "vertices", v)
+        object.__setattr__(self, "faces", f)
+        object.__setattr__(self, "_mesh", mesh)
+
+    @property
+    def volume(self) -> float:
+        """[m^3]"""
+        return float(self._mesh.volume)
+
+    @property
+    def com(self) -> np.ndarray:
+        """shape=(3,) [m]"""
+        return np.array(self._mesh.center_mass, dtype=float)
+
+    @property
+    def max_radius(self) -> float:
+        """[m]"""
+        return farthest_distance(self.vertices, self.com)
+
+    @property
+    def is_convex(self) -> bool:
+        return bool(self._mesh.is_convex)
+
+    def bvh(self) -> coal.BVHModelOBBRSS:
+        """The mesh's triangles as a coal BVH (exact surface, unsigned distance)."""
+        return coal_bvh(self.vertices, self.faces)
+
+    def convex_hull(self) -> coal.Convex:
+        """The mesh's convex hull as a ``coal.Convex`` (signed distance; exact if the mesh is convex)."""
+        hull = self._mesh.convex_hull
+        return coal_convex(hull.vertices, hull.faces)
+
+    def collision_geometry(self) -> coal.CollisionGeometry:
+        """:meth:`convex_hull` if the mesh is convex, else :meth:`bvh`."""
+        return self.convex_hull() if self.is_convex else self.bvh()
+
+    def surface_points(self, n: int, seed: int | None = 0) -> SurfaceSamples:
+        """``n`` points uniform in area (trimesh sampling), with their faces' outward normals."""
+        points, face = trimesh.sample.sample_surface(self._mesh, sample_count(n), seed=seed)
+        return SurfaceSamples(np.asarray(points, dtype=float), np.array(self._mesh.face_normals[face], dtype=float))
+
+
+def load_mesh(path: str | os.PathLike, *, scale: Any = 1.0, mass: Any = None, density: Any = None) -> MeshObject:
+    """Read an STL, OBJ or PLY file into a :class:`MeshObject`.
+
+    Args:
+        path: Mesh file; its extension picks the format.
+        scale: Metres per file unit (e.g. 0.001 for a file in millimetres), > 0.
+        mass: [kg], or
+        density: [kg/m^3] (exactly one of the two).
+
+    Raises:
+        ObjectError: the file is missing, unreadable, not a mesh, or not watertight.
+        InvalidParameter: a non-positive scale, mass or density.
+    """
+    s = positive_number("scale", scale, "m per file unit")
+    p = Path(path)
+    src = str(p)
+    ext = p.suffix.lower().lstrip(".")
+    if ext not in MESH_FORMATS:
+        raise ObjectError(src, f"unsupported mesh format {p.suffix!r}: expected one of {', '.join(MESH_FORMATS)}")
+    if not p.is_file():
+        raise ObjectError(src, "no such file")
+    try:
+        mesh = trimesh.load(src, file_type=ext, force="mesh", process=True)
+    except Exception as exc:  # trimesh raises many types for a corrupt file
+        raise ObjectError(src, f"could not be read as {ext.upper()} ({type(exc).__name__}: {exc})") from None
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise ObjectError(src, f"could not be read as {ext.upper()}: no triangles found")
+    return MeshObject(np.asarray(mesh.vertices) * s, np.asarray(mesh.faces), src, mass=mass, density=density)
+
+
+__all__ = ["MESH_FORMATS", "MeshObject", "load_mesh"]
