@@ -17,6 +17,7 @@ demo: $(STAMP)
 	$(VENV)/bin/fivehand info --hl 0.19 --hb 0.09
 	$(VENV)/bin/fivehand urdf --hl 0.19 --hb 0.09 -o out/fivehand_right.urdf
 	@echo "wrote out/fivehand_right.urdf"
+	$(VENV)/bin/fivehand report --out report --screenshot docs/report.png
 
 test: $(STAMP)
 	$(PY) -m pytest

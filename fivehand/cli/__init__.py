@@ -20,6 +20,7 @@ COMMANDS: tuple[str, ...] = (
     "urdf",
     "info",
     "view",
+    "report",
     "analyze",
     "paper",
 )

@@ -1,0 +1,175 @@
+"""The demo report: one HTML page a new user opens first.
+
+:func:`write_report` fills a directory with
+
+* ``index.html``: the 3-D view of the hand (``hand.html`` in an iframe), the
+  hand's info table, the workspace and paper figures, links to the files;
+* ``hand.html``: the self-contained meshcat page (open pose, fingertip clouds);
+* ``fivehand_<side>.urdf`` and ``info.json`` (:func:`fivehand.info.hand_info`);
+* ``workspace/`` (``fivehand workspace``) and ``paper/``
+  (:func:`fivehand.grasp.paper.write_paper`) when that code is available;
+  otherwise the page says the section is skipped and why.
+
+:func:`screenshot_report` renders ``index.html`` to a small PNG with headless
+Chromium (the picture the README shows).
+"""
+
+from __future__ import annotations
+
+import html
+import json
+from pathlib import Path
+from typing import Callable
+
+from .cli.common import OutputError, write_text_atomic
+from .hand import Hand, load_hand
+from .info import hand_info
+from .names import FINGERS
+from .poses import pose_q
+
+_CSS = """
+body { font-family: system-ui, sans-serif; margin: 0.8em auto; padding: 0 1em; max-width: 1100px; color: #222; }
+h1 { margin-bottom: 0.1em; } .sub { color: #666; margin-top: 0; }
+.row { display: grid; grid-template-columns: 520px 1fr; gap: 1.2em; align-items: start; }
+iframe.view { width: 520px; height: 440px; border: 1px solid #ccc; }
+h3 { margin: 0.6em 0 0.2em; font-size: 1em; }
+table { border-collapse: collapse; font-size: 0.85em; } td, th { padding: 1px 8px; text-align: right; }
+th { background: #eee; } td:first-child, th:first-child { text-align: left; }
+figure { display: inline-block; margin: 0 1em 1em 0; } img { max-width: 520px; border: 1px solid #ddd; }
+.note { color: #a60; }
+"""
+
+
+def _table(head: list[str], rows: list[list]) -> str:
+    cell = lambda v: html.escape(v if isinstance(v, str) else f"{v:.1f}")  # noqa: E731
+    return ("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"
+            + "".join("<tr>" + "".join(f"<td>{cell(v)}</td>" for v in r) + "</tr>" for r in rows)
+            + "</table>")
+
+
+def info_tables(info: dict) -> str:
+    """HTML tables of :func:`fivehand.info.hand_info`: segments [mm], joints [deg], totals."""
+    seg_rows = []
+    for f in FINGERS:
+        s = info["segments"][f]
+        seg_rows.append([f] + [s[k] * 1e3 if k in s else "–" for k in
+                               (f"{f}_metacarpal", f"{f}_proximal", f"{f}_middle", f"{f}_distal")])
+    joints = [[j["name"], j["lower_deg"], j["upper_deg"]] for j in info["joints"]]
+    tips = [[f] + [c * 1e3 for c in info["tips_neutral"][f]] for f in FINGERS]
+    p = info["parameters"]
+    return (
+        f"<p><b>{p['side']} hand</b>, HL = {p['hl']:g} m, HB = {p['hb']:g} m, proportions "
+        f"{html.escape(p['proportions'])}; <b>{info['dof_total']} DoF</b> "
+        f"({', '.join(f'{f} {n}' for f, n in info['dof'].items())}); "
+        f"mass {info['total_mass_kg'] * 1e3:.1f} g.</p>"
+        "<h3>Segment lengths [mm]</h3>"
+        + _table(["finger", "metacarpal", "proximal", "middle", "distal"], seg_rows)
+        + "<h3>Fingertips at the neutral pose [mm], wrist frame</h3>"
+        + _table(["finger", "x", "y", "z"], tips)
+        + "<h3>Joint limits [deg]</h3>" + _table(["joint", "lower", "upper"], joints)
+    )
+
+
+def _workspace_section(out: Path) -> tuple[str, list[Path]]:
+    from . import cli
+
+    if "workspace" not in cli.COMMANDS:
+        raise ImportError("the 'fivehand workspace' command is not available yet")
+    d = out / "workspace"
+    d.mkdir(exist_ok=True)
+    if cli.main(["workspace", "--out", str(d)]) != 0:
+        raise RuntimeError("'fivehand workspace' failed")
+    return "Fingertip workspaces (the paper's Fig. 2 and Fig. 3).", sorted(d.iterdir())
+
+
+def _paper_section(out: Path) -> tuple[str, list[Path]]:
+    from .grasp.paper import write_paper
+
+    d = out / "paper"
+    d.mkdir(exist_ok=True)
+    return "Force closure of the paper's section 5 (Fig. 6a and 6b).", list(write_paper(d))
+
+
+#: ``(title, function(out) -> (caption, files))`` of the figure sections.
+SECTIONS: tuple[tuple[str, Callable[[Path], tuple[str, list[Path]]]], ...] = (
+    ("Workspace", _workspace_section),
+    ("Grasp analysis", _paper_section),
+)
+
+
+def _figure_section(title: str, make, out: Path, links: list[Path]) -> str:
+    try:
+        caption, files = make(out)
+    except Exception as exc:  # a missing or failing part must not sink the whole report
+        return f"<h2>{title}</h2><p class='note'>Skipped: {html.escape(str(exc) or type(exc).__name__)}.</p>"
+    rel = lambda p: Path(p).relative_to(out).as_posix()  # noqa: E731
+    imgs = "".join(f"<figure><img src='{html.escape(rel(p))}' alt='{html.escape(Path(p).stem)}'>"
+                   f"<figcaption>{html.escape(Path(p).name)}</figcaption></figure>"
+                   for p in files if Path(p).suffix == ".png")
+    links += [Path(p) for p in files if Path(p).suffix != ".png"]
+    return f"<h2>{title}</h2><p>{html.escape(caption)}</p>{imgs}"
+
+
+def write_report(out: str | Path, hand: Hand | None = None, figures: bool = True) -> Path:
+    """Write the report into directory ``out`` (created if missing); returns ``index.html``.
+
+    Args:
+        hand: The hand to describe (default ``load_hand()``: HL 0.19 m, HB 0.09 m).
+        figures: Also run the workspace and paper sections (slower).
+    """
+    from .viewer import Scene
+    from .viewer.clouds import sample_tip_clouds
+
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot create output directory {str(out)!r}: {exc.strerror}") from None
+    hand = load_hand() if hand is None else hand
+    info = hand_info(hand)
+    urdf = out / f"fivehand_{hand.params.side}.urdf"
+    write_text_atomic(urdf, hand.urdf)
+    write_text_atomic(out / "info.json", json.dumps(info, indent=2) + "\n")
+    scene = Scene()
+    scene.show_hand(hand, pose_q(hand, "open"))
+    scene.show_workspace(sample_tip_clouds(hand, n=300), size=0.0015)
+    scene.save_html(out / "hand.html")
+
+    links = [urdf, out / "info.json", out / "hand.html"]
+    sections = [_figure_section(t, f, out, links) for t, f in SECTIONS] if figures else []
+    link_items = "".join(f"<li><a href='{html.escape(p.relative_to(out).as_posix())}'>"
+                         f"{html.escape(p.relative_to(out).as_posix())}</a></li>" for p in links)
+    page = f"""<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>fivehand report</title><style>{_CSS}</style></head>
+<body>
+<h1>fivehand: a 25-DoF anthropomorphic hand</h1>
+<p class="sub">Drag to rotate, scroll to zoom. Coloured dots: where each fingertip can reach.</p>
+<div class="row">
+<iframe class="view" src="hand.html" title="3-D view of the hand"></iframe>
+<div>{info_tables(info)}</div>
+</div>
+{''.join(sections)}
+<h2>Files</h2><ul>{link_items}</ul>
+</body></html>
+"""
+    index = out / "index.html"
+    write_text_atomic(index, page)
+    return index
+
+
+def screenshot_report(index: str | Path, png: str | Path, size: tuple[int, int] = (1000, 700),
+                      colors: int = 128) -> Path:
+    """PNG of the report page, ``size`` [px], reduced to ``colors`` colours (small file)."""
+    from PIL import Image
+
+    from .viewer.browser import screenshot
+
+    png = Path(png)
+    tmp = png.with_name(f".{png.name}.tmp.png")
+    try:
+        screenshot(index, tmp, size=size, budget_ms=5000)
+        Image.open(tmp).convert("RGB").quantize(colors).save(tmp, optimize=True)
+        tmp.replace(png)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return png
