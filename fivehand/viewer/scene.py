@@ -232,7 +232,7 @@ class Scene:
         """An ``IPython.display.HTML`` showing the scene inline in a notebook."""
         from IPython.display import HTML
 
-        return HTML(self.iframe(height))
+        return HTML(f"<div>{self.iframe(height)}</div>")  # bare iframes make IPython warn
 
     def _repr_html_(self) -> str:
         return self.iframe()
