@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import pickle
 
 import coal
 import numpy as np
@@ -243,6 +244,30 @@ def test_mesh_samples_and_distances(tmp_path):
     assert np.allclose(outside, 1e-4, atol=1e-6)
 
 
+def test_non_convex_mesh_uses_its_bvh(tmp_path):
+    # a 32-sided annulus (washer): volume = polygon areas (n/2 R^2 sin(2 pi/n)) difference x height
+    n, r_in, r_out, h = 32, 0.02, 0.04, 0.01
+    path = tmp_path / "washer.obj"
+    trimesh.creation.annulus(r_min=r_in, r_max=r_out, height=h, sections=n).export(path)
+    obj = make_object({"type": "mesh", "path": str(path), "mass": 0.02})
+    assert obj.volume == pytest.approx(n / 2 * (r_out**2 - r_in**2) * math.sin(2 * math.pi / n) * h, rel=1e-6)
+    assert np.allclose(obj.com, 0.0, atol=1e-8)  # the OBJ text keeps ~8 digits
+    assert obj.max_radius == pytest.approx(math.hypot(r_out, h / 2), rel=1e-6)
+    assert not obj.is_convex
+    g = obj.collision_geometry()
+    assert isinstance(g, coal.BVHModelOBBRSS)
+    # a probe at the centre, in the hole, is outside: the inner wall is at the apothem r_in cos(pi/n)
+    assert probe_distance(g, np.zeros(3)) == pytest.approx(r_in * math.cos(math.pi / n) - PROBE_HALF, abs=1e-7)
+
+
+def test_objects_pickle(tmp_path):
+    path = tmp_path / "box.ply"
+    box_mesh().export(path)
+    for obj in [make_object(spec) for spec in SPECS.values()] + [make_object({"type": "mesh", "path": str(path), "mass": 1})]:
+        back = pickle.loads(pickle.dumps(obj))
+        assert back.volume == obj.volume and back.mass == obj.mass and np.array_equal(back.com, obj.com)
+
+
 def test_non_watertight_mesh_is_rejected(tmp_path):
     m = box_mesh()
     open_box = trimesh.Trimesh(m.vertices, m.faces[:-1], process=False)
@@ -375,7 +400,7 @@ def test_spec_must_be_a_mapping():
 )
 def test_non_positive_or_non_numeric_dimensions_raise(kind, bad):
     field = {"sphere": "radius", "cylinder": "height", "pyramid": "base_side"}[kind]
-    spec = {k: v for k, v in SPECS[kind].items()} if kind != "pyramid" else dict(SPECS["pyramid"])
+    spec = dict(SPECS[kind])
     spec[field] = bad
     try:
         float(bad)

@@ -37,8 +37,8 @@ class MeshObject(RigidObject):
     Objects compare by identity (``eq=False``): arrays have no useful ``==``.
     """
 
-    vertices: np.ndarray
-    faces: np.ndarray
+    vertices: np.ndarray = field(repr=False)
+    faces: np.ndarray = field(repr=False)
     source: str = "<arrays>"
     _mesh: trimesh.Trimesh = field(init=False, repr=False)
 
@@ -65,7 +65,7 @@ class MeshObject(RigidObject):
             mesh.invert()
         if mesh.volume <= 0.0:
             raise ObjectError(self.source, "the mesh encloses zero volume")
-        v, f = mesh.vertices.copy(), mesh.faces.copy()
+        v, f = np.array(mesh.vertices, dtype=float), np.array(mesh.faces, dtype=np.int64)
         v.flags.writeable = False
         f.flags.writeable = False
         object.__setattr__(self, "vertices", v)
