@@ -6,6 +6,8 @@ Pinocchio's q order [rad] (see :attr:`fivehand.Hand.q_index`).
 
 from .finger_chain import FingerChain, finger_chain, hand_chains
 from .forward import TipKinematics, point_positions, tip_placements, tip_positions
+from .ik import IK_STATUSES, IKResult, IKTarget, ik_target, solve_ik
+from .ik_step import IKSolverError, IKStepQP, build_ik_step, solve_ik_step
 from .jacobians import JACOBIAN_KINDS, hand_jacobian, point_jacobian
 from .limits import (
     LimitViolation,
@@ -27,6 +29,15 @@ from .workspace import (
 )
 
 __all__ = [
+    "IK_STATUSES",
+    "IKResult",
+    "IKSolverError",
+    "IKStepQP",
+    "IKTarget",
+    "build_ik_step",
+    "ik_target",
+    "solve_ik",
+    "solve_ik_step",
     "Aperture",
     "Envelope",
     "FingerChain",

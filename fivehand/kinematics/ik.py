@@ -7,8 +7,8 @@ bounds) with ProxSuite, then backtracks until the weighted squared error
 decreases. Outcomes (:attr:`IKResult.status`):
 
 * ``"converged"``: every target within ``tolerance`` [m];
-* ``"unreachable"``: the rms error stopped decreasing (by less than
-  ``tolerance / 1000`` per step, three steps running) above the tolerance,
+* ``"unreachable"``: no target's distance decreased by more than
+  ``tolerance / 1000`` per step, three steps running, above the tolerance,
   from the start and from every restart: a target out of reach, or a local
   minimum at the joint limits. ``q`` and ``positions`` are the closest
   configuration and points reached;
@@ -182,7 +182,7 @@ class _Settings:
     tolerance: float
     damping: float
     max_step: float
-    stall: float  # [m] smallest worthwhile decrease of the rms error per step
+    stall: float  # [m] smallest worthwhile decrease of a target's distance per step
 
 
 #: Consecutive steps below the stall threshold before giving up as unreachable.
@@ -217,7 +217,9 @@ def _descend(hand, points, x_star, w, q, cfg: _Settings):
             dq = 0.5 * dq
         else:
             return "unreachable", q, x, e, it + 1
-        gain = np.sqrt(cost / w.sum() * 3) - np.sqrt(cost_try / w.sum() * 3)
+        # Progress of the best-improving target: one stuck target must not
+        # stop the others from converging.
+        gain = float(np.max(_distances(e) - _distances(e_try)))
         q, x, e, cost = q_try, x_try, e_try, cost_try
         slow = slow + 1 if gain < cfg.stall else 0
         if slow >= PATIENCE and _max_distance(e) > cfg.tolerance:
@@ -226,5 +228,9 @@ def _descend(hand, points, x_star, w, q, cfg: _Settings):
     return status, q, x, e, cfg.max_iterations
 
 
+def _distances(e: np.ndarray) -> np.ndarray:
+    return np.linalg.norm(e.reshape(-1, 3), axis=1)
+
+
 def _max_distance(e: np.ndarray) -> float:
-    return float(np.max(np.linalg.norm(e.reshape(-1, 3), axis=1)))
+    return float(np.max(_distances(e)))

@@ -1,14 +1,17 @@
 """One step of damped differential IK, as an inspectable box-constrained QP.
 
-For stacked position errors e = x* - x(q) (3k,) [m], stacked point Jacobian J
-(3k, 25) [m/rad] and per-row weights w (3k,), the step dq (25,) [rad] solves
+For stacked position errors e = x* - x(q) (3k,) [m] of k target points,
+stacked point Jacobian J (3k, 25) [m/rad] and per-row weights w (3k,), the
+step dq (25,) [rad] solves
 
-    min  1/2 (J dq - e)^T W (J dq - e) + 1/2 lam ||dq||^2
+    min  1/2 (J dq - e)^T W (J dq - e) + 1/2 dq^T diag(lam) dq
     s.t. max(lower - q, -max_step) <= dq <= min(upper - q, max_step)
 
-i.e. ``H = J^T W J + lam I``, ``g = -J^T W e``. The damping follows
-Sugihara (2011): ``lam = damping * E + lam_min`` with E = 1/2 e^T W e [m^2],
-so steps are Gauss-Newton near a solution and cautious far from one.
+i.e. ``H = J^T W J + diag(lam)``, ``g = -J^T W e``. The damping follows
+Sugihara (2011), ``lam = damping * E + lam_min`` with E = 1/2 e^T W e [m^2],
+applied per joint: ``lam_j`` sums E_i over the targets i that joint j moves,
+so steps are Gauss-Newton near a solution and cautious far from one, and a
+target out of reach does not slow the fingers it does not share joints with.
 :func:`build_ik_step` builds the QP; :func:`solve_ik_step` solves it with
 ProxSuite's dense ProxQP and checks the solver status.
 """
@@ -38,14 +41,14 @@ class IKStepQP:
         H: shape (n, n), symmetric positive definite.
         g: shape (n,).
         lower, upper: shape (n,) [rad], the step box (joint limits and trust region).
-        damping: The lam used [m^2/rad^2].
+        damping: shape (n,), the per-joint lam used [m^2/rad^2].
     """
 
     H: np.ndarray
     g: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
-    damping: float
+    damping: np.ndarray
 
     def objective(self, dq: np.ndarray) -> float:
         """QP objective at ``dq``."""
@@ -70,9 +73,11 @@ def build_ik_step(
 ) -> IKStepQP:
     """Assemble :class:`IKStepQP` (see the module docstring for the formulas)."""
     JW = J.T * w
-    energy = 0.5 * float(e @ (w * e))
-    lam = damping * energy + LAMBDA_MIN
-    H = JW @ J + lam * np.eye(J.shape[1])
+    k = len(e) // 3
+    energy = 0.5 * (w * e * e).reshape(k, 3).sum(axis=1)  # (k,) [m^2]
+    moves = np.abs(J).reshape(k, 3, -1).max(axis=1) > 0.0  # (k, n): target i moved by joint j
+    lam = damping * (energy @ moves) + LAMBDA_MIN
+    H = JW @ J + np.diag(lam)
     g = -JW @ e
     lo = np.maximum(lower - q, -max_step)
     hi = np.minimum(upper - q, max_step)
