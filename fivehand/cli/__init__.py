@@ -23,6 +23,7 @@ COMMANDS: tuple[str, ...] = (
     "report",
     "analyze",
     "paper",
+    "workspace",
 )
 
 

@@ -1,0 +1,147 @@
+"""``fivehand workspace``: the paper's Fig. 2 and Fig. 3 with their numbers.
+
+Samples every finger (the paper's grid by default, or seeded uniform
+samples), and writes into ``--out DIR``:
+
+* ``fig2_workspace.png`` - the fingertip clouds and the neutral hand;
+* ``fig3_hull.png`` - the whole-hand hull on the palm plane, aperture circle;
+* ``clouds.npz`` - one (N, 3) array [m] per finger, wrist frame;
+* ``summary.json`` - hull volumes [cm^3], apertures [m], the envelope ball,
+  sample counts and seconds taken.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+from ..errors import InvalidParameter
+from .common import OutputError, add_hand_arguments, hand_parameters, write_text_atomic
+
+DEFAULT_GRID = 8
+DEFAULT_SAMPLES_SEED = 0
+#: Runs with more configurations than this show a progress bar on stderr.
+PROGRESS_THRESHOLD = 200_000
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "workspace", help="fingertip workspace, hulls and apertures (paper Fig. 2, 3)", description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    add_hand_arguments(p)
+    p.add_argument("--grid", default=None, help=f"intervals per joint range, full grid (default {DEFAULT_GRID})")
+    p.add_argument("--samples", default=None, help="uniform random samples per finger instead of the grid")
+    p.add_argument("--seed", default=str(DEFAULT_SAMPLES_SEED), help="seed of --samples (default 0)")
+    p.add_argument("--out", required=True, help="output directory (created if missing)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def sampling_from_args(args: argparse.Namespace):
+    """The :class:`WorkspaceSampling` named by ``--grid`` / ``--samples`` / ``--seed``."""
+    from ..kinematics import WorkspaceSampling
+
+    if args.grid is not None and args.samples is not None:
+        raise InvalidParameter("--grid/--samples", f"{args.grid}/{args.samples}", "only one of the two")
+    if args.samples is not None:
+        return WorkspaceSampling("uniform", args.samples, args.seed)
+    return WorkspaceSampling("grid", DEFAULT_GRID if args.grid is None else args.grid, args.seed)
+
+
+class ProgressBar:
+    """A one-line stderr bar: ``update(new, total)`` after each chunk."""
+
+    def __init__(self, stream=sys.stderr, width: int = 30) -> None:
+        self.stream, self.width, self.done, self.shown = stream, width, 0, -1
+
+    def update(self, new: int, total: int) -> None:
+        self.done += new
+        frac = min(1.0, self.done / total)
+        percent = int(100 * frac)
+        if percent != self.shown:
+            self.shown = percent
+            bar = "#" * int(self.width * frac)
+            self.stream.write(f"\rsampling [{bar:<{self.width}}] {percent:3d}% of {total:,} configurations")
+            self.stream.flush()
+
+    def close(self) -> None:
+        if self.shown >= 0:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def run(args: argparse.Namespace) -> int:
+    t0 = time.perf_counter()
+    params = hand_parameters(args)
+    sampling = sampling_from_args(args)
+    out = _output_dir(args.out)
+
+    from ..hand import load_hand
+    from ..kinematics import compute_workspace, hand_chains
+    from ..kinematics.figures import figure_hull, figure_workspace
+
+    hand = load_hand(params)
+    dofs = [c.dof for c in hand_chains(hand).values()]
+    sampling.check_size(dofs)
+    bar = None
+    if not args.quiet and sum(sampling.count(d) for d in dofs) > PROGRESS_THRESHOLD:
+        bar = ProgressBar()
+    try:
+        ws = compute_workspace(hand, sampling, None if bar is None else bar.update)
+    finally:
+        if bar is not None:
+            bar.close()
+
+    _write_bytes_atomic(out / "fig2_workspace.png", _png(figure_workspace(ws, hand)))
+    _write_bytes_atomic(out / "fig3_hull.png", _png(figure_hull(ws, hand)))
+    buf = io.BytesIO()
+    import numpy as np
+
+    np.savez(buf, **{f: c for f, c in ws.clouds.items()})
+    _write_bytes_atomic(out / "clouds.npz", buf.getvalue())
+    summary = {
+        "hand": {"hl": params.hl, "hb": params.hb, "side": params.side, "proportions": params.proportions},
+        **ws.summary(),
+        "seconds_sampling_and_hulls": ws.seconds,
+    }
+    summary["seconds"] = time.perf_counter() - t0
+    write_text_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    env = ws.envelope
+    print(
+        f"wrote {out}/: hand hull {ws.hand_volume_cm3:.0f} cm^3, envelope ball {env.diameter * 100:.1f} cm, "
+        f"largest aperture {summary['largest_aperture_m'] * 100:.1f} cm ({summary['seconds']:.1f} s)"
+    )
+    return 0
+
+
+def _output_dir(path: str) -> Path:
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"--out {path!r} exists and is not a directory")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot create --out {path!r}: {exc.strerror}") from None
+    return out
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    return buf.getvalue()
+
+
+def _write_bytes_atomic(path: Path, data: bytes) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
