@@ -88,3 +88,14 @@ def test_bad_input_exits_2_with_one_line_and_no_file(tmp_path, argv, needle):
 def test_output_into_missing_directory_exits_2(tmp_path):
     code, _, stderr = run_cli("urdf", "-o", str(tmp_path / "no" / "such" / "hand.urdf"))
     assert code == 2 and "does not exist" in stderr
+
+
+def test_output_file_gets_the_usual_permissions(tmp_path):
+    import os
+    import stat
+
+    path = tmp_path / "hand.urdf"
+    assert main(["urdf", "-o", str(path)]) == 0
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
