@@ -32,21 +32,17 @@ class TipKinematics:
         self.hand = hand
         self._model = hand.model
         self._data = hand.model.createData()
-        self._ids = [hand.tip_frame_ids[f] for f in FINGERS]
-        self._out = np.empty((len(FINGERS), 3))
+        self._ids = tuple(hand.tip_frame_ids[f] for f in FINGERS)
 
     def __call__(self, q: np.ndarray) -> np.ndarray:
-        """Tip positions [m], shape (5, 3), rows in ``FINGERS`` order.
+        """Tip positions [m], shape (5, 3), rows in ``FINGERS`` order (a new array).
 
         ``q`` must be a float array of shape (25,) (not checked, for speed;
-        use :func:`tip_positions` for a checked call). The returned array is
-        a new copy.
+        use :func:`tip_positions` for a checked call).
         """
-        model, data, out = self._model, self._data, self._out
+        model, data, update = self._model, self._data, pin.updateFramePlacement
         pin.forwardKinematics(model, data, q)
-        for k, fid in enumerate(self._ids):
-            out[k] = pin.updateFramePlacement(model, data, fid).translation
-        return out.copy()
+        return np.array([update(model, data, fid).translation for fid in self._ids])
 
 
 def tip_positions(hand, q: np.ndarray) -> np.ndarray:
