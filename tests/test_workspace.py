@@ -124,6 +124,11 @@ def workspace():
 
 def test_workspace_checks_itself(workspace):
     assert workspace.hull_residual() <= 1e-12
+    A, b = workspace.hand_hull.equations[:, :3], workspace.hand_hull.equations[:, 3]
+    for f, cloud in workspace.clouds.items():  # every sample, not only the hull vertices
+        assert np.max(cloud @ A.T + b) <= 1e-12
+        Af, bf = workspace.hulls[f].equations[:, :3], workspace.hulls[f].equations[:, 3]
+        assert np.max(cloud @ Af.T + bf) <= 1e-12
     assert workspace.envelope_residual() <= 1e-9
     counts = workspace.sample_counts
     assert counts == {f: 20000 for f in FINGERS}

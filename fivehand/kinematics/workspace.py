@@ -108,9 +108,13 @@ class Workspace:
         return {f: len(c) for f, c in self.clouds.items()}
 
     def hull_residual(self) -> float:
-        """Largest signed distance [m] of any sample outside the hand hull (<= ~1e-12 when sound)."""
+        """Largest signed distance [m] of a sample outside the hand hull (<= ~1e-12 when sound).
+
+        Checks the vertices of every finger's hull: the hand hull is convex,
+        so holding them it holds every sample of every finger.
+        """
         A, b = self.hand_hull.equations[:, :3], self.hand_hull.equations[:, 3]
-        return max(float(np.max(c @ A.T + b)) for c in self.clouds.values())
+        return max(float(np.max(c[self.hulls[f].vertices] @ A.T + b)) for f, c in self.clouds.items())
 
     def envelope_residual(self) -> float:
         """Largest amount [m] by which the envelope ball leaves the hand hull (<= ~1e-9 when sound)."""
