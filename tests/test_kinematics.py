@@ -125,6 +125,18 @@ def test_tip_frame_and_distal_offset_are_the_same_point(right_hand, rng):
     np.testing.assert_allclose(a, b, atol=1e-14)
 
 
+def test_points_given_in_the_wrist_frame(right_hand, rng):
+    q = random_q(right_hand, rng)
+    points = _random_points(right_hand, rng, 4)
+    X = point_positions(right_hand, q, points)
+    in_wrist = [(p.link, x) for p, x in zip(points, X)]
+    np.testing.assert_allclose(
+        hand_jacobian(right_hand, q, in_wrist, point_frame="wrist"), hand_jacobian(right_hand, q, points), atol=1e-14
+    )
+    with pytest.raises(InvalidParameter, match="point_frame"):
+        hand_jacobian(right_hand, q, in_wrist, point_frame="world")
+
+
 def test_link_point_from_wrist_round_trip(right_hand, rng):
     q = random_q(right_hand, rng)
     p = np.array([0.12, 0.01, -0.02])

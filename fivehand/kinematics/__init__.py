@@ -17,7 +17,7 @@ from .limits import (
     mid_configuration,
     within_limits,
 )
-from .points import LinkPoint, link_names, link_point_from_wrist
+from .points import POINT_FRAMES, LinkPoint, link_names, link_point_from_wrist
 from .sampling import WorkspaceSampling
 from .workspace import (
     Aperture,
@@ -44,6 +44,7 @@ __all__ = [
     "JACOBIAN_KINDS",
     "LimitViolation",
     "LinkPoint",
+    "POINT_FRAMES",
     "TipKinematics",
     "Workspace",
     "WorkspaceError",

@@ -32,7 +32,7 @@ from ..names import FINGERS
 CHUNK = 8192
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ChainJoint:
     """One revolute joint of a :class:`FingerChain`.
 
@@ -52,7 +52,7 @@ class ChainJoint:
     sign: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class FingerChain:
     """The kinematic chain of one finger, for batched tip positions.
 

@@ -37,7 +37,7 @@ from .points import LinkPoint, as_link_point, link_frame_id, vector3
 IK_STATUSES: tuple[str, ...] = ("converged", "unreachable", "max_iterations")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class IKTarget:
     """Put ``point`` at ``position`` (3,) [m, wrist frame], with a weight > 0."""
 
@@ -46,7 +46,7 @@ class IKTarget:
     weight: float = 1.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class IKResult:
     """Outcome of :func:`solve_ik`.
 

@@ -33,7 +33,7 @@ class IKSolverError(FivehandError):
     """The IK step QP could not be solved (carries the ProxQP status)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class IKStepQP:
     """The QP of one IK step: ``min 1/2 dq^T H dq + g^T dq`` s.t. ``lower <= dq <= upper``.
 

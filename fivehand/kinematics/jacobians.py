@@ -18,13 +18,13 @@ import numpy as np
 import pinocchio as pin
 
 from ..validation import choice
-from .points import as_link_point, joint_anchor
+from .points import joint_anchor, link_points_at
 
 #: ``"linear"``: 3 x 25 point-velocity Jacobian; ``"spatial"``: 6 x 25, [linear; angular].
 JACOBIAN_KINDS: tuple[str, ...] = ("linear", "spatial")
 
 
-def point_jacobian(hand, q: np.ndarray, point, kind: str = "linear") -> np.ndarray:
+def point_jacobian(hand, q: np.ndarray, point, kind: str = "linear", point_frame: str = "link") -> np.ndarray:
     """Jacobian of one link point at configuration ``q`` (25,) [rad].
 
     Args:
@@ -32,21 +32,26 @@ def point_jacobian(hand, q: np.ndarray, point, kind: str = "linear") -> np.ndarr
             origin), or ``(link, offset)`` with the offset [m] in the link frame.
         kind: ``"linear"`` -> shape (3, 25) [m/rad]; ``"spatial"`` -> (6, 25),
             rows 3-5 the angular part [rad/rad].
+        point_frame: ``"link"`` (default): the offset is in the link frame;
+            ``"wrist"``: the offset is the point's position in the wrist frame at ``q``.
     """
-    return hand_jacobian(hand, q, [point], kind)
+    return hand_jacobian(hand, q, [point], kind, point_frame)
 
 
-def hand_jacobian(hand, q: np.ndarray, points: Iterable, kind: str = "linear") -> np.ndarray:
+def hand_jacobian(
+    hand, q: np.ndarray, points: Iterable, kind: str = "linear", point_frame: str = "link"
+) -> np.ndarray:
     """Stacked Jacobian of k link points, shape (3k, 25) or (6k, 25), wrist axes.
 
     Block i (rows ``3i:3i+3``, or ``6i:6i+6`` for ``"spatial"``) belongs to
-    ``points[i]``; columns follow Pinocchio's q order.
+    ``points[i]``; columns follow Pinocchio's q order. ``point_frame`` as in
+    :func:`point_jacobian`.
     """
     kind = choice("kind", kind, JACOBIAN_KINDS)
     q = hand.check_configuration(q)
-    points = [as_link_point(p) for p in points]
     data = hand.model.createData()
     pin.computeJointJacobians(hand.model, data, q)
+    points = link_points_at(hand.model, data, points, point_frame)
     return jacobian_from_data(hand.model, data, points, kind)
 
 

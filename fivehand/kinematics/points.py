@@ -14,10 +14,10 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InvalidParameter, UnknownName
-from ..validation import real_number
+from ..validation import choice, real_number
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class LinkPoint:
     """A point rigidly attached to a link.
 
@@ -77,6 +77,27 @@ def joint_anchor(model: pin.Model, point: LinkPoint) -> tuple[int, np.ndarray]:
     """The parent joint of ``point`` 's link and the point in that joint's frame [m]."""
     frame = model.frames[link_frame_id(model, point.link)]
     return frame.parentJoint, frame.placement.act(point.offset)
+
+
+#: Frames a point's coordinates may be given in.
+POINT_FRAMES: tuple[str, ...] = ("link", "wrist")
+
+
+def link_points_at(model: pin.Model, data: pin.Data, points, point_frame: str = "link") -> list[LinkPoint]:
+    """``points`` as :class:`LinkPoint` s; with ``point_frame="wrist"`` their offsets are
+    read as wrist-frame positions [m] at the configuration of ``data.oMi`` and moved
+    into the link frames."""
+    choice("point_frame", point_frame, POINT_FRAMES)
+    points = [as_link_point(p) for p in points]
+    if point_frame == "link":
+        return points
+    out = []
+    for p in points:
+        fid = link_frame_id(model, p.link)
+        frame = model.frames[fid]
+        oMf = data.oMi[frame.parentJoint] * frame.placement
+        out.append(LinkPoint(p.link, oMf.actInv(p.offset)))
+    return out
 
 
 def link_point_from_wrist(hand, q: np.ndarray, link: str, p_wrist) -> LinkPoint:

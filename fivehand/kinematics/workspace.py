@@ -44,7 +44,7 @@ class WorkspaceError(FivehandError):
     """A workspace quantity cannot be computed (e.g. a degenerate, flat cloud)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Aperture:
     """Thumb-to-finger tip distances over the workspace.
 
@@ -62,7 +62,7 @@ class Aperture:
     smallest_pair: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Envelope:
     """The largest ball inside the whole-hand hull: diameter [m], centre (3,) [m]."""
 
@@ -70,7 +70,7 @@ class Envelope:
     centre: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Workspace:
     """Result of :func:`compute_workspace`. Lengths [m], volumes [cm^3].
 
