@@ -21,7 +21,7 @@ import json
 from pathlib import Path
 from typing import Callable
 
-from .cli.common import OutputError, write_text_atomic
+from .atomic import OutputError, write_text_atomic
 from .hand import Hand, load_hand
 from .info import hand_info
 from .names import FINGERS

@@ -15,12 +15,12 @@ from __future__ import annotations
 import argparse
 import io
 import json
-import os
 import sys
 import time
 from pathlib import Path
 
 from ..errors import InvalidParameter
+from ..atomic import write_bytes_atomic
 from .common import OutputError, add_hand_arguments, hand_parameters, write_text_atomic
 
 DEFAULT_GRID = 8
@@ -98,13 +98,13 @@ def run(args: argparse.Namespace) -> int:
         if bar is not None:
             bar.close()
 
-    _write_bytes_atomic(out / "fig2_workspace.png", _png(figure_workspace(ws, hand)))
-    _write_bytes_atomic(out / "fig3_hull.png", _png(figure_hull(ws, hand)))
+    write_bytes_atomic(out / "fig2_workspace.png", _png(figure_workspace(ws, hand)))
+    write_bytes_atomic(out / "fig3_hull.png", _png(figure_hull(ws, hand)))
     buf = io.BytesIO()
     import numpy as np
 
     np.savez(buf, **{f: c for f, c in ws.clouds.items()})
-    _write_bytes_atomic(out / "clouds.npz", buf.getvalue())
+    write_bytes_atomic(out / "clouds.npz", buf.getvalue())
     summary = {
         "hand": {"hl": params.hl, "hb": params.hb, "side": params.side, "proportions": params.proportions},
         **ws.summary(),
@@ -135,13 +135,3 @@ def _png(fig) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     return buf.getvalue()
-
-
-def _write_bytes_atomic(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise

@@ -30,7 +30,7 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import InvalidParameter
-from ..validation import choice, number_in_range, real_number
+from ..validation import choice, number_in_range
 from .contact import Contact, check_contacts
 from .friction import DEFAULT_EDGES, check_edges, cone_faces, planar_tangent, tangent_basis
 from .grasp_matrix import force_slices, grasp_matrix

@@ -117,18 +117,16 @@ def two_face_normal_force(mu: float, weight: float = WEIGHT) -> float:
     return res.total_normal_force
 
 
-def figure_6a(path: Path) -> None:
+def figure_6a(path) -> None:
     """Required finger force vs incident angle, QP-derived points with F = N/cos θ over them."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: leaves the caller's backend alone
 
     N = two_face_normal_force(MU) / 2  # per face, from the QP
     th = np.arange(0, 61, 5.0)
     F_pts = N / np.cos(np.radians(th))  # the normal component is what the hold needs
     th_c = np.linspace(0, 60, 200)
-    fig, ax = plt.subplots(figsize=(5, 3.5))
+    fig = Figure(figsize=(5, 3.5))
+    ax = fig.subplots()
     ax.plot(th, F_pts, "o", label=f"model: N = {N:.3f} N per face (QP)")
     ax.plot(th_c, (WEIGHT / (2 * MU)) / np.cos(np.radians(th_c)), "-", label="closed form F = N / cos θ")
     ax.scatter(ANGLES_DEG, [N / math.cos(math.radians(a)) for a in ANGLES_DEG], marker="x", color="k", zorder=3,
@@ -138,21 +136,18 @@ def figure_6a(path: Path) -> None:
     ax.set_title("Fig. 6a: force vs incident angle (μ = 0.25, W = 0.98 N)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    fig.savefig(path, dpi=120, format="png")
 
 
-def figure_6b(path: Path) -> None:
+def figure_6b(path) -> None:
     """Required total normal force vs μ, from the QP, with N = W/μ over it."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: leaves the caller's backend alone
 
     mus = np.linspace(0.1, 1.0, 19)
     N = [two_face_normal_force(m) for m in mus]
     mu_c = np.linspace(0.1, 1.0, 200)
-    fig, ax = plt.subplots(figsize=(5, 3.5))
+    fig = Figure(figsize=(5, 3.5))
+    ax = fig.subplots()
     ax.plot(mus, N, "o", label="model: least total normal force (QP)")
     ax.plot(mu_c, WEIGHT / mu_c, "-", label="closed form N = W / μ")
     ax.set_xlabel("friction coefficient μ")
@@ -160,8 +155,7 @@ def figure_6b(path: Path) -> None:
     ax.set_title("Fig. 6b: normal force vs μ (W = 0.98 N)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    fig.savefig(path, dpi=120, format="png")
 
 
 def _force_table(res: GraspForceResult) -> list[str]:
@@ -246,22 +240,16 @@ def report(out_dir: Path) -> str:
 
 def write_paper(out_dir) -> list[Path]:
     """Write report.md, fig6a_force_vs_angle.png and fig6b_force_vs_mu.png into ``out_dir``."""
-    import os
-    import tempfile
+    import io
 
-    from ..cli.common import write_text_atomic
+    from ..atomic import write_bytes_atomic, write_text_atomic
 
     out_dir = Path(out_dir)
     paths = []
     for name, fn in (("fig6a_force_vs_angle.png", figure_6a), ("fig6b_force_vs_mu.png", figure_6b)):
-        fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".png", dir=out_dir)
-        os.close(fd)
-        try:
-            fn(Path(tmp))
-            os.replace(tmp, out_dir / name)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        buf = io.BytesIO()
+        fn(buf)
+        write_bytes_atomic(out_dir / name, buf.getvalue())
         paths.append(out_dir / name)
     write_text_atomic(out_dir / "report.md", report(out_dir))
     return [out_dir / "report.md"] + paths

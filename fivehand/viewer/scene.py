@@ -219,7 +219,7 @@ class Scene:
 
     def save_html(self, path: str | os.PathLike) -> None:
         """Write :meth:`static_html` to ``path`` atomically."""
-        from ..cli.common import write_text_atomic
+        from ..atomic import write_text_atomic
 
         write_text_atomic(path, self.static_html())
 
