@@ -1,0 +1,1 @@
+"""Grasp synthesis: from a hand and an object to verified, ranked grasps."""

@@ -1,0 +1,189 @@
+"""One unit of synthesis work and its result: the contract between the grasp
+synthesiser (:mod:`fivehand.synthesis.synthesize`) and the batch runner
+(:mod:`fivehand.batch`).
+
+A :class:`SynthesisJob` is plain data (picklable, JSON-able) so that it can be
+shipped to a worker process or a Dask worker; its :attr:`~SynthesisJob.job_id`
+is a stable hash of its fields, used to name result files and to resume.
+Frames: every position, normal and pose is in the **wrist frame** of the hand
+[m]; ``q`` is in Pinocchio's order (see :attr:`fivehand.Hand.q_index`), and
+:meth:`Grasp.to_view_dict` converts it to the ``fivehand view --grasp`` format.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..errors import InvalidParameter
+from ..parameters import HandParameters
+from ..validation import choice, number_in_range
+
+GRASP_KINDS: tuple[str, ...] = ("precision", "power", "any")
+
+
+@dataclass(frozen=True)
+class SynthesisJob:
+    """Find up to ``n_grasps`` verified grasps of one object by one hand.
+
+    Attributes:
+        hand: The hand's parameters.
+        object_spec: The object, as :func:`fivehand.objects.make_object` takes it
+            (a JSON-able dict; a mesh ``path`` must be absolute).
+        mu: Friction coefficient hand-object, >= 0.
+        kind: ``"precision"`` (2-5 fingertips), ``"power"`` (inner links and
+            palm) or ``"any"``.
+        n_grasps: How many grasps are wanted, >= 1.
+        seed: Seed of every random choice: same job, same grasps.
+        gravity: Gravity in the wrist frame [m/s^2], shape (3,).
+        worst_axis: Also report the worst of the six axis directions of gravity.
+        tau_max: Joint torque bound [N m], > 0.
+        max_attempts: Candidate grasps tried before giving up, >= 1.
+    """
+
+    hand: HandParameters
+    object_spec: Mapping[str, Any]
+    mu: float
+    kind: str = "any"
+    n_grasps: int = 5
+    seed: int = 0
+    gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)
+    worst_axis: bool = False
+    tau_max: float = 1.0
+    max_attempts: int = 200
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.hand, HandParameters):
+            raise InvalidParameter("hand", self.hand, "a fivehand.HandParameters")
+        if not isinstance(self.object_spec, Mapping) or "type" not in self.object_spec:
+            raise InvalidParameter("object_spec", self.object_spec, "a dict with a 'type' key")
+        object.__setattr__(self, "object_spec", dict(self.object_spec))
+        object.__setattr__(self, "mu", number_in_range("mu", self.mu, 0.0, 10.0))
+        object.__setattr__(self, "kind", choice("kind", self.kind, GRASP_KINDS))
+        object.__setattr__(self, "n_grasps", _count("n_grasps", self.n_grasps, 1, 10_000))
+        object.__setattr__(self, "seed", _count("seed", self.seed, 0, 2**63 - 1))
+        g = tuple(number_in_range(f"gravity[{i}]", v, -1e3, 1e3) for i, v in enumerate(self.gravity))
+        if len(g) != 3:
+            raise InvalidParameter("gravity", self.gravity, "3 components [m/s^2]")
+        object.__setattr__(self, "gravity", g)
+        object.__setattr__(self, "worst_axis", bool(self.worst_axis))
+        object.__setattr__(self, "tau_max", number_in_range("tau_max", self.tau_max, 0.0, 1e3, "N m", lo_open=True))
+        object.__setattr__(self, "max_attempts", _count("max_attempts", self.max_attempts, 1, 10**7))
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able description; ``SynthesisJob.from_dict(job.to_dict()) == job``."""
+        d = asdict(self)
+        d["gravity"] = list(self.gravity)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "SynthesisJob":
+        d = dict(d)
+        d["hand"] = HandParameters(**d["hand"])
+        d["gravity"] = tuple(d.get("gravity", (0.0, 0.0, -9.81)))
+        return cls(**d)
+
+    @property
+    def job_id(self) -> str:
+        """Stable 16-hex-digit id of this job (hash of its canonical JSON)."""
+        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class GraspContact:
+    """One hand-object contact of a grasp.
+
+    Attributes:
+        link: The hand link touching the object (e.g. ``"index_tip"``, ``"wrist"``).
+        position: Contact point on the object surface, wrist frame [m], (3,).
+        normal: Unit normal INTO the object (the push direction), wrist frame, (3,).
+        force: Finger force on the object at the minimal-force solution [N], (3,).
+    """
+
+    link: str
+    position: np.ndarray
+    normal: np.ndarray
+    force: np.ndarray
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"link": self.link, "position": _floats(self.position), "normal": _floats(self.normal),
+                "force": _floats(self.force)}
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """A verified grasp.
+
+    Attributes:
+        kind: ``"precision"`` or ``"power"``.
+        q: Joint angles [rad], shape (25,), Pinocchio order.
+        object_pose: Object frame -> wrist frame, shape (4, 4).
+        contacts: The contacts.
+        metrics: Flat ``{name: number}``: at least ``epsilon``, ``force_closure``
+            (0/1), ``total_normal_force`` [N], ``equilibrium_residual`` [N],
+            ``max_gap`` [m], ``max_penetration`` [m], ``max_torque_ratio``
+            (max |tau| / tau_max), ``n_contacts``, ``score`` (the ranking key,
+            higher is better; its formula is documented in synthesize.py).
+    """
+
+    kind: str
+    q: np.ndarray
+    object_pose: np.ndarray
+    contacts: tuple[GraspContact, ...]
+    metrics: Mapping[str, float] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": self.kind, "q": _floats(self.q), "object_pose": np.asarray(self.object_pose).tolist(),
+                "contacts": [c.to_dict() for c in self.contacts], "metrics": dict(self.metrics)}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "Grasp":
+        contacts = tuple(
+            GraspContact(c["link"], np.array(c["position"]), np.array(c["normal"]), np.array(c["force"]))
+            for c in d["contacts"]
+        )
+        return cls(d["kind"], np.array(d["q"]), np.array(d["object_pose"]), contacts, dict(d["metrics"]))
+
+
+@dataclass(frozen=True)
+class SynthesisResult:
+    """What one job produced.
+
+    Attributes:
+        job: The job.
+        grasps: Verified grasps, best first (by ``metrics["score"]``).
+        attempts: Candidates tried.
+        seconds: Wall time spent [s].
+        reason: Why fewer than ``job.n_grasps`` grasps were found (``None``
+            when all were), e.g. "object larger than the hand's aperture".
+    """
+
+    job: SynthesisJob
+    grasps: tuple[Grasp, ...]
+    attempts: int
+    seconds: float
+    reason: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"job_id": self.job.job_id, "job": self.job.to_dict(), "grasps": [g.to_dict() for g in self.grasps],
+                "attempts": self.attempts, "seconds": self.seconds, "reason": self.reason}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "SynthesisResult":
+        return cls(SynthesisJob.from_dict(d["job"]), tuple(Grasp.from_dict(g) for g in d["grasps"]),
+                   int(d["attempts"]), float(d["seconds"]), d.get("reason"))
+
+
+def _floats(a) -> list[float]:
+    return [float(x) for x in np.asarray(a, dtype=float).ravel()]
+
+
+def _count(name: str, value: Any, lo: int, hi: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
+        raise InvalidParameter(name, value, f"an integer in [{lo}, {hi}]")
+    return int(value)
