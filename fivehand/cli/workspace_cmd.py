@@ -15,12 +15,12 @@ from __future__ import annotations
 import argparse
 import io
 import json
-import sys
 import time
 from pathlib import Path
 
 from ..errors import InvalidParameter
 from ..atomic import write_bytes_atomic
+from ..progress import ProgressBar
 from .common import OutputError, add_hand_arguments, hand_parameters, write_text_atomic
 
 DEFAULT_GRID = 8
@@ -52,28 +52,6 @@ def sampling_from_args(args: argparse.Namespace):
     if args.samples is not None:
         return WorkspaceSampling("uniform", args.samples, args.seed)
     return WorkspaceSampling("grid", DEFAULT_GRID if args.grid is None else args.grid, args.seed)
-
-
-class ProgressBar:
-    """A one-line stderr bar: ``update(new, total)`` after each chunk."""
-
-    def __init__(self, stream=sys.stderr, width: int = 30) -> None:
-        self.stream, self.width, self.done, self.shown = stream, width, 0, -1
-
-    def update(self, new: int, total: int) -> None:
-        self.done += new
-        frac = min(1.0, self.done / total)
-        percent = int(100 * frac)
-        if percent != self.shown:
-            self.shown = percent
-            bar = "#" * int(self.width * frac)
-            self.stream.write(f"\rsampling [{bar:<{self.width}}] {percent:3d}% of {total:,} configurations")
-            self.stream.flush()
-
-    def close(self) -> None:
-        if self.shown >= 0:
-            self.stream.write("\n")
-            self.stream.flush()
 
 
 def run(args: argparse.Namespace) -> int:
