@@ -1,0 +1,242 @@
+"""Run synthesis jobs on local processes or a Dask cluster, writing each result as it finishes.
+
+:func:`run_jobs` checks the results folder (:class:`~fivehand.batch.store.ResultStore`)
+before any work, skips finished jobs when resuming, then sends the rest to
+
+* local processes: a :class:`concurrent.futures.ProcessPoolExecutor` with
+  ``workers`` processes (default ``os.cpu_count()``); workers ignore SIGINT and,
+  on Linux, die with the parent (``PR_SET_PDEATHSIG``), so a Ctrl-C or a kill
+  of the run leaves no worker behind; or
+* a Dask distributed cluster at ``scheduler`` (e.g. ``"tcp://10.0.0.5:8786"``),
+  via ``distributed.Client``; its workers need fivehand installed. Dask is
+  imported only then (``pip install fivehand[dask]``).
+
+The same module-level function runs everywhere (``synthesize_fn``, default
+:func:`fivehand.synthesis.synthesize.synthesize`), and each result is written
+as soon as it comes back, whatever the order. On Ctrl-C the workers are
+stopped (running jobs are lost, finished ones kept) and ``KeyboardInterrupt``
+propagates. A job that raises is recorded in :attr:`BatchSummary.failed` and
+the others go on.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import time
+import uuid
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import FivehandError, InvalidParameter
+from ..progress import ProgressBar
+from ..synthesis.job import SynthesisJob, SynthesisResult
+from .jobfile import JobList
+from .store import ResultStore
+
+#: Seconds to wait for a Dask scheduler to answer.
+CONNECT_TIMEOUT = 10.0
+
+
+class MissingDependency(FivehandError, ImportError):
+    """An optional dependency is not installed.
+
+    Attributes:
+        package: The missing package.
+        extra: The fivehand extra that installs it.
+    """
+
+    def __init__(self, package: str, extra: str, purpose: str) -> None:
+        self.package, self.extra = package, extra
+        super().__init__(f"{purpose} needs {package}, which is not installed: pip install fivehand[{extra}]")
+
+
+class SchedulerError(FivehandError):
+    """The Dask scheduler cannot be reached."""
+
+
+@dataclass
+class BatchSummary:
+    """What a batch run did.
+
+    Attributes:
+        out_dir: The results folder.
+        total: Jobs of the run.
+        skipped: Jobs already finished (resume), not run again.
+        done: Jobs finished by this run.
+        failed: ``job_id -> error`` of the jobs that raised.
+        grasps: Grasps in the folder after the run (all finished jobs).
+        seconds: Wall time [s].
+    """
+
+    out_dir: Path
+    total: int
+    skipped: int = 0
+    done: int = 0
+    failed: dict[str, str] = field(default_factory=dict)
+    grasps: int = 0
+    seconds: float = 0.0
+
+
+def run_jobs(
+    jobs: JobList | Sequence[SynthesisJob],
+    out_dir: str | os.PathLike,
+    synthesize_fn: Callable[[SynthesisJob], SynthesisResult] | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    names: Mapping[str, str] | None = None,
+    progress: bool = True,
+) -> BatchSummary:
+    """Run ``jobs`` and write their results into ``out_dir`` (layout in :mod:`fivehand.batch.store`).
+
+    Args:
+        jobs: A :class:`JobList` (its object names label the tables) or jobs.
+        out_dir: Results folder; created if missing.
+        synthesize_fn: Picklable module-level ``job -> SynthesisResult``;
+            default :func:`fivehand.synthesis.synthesize.synthesize`.
+        workers: Local processes (default ``os.cpu_count()``); not with ``scheduler``.
+        scheduler: Address of a Dask scheduler, e.g. ``"tcp://127.0.0.1:8786"``.
+        resume: Skip jobs whose result file exists and loads.
+        names: ``job_id -> object name`` (taken from ``jobs`` if a JobList).
+        progress: Draw a progress bar on stderr.
+
+    Raises:
+        InvalidParameter: no jobs, a bad ``workers`` or ``scheduler``.
+        OutputError: ``out_dir`` cannot take these jobs (see ResultStore.open).
+        MissingDependency: ``scheduler`` given but dask.distributed is not installed.
+        SchedulerError: the scheduler does not answer.
+        KeyboardInterrupt: after stopping the workers; finished results are kept.
+    """
+    t0 = time.perf_counter()
+    job_file = None
+    if isinstance(jobs, JobList):
+        names, job_file = {**jobs.names, **(names or {})}, str(jobs.path)
+        jobs = jobs.jobs
+    jobs = tuple(jobs)
+    if not jobs:
+        raise InvalidParameter("jobs", [], "at least one job", hint="the job list is empty")
+    for i, job in enumerate(jobs):
+        if not isinstance(job, SynthesisJob):
+            raise InvalidParameter(f"jobs[{i}]", job, "a fivehand.synthesis.SynthesisJob")
+    if len({j.job_id for j in jobs}) != len(jobs):
+        raise InvalidParameter("jobs", f"{len(jobs)} jobs", "distinct jobs", hint="some jobs are repeated")
+    if scheduler is not None and workers is not None:
+        raise InvalidParameter("workers", workers, "only without a scheduler (the Dask cluster's workers run the jobs)")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InvalidParameter("workers", workers, "an integer >= 1")
+    if scheduler is not None and (not isinstance(scheduler, str) or "://" not in scheduler):
+        raise InvalidParameter("scheduler", scheduler, "a Dask scheduler address such as tcp://HOST:PORT")
+    if synthesize_fn is None:
+        from ..synthesis.synthesize import synthesize as synthesize_fn
+
+    store = ResultStore.open(out_dir, jobs, names, job_file, resume)
+    client = _dask_client(scheduler) if scheduler is not None else None  # before anything is written
+    try:
+        finished = store.prepare()
+        pending = [j for j in jobs if j.job_id not in finished]
+        summary = BatchSummary(store.root, len(jobs), skipped=len(jobs) - len(pending))
+        bar = ProgressBar("synthesis", "jobs") if progress else None
+        if bar is not None:
+            bar.update(summary.skipped, len(jobs))
+
+        def record(job: SynthesisJob, result: object, error: BaseException | None) -> None:
+            if error is None and not (isinstance(result, SynthesisResult) and result.job.job_id == job.job_id):
+                error = TypeError(f"synthesize returned {type(result).__name__}, not the SynthesisResult of this job")
+            if error is not None:
+                summary.failed[job.job_id] = f"{type(error).__name__}: {error}"
+            else:
+                store.add(result)
+                summary.done += 1
+            if bar is not None:
+                bar.update(1, len(jobs))
+
+        try:
+            if pending and client is not None:
+                _run_dask(client, synthesize_fn, pending, record)
+            elif pending:
+                _run_local(synthesize_fn, pending, workers or os.cpu_count() or 1, record)
+        finally:
+            if bar is not None:
+                bar.close()
+    finally:
+        if client is not None:
+            client.close()
+    summary.grasps = sum(len(r.grasps) for r in store.results.values())
+    summary.seconds = time.perf_counter() - t0
+    return summary
+
+
+Record = Callable[[SynthesisJob, object, "BaseException | None"], None]
+
+
+def _run_local(fn, pending: Sequence[SynthesisJob], workers: int, record: Record) -> None:
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)), initializer=_worker_init,
+                               initargs=(os.getpid(),))
+    try:
+        futures = {pool.submit(fn, job): job for job in pending}
+        for fut in as_completed(futures):
+            error = fut.exception()
+            record(futures[fut], None if error else fut.result(), error)
+    except BaseException:
+        _stop_pool(pool)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _worker_init(parent_pid: int) -> None:
+    """In each local worker: leave Ctrl-C to the parent, and die with it."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent_pid:  # the parent died before prctl
+        os._exit(1)
+
+
+def _stop_pool(pool) -> None:
+    """Cancel what has not started and stop the running workers now."""
+    for fut in list(getattr(pool, "_pending_work_items", {}).values()):
+        fut.future.cancel()
+    if hasattr(pool, "terminate_workers"):  # Python >= 3.14
+        pool.terminate_workers()
+    else:
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            proc.terminate()
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _dask_client(address: str):
+    try:
+        import distributed
+    except ImportError:
+        raise MissingDependency("dask.distributed", "dask", "--scheduler (a Dask cluster)") from None
+    try:
+        return distributed.Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise SchedulerError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
+
+
+def _run_dask(client, fn, pending: Sequence[SynthesisJob], record: Record) -> None:
+    import distributed
+
+    token = uuid.uuid4().hex[:8]
+    futures = {}
+    try:
+        for job in pending:
+            futures[client.submit(fn, job, key=f"synthesize-{job.job_id}-{token}", pure=False)] = job
+        for fut in distributed.as_completed(list(futures)):
+            error = fut.exception()
+            record(futures[fut], None if error else fut.result(), error)
+            fut.release()
+    except BaseException:
+        client.cancel(list(futures), force=True)
+        raise

@@ -1,0 +1,227 @@
+"""The results folder of a batch run.
+
+Layout of ``DIR``::
+
+    manifest.json            the run's jobs (job_id, object name, job) and job file
+    jobs/<job_id>.json       SynthesisResult.to_dict() of each finished job
+    grasps/<job_id>-<k>.json grasp k (1 = best) in the ``fivehand view --grasp`` format
+    results.csv              one row per grasp: job_id, object, job fields, rank, kind,
+                             contact links, grasp file and every metric
+    jobs.csv                 one row per finished job: job fields, grasps found,
+                             attempts, seconds and the reason when fewer were found
+
+Every file is written atomically (:mod:`fivehand.atomic`). A job counts as
+finished once ``jobs/<job_id>.json`` exists and loads; its grasp files are
+written before it, and both tables are rebuilt from the finished jobs (in the
+manifest's order, so two runs of one job file give the same ``results.csv``
+byte for byte) after each job. A kill at any moment therefore leaves every
+finished job intact and loadable; the tables are rebuilt on the next run.
+
+A folder belongs to one job file: opening a folder that already holds results
+needs ``resume=True``, and with ``resume=True`` its manifest must list the
+same jobs (a folder holding another job file's results is refused with
+:class:`~fivehand.atomic.OutputError`, so results are never silently mixed).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from ..atomic import OutputError, write_text_atomic
+from ..synthesis.job import Grasp, SynthesisJob, SynthesisResult
+
+MANIFEST = "manifest.json"
+RESULTS_CSV = "results.csv"
+JOBS_CSV = "jobs.csv"
+FORMAT = "fivehand-batch/1"
+#: Metrics every grasp carries (see :class:`fivehand.synthesis.job.Grasp`), first in the table.
+CORE_METRICS: tuple[str, ...] = ("score", "epsilon", "force_closure", "total_normal_force", "equilibrium_residual",
+                                 "max_gap", "max_penetration", "max_torque_ratio", "n_contacts")
+#: Job columns of both tables, in order.
+JOB_COLUMNS: tuple[str, ...] = ("job_id", "object", "object_type", "object_spec", "hl", "hb", "side", "proportions",
+                                "radius_scale", "hand_density", "mu", "kind_wanted", "n_grasps", "seed", "gravity_x",
+                                "gravity_y", "gravity_z", "worst_axis", "tau_max", "max_attempts")
+
+
+class ResultStore:
+    """The results folder ``root`` for the jobs ``jobs`` (see the module docstring).
+
+    Build it with :meth:`open`, which checks the folder without writing; then
+    :meth:`prepare` creates it, and :meth:`add` records each finished job.
+
+    Attributes:
+        root: The folder.
+        jobs: The run's jobs, in table order.
+        names: ``job_id -> object name``.
+        results: ``job_id -> SynthesisResult`` of the finished jobs.
+    """
+
+    def __init__(self, root: Path, jobs: Sequence[SynthesisJob], names: Mapping[str, str],
+                 job_file: str | None = None) -> None:
+        self.root = Path(root)
+        self.jobs = tuple(jobs)
+        self.names = {j.job_id: names.get(j.job_id, j.object_spec["type"]) for j in self.jobs}
+        self.job_file = job_file
+        self.results: dict[str, SynthesisResult] = {}
+
+    # -- opening -----------------------------------------------------------------------------------------------
+
+    @classmethod
+    def open(cls, root: str | Path, jobs: Sequence[SynthesisJob], names: Mapping[str, str] | None = None,
+             job_file: str | None = None, resume: bool = False) -> "ResultStore":
+        """Check that ``root`` may take these jobs; writes nothing.
+
+        Raises:
+            OutputError: ``root`` is a file; it holds results but ``resume`` is
+                False; or it holds the results of other jobs.
+        """
+        store = cls(Path(root).expanduser(), jobs, names or {}, job_file)
+        root = store.root
+        if root.exists() and not root.is_dir():
+            raise OutputError(f"--out {str(root)!r} exists and is not a directory")
+        old_ids = store._manifest_ids()
+        found = store._result_files()
+        if (old_ids is not None or found) and not resume:
+            raise OutputError(
+                f"--out {str(root)!r} already holds the results of a run ({len(found)} finished jobs): pass --resume "
+                "to finish that run, or choose another --out")
+        mine = {j.job_id for j in store.jobs}
+        foreign = sorted((set(old_ids or ()) | {p.stem for p in found}) - mine)
+        if foreign or (old_ids is not None and set(old_ids) != mine):
+            raise OutputError(
+                f"--out {str(root)!r} holds the results of another job file ({len(foreign)} of its jobs are not in "
+                "this one): choose another --out, or resume with the job file that made it")
+        return store
+
+    def prepare(self) -> set[str]:
+        """Create the folder and the manifest; load the finished jobs. Returns their ids.
+
+        A result file that does not load (or is for another job) counts as not
+        finished: its job runs again and the file is replaced.
+        """
+        for sub in (self.root, self.root / "jobs", self.root / "grasps"):
+            try:
+                sub.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise OutputError(f"cannot create {str(sub)!r}: {exc.strerror}") from None
+        for folder in (self.root, self.root / "jobs", self.root / "grasps"):
+            for tmp in folder.glob(".*.tmp"):  # left by a kill during an atomic write
+                tmp.unlink(missing_ok=True)
+        manifest = {"format": FORMAT, "job_file": self.job_file,
+                    "jobs": [{"job_id": j.job_id, "object": self.names[j.job_id], "job": j.to_dict()}
+                             for j in self.jobs]}
+        write_text_atomic(self.root / MANIFEST, json.dumps(manifest, indent=2) + "\n")
+        for job in self.jobs:
+            result = self.load(job)
+            if result is not None:
+                self.results[job.job_id] = result
+                self._write_grasps(result, only_missing=True)
+        self.write_tables()
+        return set(self.results)
+
+    def load(self, job: SynthesisJob) -> SynthesisResult | None:
+        """The finished result of ``job``, or None if it is missing or does not load."""
+        path = self.job_path(job.job_id)
+        try:
+            result = SynthesisResult.from_dict(json.loads(path.read_text(encoding="utf-8")))
+        except (OSError, ValueError, KeyError, TypeError, AttributeError):
+            return None
+        return result if result.job.job_id == job.job_id else None
+
+    # -- writing ---------------------------------------------------------------------------------------------
+
+    def job_path(self, job_id: str) -> Path:
+        return self.root / "jobs" / f"{job_id}.json"
+
+    def grasp_path(self, job_id: str, rank: int) -> Path:
+        """Grasp file of the ``rank``-th best grasp (1 = best)."""
+        return self.root / "grasps" / f"{job_id}-{rank}.json"
+
+    def add(self, result: SynthesisResult) -> None:
+        """Record a finished job: its grasp files, then its job file, then the tables."""
+        job_id = result.job.job_id
+        if job_id not in self.names:
+            raise OutputError(f"result for job {job_id}, which is not one of this run's jobs")
+        self._write_grasps(result)
+        write_text_atomic(self.job_path(job_id), json.dumps(result.to_dict(), indent=2) + "\n")
+        self.results[job_id] = result
+        self.write_tables()
+
+    def _write_grasps(self, result: SynthesisResult, only_missing: bool = False) -> None:
+        from ..synthesis.view_file import grasp_view_dict
+
+        for rank, grasp in enumerate(result.grasps, start=1):
+            path = self.grasp_path(result.job.job_id, rank)
+            if not (only_missing and path.exists()):
+                write_text_atomic(path, json.dumps(grasp_view_dict(grasp, result.job), indent=2) + "\n")
+
+    def write_tables(self) -> None:
+        """Rebuild ``results.csv`` and ``jobs.csv`` from the finished jobs, atomically."""
+        done = [self.results[j.job_id] for j in self.jobs if j.job_id in self.results]
+        metrics = list(CORE_METRICS)
+        extra = sorted({k for r in done for g in r.grasps for k in g.metrics} - set(CORE_METRICS))
+        metrics += extra
+        grasp_rows, job_rows = [], []
+        for result in done:
+            fields = self._job_fields(result.job)
+            job_rows.append({**fields, "n_found": len(result.grasps), "attempts": result.attempts,
+                             "seconds": result.seconds, "reason": result.reason or ""})
+            for rank, grasp in enumerate(result.grasps, start=1):
+                grasp_rows.append({**fields, "attempts": result.attempts, **self._grasp_fields(result, rank, grasp),
+                                   **{m: _cell(grasp.metrics.get(m, "")) for m in metrics}})
+        grasp_cols = [*JOB_COLUMNS, "attempts", "rank", "kind", "links", "grasp_file", *metrics]
+        job_cols = [*JOB_COLUMNS, "n_found", "attempts", "seconds", "reason"]
+        write_text_atomic(self.root / RESULTS_CSV, _csv(grasp_cols, grasp_rows))
+        write_text_atomic(self.root / JOBS_CSV, _csv(job_cols, job_rows))
+
+    # -- helpers -----------------------------------------------------------------------------------------------
+
+    def _job_fields(self, job: SynthesisJob) -> dict[str, Any]:
+        h = job.hand
+        return {"job_id": job.job_id, "object": self.names[job.job_id], "object_type": job.object_spec["type"],
+                "object_spec": json.dumps(job.object_spec, sort_keys=True), "hl": h.hl, "hb": h.hb, "side": h.side,
+                "proportions": h.proportions, "radius_scale": h.radius_scale, "hand_density": h.density, "mu": job.mu,
+                "kind_wanted": job.kind, "n_grasps": job.n_grasps, "seed": job.seed, "gravity_x": job.gravity[0],
+                "gravity_y": job.gravity[1], "gravity_z": job.gravity[2], "worst_axis": int(job.worst_axis),
+                "tau_max": job.tau_max, "max_attempts": job.max_attempts}
+
+    def _grasp_fields(self, result: SynthesisResult, rank: int, grasp: Grasp) -> dict[str, Any]:
+        path = self.grasp_path(result.job.job_id, rank).relative_to(self.root)
+        return {"rank": rank, "kind": grasp.kind, "links": ";".join(c.link for c in grasp.contacts),
+                "grasp_file": path.as_posix()}
+
+    def _manifest_ids(self) -> list[str] | None:
+        path = self.root / MANIFEST
+        if not path.exists():
+            return None
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+            return [str(j["job_id"]) for j in data["jobs"]]
+        except (OSError, ValueError, KeyError, TypeError):
+            raise OutputError(f"{str(path)!r} is not a fivehand batch manifest: choose another --out") from None
+
+    def _result_files(self) -> list[Path]:
+        folder = self.root / "jobs"
+        return sorted(folder.glob("*.json")) if folder.is_dir() else []
+
+
+def _cell(value: Any) -> Any:
+    """A metric as a CSV cell: Python int/float (``repr`` round-trips exactly)."""
+    if isinstance(value, bool):
+        return int(value)
+    if hasattr(value, "item"):  # numpy scalar
+        value = value.item()
+    return value
+
+
+def _csv(columns: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> str:
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(columns), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return buf.getvalue()

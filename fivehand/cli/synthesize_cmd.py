@@ -1,0 +1,100 @@
+"""``fivehand synthesize``: run a job file of grasp syntheses, resumably, locally or on Dask.
+
+Reads JOBS.yaml (format in :mod:`fivehand.batch.jobfile`), checks every field
+and the output folder before any work, then runs the jobs on all local cores
+(``--workers N`` processes) or on the Dask cluster at ``--scheduler``, with a
+progress bar on stderr. Writes into ``--out DIR`` (layout in
+:mod:`fivehand.batch.store`): ``jobs/<job_id>.json`` per finished job,
+``grasps/<job_id>-<k>.json`` per grasp (``fivehand view --grasp`` replays it),
+``results.csv`` (one row per grasp) and ``jobs.csv`` (one row per job).
+
+A folder that already holds results is refused unless ``--resume`` is given,
+which finishes the same job file's run, skipping finished jobs. Exit codes:
+0 done, 1 some jobs failed (the rest are kept), 2 bad input (nothing written),
+130 interrupted (finished jobs kept).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import InvalidParameter
+
+#: Jobs listed in the closing table at most.
+TABLE_ROWS = 20
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "synthesize", help="batch grasp synthesis from a job file (local cores or a Dask cluster)",
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("jobs", metavar="JOBS.yaml", help="job file (YAML or JSON)")
+    p.add_argument("--out", required=True, help="results folder (created if missing)")
+    p.add_argument("--workers", default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="run on this Dask scheduler instead (needs pip install fivehand[dask])")
+    p.add_argument("--resume", action="store_true", help="finish a run in --out, skipping finished jobs")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..batch import load_job_file
+    from ..batch.runner import run_jobs
+
+    job_list = load_job_file(args.jobs)
+    workers = None if args.workers is None else _workers(args.workers)
+    try:
+        summary = run_jobs(job_list, args.out, workers=workers, scheduler=args.scheduler, resume=args.resume,
+                           progress=not args.quiet)
+    except KeyboardInterrupt:
+        kept = len(list((Path(args.out) / "jobs").glob("*.json")))
+        print(f"fivehand synthesize: interrupted: {kept} of {len(job_list)} jobs finished and kept in {args.out} "
+              "(rerun with --resume to finish)", file=sys.stderr)
+        return 130
+    _print_table(summary.out_dir)
+    skipped = f", {summary.skipped} finished before" if summary.skipped else ""
+    print(f"wrote {summary.out_dir}/: {summary.total} jobs ({summary.done} run{skipped}), {summary.grasps} grasps; "
+          f"results.csv, jobs.csv, grasps/ ({summary.seconds:.1f} s)")
+    if summary.failed:
+        for job_id, error in list(summary.failed.items())[:5]:
+            print(f"fivehand synthesize: job {job_id} failed: {error}", file=sys.stderr)
+        print(f"fivehand synthesize: {len(summary.failed)} of {summary.total} jobs failed; the others are kept "
+              "(rerun with --resume to retry)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _workers(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise InvalidParameter("--workers", text, "an integer >= 1") from None
+    if n < 1:
+        raise InvalidParameter("--workers", text, "an integer >= 1")
+    return n
+
+
+def _print_table(out: Path) -> None:
+    """One line per job from jobs.csv: object, hand, mu, grasps found, best score, reason."""
+    import csv
+
+    with open(out / "jobs.csv", newline="", encoding="utf-8") as fh:
+        jobs = list(csv.DictReader(fh))
+    with open(out / "results.csv", newline="", encoding="utf-8") as fh:
+        best = {}
+        for row in csv.DictReader(fh):
+            best.setdefault(row["job_id"], row)
+    print(f"{'object':<14} {'HL':>6} {'HB':>6} {'mu':>5} {'kind':<9} {'found':>5} {'best score':>10} {'epsilon':>8}")
+    for row in jobs[:TABLE_ROWS]:
+        top = best.get(row["job_id"])
+        score = f"{float(top['score']):10.4g}" if top else f"{'-':>10}"
+        eps = f"{float(top['epsilon']):8.4g}" if top else f"{'-':>8}"
+        line = (f"{row['object'][:14]:<14} {float(row['hl']):6.3f} {float(row['hb']):6.3f} {float(row['mu']):5.2f} "
+                f"{row['kind_wanted']:<9} {int(row['n_found']):>2}/{int(row['n_grasps']):<2} {score} {eps}")
+        print(line + (f"  ({row['reason']})" if row["reason"] else ""))
+    if len(jobs) > TABLE_ROWS:
+        print(f"... {len(jobs) - TABLE_ROWS} more jobs in jobs.csv")
