@@ -24,6 +24,7 @@ COMMANDS: tuple[str, ...] = (
     "analyze",
     "paper",
     "workspace",
+    "synthesize",
 )
 
 
