@@ -1,1 +1,30 @@
-"""Grasp synthesis: from a hand and an object to verified, ranked grasps."""
+"""Grasp synthesis: from a hand and an object to verified, ranked grasps.
+
+``synthesize(SynthesisJob(...)) -> SynthesisResult``; the job/result contract
+is in :mod:`.job`, candidates in :mod:`.candidates`, the from-scratch check in
+:mod:`.verify`, the ranking score in :mod:`.score`, viewer files in
+:mod:`.view_file`.
+"""
+
+from .job import GRASP_KINDS, Grasp, GraspContact, SynthesisJob, SynthesisResult
+from .score import FORCE_WEIGHT, grasp_score
+from .synthesize import synthesize
+from .verify import CONTACT_TOL, REASONS, Verification, verify_grasp
+from .view_file import grasp_view_dict, viewer_object
+
+__all__ = [
+    "CONTACT_TOL",
+    "FORCE_WEIGHT",
+    "GRASP_KINDS",
+    "Grasp",
+    "GraspContact",
+    "REASONS",
+    "SynthesisJob",
+    "SynthesisResult",
+    "Verification",
+    "grasp_score",
+    "grasp_view_dict",
+    "synthesize",
+    "verify_grasp",
+    "viewer_object",
+]

@@ -1,0 +1,280 @@
+"""Candidate grasps: an object pose in the wrist frame and a hand configuration.
+
+Two generators, each drawing every random choice from the ``rng`` it is given
+(so a job's seed fixes its candidates):
+
+* :func:`precision_candidate`: the thumb and 1-4 neighbouring fingers touch
+  the object with their fingertip pads. The object is placed so that it spans
+  a sampled thumb-tip / fingertip pair from the fingertip clouds (its width
+  along the pair's line plus the pad radii equals their distance); then each
+  finger picks a surface sample whose pad-centre target ``p + r n`` (n the
+  outward normal) its cloud reaches with the finger pointing into the surface,
+  and a few damped Gauss-Newton steps on that finger's joints alone put the
+  pad centre there (the pad then touches the surface at p). Fingers not used
+  are hyperextended, out of the way.
+* :func:`power_candidate`: the object is pressed against the palm (its top at
+  the palm face), the fingers are pre-shaped (abductions, thumb opposition)
+  and then closed joint by joint, proximal first, each joint stopping when a
+  link it moves first touches the object (a coarse sweep, then bisection to a
+  gap below :data:`CLOSE_GAP`), GraspIt-style.
+
+Candidates are not trusted: :func:`fivehand.synthesis.verify.verify_grasp`
+checks each from scratch.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..names import FINGERS
+from .distances import coal_transform, min_distance
+from .hand_model import SynthesisHand
+from .object_model import ObjectModel
+
+#: Fingers opposing the thumb, radial to ulnar.
+OPPOSING: tuple[str, ...] = tuple(f for f in FINGERS if f != "thumb")
+#: Largest distance [m] from a pad target to the nearest cloud sample to try IK from it.
+REACH = 0.006
+#: A finger must point into the surface: distal axis . outward normal below this.
+POINTING = -0.2
+#: IK tolerance on the pad centre [m].
+IK_TOL = 1e-4
+#: Gap [m] a closing joint stops at (well below the 1 mm contact tolerance).
+CLOSE_GAP = 3e-4
+#: Sweep step of a closing joint [rad].
+CLOSE_STEP = 0.12
+
+
+@dataclass(frozen=True, eq=False)
+class Candidate:
+    """A grasp to verify: ``q`` (25,) [rad] and the object pose (4, 4) in the wrist frame."""
+
+    kind: str
+    q: np.ndarray
+    object_pose: np.ndarray
+
+
+@dataclass(frozen=True)
+class Rejected:
+    """A candidate that could not be built, and why (a short key)."""
+
+    reason: str
+
+
+def random_rotation(rng: np.random.Generator) -> np.ndarray:
+    """A uniformly random rotation matrix (3, 3) (Shoemake's quaternion method)."""
+    u1, u2, u3 = rng.random(3)
+    a, b = np.sqrt(1 - u1), np.sqrt(u1)
+    x, y, z, w = a * np.sin(2 * np.pi * u2), a * np.cos(2 * np.pi * u2), b * np.sin(2 * np.pi * u3), b * np.cos(2 * np.pi * u3)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def object_rotation(om: ObjectModel, rng: np.random.Generator) -> np.ndarray:
+    """Random orientation (identity for a sphere: all are equivalent)."""
+    from ..objects import Sphere
+
+    return np.eye(3) if isinstance(om.obj, Sphere) else random_rotation(rng)
+
+
+def pose_matrix(R: np.ndarray, t: np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, t
+    return T
+
+
+def open_configuration(sh: SynthesisHand, fingers) -> np.ndarray:
+    """q with ``fingers`` hyperextended (flexions at their lower limits), all else 0 (clipped)."""
+    hand = sh.hand
+    q = np.clip(hand.q_neutral(), hand.lower, hand.upper)
+    for f in fingers:
+        for i in sh.closing_joints[f]:
+            q[i] = hand.lower[i]
+    return q
+
+
+def finger_ik(sh: SynthesisHand, data: pin.Data, q: np.ndarray, finger: str, target: np.ndarray,
+              iterations: int = 15) -> bool:
+    """Damped Gauss-Newton on ``finger`` 's joints only: its pad centre to ``target`` (3,) [m].
+
+    Updates ``q`` in place (within the limits); True when within :data:`IK_TOL`.
+    """
+    model, hand = sh.hand.model, sh.hand
+    idx = list(sh.clouds[finger].q_indices)
+    lo, hi = hand.model.lowerPositionLimit[idx], hand.model.upperPositionLimit[idx]
+    fid = hand.tip_frame_ids[finger]
+    for _ in range(iterations):
+        pin.forwardKinematics(model, data, q)
+        e = target - pin.updateFramePlacement(model, data, fid).translation
+        if e @ e < IK_TOL**2:
+            return True
+        J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)[:3, idx]
+        dq = J.T @ np.linalg.solve(J @ J.T + 1e-6 * np.eye(3), e)
+        step = np.max(np.abs(dq))
+        if step > 0.4:
+            dq *= 0.4 / step
+        q[idx] = np.clip(q[idx] + dq, lo, hi)
+    pin.forwardKinematics(model, data, q)
+    e = target - pin.updateFramePlacement(model, data, fid).translation
+    return bool(e @ e < IK_TOL**2)
+
+
+def _supports(om: ObjectModel, R: np.ndarray, U: np.ndarray) -> np.ndarray:
+    """Support values of the posed object along world directions ``U`` (k, 3) -> (k,)."""
+    return np.array([om.support(R.T @ u) for u in U])
+
+
+def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator,
+                        data: pin.Data) -> Candidate | Rejected:
+    """A fingertip grasp of the thumb and 1-4 neighbouring fingers (see module doc)."""
+    n_fingers = int(rng.integers(2, 5))  # opposing fingers, 2..4
+    start = int(rng.integers(0, len(OPPOSING) - n_fingers + 1))
+    fingers = ("thumb",) + OPPOSING[start : start + n_fingers]
+    R = object_rotation(om, rng)
+    thumb, first = sh.clouds["thumb"], sh.clouds[fingers[1]]
+    # placement: the object spans a thumb-tip / fingertip pair
+    t = thumb.tips[int(rng.integers(len(thumb.tips)))]
+    sub = rng.choice(len(first.tips), size=min(400, len(first.tips)), replace=False)
+    S = first.tips[sub]
+    gaps = np.linalg.norm(S - t, axis=1)
+    U = (S - t) / gaps[:, None]
+    span = _supports(om, R, U) + _supports(om, R, -U) + thumb.pad_radius + first.pad_radius
+    fit = np.flatnonzero(np.abs(gaps - span) < 0.003)
+    if not len(fit):
+        return Rejected("no_placement")
+    k = int(fit[rng.integers(len(fit))])
+    u = U[k]
+    centre_shift = thumb.pad_radius + om.support(R.T @ -u)  # object origin from t along u
+    origin = t + u * centre_shift
+    P = samples.points @ R.T + origin
+    N = samples.normals @ R.T
+    q = open_configuration(sh, [f for f in FINGERS if f not in fingers])
+    chosen = []
+    for f in fingers:
+        c = sh.clouds[f]
+        targets = P + c.pad_radius * N
+        d, j = c.tree.query(targets, k=1, distance_upper_bound=REACH)
+        ok = np.isfinite(d)
+        ok[ok] &= np.einsum("ij,ij->i", c.axes[j[ok]], N[ok]) < POINTING
+        side = N @ u
+        ok &= (side < -0.2) if f == "thumb" else (side > 0.2)
+        for other_target, other_r in chosen:
+            ok &= np.linalg.norm(targets - other_target, axis=1) > other_r + c.pad_radius + 0.002
+        good = np.flatnonzero(ok)
+        if not len(good):
+            return Rejected("unreachable")
+        i = int(good[rng.integers(len(good))])
+        q[list(c.q_indices)] = c.Q[j[i]]
+        if not finger_ik(sh, data, q, f, targets[i]):
+            return Rejected("ik")
+        chosen.append((targets[i], c.pad_radius))
+    return Candidate("precision", q, pose_matrix(R, origin))
+
+
+def power_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator,
+                    data: pin.Data) -> Candidate | Rejected:
+    """An enveloping grasp: the object on the palm, the fingers closed on it (see module doc)."""
+    hand, model = sh.hand, sh.hand.model
+    R = object_rotation(om, rng)
+    palm = sh.palm
+    centre, half = palm.placement.translation, palm.half_sides
+    face = centre[2] - half[2]  # the palm faces -z
+    xy = centre[:2] + rng.uniform([-0.5, -0.6], [1.0, 0.6]) * half[:2]
+    top = om.support(R.T @ np.array([0.0, 0.0, 1.0]))
+    com_world = R @ om.com
+    origin = np.array([xy[0] - com_world[0], xy[1] - com_world[1], face - top])
+    T = pose_matrix(R, origin)
+    Tc = coal_transform(T)
+    lower, upper = hand.lower, hand.upper
+    q = np.clip(hand.q_neutral(), lower, upper)
+    for f in FINGERS:
+        for i in hand.finger_q_indices(f):
+            if i in sh.closing_joints[f]:
+                q[i] = min(max(0.0, lower[i]), upper[i])
+            elif f == "thumb":
+                q[i] = rng.uniform(lower[i], upper[i])
+            else:
+                q[i] = rng.uniform(0.5 * lower[i], 0.5 * upper[i])
+    pin.forwardKinematics(model, data, q)
+    if min_distance(sh, data, sh.shapes, om, Tc)[0] < -1e-3:
+        return Rejected("start_penetration")
+    for f in FINGERS:
+        _close_finger(sh, data, q, f, om, Tc)
+    return Candidate("power", q, T)
+
+
+def _close_finger(sh: SynthesisHand, data, q, finger: str, om: ObjectModel, Tc) -> None:
+    """Close ``finger`` 's flexion joints in turn until its links touch the object (q in place)."""
+    model, hand = sh.hand.model, sh.hand
+    shapes = sh.finger_shapes(finger)
+    ancestors = {s.joint: set(_chain(model, s.joint)) for s in shapes}
+    for i in sh.closing_joints[finger]:
+        jid = _joint_of_q(model, i)
+        moving = [s for s in shapes if jid in ancestors[s.joint]]
+        own = {k for k, s in enumerate(moving) if s.joint == jid}
+        lo, hi = q[i], hand.upper[i]
+
+        def gap(theta):
+            q[i] = theta
+            pin.forwardKinematics(model, data, q)
+            return min_distance(sh, data, moving, om, Tc)
+
+        d0, _ = gap(lo)
+        if d0 <= CLOSE_GAP:
+            q[i] = lo
+            return
+        prev, hit = lo, None
+        theta = lo
+        while theta < hi:
+            theta = min(theta + CLOSE_STEP, hi)
+            d, k = gap(theta)
+            if d <= 0.0:
+                hit = theta
+                break
+            if d <= CLOSE_GAP:
+                q[i] = theta
+                if k in own:
+                    break
+                return
+            prev = theta
+        else:
+            q[i] = hi
+            continue
+        if hit is None:
+            continue
+        a, b = prev, hit
+        k = -1
+        for _ in range(30):
+            m = 0.5 * (a + b)
+            d, k = gap(m)
+            if d > CLOSE_GAP:
+                a = m
+            elif d <= 0.0:
+                b = m
+            else:
+                a = m
+                break
+        q[i] = a
+        if k not in own:
+            return
+
+
+def _chain(model, jid: int) -> list[int]:
+    out = []
+    while jid > 0:
+        out.append(jid)
+        jid = model.parents[jid]
+    return out
+
+
+def _joint_of_q(model, i: int) -> int:
+    for jid in range(1, model.njoints):
+        if model.idx_qs[jid] == i:
+            return jid
+    raise ValueError(i)  # pragma: no cover

@@ -1,0 +1,207 @@
+"""The hand as the synthesiser sees it: contact shapes per link and fingertip clouds.
+
+One :class:`SynthesisHand` per hand size and process (:func:`synthesis_hand`
+caches it with :func:`functools.lru_cache` keyed by the
+:class:`~fivehand.parameters.HandParameters`), so a worker builds it once.
+
+Contact shapes are the hand's collision geometry with each segment's
+cylinder replaced by the capsule it forms with its two end spheres (the same
+union of points: the URDF spells a capsule as a cylinder plus two spheres).
+Capsules go through coal's exact sphere/box/GJK routines, whereas coal 3.0's
+sphere-cylinder routine mis-reports depths near a cylinder's caps. End
+spheres inside a capsule of the same link are dropped; knuckle spheres, the
+``{finger}_tip`` pad spheres and the palm box stay. Positions are in the
+wrist frame [m]; q in Pinocchio's order [rad].
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+from scipy.spatial import cKDTree
+
+from ..hand import load_hand
+from ..names import FINGER_JOINTS, FINGERS, ROOT_LINK
+from ..parameters import HandParameters
+
+#: Configurations sampled per finger for the fingertip clouds (seeded, fixed).
+CLOUD_SAMPLES = 4000
+
+
+@dataclass(eq=False)
+class ContactShape:
+    """One convex piece of a link's surface.
+
+    Attributes:
+        link: Link name (``"wrist"`` for the palm, ``"{f}_tip"`` for a pad).
+        finger: The finger whose joints move it, or None for the palm and the
+            fixed (index, middle) metacarpals.
+        geometry: The coal shape (Capsule, Sphere or Box), in its own frame.
+        joint: Pinocchio id of the joint it rides on.
+        placement: Its frame in that joint's frame.
+        kind: ``"capsule"`` | ``"sphere"`` | ``"box"``.
+        radius: Capsule or sphere radius [m] (0 for the box).
+        half_length: Capsule half length along its z [m] (0 otherwise).
+        half_sides: Box half sides (3,) [m] (zeros otherwise).
+    """
+
+    link: str
+    finger: str | None
+    geometry: coal.CollisionGeometry
+    joint: int
+    placement: pin.SE3
+    kind: str
+    radius: float
+    half_length: float
+    half_sides: np.ndarray
+
+    @functools.cached_property
+    def gjk_geometry(self) -> coal.CollisionGeometry:
+        """The shape for queries against a cylinder: a sphere as an equal-axes
+        Ellipsoid, so that coal uses GJK/EPA rather than its sphere-cylinder
+        routine (whose depths are wrong near the caps)."""
+        if self.kind == "sphere":
+            return coal.Ellipsoid(self.radius, self.radius, self.radius)
+        return self.geometry
+
+
+@dataclass(frozen=True, eq=False)
+class TipCloud:
+    """Seeded samples of one finger's configurations and where its tip goes.
+
+    Attributes:
+        finger: The finger.
+        q_indices: Its indices in q.
+        Q: Joint angles, shape (N, n_f) [rad].
+        tips: Tip (pad centre) positions, shape (N, 3) [m].
+        axes: Unit distal direction of the tip frame (its x axis), shape (N, 3).
+        tree: KD tree on ``tips``.
+        pad_radius: Radius of the fingertip pad [m].
+    """
+
+    finger: str
+    q_indices: tuple[int, ...]
+    Q: np.ndarray
+    tips: np.ndarray
+    axes: np.ndarray
+    tree: cKDTree
+    pad_radius: float
+
+
+@dataclass(frozen=True, eq=False)
+class SynthesisHand:
+    """A loaded hand with what synthesis needs, built once per process.
+
+    Attributes:
+        hand: The :class:`~fivehand.Hand`.
+        shapes: Every contact shape.
+        clouds: ``{finger: TipCloud}``.
+        palm: The palm box shape.
+        aperture: Largest pad-to-pad gap between the thumb pad and another
+            fingertip pad over the clouds [m]: the widest object a precision
+            grasp can span.
+        closing_joints: ``{finger: (q index, ...)}`` flexion joints, proximal first.
+    """
+
+    hand: object
+    shapes: tuple[ContactShape, ...]
+    clouds: dict
+    palm: ContactShape
+    aperture: float
+    closing_joints: dict
+
+    def shape_transform(self, data: pin.Data, shape: ContactShape) -> pin.SE3:
+        """The shape's frame in the wrist frame at the configuration of ``data.oMi``."""
+        return data.oMi[shape.joint] * shape.placement
+
+    def finger_shapes(self, finger: str) -> list[ContactShape]:
+        return [s for s in self.shapes if s.finger == finger]
+
+
+def _finger_of(link: str) -> str | None:
+    """The finger whose joints move ``link`` (None for the palm and the fixed metacarpals)."""
+    for f in FINGERS:
+        if link.startswith(f + "_") and link not in ("index_metacarpal", "middle_metacarpal"):
+            return f
+    return None
+
+
+def _shapes(hand) -> tuple[ContactShape, ...]:
+    out = []
+    objs = hand.collision_model.geometryObjects
+    capsules = {}
+    for g in objs:
+        if isinstance(g.geometry, coal.Cylinder):
+            capsules.setdefault(g.name.rsplit("_", 1)[0], []).append(g)
+    for g in objs:
+        link = g.name.rsplit("_", 1)[0]
+        geom = g.geometry
+        M = pin.SE3(g.placement)
+        if isinstance(geom, coal.Cylinder):
+            r, h = float(geom.radius), float(geom.halfLength)
+            out.append(ContactShape(link, _finger_of(link), coal.Capsule(r, 2.0 * h), g.parentJoint, M,
+                                    "capsule", r, h, np.zeros(3)))
+        elif isinstance(geom, coal.Sphere):
+            r = float(geom.radius)
+            inside = any(
+                abs(abs(c.placement.actInv(M.translation)[2]) - c.geometry.halfLength) < 1e-9
+                and abs(c.geometry.radius - r) < 1e-12
+                for c in capsules.get(link, [])
+            )
+            if not inside:
+                out.append(ContactShape(link, _finger_of(link), coal.Sphere(r), g.parentJoint, M,
+                                        "sphere", r, 0.0, np.zeros(3)))
+        elif isinstance(geom, coal.Box):
+            out.append(ContactShape(link, None, coal.Box(*(2.0 * np.asarray(geom.halfSide))), g.parentJoint, M,
+                                    "box", 0.0, 0.0, np.array(geom.halfSide, dtype=float)))
+    return tuple(out)
+
+
+def _cloud(hand, finger: str, pad_radius: float) -> TipCloud:
+    model, data = hand.model, hand.model.createData()
+    idx = hand.finger_q_indices(finger)
+    rng = np.random.default_rng(12345)
+    lo, hi = hand.lower[list(idx)], hand.upper[list(idx)]
+    Q = rng.uniform(lo, hi, size=(CLOUD_SAMPLES, len(idx)))
+    fid = hand.tip_frame_ids[finger]
+    q = hand.q_neutral()
+    tips, axes = np.empty((len(Q), 3)), np.empty((len(Q), 3))
+    for k, qf in enumerate(Q):
+        q[list(idx)] = qf
+        pin.forwardKinematics(model, data, q)
+        M = pin.updateFramePlacement(model, data, fid)
+        tips[k] = M.translation
+        axes[k] = M.rotation[:, 0]
+    return TipCloud(finger, tuple(idx), Q, tips, axes, cKDTree(tips), pad_radius)
+
+
+def _aperture(clouds: dict) -> float:
+    from scipy.spatial import ConvexHull
+
+    thumb = clouds["thumb"]
+    a = thumb.tips[ConvexHull(thumb.tips).vertices]
+    best = 0.0
+    for f in FINGERS:
+        if f == "thumb":
+            continue
+        c = clouds[f]
+        b = c.tips[ConvexHull(c.tips).vertices]
+        d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(-1)).max()
+        best = max(best, float(d) - thumb.pad_radius - c.pad_radius)
+    return best
+
+
+@functools.lru_cache(maxsize=8)
+def synthesis_hand(params: HandParameters) -> SynthesisHand:
+    """The :class:`SynthesisHand` for ``params`` (cached per process)."""
+    hand = load_hand(params)
+    shapes = _shapes(hand)
+    pads = {s.link: s.radius for s in shapes if s.link.endswith("_tip")}
+    clouds = {f: _cloud(hand, f, pads[f"{f}_tip"]) for f in FINGERS}
+    palm = next(s for s in shapes if s.link == ROOT_LINK and s.kind == "box")
+    closing = {f: tuple(hand.q_index[j] for j in FINGER_JOINTS[f] if j.endswith("_flex")) for f in FINGERS}
+    return SynthesisHand(hand, shapes, clouds, palm, _aperture(clouds), closing)

@@ -1,0 +1,94 @@
+"""``synthesize(job)``: verified, ranked grasps of one object by one hand.
+
+For attempt k = 0, 1, … (up to ``job.max_attempts``, stopping at
+``job.n_grasps`` grasps) a generator of :mod:`.candidates` proposes
+``(q, object pose)`` from the random stream ``default_rng([job.seed, k])``:
+precision for ``kind="precision"``, power for ``"power"``, alternating for
+``"any"``. :func:`.verify.verify_grasp` checks it from scratch; a grasp is
+kept when it passes, its kind is the one asked for (or ``"any"``), and it
+differs from those already kept. Grasps are ranked by
+:func:`.score.grasp_score` (documented in :mod:`.score`), ties in order found.
+
+Before any attempt the object's width is compared with the hand's
+thumb-finger aperture (largest pad-to-pad distance over the fingertip
+clouds); a wider object gets no grasps and the reason says so. Otherwise,
+when fewer grasps than wanted were found, the reason counts the rejections.
+
+Module-level and picklable: the hand is built once per process
+(:func:`.hand_model.synthesis_hand`, cached by its parameters).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+import numpy as np
+import pinocchio as pin
+
+from .candidates import Candidate, power_candidate, precision_candidate
+from .hand_model import synthesis_hand
+from .job import Grasp, SynthesisJob, SynthesisResult
+from .object_model import object_model
+from .score import grasp_score
+from .verify import verify_grasp
+
+#: Object surface samples used to choose contact points.
+SURFACE_SAMPLES = 512
+#: Two grasps whose q differ by less than this [rad] (max-norm) are the same.
+DUPLICATE_Q = 1e-3
+
+
+def synthesize(job: SynthesisJob) -> SynthesisResult:
+    """Run one :class:`~fivehand.synthesis.job.SynthesisJob` (see the module doc)."""
+    t0 = time.perf_counter()
+    if not isinstance(job, SynthesisJob):
+        from ..errors import InvalidParameter
+
+        raise InvalidParameter("job", job, "a fivehand.synthesis.SynthesisJob")
+    om = object_model(job.object_spec)
+    sh = synthesis_hand(job.hand)
+    width = om.min_width()
+    if width > sh.aperture:
+        reason = (f"object larger than the hand's aperture ({100 * width:.1f} cm > {100 * sh.aperture:.1f} cm): "
+                  "its thinnest width exceeds the widest thumb-to-fingertip pad gap")
+        return SynthesisResult(job, (), 0, time.perf_counter() - t0, reason)
+    samples = om.obj.surface_points(SURFACE_SAMPLES, seed=job.seed)
+    data = sh.hand.model.createData()
+    gdata = pin.GeometryData(sh.hand.collision_model)
+    found: list[tuple[float, int, Grasp]] = []
+    rejected: Counter = Counter()
+    attempts = 0
+    for k in range(job.max_attempts):
+        if len(found) >= job.n_grasps:
+            break
+        attempts += 1
+        rng = np.random.default_rng([job.seed, k])
+        kind = job.kind if job.kind != "any" else ("precision" if k % 2 == 0 else "power")
+        generate = precision_candidate if kind == "precision" else power_candidate
+        cand = generate(sh, om, samples, rng, data)
+        if not isinstance(cand, Candidate):
+            rejected[cand.reason] += 1
+            continue
+        v = verify_grasp(sh, om, cand.q, cand.object_pose, job.mu, job.gravity, job.tau_max, samples,
+                         job.worst_axis, data, gdata)
+        if not v.ok:
+            rejected[v.reason] += 1
+            continue
+        if job.kind != "any" and v.kind != job.kind:
+            rejected[f"kind_{v.kind}"] += 1
+            continue
+        if any(g.kind == v.kind and np.max(np.abs(g.q - cand.q)) < DUPLICATE_Q for _, _, g in found):
+            rejected["duplicate"] += 1
+            continue
+        metrics = dict(v.metrics)
+        metrics["score"] = grasp_score(metrics)
+        found.append((metrics["score"], k, Grasp(v.kind, cand.q.copy(), cand.object_pose, v.contacts, metrics)))
+    found.sort(key=lambda e: (-e[0], e[1]))
+    grasps = tuple(g for _, _, g in found)
+    reason = None
+    if len(grasps) < job.n_grasps:
+        counts = ", ".join(f"{name} {n}" for name, n in sorted(rejected.items(), key=lambda e: (-e[1], e[0])))
+        reason = (f"found {len(grasps)} of {job.n_grasps} grasps in {attempts} attempts"
+                  + (f"; rejected: {counts}" if counts else ""))
+    return SynthesisResult(job, grasps, attempts, time.perf_counter() - t0, reason)
