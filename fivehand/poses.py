@@ -40,10 +40,10 @@ POSES_DEG: Mapping[str, Mapping[str, float]] = MappingProxyType({
         "thumb_tm_abd": 30.0, "thumb_tm_flex": 30.0, "thumb_mcp_flex": 50.0, "thumb_ip_flex": 40.0,
     }),
     "pinch": MappingProxyType({
-        "index_mcp_flex": 64.0, "index_pip_flex": 48.0, "index_dip_flex": 22.0,
+        "index_mcp_abd": -1.0, "index_mcp_flex": 53.0, "index_pip_flex": 56.0, "index_dip_flex": 25.0,
         **{f"{f}_mcp_flex": 20.0 for f in ("middle", "ring", "little")},
-        "thumb_tm_abd": 17.0, "thumb_tm_flex": 18.0, "thumb_mcp_abd": -10.0,
-        "thumb_mcp_flex": 21.0, "thumb_ip_flex": 21.0,
+        "thumb_tm_abd": 30.0, "thumb_tm_flex": 6.0, "thumb_mcp_abd": 5.0,
+        "thumb_mcp_flex": 14.0, "thumb_ip_flex": 16.0,
     }),
     "power": MappingProxyType({
         **_fingers(55.0, 70.0, 40.0),

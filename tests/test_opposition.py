@@ -42,3 +42,29 @@ def test_thumb_reaches_finger_tip(finger, hl, hb, side):
     tips = hand.tip_positions(q)  # re-measured independently of the optimiser
     assert np.linalg.norm(tips["thumb"] - tips[finger]) < 1e-3
     assert gap < 1e-3
+
+
+def test_thumb_meets_every_fingertip_in_front_of_the_palm_and_never_behind_the_wrist():
+    """Sampled workspaces: the thumb tip can touch each fingertip somewhere distal of the
+    index MCP, and no thumb configuration within limits puts its tip more than 0.03 HL
+    behind the wrist crease (x = 0)."""
+    from scipy.spatial import cKDTree
+
+    hand = fivehand.load_hand()
+    rng = np.random.default_rng(7)
+    dh = fivehand.hand_dh(hand.params)
+
+    def cloud(finger, n):
+        idx = list(hand.finger_q_indices(finger))
+        return dh[finger].tip_positions(rng.uniform(hand.lower[idx], hand.upper[idx], size=(n, len(idx))))
+
+    thumb = cloud("thumb", 200_000)
+    assert thumb[:, 0].min() > -0.03 * hand.params.hl
+    tree = cKDTree(thumb)
+    mcp_x = 0.447 * hand.params.hl  # index MCP centre, hand-model.md
+    for finger in ("index", "middle", "ring", "little"):
+        tips = cloud(finger, 20_000)
+        gap, _ = tree.query(tips)
+        meet = tips[gap < 3e-3]
+        assert len(meet) > 0.05 * len(tips), finger
+        assert meet[:, 0].max() > mcp_x, finger

@@ -46,12 +46,18 @@ palm:
   box_half_thickness: 0.150
 
 # Rest orientation of the thumb's TM frame, as roll-pitch-yaw in degrees
-# (R = Rz(yaw) Ry(pitch) Rx(roll)): the metacarpal points distally and
-# radially (yaw), dips toward the palm (pitch) and is pronated (roll) so that
-# flexion curls the thumb across the palm toward the finger pads. Not given
-# by the paper: chosen so the thumb tip reaches the index and middle
-# fingertips within the joint limits (tested).
-thumb_rest_rpy_deg: [-60.0, 30.0, 45.0]
+# (R = Rz(yaw) Ry(pitch) Rx(roll)). Not given by the paper; chosen so that
+#  - at rest the thumb points 30 deg radially from the x axis and dips 15 deg
+#    toward the palm (yaw 30, pitch 15);
+#  - it is pronated 90 deg (roll -90): TM/MCP/IP flexion curl it across the
+#    palm toward the ulnar side, and positive TM abduction lifts it palmarly
+#    (toward -z), as in palmar abduction;
+#  - within the joint limits the thumb tip meets the tips of all four
+#    fingers in front of the palm (beyond the index MCP) and its tip never
+#    reaches more than 0.03 HL behind the wrist crease (tested).
+# A grid search over roll, pitch, yaw and the abduction sense maximised the
+# share of each finger's tip workspace that the thumb tip can touch.
+thumb_rest_rpy_deg: [-90.0, 15.0, 30.0]
 
 # Joint limits, degrees [lower, upper]; flexion and abduction positive.
 limits:
