@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -44,6 +45,8 @@ POINTING = -0.2
 IK_TOL = 1e-4
 #: Gap [m] a closing joint stops at (well below the 1 mm contact tolerance).
 CLOSE_GAP = 3e-4
+#: Clearance [m] a closing finger keeps from the rest of the hand.
+OBSTACLE_GAP = 1e-3
 #: Sweep step of a closing joint [rad].
 CLOSE_STEP = 0.12
 
@@ -202,9 +205,14 @@ def power_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.
             else:
                 q[i] = rng.uniform(0.5 * lower[i], 0.5 * upper[i])
     pin.forwardKinematics(model, data, q)
+    for f in FINGERS:  # a finger that starts inside the object is opened
+        if min_distance(sh, data, sh.finger_shapes(f), om, Tc)[0] < 0.0:
+            for i in sh.closing_joints[f]:
+                q[i] = lower[i]
+            pin.forwardKinematics(model, data, q)
     if min_distance(sh, data, sh.shapes, om, Tc)[0] < -1e-3:
         return Rejected("start_penetration")
-    for f in FINGERS:
+    for f in FINGERS[1:] + FINGERS[:1]:  # the thumb last, against the closed fingers
         _close_finger(sh, data, q, f, om, Tc)
     return Candidate("power", q, T)
 
@@ -223,7 +231,10 @@ def _close_finger(sh: SynthesisHand, data, q, finger: str, om: ObjectModel, Tc) 
         def gap(theta):
             q[i] = theta
             pin.forwardKinematics(model, data, q)
-            return min_distance(sh, data, moving, om, Tc)
+            d, k = min_distance(sh, data, moving, om, Tc)
+            if obstacle_clearance(sh, data, moving) < OBSTACLE_GAP:
+                return -1.0, -1  # blocked by the hand itself: treated as a touch by no own link
+            return d, k
 
         d0, _ = gap(lo)
         if d0 <= CLOSE_GAP:
@@ -263,6 +274,31 @@ def _close_finger(sh: SynthesisHand, data, q, finger: str, om: ObjectModel, Tc) 
         q[i] = a
         if k not in own:
             return
+
+
+def obstacle_clearance(sh: SynthesisHand, data, moving) -> float:
+    """Smallest distance [m] from the ``moving`` shapes to the shapes they may collide with
+    (the hand's registered self-collision pairs), at ``data.oMi``; bounding spheres first."""
+    best = np.inf
+    result = coal.DistanceResult()
+    for s in moving:
+        others = sh.obstacles[s.link]
+        if not others:
+            continue
+        Ms = sh.shape_transform(data, s)
+        cs = Ms.translation
+        for t in others:
+            Mt = sh.shape_transform(data, t)
+            reach = s.radius + s.half_length + t.radius + t.half_length + float(np.linalg.norm(t.half_sides))
+            if np.linalg.norm(Mt.translation - cs) - reach > best:
+                continue
+            result.clear()
+            d = coal.distance(s.geometry, coal_transform(Ms), t.geometry, coal_transform(Mt), _REQ, result)
+            best = min(best, float(d))
+    return float(best)
+
+
+_REQ = coal.DistanceRequest()
 
 
 def _chain(model, jid: int) -> list[int]:

@@ -105,6 +105,8 @@ class SynthesisHand:
             fingertip pad over the clouds [m]: the widest object a precision
             grasp can span.
         closing_joints: ``{finger: (q index, ...)}`` flexion joints, proximal first.
+        obstacles: ``{link: (ContactShape, ...)}`` the shapes a link's shapes may
+            collide with (the hand's registered self-collision pairs).
     """
 
     hand: object
@@ -113,6 +115,7 @@ class SynthesisHand:
     palm: ContactShape
     aperture: float
     closing_joints: dict
+    obstacles: dict
 
     def shape_transform(self, data: pin.Data, shape: ContactShape) -> pin.SE3:
         """The shape's frame in the wrist frame at the configuration of ``data.oMi``."""
@@ -204,4 +207,10 @@ def synthesis_hand(params: HandParameters) -> SynthesisHand:
     clouds = {f: _cloud(hand, f, pads[f"{f}_tip"]) for f in FINGERS}
     palm = next(s for s in shapes if s.link == ROOT_LINK and s.kind == "box")
     closing = {f: tuple(hand.q_index[j] for j in FINGER_JOINTS[f] if j.endswith("_flex")) for f in FINGERS}
-    return SynthesisHand(hand, shapes, clouds, palm, _aperture(clouds), closing)
+    pairs = set()
+    objs = hand.collision_model.geometryObjects
+    for cp in hand.collision_model.collisionPairs:
+        a, b = objs[cp.first].name.rsplit("_", 1)[0], objs[cp.second].name.rsplit("_", 1)[0]
+        pairs |= {(a, b), (b, a)}
+    obstacles = {s.link: tuple(t for t in shapes if (s.link, t.link) in pairs) for s in shapes}
+    return SynthesisHand(hand, shapes, clouds, palm, _aperture(clouds), closing, obstacles)
