@@ -158,7 +158,7 @@ class ResultStore:
         for rank, grasp in enumerate(result.grasps, start=1):
             path = self.grasp_path(result.job.job_id, rank)
             if not (only_missing and path.exists()):
-                write_text_atomic(path, json.dumps(grasp_view_dict(grasp, result.job), indent=2) + "\n")
+                write_text_atomic(path, json.dumps(grasp_view_dict(grasp, result.job.object_spec, result.job.mu), indent=2) + "\n")
 
     def write_tables(self) -> None:
         """Rebuild ``results.csv`` and ``jobs.csv`` from the finished jobs, atomically."""

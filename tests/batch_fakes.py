@@ -1,0 +1,43 @@
+"""A stand-in synthesiser for testing the batch runner's mechanics only (kill, resume, atomicity).
+
+``fake_synthesize(job)`` returns ``min(job.n_grasps, 3)`` grasps at the open
+hand (q = 0 is within every joint limit) with metrics made from the job's
+fields, after sleeping ``job.max_attempts`` milliseconds (the delay knob of
+these tests). A job with ``mu == 0`` raises, to test failed jobs.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from fivehand.synthesis.job import Grasp, GraspContact, SynthesisJob, SynthesisResult
+
+
+def fake_synthesize(job: SynthesisJob) -> SynthesisResult:
+    time.sleep(job.max_attempts / 1000)
+    if job.mu == 0:
+        raise RuntimeError("fake failure for mu = 0")
+    r = float(job.object_spec.get("radius", 0.03))
+    centre = np.array([0.12, 0.0, -0.05])
+    grasps = []
+    for k in range(min(job.n_grasps, 3)):
+        contacts = tuple(
+            GraspContact(link, centre + r * np.array([0.0, s, 0.0]), np.array([0.0, -s, 0.0]), np.array([0.0, -s, 1.0]))
+            for link, s in (("thumb_tip", 1.0), ("index_tip", -1.0))
+        )
+        pose = np.eye(4)
+        pose[:3, 3] = centre
+        metrics = {"score": job.mu / (k + 1), "epsilon": 0.1 * job.mu / (k + 1), "force_closure": 1,
+                   "total_normal_force": 2.0 + k, "equilibrium_residual": 1e-12, "max_gap": 1e-4,
+                   "max_penetration": 2e-4, "max_torque_ratio": 0.5, "n_contacts": 2, "fake_rank": k}
+        grasps.append(Grasp("precision", np.zeros(25), pose, contacts, metrics))
+    reason = None if len(grasps) == job.n_grasps else "the fake makes at most 3 grasps"
+    return SynthesisResult(job, tuple(grasps), attempts=10 * (len(grasps) + 1), seconds=job.max_attempts / 1000,
+                           reason=reason)
+
+
+def wrong_result(job: SynthesisJob):
+    """Returns something that is not this job's result."""
+    return {"job": job.job_id}
