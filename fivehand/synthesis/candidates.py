@@ -3,15 +3,16 @@
 Two generators, each drawing every random choice from the ``rng`` it is given
 (so a job's seed fixes its candidates):
 
-* :func:`precision_candidate`: the thumb and 1-4 neighbouring fingers touch
+* :func:`precision_candidate`: the thumb and 2-4 neighbouring fingers touch
   the object with their fingertip pads. The object is placed so that it spans
   a sampled thumb-tip / fingertip pair from the fingertip clouds (its width
   along the pair's line plus the pad radii equals their distance); then each
   finger picks a surface sample whose pad-centre target ``p + r n`` (n the
   outward normal) its cloud reaches with the finger pointing into the surface,
   and a few damped Gauss-Newton steps on that finger's joints alone put the
-  pad centre there (the pad then touches the surface at p). Fingers not used
-  are hyperextended, out of the way.
+  pad centre there (the pad then touches the surface at p). The thumb and the
+  first two fingers must succeed; a third or fourth that cannot is left out.
+  Fingers not used are hyperextended, out of the way.
 * :func:`power_candidate`: the object is pressed against the palm (its top at
   the palm face), the fingers are pre-shaped (abductions, thumb opposition)
   and then closed joint by joint, proximal first, each joint stopping when a
@@ -41,6 +42,8 @@ OPPOSING: tuple[str, ...] = tuple(f for f in FINGERS if f != "thumb")
 REACH = 0.006
 #: A finger must point into the surface: distal axis . outward normal below this.
 POINTING = -0.2
+#: Surface points a finger tries IK on before the candidate is given up.
+IK_TRIES = 4
 #: IK tolerance on the pad centre [m].
 IK_TOL = 1e-4
 #: Gap [m] a closing joint stops at (well below the 1 mm contact tolerance).
@@ -135,7 +138,7 @@ def _supports(om: ObjectModel, R: np.ndarray, U: np.ndarray) -> np.ndarray:
 
 def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator,
                         data: pin.Data) -> Candidate | Rejected:
-    """A fingertip grasp of the thumb and 1-4 neighbouring fingers (see module doc)."""
+    """A fingertip grasp of the thumb and 2-4 neighbouring fingers (see module doc)."""
     n_fingers = int(rng.integers(2, 5))  # opposing fingers, 2..4
     start = int(rng.integers(0, len(OPPOSING) - n_fingers + 1))
     fingers = ("thumb",) + OPPOSING[start : start + n_fingers]
@@ -170,12 +173,18 @@ def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.ran
         for other_target, other_r in chosen:
             ok &= np.linalg.norm(targets - other_target, axis=1) > other_r + c.pad_radius + 0.002
         good = np.flatnonzero(ok)
-        if not len(good):
-            return Rejected("unreachable")
-        i = int(good[rng.integers(len(good))])
-        q[list(c.q_indices)] = c.Q[j[i]]
-        if not finger_ik(sh, data, q, f, targets[i]):
-            return Rejected("ik")
+        optional = len(chosen) >= 3  # the thumb and two fingers are needed, more are a bonus
+        reached = False
+        for i in rng.permutation(good)[:IK_TRIES]:
+            q[list(c.q_indices)] = c.Q[j[i]]
+            if finger_ik(sh, data, q, f, targets[i]):
+                reached = True
+                break
+        if not reached:
+            if not optional:
+                return Rejected("unreachable" if not len(good) else "ik")
+            q[list(c.q_indices)] = open_configuration(sh, [f])[list(c.q_indices)]
+            continue
         chosen.append((targets[i], c.pad_radius))
     return Candidate("precision", q, pose_matrix(R, origin))
 
@@ -277,23 +286,29 @@ def _close_finger(sh: SynthesisHand, data, q, finger: str, om: ObjectModel, Tc) 
 
 
 def obstacle_clearance(sh: SynthesisHand, data, moving) -> float:
-    """Smallest distance [m] from the ``moving`` shapes to the shapes they may collide with
-    (the hand's registered self-collision pairs), at ``data.oMi``; bounding spheres first."""
+    """Distance [m] from the ``moving`` shapes to the shapes they may collide with (the
+    hand's registered self-collision pairs) at ``data.oMi``, exact when below
+    :data:`OBSTACLE_GAP` (bounding spheres screen the pairs; above it, a lower bound)."""
+    C = sh.shape_centres(data)
     best = np.inf
     result = coal.DistanceResult()
     for s in moving:
-        others = sh.obstacles[s.link]
-        if not others:
+        i = sh.index[s]
+        others = sh.obstacle_index[i]
+        if not len(others):
             continue
-        Ms = sh.shape_transform(data, s)
-        cs = Ms.translation
-        for t in others:
-            Mt = sh.shape_transform(data, t)
-            reach = s.radius + s.half_length + t.radius + t.half_length + float(np.linalg.norm(t.half_sides))
-            if np.linalg.norm(Mt.translation - cs) - reach > best:
-                continue
+        gaps = np.linalg.norm(C[others] - C[i], axis=1) - sh.bounds[others] - sh.bounds[i]
+        near = gaps < OBSTACLE_GAP
+        if not near.all():
+            best = min(best, float(gaps[~near].min()))
+        close = others[near]
+        if not len(close):
+            continue
+        Ms = coal_transform(sh.shape_transform(data, s))
+        for j in close:
+            t = sh.shapes[j]
             result.clear()
-            d = coal.distance(s.geometry, coal_transform(Ms), t.geometry, coal_transform(Mt), _REQ, result)
+            d = coal.distance(s.geometry, Ms, t.geometry, coal_transform(sh.shape_transform(data, t)), _REQ, result)
             best = min(best, float(d))
     return float(best)
 

@@ -92,7 +92,7 @@ class TipCloud:
     pad_radius: float
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(eq=False)
 class SynthesisHand:
     """A loaded hand with what synthesis needs, built once per process.
 
@@ -120,6 +120,25 @@ class SynthesisHand:
     def shape_transform(self, data: pin.Data, shape: ContactShape) -> pin.SE3:
         """The shape's frame in the wrist frame at the configuration of ``data.oMi``."""
         return data.oMi[shape.joint] * shape.placement
+
+    @functools.cached_property
+    def index(self) -> dict:
+        """``{ContactShape: its index in shapes}``."""
+        return {s: k for k, s in enumerate(self.shapes)}
+
+    @functools.cached_property
+    def bounds(self) -> np.ndarray:
+        """Bounding-sphere radius of each shape about its frame origin [m], (n,)."""
+        return np.array([s.radius + s.half_length + float(np.linalg.norm(s.half_sides)) for s in self.shapes])
+
+    @functools.cached_property
+    def obstacle_index(self) -> list:
+        """Per shape, the indices (int array) of :attr:`obstacles`."""
+        return [np.array([self.index[t] for t in self.obstacles[s.link]], dtype=int) for s in self.shapes]
+
+    def shape_centres(self, data: pin.Data) -> np.ndarray:
+        """Frame origins of every shape in the wrist frame at ``data.oMi`` [m], (n, 3)."""
+        return np.array([data.oMi[s.joint].act(s.placement.translation) for s in self.shapes])
 
     def finger_shapes(self, finger: str) -> list[ContactShape]:
         return [s for s in self.shapes if s.finger == finger]

@@ -14,7 +14,9 @@ In order (the first failure is the rejection reason, a key of :data:`REASONS`):
    of the contact patch (object surface samples within the tolerance of the
    palm face), so that a face-to-palm contact resists torques. Contacts of one
    finger closer than :data:`MERGE` are merged (a capsule's end and the pad or
-   the next capsule meet at the same point); ``too_few_contacts`` below 2;
+   the next capsule meet at the same point). Of more than :data:`MAX_CONTACTS`
+   touching points a farthest-point subset carries the load (the others
+   touch without pushing); ``too_few_contacts`` below 2;
 5. ``not_force_closure``: Ferrari-Canny test (pcwf contacts, 8-edge pyramids,
    torque reference the object's COM, torque length its max radius, wrist
    frame), and ε L1;
@@ -54,6 +56,9 @@ from .object_model import ObjectModel
 CONTACT_TOL = 1e-3
 #: Contacts of one finger closer than this [m] are one contact.
 MERGE = 0.004
+#: At most this many contacts are loaded (a farthest-point subset of the touching
+#: points; force closure of a subset implies it of the whole set).
+MAX_CONTACTS = 8
 #: Friction-pyramid edges.
 FRICTION_EDGES = 8
 #: Contact model of every contact (hard finger with Coulomb friction).
@@ -127,6 +132,15 @@ def collect_contacts(sh: SynthesisHand, om: ObjectModel, T: np.ndarray, distance
         if s.finger is not None and any(k[0].finger == s.finger and np.linalg.norm(k[1] - p) < MERGE for k in kept):
             continue
         kept.append((s, p, n, g))
+    if len(kept) > MAX_CONTACTS:  # farthest-point subset, deterministic
+        P = np.array([k[1] for k in kept])
+        pick = [0]
+        dmin = np.linalg.norm(P - P[0], axis=1)
+        while len(pick) < MAX_CONTACTS:
+            j = int(np.argmax(dmin))
+            pick.append(j)
+            dmin = np.minimum(dmin, np.linalg.norm(P - P[j], axis=1))
+        kept = [kept[j] for j in sorted(pick)]
     return [(s.link, p, n, g) for s, p, n, g in kept]
 
 
