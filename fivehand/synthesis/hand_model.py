@@ -30,6 +30,9 @@ from ..parameters import HandParameters
 
 #: Configurations sampled per finger for the fingertip clouds (seeded, fixed).
 CLOUD_SAMPLES = 4000
+#: Fraction of their range the abduction and CMC joints of the fingers (not the
+#: thumb) are sampled over in the clouds (0 lies inside every range).
+SIDE_FRACTION = 0.35
 
 
 @dataclass(eq=False)
@@ -188,6 +191,11 @@ def _cloud(hand, finger: str, pad_radius: float) -> TipCloud:
     idx = hand.finger_q_indices(finger)
     rng = np.random.default_rng(12345)
     lo, hi = hand.lower[list(idx)], hand.upper[list(idx)]
+    side = np.array([not j.endswith("_flex") or "_cmc_" in j or "_tm_" in j for j in FINGER_JOINTS[finger]])
+    if finger == "thumb":
+        side[:] = False  # the thumb needs its whole range to oppose
+    # abduction and CMC joints within a fraction of their range: neighbours rarely collide
+    lo, hi = np.where(side, SIDE_FRACTION * lo, lo), np.where(side, SIDE_FRACTION * hi, hi)
     Q = rng.uniform(lo, hi, size=(CLOUD_SAMPLES, len(idx)))
     fid = hand.tip_frame_ids[finger]
     q = hand.q_neutral()
