@@ -8,6 +8,12 @@ about the line through collinear contacts), the problem is infeasible before
 any solve. The result reports forces, normal forces, residuals and the solver
 statistics, and can re-check itself against the QP it came from.
 
+ProxQP runs with the PrimalDualLDLT backend (``Automatic`` picks PrimalLDLT for
+these shapes, ~1.6x slower here) and without Ruiz equilibration on the first
+attempt (these problems are already well scaled; setup drops from ~26 to ~8 µs);
+a failed first attempt is retried preconditioned, longer and from scratch.
+A previous result can warm-start the next solve (``warm_start=``).
+
 Statuses: ``"solved"``, ``"infeasible"`` (with a reason), ``"max_iter"``,
 ``"inaccurate"`` (the solver said solved but the re-check failed).
 """
@@ -21,13 +27,17 @@ from typing import Sequence
 import numpy as np
 import proxsuite
 
-from ..validation import positive_number
+from ..errors import InvalidParameter
+from ..validation import number_in_range, positive_number
 from .force_qp import GraspForceQP
 
 #: Default absolute tolerance handed to ProxQP.
 EPS_ABS = 1e-10
 #: Tolerance of :meth:`GraspForceResult.check` on residuals and violations.
 CHECK_TOL = 1e-8
+
+#: Dense factorisation used for every solve (see the module docstring).
+DENSE_BACKEND = proxsuite.proxqp.dense.DenseBackend.PrimalDualLDLT
 
 _STATUS = {
     proxsuite.proxqp.PROXQP_SOLVED: "solved",
@@ -92,6 +102,8 @@ class GraspForceResult:
         objective: objective value at x.
         iterations: solver iterations; solve_time: wall time of the solve [s].
         qp: the problem solved.
+        duals: ProxQP's multipliers of the inequality rows ``qp.C``, shape (n_in,)
+            (None when no solve ran); used by ``warm_start=``.
     """
 
     status: str
@@ -107,6 +119,7 @@ class GraspForceResult:
     iterations: int
     solve_time: float
     qp: GraspForceQP
+    duals: np.ndarray | None = None
 
     @property
     def solved(self) -> bool:
@@ -123,34 +136,48 @@ class GraspForceResult:
         )
 
 
+def _split(qp: GraspForceQP, x: np.ndarray):
+    """(forces (m, d), torsion (m,)) from the stacked x, without a loop when all contacts alike."""
+    m, d = len(qp.contacts), qp.contacts[0].dim
+    nv = qp.n // m
+    if nv * m == qp.n and all(sl.stop - sl.start == nv for sl in qp.slices):
+        X = x.reshape(m, nv)
+        return X[:, :d].copy(), (X[:, d].copy() if nv > d else np.zeros(m))
+    forces = np.array([x[sl][:d] for sl in qp.slices])
+    torsion = np.array([x[sl][d] if sl.stop - sl.start > d else 0.0 for sl in qp.slices])
+    return forces, torsion
+
+
 def make_result(qp: GraspForceQP, x, status: str, reason: str, iterations: int,
-                solve_time: float, tol: float = CHECK_TOL) -> GraspForceResult:
-    """Assemble a :class:`GraspForceResult` from a candidate ``x`` (or None)."""
+                solve_time: float, tol: float = CHECK_TOL, duals=None) -> GraspForceResult:
+    """Assemble a :class:`GraspForceResult` from a candidate ``x`` (or None).
+
+    One product with A and one with C give every reported residual and the
+    self-check (the same values as the :class:`GraspForceQP` methods).
+    """
     m, d = len(qp.contacts), qp.contacts[0].dim
     if x is None:
         nan = np.full(qp.n, np.nan)
         return GraspForceResult(status, reason, nan, np.full((m, d), np.nan), np.full(m, np.nan),
                                 np.full(m, np.nan), float("nan"), float("nan"), float("nan"),
-                                float("nan"), iterations, solve_time, qp)
+                                float("nan"), iterations, solve_time, qp, duals)
     x = np.asarray(x, dtype=float)
-    forces = np.array([x[sl][:d] for sl in qp.slices])
-    torsion = np.array([x[sl][d] if sl.stop - sl.start > d else 0.0 for sl in qp.slices])
+    forces, torsion = _split(qp, x)
     normal = qp.normals @ x
-    res = GraspForceResult(
-        status, reason, x, forces, torsion, normal, float(normal.sum()),
-        qp.equilibrium_residual(x), qp.cone_margin(x), qp.objective_value(x),
-        iterations, solve_time, qp,
-    )
-    if status == "solved" and not res.check(tol):
-        worst = max(qp.equality_residual(x), qp.inequality_violation(x))
-        return GraspForceResult(
-            "inaccurate", f"solver reported success but a constraint is off by {worst:.2e}",
-            *[getattr(res, f) for f in ("x", "forces", "torsion", "normal_forces",
-                                        "total_normal_force", "equilibrium_residual",
-                                        "cone_margin", "objective", "iterations",
-                                        "solve_time", "qp")],
-        )
-    return res
+    eq = np.abs(qp.A @ x - qp.b)
+    nG = qp.G.shape[0]
+    eq_res = float(eq.max()) if eq.size else 0.0
+    equilibrium = float(eq[:nG].max())  # the first d rows of A are G, b = -w_ext there
+    Cx = qp.C @ x
+    cone = qp.blocks["cone"]
+    margin = float(np.min(qp.u[cone] - Cx[cone])) if cone.stop > cone.start else float("inf")
+    viol = float(max(0.0, np.max(Cx - qp.u), np.max(qp.l - Cx))) if Cx.size else 0.0
+    objective = float(0.5 * x @ (qp.H @ x) + qp.g @ x)
+    if status == "solved" and not (np.all(np.isfinite(x)) and eq_res <= tol and viol <= tol):
+        status = "inaccurate"
+        reason = f"solver reported success but a constraint is off by {max(eq_res, viol):.2e}"
+    return GraspForceResult(status, reason, x, forces, torsion, normal, float(normal.sum()),
+                            equilibrium, margin, objective, iterations, solve_time, qp, duals)
 
 
 INFEASIBLE_REASON = (
@@ -164,12 +191,14 @@ def _reason(qp: GraspForceQP) -> str:
     return INFEASIBLE_REASON.format(torque=" and joint-torque" if has_tau else "")
 
 
-def setup_reduced(red: ReducedQP, eps_abs: float, max_iter: int):
-    """A ProxQP dense solver object initialised on a reduced QP."""
+def setup_reduced(red: ReducedQP, eps_abs: float, max_iter: int, *,
+                  precondition: bool = False, mu: float | None = None):
+    """A ProxQP dense solver object (PrimalDualLDLT) initialised on a reduced QP."""
     n, n_in = red.H.shape[0], red.C.shape[0]
-    solver = proxsuite.proxqp.dense.QP(n, 0, n_in)
+    solver = proxsuite.proxqp.dense.QP(n, 0, n_in, False, proxsuite.proxqp.dense.Dense, DENSE_BACKEND)
     configure(solver.settings, eps_abs, max_iter)
-    solver.init(red.H, red.g, None, None, red.C, red.l, red.u)
+    solver.init(red.H, red.g, None, None, red.C, red.l, red.u,
+                compute_preconditioner=precondition, mu_eq=mu, mu_in=mu)
     return solver
 
 
@@ -190,9 +219,39 @@ def configure(settings, eps_abs: float = EPS_ABS, max_iter: int = 1000) -> None:
     settings.verbose = False
 
 
+#: Starting penalty μ of a warm-started solve: the previous answer is close, so
+#: start where a converged solve ends (5 instead of 14 iterations here).
+WARM_MU = 1e-6
+
+
+def _warm_point(qp: GraspForceQP, red: ReducedQP, warm: GraspForceResult):
+    """(y0, z0) in the reduced coordinates of ``qp`` from a previous result, checked;
+    None when that result is not a solved one (the solve then starts cold)."""
+    n_in = qp.C.shape[0]
+    if not isinstance(warm, GraspForceResult):
+        raise InvalidParameter("warm_start", type(warm).__name__, "a GraspForceResult or None")
+    if not warm.solved:
+        return None
+    x, z = warm.x, warm.duals
+    if (x.shape != (qp.n,) or z is None
+            or z.shape != (n_in,) or not (np.all(np.isfinite(x)) and np.all(np.isfinite(z)))):
+        got = (f"a result with {getattr(x, 'shape', '?')} forces and "
+               f"{'no' if z is None else getattr(z, 'shape', '?')} duals")
+        raise InvalidParameter("warm_start", got,
+                               f"a solved GraspForceResult of a QP with {qp.n} variables "
+                               f"and {n_in} inequality rows")
+    return red.Z.T @ (x - red.x0), z
+
+
 def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
-                         max_iter: int = 1000) -> GraspForceResult:
+                         max_iter: int = 1000,
+                         warm_start: GraspForceResult | None = None) -> GraspForceResult:
     """Solve ``qp`` with ProxQP after eliminating its equalities.
+
+    ``warm_start``: a previous result of a QP of the same shape (same contacts and
+    constraint rows, e.g. the same grasp under a changing load); its forces and
+    duals start the solve (an unsolved one is ignored). The answer does not depend
+    on it, only the time.
 
     Never raises for an infeasible problem: the result's status says so.
     """
@@ -207,21 +266,33 @@ def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
             time.perf_counter() - t0,
         )
     if red.Z.shape[1] == 0:
-        return _finish(qp, red, np.zeros(0), "solved", 0, t0)
-    solver = setup_reduced(red, eps_abs, max_iter)
-    solver.solve()
-    status = _STATUS.get(solver.results.info.status, "not_run")
+        return _finish(qp, red, np.zeros(0), "solved", 0, t0, duals=np.zeros(qp.C.shape[0]))
+    warm = None if warm_start is None else _warm_point(qp, red, warm_start)
+    if warm is not None:
+        y0, z0 = warm
+        solver = setup_reduced(red, eps_abs, max_iter, mu=WARM_MU)
+        solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
+        solver.solve(y0, None, z0)
+    else:
+        solver = setup_reduced(red, eps_abs, max_iter)
+        solver.solve()
+    res = solver.results
+    status = _STATUS.get(res.info.status, "not_run")
 
+    return _finish(qp, red, res.x, status, int(res.info.iter), t0,
+                   _retry(qp, red, int(res.info.iter), eps_abs, max_iter, t0), duals=np.array(res.z))
+
+
+def _retry(qp, red, iters, eps_abs, max_iter, t0):
+    """The second attempt after a failed solve of a feasible QP: preconditioned,
+    50x the iterations, larger starting penalties, from scratch."""
     def retry() -> GraspForceResult:
-        again = setup_reduced(red, eps_abs, 50 * max_iter)
-        again.settings.default_mu_eq = again.settings.default_mu_in = 1e-2
-        again.init(red.H, red.g, None, None, red.C, red.l, red.u)
+        again = setup_reduced(red, eps_abs, 50 * max_iter, precondition=True, mu=1e-2)
         again.solve()
-        st2 = _STATUS.get(again.results.info.status, "not_run")
-        return _finish(qp, red, again.results.x, st2,
-                       int(solver.results.info.iter + again.results.info.iter), t0)
-
-    return _finish(qp, red, solver.results.x, status, int(solver.results.info.iter), t0, retry)
+        r2 = again.results
+        return _finish(qp, red, r2.x, _STATUS.get(r2.info.status, "not_run"),
+                       iters + int(r2.info.iter), t0, duals=np.array(r2.z))
+    return retry
 
 
 def lp_feasible(red: ReducedQP) -> bool:
@@ -236,33 +307,53 @@ def lp_feasible(red: ReducedQP) -> bool:
     return r.status == 0
 
 
-def _finish(qp, red, y, status, iters, t0, retry=None) -> GraspForceResult:
+def _finish(qp, red, y, status, iters, t0, retry=None, duals=None) -> GraspForceResult:
     """Turn ProxQP's answer into a result; confirm infeasibility before reporting it."""
     x = red.x0 + red.Z @ y
     if status == "solved":
-        return make_result(qp, x, status, "", iters, time.perf_counter() - t0)
+        return make_result(qp, x, status, "", iters, time.perf_counter() - t0, duals=duals)
     if not lp_feasible(red):
         return make_result(qp, None, "infeasible", _reason(qp), iters, time.perf_counter() - t0)
     if retry is not None:  # feasible after all: solve again, longer and from scratch
         return retry()
     elapsed = time.perf_counter() - t0
-    return make_result(qp, x, status, f"ProxQP stopped with status {status}", iters, elapsed)
+    return make_result(qp, x, status, f"ProxQP stopped with status {status}", iters, elapsed,
+                       duals=duals)
+
+
+def batch_solvers(reds: Sequence[ReducedQP], eps_abs: float = EPS_ABS, max_iter: int = 1000):
+    """A ``proxsuite.proxqp.dense.VectorQP`` of initialised solvers, one per reduced QP.
+
+    A VectorQP, not a BatchQP: ``BatchQP.init_qp_in_place`` takes no backend and
+    gets PrimalLDLT (~1.6x slower here), and QPs added by ``BatchQP.insert`` were
+    left unsolved by ``solve_in_parallel`` (proxsuite 0.8.0).
+    """
+    return proxsuite.proxqp.dense.VectorQP([setup_reduced(r, eps_abs, max_iter) for r in reds])
 
 
 def solve_batch(qps: Sequence[GraspForceQP], num_threads: int = 1, *,
                 eps_abs: float = EPS_ABS, max_iter: int = 1000) -> list[GraspForceResult]:
-    """Solve many QPs with ``proxsuite.proxqp.dense.BatchQP`` and ``solve_in_parallel``."""
+    """Solve many QPs at once with ``proxsuite.proxqp.dense.solve_in_parallel``.
+
+    Each result equals :func:`solve_grasp_force_qp` on the same QP (same settings;
+    a failed solve is retried the same way); ``solve_time`` is the batch's wall time.
+    """
+    eps_abs = positive_number("eps_abs", eps_abs)
+    num_threads = int(number_in_range("num_threads", num_threads, 1, 1024))
     t0 = time.perf_counter()
     reds = [reduce_equalities(qp) for qp in qps]
-    batch = proxsuite.proxqp.dense.BatchQP()
-    for red in reds:
-        solver = batch.init_qp_in_place(red.H.shape[0], 0, red.C.shape[0])
-        configure(solver.settings, eps_abs, max_iter)
-        solver.init(red.H, red.g, None, None, red.C, red.l, red.u)
-    proxsuite.proxqp.dense.solve_in_parallel(batch, num_threads=int(num_threads))
+    live = [i for i, r in enumerate(reds) if r.eq_gap <= CHECK_TOL and r.Z.shape[1] > 0]
+    vec = batch_solvers([reds[i] for i in live], eps_abs, max_iter)
+    if live:
+        proxsuite.proxqp.dense.solve_in_parallel(num_threads=num_threads, qps=vec)
+    slot = {i: j for j, i in enumerate(live)}
     out = []
     for i, (qp, red) in enumerate(zip(qps, reds)):
-        res = batch.get(i).results
-        out.append(_finish(qp, red, res.x, _STATUS.get(res.info.status, "not_run"),
-                           int(res.info.iter), t0))
+        if i not in slot:  # nothing for ProxQP to do: the single-problem path decides
+            out.append(solve_grasp_force_qp(qp, eps_abs=eps_abs, max_iter=max_iter))
+            continue
+        res = vec[slot[i]].results
+        it = int(res.info.iter)
+        out.append(_finish(qp, red, res.x, _STATUS.get(res.info.status, "not_run"), it, t0,
+                           _retry(qp, red, it, eps_abs, max_iter, t0), duals=np.array(res.z)))
     return out
