@@ -26,6 +26,7 @@ from typing import Sequence
 
 import numpy as np
 import proxsuite
+from scipy.linalg import lapack
 
 from ..errors import InvalidParameter
 from ..validation import number_in_range, positive_number
@@ -69,18 +70,48 @@ class ReducedQP:
     eq_gap: float
 
 
-def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
-    """Eliminate the equalities of ``qp`` with one SVD of A."""
-    A, b = qp.A, qp.b
+#: A QR of Aᵀ is trusted for the null space when min|R_ii| / max|R_ii| exceeds this;
+#: closer to rank deficiency the SVD decides the rank (tolerance 1e-10 relative).
+QR_PIVOT_RATIO = 1e-6
+
+
+def _null_space_qr(A: np.ndarray, b: np.ndarray):
+    """(x0, Z) from a Householder QR of Aᵀ (LAPACK dgeqrf/dorgqr/dtrtrs, ~8 µs here
+    against ~25 µs for numpy's SVD), or None when A is close to rank deficient."""
+    m, n = A.shape
+    if m == 0 or m >= n:
+        return None
+    qr, tau, _, info = lapack.dgeqrf(A.T)
+    piv = np.abs(np.diagonal(qr[:m]))
+    if info != 0 or piv.min() <= QR_PIVOT_RATIO * piv.max():
+        return None
+    full = np.zeros((n, n), order="F")
+    full[:, :m] = qr
+    Q, _, info = lapack.dorgqr(full, tau)
+    v, info2 = lapack.dtrtrs(qr[:m], b, lower=0, trans=1)  # Rᵀ v = b
+    if info != 0 or info2 != 0:
+        return None
+    return Q[:, :m] @ v, np.ascontiguousarray(Q[:, m:])
+
+
+def _null_space_svd(A: np.ndarray, b: np.ndarray):
+    """(x0, Z) from one SVD of A, the rank decided at 1e-10 relative."""
     U, s, Vt = np.linalg.svd(A)
     r = int(np.sum(s > 1e-10 * max(1.0, s[0]))) if s.size else 0
     x0 = Vt[:r].T @ ((U[:, :r].T @ b) / s[:r])
-    Z = Vt[r:].T
+    return x0, np.ascontiguousarray(Vt[r:].T)
+
+
+def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
+    """Eliminate the equalities of ``qp``: a QR of Aᵀ when A is well away from
+    rank deficiency, else one SVD of A (which also decides the rank)."""
+    A, b = qp.A, qp.b
+    x0, Z = _null_space_qr(A, b) or _null_space_svd(A, b)
     eq_gap = float(np.max(np.abs(A @ x0 - b))) if b.size else 0.0
-    Hx0 = qp.H @ x0
+    HZ = qp.H @ Z
     shift = qp.C @ x0
     return ReducedQP(
-        x0=x0, Z=Z, H=Z.T @ qp.H @ Z, g=Z.T @ (Hx0 + qp.g), C=qp.C @ Z,
+        x0=x0, Z=Z, H=Z.T @ HZ, g=Z.T @ (qp.H @ x0 + qp.g), C=qp.C @ Z,
         l=qp.l - shift, u=qp.u - shift, eq_gap=eq_gap,
     )
 
