@@ -218,8 +218,8 @@ def test_ranked_by_the_documented_score(results):
         assert scores == sorted(scores, reverse=True)
         for g in res.grasps:
             m = g.metrics
-            assert math.isclose(m["score"], m["epsilon"] - 1e-3 * m["total_normal_force"] / m["weight"])
-            assert math.isclose(grasp_score(m), m["score"])
+            assert math.isclose(m["score"], m["epsilon"] - 1e-3 * m["total_normal_force"] / m["weight"], abs_tol=1e-11)
+            assert math.isclose(grasp_score(m), m["score"], abs_tol=1e-11)
 
 
 def test_worst_axis_reported(results):

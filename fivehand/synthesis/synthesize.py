@@ -6,7 +6,8 @@ For attempt k = 0, 1, … (up to ``job.max_attempts``, stopping at
 precision for ``kind="precision"``, power for ``"power"``, alternating for
 ``"any"``. :func:`.verify.verify_grasp` checks it from scratch; a grasp is
 kept when it passes, its kind is the one asked for (or ``"any"``), and it
-differs from those already kept. Grasps are ranked by
+differs from those already kept. Forces and metrics are rounded to
+:data:`DECIMALS` decimals so that a seed repeats bit for bit. Grasps are ranked by
 :func:`.score.grasp_score` (documented in :mod:`.score`), ties in order found.
 
 Before any attempt the object's width is compared with the hand's
@@ -26,15 +27,19 @@ from collections import Counter
 import numpy as np
 import pinocchio as pin
 
+from .blas_threads import single_blas_thread
 from .candidates import Candidate, power_candidate, precision_candidate
 from .hand_model import synthesis_hand
-from .job import Grasp, SynthesisJob, SynthesisResult
+from .job import Grasp, GraspContact, SynthesisJob, SynthesisResult
 from .object_model import object_model
 from .score import grasp_score
 from .verify import verify_grasp
 
 #: Object surface samples used to choose contact points.
 SURFACE_SAMPLES = 512
+#: Forces and metrics are rounded to this many decimals (one BLAS thread, see
+#: :mod:`.blas_threads`, makes them repeat; the rounding hides the last bits).
+DECIMALS = 12
 #: Two grasps whose q differ by less than this [rad] (max-norm) are the same.
 DUPLICATE_Q = 1e-3
 
@@ -46,6 +51,7 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
         from ..errors import InvalidParameter
 
         raise InvalidParameter("job", job, "a fivehand.synthesis.SynthesisJob")
+    single_blas_thread()
     om = object_model(job.object_spec)
     sh = synthesis_hand(job.hand)
     width = om.min_width()
@@ -81,9 +87,10 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
         if any(g.kind == v.kind and np.max(np.abs(g.q - cand.q)) < DUPLICATE_Q for _, _, g in found):
             rejected["duplicate"] += 1
             continue
-        metrics = dict(v.metrics)
-        metrics["score"] = grasp_score(metrics)
-        found.append((metrics["score"], k, Grasp(v.kind, cand.q.copy(), cand.object_pose, v.contacts, metrics)))
+        metrics = {name: round(float(x), DECIMALS) for name, x in v.metrics.items()}
+        metrics["score"] = round(grasp_score(metrics), DECIMALS)
+        contacts = tuple(GraspContact(c.link, c.position, c.normal, np.round(c.force, DECIMALS)) for c in v.contacts)
+        found.append((metrics["score"], k, Grasp(v.kind, cand.q.copy(), cand.object_pose, contacts, metrics)))
     found.sort(key=lambda e: (-e[0], e[1]))
     grasps = tuple(g for _, _, g in found)
     reason = None
