@@ -233,7 +233,7 @@ def _run_dask(client, fn, pending: Sequence[SynthesisJob], record: Record) -> No
     try:
         for job in pending:
             futures[client.submit(fn, job, key=f"synthesize-{job.job_id}-{token}", pure=False)] = job
-        for fut in distributed.as_completed(list(futures)):
+        for fut in distributed.as_completed(list(futures), loop=client.loop):
             error = fut.exception()
             record(futures[fut], None if error else fut.result(), error)
             fut.release()
