@@ -27,7 +27,7 @@ from collections import Counter
 import numpy as np
 import pinocchio as pin
 
-from .blas_threads import single_blas_thread
+from threadpoolctl import threadpool_limits
 from .candidates import Candidate, power_candidate, precision_candidate
 from .hand_model import synthesis_hand
 from .job import Grasp, GraspContact, SynthesisJob, SynthesisResult
@@ -37,21 +37,31 @@ from .verify import verify_grasp
 
 #: Object surface samples used to choose contact points.
 SURFACE_SAMPLES = 512
-#: Forces and metrics are rounded to this many decimals (one BLAS thread, see
-#: :mod:`.blas_threads`, makes them repeat; the rounding hides the last bits).
+#: Forces and metrics are rounded to this many decimals (one BLAS thread makes
+#: them repeat; the rounding hides the last bits).
 DECIMALS = 12
 #: Two grasps whose q differ by less than this [rad] (max-norm) are the same.
 DUPLICATE_Q = 1e-3
 
 
 def synthesize(job: SynthesisJob) -> SynthesisResult:
-    """Run one :class:`~fivehand.synthesis.job.SynthesisJob` (see the module doc)."""
-    t0 = time.perf_counter()
+    """Run one :class:`~fivehand.synthesis.job.SynthesisJob` (see the module doc).
+
+    BLAS runs on one thread meanwhile (restored afterwards): multi-threaded
+    OpenBLAS sums change their last bits from run to run, which the force QP
+    amplifies to ~1e-12 N, and a seed must repeat bit for bit. Jobs run one
+    per core anyway (processes, not threads).
+    """
     if not isinstance(job, SynthesisJob):
         from ..errors import InvalidParameter
 
         raise InvalidParameter("job", job, "a fivehand.synthesis.SynthesisJob")
-    single_blas_thread()
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _synthesize(job)
+
+
+def _synthesize(job: SynthesisJob) -> SynthesisResult:
+    t0 = time.perf_counter()
     om = object_model(job.object_spec)
     sh = synthesis_hand(job.hand)
     width = om.min_width()
