@@ -7,7 +7,8 @@ shipped to a worker process or a Dask worker; its :attr:`~SynthesisJob.job_id`
 is a stable hash of its fields, used to name result files and to resume.
 Frames: every position, normal and pose is in the **wrist frame** of the hand
 [m]; ``q`` is in Pinocchio's order (see :attr:`fivehand.Hand.q_index`), and
-:meth:`Grasp.to_view_dict` converts it to the ``fivehand view --grasp`` format.
+:func:`fivehand.synthesis.grasp_view_dict` converts a grasp to the
+``fivehand view --grasp`` format.
 """
 
 from __future__ import annotations
