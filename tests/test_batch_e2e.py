@@ -103,8 +103,8 @@ def test_local_run_writes_results_pandas_opens_and_the_viewer_replays(local_run,
 
 
 def test_dask_cluster_on_localhost_gives_the_local_results(local_run):
-    distributed = pytest.importorskip("distributed")
-    psutil = pytest.importorskip("psutil")
+    import distributed  # in the test extra: a missing install fails here rather than skipping
+    import psutil  # a dependency of distributed
     path, local = local_run
     out = local.parent / "dask"
     me = psutil.Process()

@@ -8,8 +8,10 @@ before any work, skips finished jobs when resuming, then sends the rest to
   on Linux, die with the parent (``PR_SET_PDEATHSIG``), so a Ctrl-C or a kill
   of the run leaves no worker behind; or
 * a Dask distributed cluster at ``scheduler`` (e.g. ``"tcp://10.0.0.5:8786"``),
-  via ``distributed.Client``; its workers need fivehand installed. Dask is
-  imported only then (``pip install fivehand[dask]``).
+  via ``distributed.Client``; its workers need fivehand installed, and are best
+  started with one thread each (``dask worker tcp://HOST:8786 --nworkers N
+  --nthreads 1``: the synthesiser is CPU-bound Python). Dask is imported only
+  then (``pip install fivehand[dask]``).
 
 The same module-level function runs everywhere (``synthesize_fn``, default
 :func:`fivehand.synthesis.synthesize.synthesize`), and each result is written
