@@ -20,6 +20,7 @@ Statuses: ``"solved"``, ``"infeasible"`` (with a reason), ``"max_iter"``,
 
 from __future__ import annotations
 
+import threading
 import time
 from dataclasses import dataclass
 from typing import Sequence
@@ -75,9 +76,10 @@ class ReducedQP:
 QR_PIVOT_RATIO = 1e-6
 
 
-def _null_space_qr(A: np.ndarray, b: np.ndarray):
-    """(x0, Z) from a Householder QR of Aᵀ (LAPACK dgeqrf/dorgqr/dtrtrs, ~8 µs here
-    against ~25 µs for numpy's SVD), or None when A is close to rank deficient."""
+def _null_space_qr(A: np.ndarray):
+    """(P, Z) from a Householder QR of Aᵀ = Q R (LAPACK dgeqrf/dorgqr/dtrtrs, ~8 µs
+    here against ~25 µs for numpy's SVD): P = Q₁ R⁻ᵀ, Z = Q₂; None when A is close
+    to rank deficient."""
     m, n = A.shape
     if m == 0 or m >= n:
         return None
@@ -88,30 +90,55 @@ def _null_space_qr(A: np.ndarray, b: np.ndarray):
     full = np.zeros((n, n), order="F")
     full[:, :m] = qr
     Q, _, info = lapack.dorgqr(full, tau)
-    v, info2 = lapack.dtrtrs(qr[:m], b, lower=0, trans=1)  # Rᵀ v = b
+    Rinv_T, info2 = lapack.dtrtrs(qr[:m], np.eye(m), lower=0, trans=1)  # Rᵀ X = I
     if info != 0 or info2 != 0:
         return None
-    return Q[:, :m] @ v, np.ascontiguousarray(Q[:, m:])
+    return Q[:, :m] @ Rinv_T, np.ascontiguousarray(Q[:, m:])
 
 
-def _null_space_svd(A: np.ndarray, b: np.ndarray):
-    """(x0, Z) from one SVD of A, the rank decided at 1e-10 relative."""
+def _null_space_svd(A: np.ndarray):
+    """(P, Z) from one SVD of A = U S Vᵀ, the rank r decided at 1e-10 relative:
+    P = V_r S_r⁻¹ U_rᵀ (the pseudo-inverse), Z = the last n − r columns of V."""
     U, s, Vt = np.linalg.svd(A)
     r = int(np.sum(s > 1e-10 * max(1.0, s[0]))) if s.size else 0
-    x0 = Vt[:r].T @ ((U[:, :r].T @ b) / s[:r])
-    return x0, np.ascontiguousarray(Vt[r:].T)
+    return Vt[:r].T @ (U[:, :r].T / s[:r, None]), np.ascontiguousarray(Vt[r:].T)
+
+
+#: Null spaces kept for reuse, keyed by the bytes of A: the same grasp under another
+#: load (or objective, or bounds) has the same A, and its QR is then skipped.
+_NULL_SPACES: dict = {}
+_NULL_SPACES_MAX = 256
+_NULL_SPACES_LOCK = threading.Lock()
+
+
+def _null_space(A: np.ndarray):
+    """(P, Z) with x0 = P b the minimum-norm solution of A x = b and Z an orthonormal
+    null-space basis (both read-only, shared between calls with the same A)."""
+    key = (A.shape, A.tobytes())
+    hit = _NULL_SPACES.get(key)
+    if hit is not None:
+        return hit
+    out = _null_space_qr(A) or _null_space_svd(A)
+    for arr in out:
+        arr.setflags(write=False)
+    with _NULL_SPACES_LOCK:
+        if len(_NULL_SPACES) >= _NULL_SPACES_MAX:
+            _NULL_SPACES.pop(next(iter(_NULL_SPACES)))
+        _NULL_SPACES[key] = out
+    return out
 
 
 def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
     """Eliminate the equalities of ``qp``: a QR of Aᵀ when A is well away from
-    rank deficiency, else one SVD of A (which also decides the rank)."""
+    rank deficiency, else one SVD of A (which also decides the rank); the null
+    space of an A seen before is reused."""
     A, b = qp.A, qp.b
-    x0, Z = _null_space_qr(A, b) or _null_space_svd(A, b)
-    eq_gap = float(np.max(np.abs(A @ x0 - b))) if b.size else 0.0
-    HZ = qp.H @ Z
+    P, Z = _null_space(A)
+    x0 = P @ b
+    eq_gap = float(np.abs(A @ x0 - b).max()) if b.size else 0.0
     shift = qp.C @ x0
     return ReducedQP(
-        x0=x0, Z=Z, H=Z.T @ HZ, g=Z.T @ (qp.H @ x0 + qp.g), C=qp.C @ Z,
+        x0=x0, Z=Z, H=Z.T @ (qp.H @ Z), g=Z.T @ (qp.H @ x0 + qp.g), C=qp.C @ Z,
         l=qp.l - shift, u=qp.u - shift, eq_gap=eq_gap,
     )
 
@@ -171,7 +198,8 @@ def _split(qp: GraspForceQP, x: np.ndarray):
     """(forces (m, d), torsion (m,)) from the stacked x, without a loop when all contacts alike."""
     m, d = len(qp.contacts), qp.contacts[0].dim
     nv = qp.n // m
-    if nv * m == qp.n and all(sl.stop - sl.start == nv for sl in qp.slices):
+    if nv * m == qp.n and qp.slices[-1].start == (m - 1) * nv and all(
+            sl.stop - sl.start == nv for sl in qp.slices):
         X = x.reshape(m, nv)
         return X[:, :d].copy(), (X[:, d].copy() if nv > d else np.zeros(m))
     forces = np.array([x[sl][:d] for sl in qp.slices])
@@ -196,19 +224,19 @@ def make_result(qp: GraspForceQP, x, status: str, reason: str, iterations: int,
     forces, torsion = _split(qp, x)
     normal = qp.normals @ x
     eq = np.abs(qp.A @ x - qp.b)
-    nG = qp.G.shape[0]
-    eq_res = float(eq.max()) if eq.size else 0.0
-    equilibrium = float(eq[:nG].max())  # the first d rows of A are G, b = -w_ext there
+    eq_res = eq.max() if eq.size else 0.0
+    equilibrium = eq[: qp.G.shape[0]].max()  # the first d rows of A are G, b = -w_ext there
     Cx = qp.C @ x
     cone = qp.blocks["cone"]
-    margin = float(np.min(qp.u[cone] - Cx[cone])) if cone.stop > cone.start else float("inf")
-    viol = float(max(0.0, np.max(Cx - qp.u), np.max(qp.l - Cx))) if Cx.size else 0.0
-    objective = float(0.5 * x @ (qp.H @ x) + qp.g @ x)
-    if status == "solved" and not (np.all(np.isfinite(x)) and eq_res <= tol and viol <= tol):
+    margin = (qp.u[cone] - Cx[cone]).min() if cone.stop > cone.start else np.inf
+    viol = max(0.0, (Cx - qp.u).max(), (qp.l - Cx).max()) if Cx.size else 0.0
+    objective = 0.5 * (x @ (qp.H @ x)) + qp.g @ x
+    if status == "solved" and not (eq_res <= tol and viol <= tol and np.isfinite(x).all()):
         status = "inaccurate"
         reason = f"solver reported success but a constraint is off by {max(eq_res, viol):.2e}"
     return GraspForceResult(status, reason, x, forces, torsion, normal, float(normal.sum()),
-                            equilibrium, margin, objective, iterations, solve_time, qp, duals)
+                            float(equilibrium), float(margin), float(objective), iterations,
+                            solve_time, qp, duals)
 
 
 INFEASIBLE_REASON = (
