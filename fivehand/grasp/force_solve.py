@@ -278,9 +278,10 @@ def configure(settings, eps_abs: float = EPS_ABS, max_iter: int = 1000) -> None:
     settings.verbose = False
 
 
-#: Starting penalty μ of a warm-started solve: the previous answer is close, so
-#: start where a converged solve ends (5 instead of 14 iterations here).
-WARM_MU = 1e-6
+#: Starting penalty μ of a warm-started solve (ProxQP's default, 1e-1, throws most of
+#: a warm start away: 14 iterations instead of 5). 1e-5 and below sometimes stalled
+#: to max_iter on load sequences; 1e-4 to 1e-3 never did in the cases measured.
+WARM_MU = 1e-3
 
 
 def _warm_point(qp: GraspForceQP, red: ReducedQP, warm: GraspForceResult):

@@ -1,0 +1,120 @@
+"""The fast paths of the grasp-force solver equal the reference paths: QR null space vs
+SVD, residuals assembled in one pass vs the QP's own methods, warm starts vs cold
+solves, the parallel batch vs one-at-a-time, the preconditioned retry vs the default."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fivehand.errors import InvalidParameter
+from fivehand.grasp import build_grasp_force_qp, solve_batch, solve_grasp_force_qp
+from fivehand.grasp.force_solve import _null_space_qr, _null_space_svd, reduce_equalities
+
+from grasp_problems import quadprog_solve, random_grasp
+
+
+def _problems(seed, count):
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(count):
+        cs = random_grasp(rng)
+        w = np.r_[rng.normal(scale=2.0, size=3), rng.normal(scale=0.05, size=3)]
+        out.append(build_grasp_force_qp(cs, w, objective=("l2", "normal")[i % 2],
+                                        min_normal_force=0.1 * (i % 3)))
+    return out
+
+
+def test_qr_null_space_equals_svd_and_defers_on_rank_deficiency():
+    rng = np.random.default_rng(11)
+    for _ in range(50):
+        A = rng.normal(size=(6, int(rng.integers(7, 20))))
+        (P, Z), (P2, Z2) = _null_space_qr(A), _null_space_svd(A)
+        np.testing.assert_allclose(P, np.linalg.pinv(A), atol=1e-12)
+        np.testing.assert_allclose(P2, np.linalg.pinv(A), atol=1e-12)
+        np.testing.assert_allclose(Z @ Z.T, Z2 @ Z2.T, atol=1e-12)  # same null space
+        np.testing.assert_allclose(Z.T @ Z, np.eye(Z.shape[1]), atol=1e-12)
+        assert np.max(np.abs(A @ Z)) <= 1e-12
+    A[5] = A[4] + A[3]  # rank 5: the QR refuses, the SVD finds the larger null space
+    assert _null_space_qr(A) is None
+    assert _null_space_svd(A)[1].shape[1] == A.shape[1] - 5
+
+
+def test_reduced_arrays_are_shared_read_only():
+    qp = _problems(1, 1)[0]
+    a, b = reduce_equalities(qp), reduce_equalities(qp)
+    assert a.Z is b.Z and not a.Z.flags.writeable
+    with pytest.raises(ValueError):
+        a.Z[0, 0] = 1.0
+
+
+def test_result_fields_equal_the_qp_methods():
+    for qp in _problems(2, 60):
+        res = solve_grasp_force_qp(qp)
+        if not res.solved:
+            continue
+        x = res.x
+        assert res.equilibrium_residual == pytest.approx(qp.equilibrium_residual(x), abs=1e-15)
+        assert res.cone_margin == pytest.approx(qp.cone_margin(x), abs=1e-15)
+        assert res.objective == pytest.approx(qp.objective_value(x), rel=1e-14, abs=1e-15)
+        np.testing.assert_array_equal(res.forces, np.array([x[sl][:3] for sl in qp.slices]))
+        np.testing.assert_array_equal(res.normal_forces, qp.normals @ x)
+        assert res.check() and res.duals.shape == (qp.C.shape[0],)
+
+
+def test_warm_start_gives_the_cold_answer_in_fewer_iterations():
+    cs = random_grasp(np.random.default_rng(3))
+    loads = [np.r_[0.3 * np.sin(0.05 * i), 0.0, -1.0, 0.0, 0.005 * np.cos(0.05 * i), 0.0] for i in range(40)]
+    qps = [build_grasp_force_qp(cs, w) for w in loads]
+    cold = [solve_grasp_force_qp(q) for q in qps]
+    assert all(r.solved for r in cold)
+    warm, prev = [], cold[0]
+    for q in qps[1:]:
+        prev = solve_grasp_force_qp(q, warm_start=prev)
+        warm.append(prev)
+    for q, c, w in zip(qps[1:], cold[1:], warm):
+        ref = quadprog_solve(q)
+        assert w.solved and w.check()
+        assert w.objective == pytest.approx(ref[1], rel=1e-6, abs=1e-9)
+        np.testing.assert_allclose(w.x, c.x, atol=1e-6)
+    assert sum(r.iterations for r in warm) < sum(r.iterations for r in cold[1:])
+
+
+def test_warm_start_from_another_shape_or_type_is_refused():
+    qps = _problems(4, 8)
+    small = next(q for q in qps if q.n == 9)
+    big = next(q for q in qps if q.n == 15)
+    prev = solve_grasp_force_qp(build_grasp_force_qp(small.contacts, np.r_[0, 0, 0, 0, 0, 0.0]))
+    assert prev.solved
+    with pytest.raises(InvalidParameter, match="warm_start"):
+        solve_grasp_force_qp(big, warm_start=prev)
+    with pytest.raises(InvalidParameter, match="warm_start"):
+        solve_grasp_force_qp(big, warm_start=prev.x)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_batch_equals_one_at_a_time(threads):
+    qps = _problems(5, 40)
+    one = [solve_grasp_force_qp(q) for q in qps]
+    many = solve_batch(qps, threads)
+    assert [r.status for r in many] == [r.status for r in one]
+    assert {"solved", "infeasible"} <= {r.status for r in one}
+    for a, b in zip(one, many):
+        if a.solved:
+            assert b.objective == pytest.approx(a.objective, rel=1e-9, abs=1e-12)
+            assert b.check()
+
+
+def test_batch_threads_are_validated():
+    with pytest.raises(InvalidParameter, match="num_threads"):
+        solve_batch(_problems(6, 1), 0)
+
+
+def test_preconditioned_retry_reaches_the_same_optimum():
+    for qp in _problems(7, 30):
+        ref = solve_grasp_force_qp(qp)
+        if not ref.solved or ref.iterations <= 5:
+            continue
+        res = solve_grasp_force_qp(qp, max_iter=3)  # the first attempt stops; the retry finishes
+        assert res.solved and res.iterations > 3
+        assert res.objective == pytest.approx(ref.objective, rel=1e-7, abs=1e-10)
