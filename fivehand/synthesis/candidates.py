@@ -52,6 +52,8 @@ CLOSE_GAP = 3e-4
 OBSTACLE_GAP = 1e-3
 #: Sweep step of a closing joint [rad].
 CLOSE_STEP = 0.12
+#: Pre-shapes of a power grasp drawn before giving up on self-collision.
+PRESHAPE_TRIES = 10
 
 
 @dataclass(frozen=True, eq=False)
@@ -189,8 +191,36 @@ def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.ran
     return Candidate("precision", q, pose_matrix(R, origin))
 
 
+def _preshape(sh: SynthesisHand, rng: np.random.Generator, data: pin.Data,
+              gdata: pin.GeometryData | None) -> np.ndarray | None:
+    """The open pre-shape of a power grasp: flexions at max(0, lower), the thumb's other
+    joints uniform over their range, the fingers' abductions/CMC over half of theirs.
+
+    Drawn again (up to :data:`PRESHAPE_TRIES` times) while the hand collides with itself
+    (``pinocchio.computeCollisions``): a pre-shape in self-collision never gives a valid
+    grasp (closing only adds contacts), and was the main power rejection. None if every
+    draw collides.
+    """
+    hand = sh.hand
+    lower, upper = hand.lower, hand.upper
+    gdata = pin.GeometryData(hand.collision_model) if gdata is None else gdata
+    for _ in range(PRESHAPE_TRIES):
+        q = np.clip(hand.q_neutral(), lower, upper)
+        for f in FINGERS:
+            for i in hand.finger_q_indices(f):
+                if i in sh.closing_joints[f]:
+                    q[i] = min(max(0.0, lower[i]), upper[i])
+                elif f == "thumb":
+                    q[i] = rng.uniform(lower[i], upper[i])
+                else:
+                    q[i] = rng.uniform(0.5 * lower[i], 0.5 * upper[i])
+        if not pin.computeCollisions(hand.model, data, hand.collision_model, gdata, q, True):
+            return q
+    return None
+
+
 def power_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator,
-                    data: pin.Data) -> Candidate | Rejected:
+                    data: pin.Data, gdata: pin.GeometryData | None = None) -> Candidate | Rejected:
     """An enveloping grasp: the object on the palm, the fingers closed on it (see module doc)."""
     hand, model = sh.hand, sh.hand.model
     R = object_rotation(om, rng)
@@ -203,16 +233,10 @@ def power_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.
     origin = np.array([xy[0] - com_world[0], xy[1] - com_world[1], face - top])
     T = pose_matrix(R, origin)
     Tc = coal_transform(T)
-    lower, upper = hand.lower, hand.upper
-    q = np.clip(hand.q_neutral(), lower, upper)
-    for f in FINGERS:
-        for i in hand.finger_q_indices(f):
-            if i in sh.closing_joints[f]:
-                q[i] = min(max(0.0, lower[i]), upper[i])
-            elif f == "thumb":
-                q[i] = rng.uniform(lower[i], upper[i])
-            else:
-                q[i] = rng.uniform(0.5 * lower[i], 0.5 * upper[i])
+    q = _preshape(sh, rng, data, gdata)
+    if q is None:
+        return Rejected("preshape_collision")
+    lower = hand.lower
     pin.forwardKinematics(model, data, q)
     for f in FINGERS:  # a finger that starts inside the object is opened
         if min_distance(sh, data, sh.finger_shapes(f), om, Tc)[0] < 0.0:

@@ -81,8 +81,10 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
         attempts += 1
         rng = np.random.default_rng([job.seed, k])
         kind = job.kind if job.kind != "any" else ("precision" if k % 2 == 0 else "power")
-        generate = precision_candidate if kind == "precision" else power_candidate
-        cand = generate(sh, om, samples, rng, data)
+        if kind == "precision":
+            cand = precision_candidate(sh, om, samples, rng, data)
+        else:
+            cand = power_candidate(sh, om, samples, rng, data, gdata)
         if not isinstance(cand, Candidate):
             rejected[cand.reason] += 1
             continue
