@@ -48,8 +48,9 @@ def _results(out: Path) -> dict[str, dict]:
     return results
 
 
-#: Contact forces and the metrics computed from them come from the force QP, whose last bits
-#: vary from one process to another (seen between two local runs too); everything else must match exactly.
+#: Contact forces and the metrics computed from them come from the force QP, whose last digits
+#: vary from one process to another (up to ~1e-11 N seen between two local runs, after the
+#: synthesiser rounds them to 12 decimals); everything else (q, poses, contacts, ranks) must match exactly.
 QP_RTOL, QP_ATOL = 1e-9, 1e-9  # [N] for forces
 
 
