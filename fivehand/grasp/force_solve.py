@@ -77,7 +77,7 @@ QR_PIVOT_RATIO = 1e-6
 
 
 def _null_space_qr(A: np.ndarray):
-    """(P, Z) from a Householder QR of Aᵀ = Q R (LAPACK dgeqrf/dorgqr/dtrtrs, ~8 µs
+    """(P, Z) from a Householder QR of Aᵀ = Q R (LAPACK dgeqrf/dorgqr/dtrtri, ~8 µs
     here against ~25 µs for numpy's SVD): P = Q₁ R⁻ᵀ, Z = Q₂; None when A is close
     to rank deficient."""
     m, n = A.shape
@@ -90,10 +90,12 @@ def _null_space_qr(A: np.ndarray):
     full = np.zeros((n, n), order="F")
     full[:, :m] = qr
     Q, _, info = lapack.dorgqr(full, tau)
-    Rinv_T, info2 = lapack.dtrtrs(qr[:m], np.eye(m), lower=0, trans=1)  # Rᵀ X = I
+    # R⁻¹ by dtrtri: dtrtrs went through OpenBLAS threads here and stalled for
+    # milliseconds when the two cores were busy with other processes
+    Rinv, info2 = lapack.dtrtri(np.triu(qr[:m]), lower=0)
     if info != 0 or info2 != 0:
         return None
-    return Q[:, :m] @ Rinv_T, np.ascontiguousarray(Q[:, m:])
+    return Q[:, :m] @ Rinv.T, np.ascontiguousarray(Q[:, m:])
 
 
 def _null_space_svd(A: np.ndarray):
