@@ -17,7 +17,9 @@ demo: $(STAMP)
 	$(VENV)/bin/fivehand info --hl 0.19 --hb 0.09
 	$(VENV)/bin/fivehand urdf --hl 0.19 --hb 0.09 -o out/fivehand_right.urdf
 	@echo "wrote out/fivehand_right.urdf"
-	$(VENV)/bin/fivehand report --out report --screenshot docs/report.png
+	rm -rf out/synthesis
+	$(VENV)/bin/fivehand synthesize examples/jobs/primitives.yaml --out out/synthesis --quiet
+	$(VENV)/bin/fivehand report --out report --synthesis out/synthesis --screenshot docs/report.png
 
 test: $(STAMP)
 	$(PY) -m pytest

@@ -8,7 +8,10 @@
 * ``fivehand_<side>.urdf`` and ``info.json`` (:func:`fivehand.info.hand_info`);
 * ``workspace/`` (``fivehand workspace``) and ``paper/``
   (:func:`fivehand.grasp.paper.write_paper`) when that code is available;
-  otherwise the page says the section is skipped and why.
+  otherwise the page says the section is skipped and why;
+* with ``synthesis=DIR`` (a ``fivehand synthesize`` results folder): a table
+  of the best grasp of every job and ``best_grasp.html``, the 3-D view of the
+  best-scoring grasp of the hand described.
 
 :func:`screenshot_report` renders ``index.html`` to a small PNG with headless
 Chromium (the picture the README shows).
@@ -16,6 +19,7 @@ Chromium (the picture the README shows).
 
 from __future__ import annotations
 
+import csv
 import html
 import json
 from pathlib import Path
@@ -110,17 +114,69 @@ def _figure_section(title: str, make, out: Path, links: list[Path]) -> str:
     return f"<h2>{title}</h2><p>{html.escape(caption)}</p>{imgs}"
 
 
-def write_report(out: str | Path, hand: Hand | None = None, figures: bool = True) -> Path:
+def best_grasps(results_dir: str | Path) -> list[dict[str, str]]:
+    """Rows of ``results.csv`` with rank 1 (each job's best grasp), best score first.
+
+    Raises:
+        OutputError: ``results_dir`` holds no ``results.csv``.
+    """
+    table = Path(results_dir) / "results.csv"
+    try:
+        with open(table, newline="", encoding="utf-8") as fh:
+            rows = [r for r in csv.DictReader(fh) if r["rank"] == "1"]
+    except OSError as exc:
+        raise OutputError(f"cannot read synthesis results {str(table)!r}: {exc.strerror}") from None
+    return sorted(rows, key=lambda r: -float(r["score"]))
+
+
+def _synthesis_section(results_dir: Path, hand: Hand, out: Path, links: list[Path]) -> str:
+    """Best grasp per job as a table, and a 3-D view of the best one for ``hand``."""
+    from .viewer import Scene, load_grasp
+
+    rows = best_grasps(results_dir)
+    if not rows:
+        return "<h2>Grasp synthesis</h2><p class='note'>No job found a grasp.</p>"
+    table = _table(
+        ["object", "HL [m]", "HB [m]", "μ", "kind", "contacts", "ε", "normal force [N]", "score"],
+        [[r["object"], r["hl"], r["hb"], r["mu"], r["kind"], r["n_contacts"].split(".")[0],
+          f"{float(r['epsilon']):.3f}", f"{float(r['total_normal_force']):.2f}", f"{float(r['score']):.3f}"]
+         for r in rows],
+    )
+    p = hand.params
+    mine = [r for r in rows if (float(r["hl"]), float(r["hb"]), r["side"]) == (p.hl, p.hb, p.side)]
+    view = ""
+    if mine:
+        best = mine[0]
+        grasp = load_grasp(hand, Path(results_dir) / best["grasp_file"])
+        scene = Scene()
+        scene.show_hand(hand, grasp.q)
+        scene.show_grasp(grasp)
+        scene.save_html(out / "best_grasp.html")
+        links.append(out / "best_grasp.html")
+        view = (f"<p>Best grasp of this hand: {html.escape(best['kind'])} grasp of "
+                f"{html.escape(best['object'])} (μ = {html.escape(best['mu'])}), "
+                f"ε = {float(best['epsilon']):.3f}.</p>"
+                "<iframe class='view' src='best_grasp.html' title='best grasp'></iframe>")
+    return (f"<h2>Grasp synthesis</h2><p>The best verified grasp of every job in "
+            f"<code>{html.escape(str(results_dir))}</code>, best score first.</p>{table}{view}")
+
+
+def write_report(
+    out: str | Path, hand: Hand | None = None, figures: bool = True, synthesis: str | Path | None = None
+) -> Path:
     """Write the report into directory ``out`` (created if missing); returns ``index.html``.
 
     Args:
         hand: The hand to describe (default ``load_hand()``: HL 0.19 m, HB 0.09 m).
         figures: Also run the workspace and paper sections (slower).
+        synthesis: A ``fivehand synthesize`` results folder to summarise.
     """
     from .viewer import Scene
     from .viewer.clouds import sample_tip_clouds
 
     out = Path(out)
+    if synthesis is not None:
+        best_grasps(synthesis)  # a bad results folder fails before anything is written
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -137,6 +193,8 @@ def write_report(out: str | Path, hand: Hand | None = None, figures: bool = True
 
     links = [urdf, out / "info.json", out / "hand.html"]
     sections = [_figure_section(t, f, out, links) for t, f in SECTIONS] if figures else []
+    if synthesis is not None:
+        sections.append(_synthesis_section(Path(synthesis), hand, out, links))
     link_items = "".join(f"<li><a href='{html.escape(p.relative_to(out).as_posix())}'>"
                          f"{html.escape(p.relative_to(out).as_posix())}</a></li>" for p in links)
     page = f"""<!DOCTYPE html>
