@@ -15,9 +15,10 @@ Two generators, each drawing every random choice from the ``rng`` it is given
   Fingers not used are hyperextended, out of the way.
 * :func:`power_candidate`: the object is pressed against the palm (its top at
   the palm face), the fingers are pre-shaped (abductions, thumb opposition)
-  and then closed joint by joint, proximal first, each joint stopping when a
-  link it moves first touches the object (a coarse sweep, then bisection to a
-  gap below :data:`CLOSE_GAP`), GraspIt-style.
+  (drawn again while the hand collides with itself) and then closed joint by
+  joint, proximal first, each joint stopping when a link it moves first
+  touches the object or nears the rest of the hand
+  (:func:`.closing.close_finger`), GraspIt-style.
 
 Candidates are not trusted: :func:`fivehand.synthesis.verify.verify_grasp`
 checks each from scratch.
@@ -27,11 +28,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import coal
 import numpy as np
 import pinocchio as pin
 
 from ..names import FINGERS
+from .closing import close_finger
 from .distances import coal_transform, min_distance
 from .hand_model import SynthesisHand
 from .object_model import ObjectModel
@@ -46,12 +47,6 @@ POINTING = -0.2
 IK_TRIES = 4
 #: IK tolerance on the pad centre [m].
 IK_TOL = 1e-4
-#: Gap [m] a closing joint stops at (well below the 1 mm contact tolerance).
-CLOSE_GAP = 3e-4
-#: Clearance [m] a closing finger keeps from the rest of the hand.
-OBSTACLE_GAP = 1e-3
-#: Sweep step of a closing joint [rad].
-CLOSE_STEP = 0.12
 #: Pre-shapes of a power grasp drawn before giving up on self-collision.
 PRESHAPE_TRIES = 10
 
@@ -246,110 +241,5 @@ def power_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.
     if min_distance(sh, data, sh.shapes, om, Tc)[0] < -1e-3:
         return Rejected("start_penetration")
     for f in FINGERS[1:] + FINGERS[:1]:  # the thumb last, against the closed fingers
-        _close_finger(sh, data, q, f, om, Tc)
+        close_finger(sh, data, q, f, om, Tc, origin)
     return Candidate("power", q, T)
-
-
-def _close_finger(sh: SynthesisHand, data, q, finger: str, om: ObjectModel, Tc) -> None:
-    """Close ``finger`` 's flexion joints in turn until its links touch the object (q in place)."""
-    model, hand = sh.hand.model, sh.hand
-    shapes = sh.finger_shapes(finger)
-    ancestors = {s.joint: set(_chain(model, s.joint)) for s in shapes}
-    for i in sh.closing_joints[finger]:
-        jid = _joint_of_q(model, i)
-        moving = [s for s in shapes if jid in ancestors[s.joint]]
-        own = {k for k, s in enumerate(moving) if s.joint == jid}
-        lo, hi = q[i], hand.upper[i]
-
-        def gap(theta):
-            q[i] = theta
-            pin.forwardKinematics(model, data, q)
-            d, k = min_distance(sh, data, moving, om, Tc)
-            if obstacle_clearance(sh, data, moving) < OBSTACLE_GAP:
-                return -1.0, -1  # blocked by the hand itself: treated as a touch by no own link
-            return d, k
-
-        d0, _ = gap(lo)
-        if d0 <= CLOSE_GAP:
-            q[i] = lo
-            return
-        prev, hit = lo, None
-        theta = lo
-        while theta < hi:
-            theta = min(theta + CLOSE_STEP, hi)
-            d, k = gap(theta)
-            if d <= 0.0:
-                hit = theta
-                break
-            if d <= CLOSE_GAP:
-                q[i] = theta
-                if k in own:
-                    break
-                return
-            prev = theta
-        else:
-            q[i] = hi
-            continue
-        if hit is None:
-            continue
-        a, b = prev, hit
-        k = -1
-        for _ in range(30):
-            m = 0.5 * (a + b)
-            d, k = gap(m)
-            if d > CLOSE_GAP:
-                a = m
-            elif d <= 0.0:
-                b = m
-            else:
-                a = m
-                break
-        q[i] = a
-        if k not in own:
-            return
-
-
-def obstacle_clearance(sh: SynthesisHand, data, moving) -> float:
-    """Distance [m] from the ``moving`` shapes to the shapes they may collide with (the
-    hand's registered self-collision pairs) at ``data.oMi``, exact when below
-    :data:`OBSTACLE_GAP` (bounding spheres screen the pairs; above it, a lower bound)."""
-    C = sh.shape_centres(data)
-    best = np.inf
-    result = coal.DistanceResult()
-    for s in moving:
-        i = sh.index[s]
-        others = sh.obstacle_index[i]
-        if not len(others):
-            continue
-        gaps = np.linalg.norm(C[others] - C[i], axis=1) - sh.bounds[others] - sh.bounds[i]
-        near = gaps < OBSTACLE_GAP
-        if not near.all():
-            best = min(best, float(gaps[~near].min()))
-        close = others[near]
-        if not len(close):
-            continue
-        Ms = coal_transform(sh.shape_transform(data, s))
-        for j in close:
-            t = sh.shapes[j]
-            result.clear()
-            d = coal.distance(s.geometry, Ms, t.geometry, coal_transform(sh.shape_transform(data, t)), _REQ, result)
-            best = min(best, float(d))
-    return float(best)
-
-
-_REQ = coal.DistanceRequest()
-
-
-def _chain(model, jid: int) -> list[int]:
-    out = []
-    while jid > 0:
-        out.append(jid)
-        jid = model.parents[jid]
-    return out
-
-
-def _joint_of_q(model, i: int) -> int:
-    for jid in range(1, model.njoints):
-        if model.idx_qs[jid] == i:
-            return jid
-    raise ValueError(i)  # pragma: no cover

@@ -9,6 +9,7 @@ verified on the hull (coal's BVH reports 0, not a depth, on overlap).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import coal
@@ -73,6 +74,18 @@ class ObjectModel:
         fn /= np.linalg.norm(fn, axis=1, keepdims=True)
         d = np.einsum("ij,ij->i", fn, v[:, 0])
         return fn[np.argmax(p @ fn.T - d, axis=1)]
+
+    @functools.cached_property
+    def bound_radius(self) -> float:
+        """Radius [m] of a sphere about the object frame's origin that holds the object."""
+        o = self.obj
+        if isinstance(o, Sphere):
+            return float(o.radius)
+        if isinstance(o, Box):
+            return float(np.linalg.norm(o.half_extents))
+        if isinstance(o, Cylinder):
+            return float(np.hypot(o.radius, 0.5 * o.height))
+        return float(np.max(np.linalg.norm(self.vertices, axis=1)))
 
     def support(self, u: np.ndarray) -> float:
         """max over the object of u . x [m], for a direction ``u`` (3,) in the object frame."""

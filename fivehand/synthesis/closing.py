@@ -1,0 +1,266 @@
+"""Closing a finger on the object, GraspIt-style: the power-grasp half of :mod:`.candidates`.
+
+:func:`close_finger` closes a finger's flexion joints in turn, proximal first.
+Each joint sweeps from where it is towards its upper limit in steps of
+:data:`CLOSE_STEP` and stops when a link it moves first comes within
+:data:`CLOSE_GAP` of the object, or comes within :data:`OBSTACLE_GAP` of the
+rest of the hand (the hand's registered self-collision pairs). Between the
+last free step and the first touching one, the stop is found by false
+position on the signed gap (Illinois rule; bisection when the touching end is
+blocked by the hand), until the gap is in (0, CLOSE_GAP]. A touch by the
+joint's own link lets the next joint close; a touch by a more distal link
+ends the finger.
+
+What the joint moves is fixed per (finger, joint) and precomputed once per
+hand (:func:`closing_plan`): the moving shapes, their obstacle pairs and the
+bounding-sphere radii. Per step only the moving shapes are placed; bounding
+spheres screen both the object (shapes whose sphere cannot be the nearest are
+skipped) and the hand pairs (coal only for pairs whose spheres are within
+:data:`OBSTACLE_GAP`). The screens are exact: a bounding-sphere gap is a
+lower bound of the signed distance (also of minus a penetration depth).
+Nothing here is trusted: :func:`.verify.verify_grasp` checks every candidate.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from .distances import coal_transform, shape_geometry
+from .hand_model import ContactShape, SynthesisHand
+from .object_model import ObjectModel
+
+#: Gap [m] a closing joint stops at (well below the 1 mm contact tolerance).
+CLOSE_GAP = 3e-4
+#: Clearance [m] a closing finger keeps from the rest of the hand.
+OBSTACLE_GAP = 1e-3
+#: Sweep step of a closing joint [rad].
+CLOSE_STEP = 0.12
+#: Most gap evaluations when refining a stop.
+REFINE_STEPS = 30
+
+_OBJ_REQ = coal.DistanceRequest()
+_OBJ_REQ.enable_signed_distance = True
+_HAND_REQ = coal.DistanceRequest()
+
+
+@dataclass(frozen=True, eq=False)
+class JointPlan:
+    """What one closing joint moves.
+
+    Attributes:
+        q_index: The joint's index in q.
+        moving: The shapes it moves (its own link and those distal to it).
+        own: Positions in ``moving`` of the shapes on the joint's own link.
+        moving_index: Indices of ``moving`` in ``sh.shapes``, (m,).
+        moving_bounds: Their bounding-sphere radii [m], (m,).
+        pair_a: Per obstacle pair, the position of its moving shape in ``moving``, (p,).
+        pair_b: Per pair, the index of the other shape in ``sh.shapes``, (p,).
+        pair_bounds: Per pair, the sum of the two bounding-sphere radii [m], (p,).
+        static: The obstacle shapes the joint does not move, with their indices in ``sh.shapes``.
+    """
+
+    q_index: int
+    moving: tuple[ContactShape, ...]
+    own: frozenset
+    moving_index: np.ndarray
+    moving_bounds: np.ndarray
+    pair_a: np.ndarray
+    pair_b: np.ndarray
+    pair_bounds: np.ndarray
+    static: tuple[tuple[int, ContactShape], ...]
+
+
+@functools.lru_cache(maxsize=64)
+def closing_plan(sh: SynthesisHand, finger: str) -> tuple[JointPlan, ...]:
+    """The :class:`JointPlan` of each of ``finger`` 's closing joints, proximal first (cached)."""
+    model = sh.hand.model
+    shapes = sh.finger_shapes(finger)
+    plans = []
+    for i in sh.closing_joints[finger]:
+        jid = _joint_of_q(model, i)
+        moving = tuple(s for s in shapes if jid in _chain(model, s.joint))
+        own = frozenset(k for k, s in enumerate(moving) if s.joint == jid)
+        index = np.array([sh.index[s] for s in moving], dtype=int)
+        a = np.array([k for k, s in enumerate(moving) for _ in sh.obstacle_index[sh.index[s]]], dtype=int)
+        b = np.array([int(j) for s in moving for j in sh.obstacle_index[sh.index[s]]], dtype=int)
+        static = tuple((j, sh.shapes[j]) for j in sorted(set(b.tolist()) - set(index.tolist())))
+        plans.append(JointPlan(i, moving, own, index, sh.bounds[index], a, b, sh.bounds[index][a] + sh.bounds[b],
+                               static))
+    return tuple(plans)
+
+
+class _Closing:
+    """Gap of one joint's moving shapes at an angle (q and data updated in place)."""
+
+    def __init__(self, sh: SynthesisHand, data: pin.Data, q: np.ndarray, plan: JointPlan, om: ObjectModel,
+                 object_pose: coal.Transform3s, object_centre: np.ndarray):
+        self.sh, self.data, self.q, self.plan, self.om = sh, data, q, plan, om
+        self.object_pose, self.object_centre = object_pose, object_centre
+        self.geoms = [shape_geometry(s, om) for s in plan.moving]
+        # the obstacles the joint does not move keep their centres and poses; the moving
+        # shapes' are set per angle
+        self.centres = np.zeros((len(sh.shapes), 3))
+        self.poses: dict[int, coal.Transform3s] = {}
+        for j, t in plan.static:
+            M = sh.shape_transform(data, t)
+            self.centres[j] = M.translation
+            self.poses[j] = coal_transform(M)
+        self.position = {int(j): k for k, j in enumerate(plan.moving_index)}
+        self.result = coal.DistanceResult()
+        self.model = sh.hand.model
+
+    def __call__(self, theta: float) -> tuple[float, int]:
+        """(signed gap [m] to the object, position in ``moving`` of the nearest shape), or
+        (-1, -1) when the moving shapes come within :data:`OBSTACLE_GAP` of the hand."""
+        plan, data = self.plan, self.data
+        self.q[plan.q_index] = theta
+        pin.forwardKinematics(self.model, data, self.q)
+        M = [data.oMi[s.joint] * s.placement for s in plan.moving]
+        Mc = [coal_transform(m) for m in M]
+        C = self.centres
+        C[plan.moving_index] = [m.translation for m in M]
+        if len(plan.pair_a) and self._blocked(Mc):
+            return -1.0, -1
+        lower = (np.linalg.norm(C[plan.moving_index] - self.object_centre, axis=1) - plan.moving_bounds
+                 - self.om.bound_radius)
+        best, arg = np.inf, -1
+        result = self.result
+        for k in np.argsort(lower, kind="stable"):
+            if lower[k] >= best:
+                break
+            result.clear()
+            d = coal.distance(self.om.geometry, self.object_pose, self.geoms[k], Mc[k], _OBJ_REQ, result)
+            if d < best:
+                best, arg = d, int(k)
+        return float(best), arg
+
+    def _blocked(self, Mc) -> bool:
+        """True when a moving shape (coal poses ``Mc``) is within :data:`OBSTACLE_GAP` of one
+        of its obstacles: bounding spheres first, coal for the pairs they do not clear."""
+        plan, C, sh = self.plan, self.centres, self.sh
+        gaps = np.linalg.norm(C[plan.moving_index][plan.pair_a] - C[plan.pair_b], axis=1) - plan.pair_bounds
+        result = self.result
+        for p in np.flatnonzero(gaps < OBSTACLE_GAP):
+            a, b = int(plan.pair_a[p]), int(plan.pair_b[p])
+            k = self.position.get(b)
+            Mb = Mc[k] if k is not None else self.poses[b]
+            result.clear()
+            if coal.distance(plan.moving[a].geometry, Mc[a], sh.shapes[b].geometry, Mb, _HAND_REQ,
+                             result) < OBSTACLE_GAP:
+                return True
+        return False
+
+
+def close_finger(sh: SynthesisHand, data: pin.Data, q: np.ndarray, finger: str, om: ObjectModel,
+                 object_pose: coal.Transform3s, object_centre: np.ndarray) -> None:
+    """Close ``finger`` 's flexion joints in turn until its links touch the object (see the
+    module doc). ``q`` (25,) and ``data`` are updated in place; ``object_centre`` (3,) [m] is
+    the object's frame origin in the wrist frame (the centre of its bounding sphere)."""
+    upper = sh.hand.upper
+    for plan in closing_plan(sh, finger):
+        i = plan.q_index
+        gap = _Closing(sh, data, q, plan, om, object_pose, object_centre)
+        lo, hi = q[i], upper[i]
+        d0, _ = gap(lo)
+        if d0 <= CLOSE_GAP:
+            q[i] = lo
+            return
+        prev, d_prev, hit, d_hit = lo, d0, None, 0.0
+        theta = lo
+        while theta < hi:
+            theta = min(theta + CLOSE_STEP, hi)
+            d, k = gap(theta)
+            if d <= 0.0:
+                hit, d_hit = theta, d
+                break
+            if d <= CLOSE_GAP:
+                q[i] = theta
+                if k in plan.own:
+                    break
+                _settle(gap, q, i)
+                return
+            prev, d_prev = theta, d
+        else:
+            q[i] = hi
+            _settle(gap, q, i)
+            continue
+        if hit is None:
+            _settle(gap, q, i)
+            continue
+        a, k = _refine(gap, prev, d_prev, hit, d_hit, k == -1)
+        q[i] = a
+        _settle(gap, q, i)
+        if k not in plan.own:
+            return
+
+
+def _settle(gap: _Closing, q: np.ndarray, i: int) -> None:
+    """Leave ``data.oMi`` at the final ``q`` (the next joint starts from it)."""
+    pin.forwardKinematics(gap.model, gap.data, q)
+
+
+def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: bool) -> tuple[float, int]:
+    """The stop between ``a`` (gap ``da`` > CLOSE_GAP) and ``b`` (gap ``db`` <= 0, or
+    ``blocked_b`` by the hand): false position on gap - CLOSE_GAP / 2 (Illinois), bisection
+    while ``b`` is blocked. Returns (angle with a gap in (0, CLOSE_GAP] or the last free
+    one, nearest shape there or -1)."""
+    target = 0.5 * CLOSE_GAP
+    fa, fb = da - target, db - target
+    side = 0
+    k = -1
+    for _ in range(REFINE_STEPS):
+        if blocked_b or fa == fb:
+            m = 0.5 * (a + b)
+        else:
+            m = b - fb * (b - a) / (fb - fa)
+            if not a < m < b:
+                m = 0.5 * (a + b)
+        d, k = gap(m)
+        if d > CLOSE_GAP:
+            a, fa = m, d - target
+            if side == 1 and not blocked_b:
+                fb *= 0.5
+            side = 1
+        elif d <= 0.0:
+            b, fb = m, d - target
+            blocked_b = k == -1
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            return m, k
+    return a, k
+
+
+def obstacle_clearance(sh: SynthesisHand, data: pin.Data, moving) -> float:
+    """Reference for the screened check: the distance [m] from the ``moving`` shapes to every
+    shape they may collide with (registered self-collision pairs) at ``data.oMi``, by coal
+    on every pair."""
+    best = np.inf
+    for s in moving:
+        Ms = coal_transform(sh.shape_transform(data, s))
+        for t in sh.obstacles[s.link]:
+            d = coal.distance(s.geometry, Ms, t.geometry, coal_transform(sh.shape_transform(data, t)), _HAND_REQ,
+                              coal.DistanceResult())
+            best = min(best, float(d))
+    return float(best)
+
+
+def _chain(model, jid: int) -> list[int]:
+    out = []
+    while jid > 0:
+        out.append(jid)
+        jid = model.parents[jid]
+    return out
+
+
+def _joint_of_q(model, i: int) -> int:
+    for jid in range(1, model.njoints):
+        if model.idx_qs[jid] == i:
+            return jid
+    raise ValueError(i)  # pragma: no cover

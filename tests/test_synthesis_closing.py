@@ -1,0 +1,74 @@
+"""The screened closing checks of the power-grasp generator equal their unscreened references.
+
+On seeded random hand configurations near an object: the bounding-sphere
+screened hand clearance of :mod:`fivehand.synthesis.closing` decides "blocked"
+exactly as coal on every registered pair does, and its screened object gap
+and nearest shape equal coal on every moving shape. Pre-shapes are free of
+self-collision.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from fivehand import HandParameters
+from fivehand.names import FINGERS
+from fivehand.synthesis.candidates import _preshape
+from fivehand.synthesis.closing import OBSTACLE_GAP, _Closing, closing_plan, obstacle_clearance
+from fivehand.synthesis.distances import coal_transform, min_distance
+from fivehand.synthesis.hand_model import synthesis_hand
+from fivehand.synthesis.object_model import object_model
+
+OBJECTS = {
+    "sphere": {"type": "sphere", "radius": 0.03, "mass": 0.1},
+    "box": {"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.1},
+    "cylinder": {"type": "cylinder", "radius": 0.025, "height": 0.08, "mass": 0.1},
+    "prism": {"type": "prism", "sides": [0.04, 0.04, 0.04], "length": 0.07, "mass": 0.1},
+}
+
+
+@pytest.fixture(scope="module")
+def sh():
+    return synthesis_hand(HandParameters())
+
+
+@pytest.mark.parametrize("name", sorted(OBJECTS))
+def test_screened_gaps_equal_coal_on_every_pair(sh, name):
+    om = object_model(OBJECTS[name])
+    hand = sh.hand
+    data = hand.model.createData()
+    rng = np.random.default_rng(7)
+    blocked = free = 0
+    for trial in range(40):
+        q = rng.uniform(hand.lower, hand.upper)
+        T = np.eye(4)
+        T[:3, 3] = sh.palm.placement.translation + rng.uniform(-0.03, 0.03, 3) - [0.0, 0.0, 0.04]
+        Tc = coal_transform(T)
+        pin.forwardKinematics(hand.model, data, q)
+        for f in FINGERS:
+            for plan in closing_plan(sh, f):
+                gap = _Closing(sh, data, q, plan, om, Tc, T[:3, 3])
+                d, k = gap(q[plan.q_index])  # same angle: data unchanged
+                reference = obstacle_clearance(sh, data, plan.moving) < OBSTACLE_GAP
+                assert (k == -1) == reference, (trial, f, plan.q_index)
+                if reference:
+                    blocked += 1
+                    continue
+                free += 1
+                d_ref, k_ref = min_distance(sh, data, list(plan.moving), om, Tc)
+                assert d == pytest.approx(d_ref, abs=1e-12)
+                assert plan.moving[k] is plan.moving[k_ref] or abs(d - d_ref) < 1e-12
+    assert blocked > 0 and free > 0  # both branches were exercised
+
+
+def test_preshapes_are_free_of_self_collision(sh):
+    hand = sh.hand
+    data, gdata = hand.model.createData(), pin.GeometryData(hand.collision_model)
+    for k in range(30):
+        q = _preshape(sh, np.random.default_rng([3, k]), data, gdata)
+        if q is None:
+            continue
+        assert not pin.computeCollisions(hand.model, data, hand.collision_model, gdata, q, False)
+        assert np.all(q >= hand.lower) and np.all(q <= hand.upper)
