@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 from fivehand.grasp import Contact, build_grasp_force_qp, force_closure_test, primitive_wrenches, solve_grasp_force_qp
 from fivehand.grasp import solve_batch
-from fivehand.grasp.force_solve import _NULL_SPACES, batch_solvers, configure, reduce_equalities
+from fivehand.grasp.force_solve import _NULL_SPACES, GraspForceSolver, batch_solvers, configure, reduce_equalities
 
 from grasp_problems import linprog_force_closure  # noqa: E402  (the same LP the tests use)
 
@@ -153,7 +153,10 @@ def bench_warm():
     s.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
     s.init(reds[0].H, reds[0].g, None, None, reds[0].C, reds[0].l, reds[0].u, compute_preconditioner=False)
     s.solve()
+    kept = GraspForceSolver()
+    kept.solve(seq[0])
     t_w, t_u, t_q, it_w, it_u, gw = [], [], [], [], [], []
+    t_k, it_k = [], []
     for q, r in zip(seq[1:], reds[1:]):
         args = quadprog_inputs(q)
         t = time.perf_counter()
@@ -162,6 +165,11 @@ def bench_warm():
         t = time.perf_counter()
         prev = solve_grasp_force_qp(q, warm_start=prev)
         t_w.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        rk = kept.solve(q)
+        t_k.append(time.perf_counter() - t)
+        it_k.append(rk.iterations)
+        gw.append(abs(rk.objective - sol[1]) / abs(sol[1]))
         t = time.perf_counter()
         s.update(g=r.g, C=r.C, l=r.l, u=r.u, update_preconditioner=False)
         s.solve()
@@ -172,6 +180,8 @@ def bench_warm():
     print(f"    warm starts along a varying-load sequence ({N - 1} steps), quadprog cold {med(t_q):.1f} us:")
     print(f"      solve_grasp_force_qp(warm_start=prev)  median {med(t_w):6.1f} us ({statistics.median(it_w):.0f} it.) "
           f"{med(t_w) / med(t_q):.2f}x quadprog")
+    print(f"      GraspForceSolver().solve (kept object)  median {med(t_k):6.1f} us ({statistics.median(it_k):.0f} it.) "
+          f"{med(t_k) / med(t_q):.2f}x quadprog")
     print(f"      raw QP.update + solve (previous result) median {med(t_u):6.1f} us ({statistics.median(it_u):.0f} it.) "
           f"{med(t_u) / med(t_q):.2f}x quadprog; max rel. gap {max(gw):.1e}")
 

@@ -9,7 +9,7 @@ import pytest
 
 from fivehand.errors import InvalidParameter
 from fivehand.grasp import build_grasp_force_qp, solve_batch, solve_grasp_force_qp
-from fivehand.grasp.force_solve import _null_space_qr, _null_space_svd, reduce_equalities
+from fivehand.grasp.force_solve import GraspForceSolver, _null_space_qr, _null_space_svd, reduce_equalities
 
 from grasp_problems import quadprog_solve, random_grasp
 
@@ -118,3 +118,34 @@ def test_preconditioned_retry_reaches_the_same_optimum():
         res = solve_grasp_force_qp(qp, max_iter=3)  # the first attempt stops; the retry finishes
         assert res.solved and res.iterations > 3
         assert res.objective == pytest.approx(ref.objective, rel=1e-7, abs=1e-10)
+
+
+def test_kept_solver_gives_the_cold_answers_across_shapes_and_failures():
+    rng = np.random.default_rng(9)
+    grasps = [random_grasp(rng) for _ in range(4)]  # different contact counts: reduced shapes change
+    solver = GraspForceSolver()
+    iters_kept, iters_cold, statuses = 0, 0, set()
+    for cs in grasps:
+        for i in range(15):
+            w = np.r_[0.3 * np.sin(0.2 * i), 0.0, -1.0, 0.0, 0.005 * np.cos(0.2 * i), 0.0]
+            if i == 7:
+                w = w * 400.0  # an infeasible load in the middle of the sequence
+            qp = build_grasp_force_qp(cs, w)
+            kept, cold = solver.solve(qp), solve_grasp_force_qp(qp)
+            statuses.add(cold.status)
+            assert kept.status == cold.status, (i, kept.status, cold.status, kept.reason)
+            if cold.solved:
+                assert kept.check()
+                assert kept.objective == pytest.approx(cold.objective, rel=1e-7, abs=1e-10)
+                if i not in (7, 8):  # a jump in the load may cost a warm start more than a cold one
+                    iters_kept += kept.iterations
+                    iters_cold += cold.iterations
+    assert "solved" in statuses and "infeasible" in statuses
+    assert iters_kept < iters_cold
+
+
+def test_kept_solver_settings_are_validated():
+    with pytest.raises(InvalidParameter, match="eps_abs"):
+        GraspForceSolver(eps_abs=0.0)
+    with pytest.raises(InvalidParameter, match="max_iter"):
+        GraspForceSolver(max_iter=0)

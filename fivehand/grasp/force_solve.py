@@ -1,7 +1,8 @@
 """Solve the grasp-force QP of :mod:`.force_qp` with ProxSuite (ProxQP dense).
 
 The equalities A x = b are eliminated before the solve (x = x0 + Z y, with Z
-an orthonormal null-space basis of A from one SVD), which leaves a small
+an orthonormal null-space basis of A from a QR of Aᵀ, or an SVD near rank
+deficiency), which leaves a small
 inequality-only QP in y; that is both faster and better conditioned for ProxQP
 on these tiny problems. If b is not in the range of A (e.g. an external torque
 about the line through collinear contacts), the problem is infeasible before
@@ -12,7 +13,9 @@ ProxQP runs with the PrimalDualLDLT backend (``Automatic`` picks PrimalLDLT for
 these shapes, ~1.6x slower here) and without Ruiz equilibration on the first
 attempt (these problems are already well scaled; setup drops from ~26 to ~8 µs);
 a failed first attempt is retried preconditioned, longer and from scratch.
-A previous result can warm-start the next solve (``warm_start=``).
+A previous result can warm-start the next solve (``warm_start=``); a
+:class:`GraspForceSolver` keeps one ProxQP object for a sequence of QPs of one
+shape and updates it in place (the fastest path, ~5 iterations per step).
 
 Statuses: ``"solved"``, ``"infeasible"`` (with a reason), ``"max_iter"``,
 ``"inaccurate"`` (the solver said solved but the re-check failed).
@@ -357,6 +360,50 @@ def _retry(qp, red, iters, eps_abs, max_iter, t0):
     return retry
 
 
+class GraspForceSolver:
+    """Solve a sequence of grasp-force QPs keeping one ProxQP object between calls.
+
+    When a QP has the same reduced shape as the previous one (e.g. the same grasp
+    under another load), the solver object is ``update()``d in place and starts
+    from its previous answer, penalties included (ProxQP's
+    ``WARM_START_WITH_PREVIOUS_RESULT``); otherwise, or after a failed solve, it
+    starts afresh. Each result checks itself like :func:`solve_grasp_force_qp`'s.
+    Pays on slowly varying sequences (5 instead of 17 iterations); after a large
+    jump in the problem a warm start can take longer than a cold one (measured:
+    513 iterations after a 400x load step). Not thread-safe: use one per thread.
+    """
+
+    def __init__(self, *, eps_abs: float = EPS_ABS, max_iter: int = 1000) -> None:
+        self.eps_abs = positive_number("eps_abs", eps_abs)
+        self.max_iter = int(number_in_range("max_iter", max_iter, 1, 10**9))
+        self._solver = None
+        self._shape: tuple[int, int] | None = None
+
+    def solve(self, qp: GraspForceQP) -> GraspForceResult:
+        """Solve ``qp``; never raises for an infeasible problem (see the status)."""
+        t0 = time.perf_counter()
+        red = reduce_equalities(qp)
+        if red.eq_gap > CHECK_TOL or red.Z.shape[1] == 0:
+            self._solver = None
+            return solve_grasp_force_qp(qp, eps_abs=self.eps_abs, max_iter=self.max_iter)
+        shape = (red.H.shape[0], red.C.shape[0])
+        s = self._solver
+        if s is None or shape != self._shape:
+            s = setup_reduced(red, self.eps_abs, self.max_iter)
+            s.solve()
+            # only now: WARM_START_WITH_PREVIOUS_RESULT before any result segfaults (proxsuite 0.8.0)
+            s.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        else:
+            s.update(H=red.H, g=red.g, C=red.C, l=red.l, u=red.u, update_preconditioner=False)
+            s.solve()
+        r = s.results
+        it = int(r.info.iter)
+        res = _finish(qp, red, r.x, _STATUS.get(r.info.status, "not_run"), it, t0,
+                      _retry(qp, red, it, self.eps_abs, self.max_iter, t0), duals=np.array(r.z))
+        self._solver, self._shape = (s, shape) if (res.solved and it == res.iterations) else (None, None)
+        return res
+
+
 def lp_feasible(red: ReducedQP) -> bool:
     """Exact check (HiGHS LP) that some y satisfies l <= C y <= u."""
     from scipy.optimize import linprog
@@ -398,7 +445,8 @@ def solve_batch(qps: Sequence[GraspForceQP], num_threads: int = 1, *,
     """Solve many QPs at once with ``proxsuite.proxqp.dense.solve_in_parallel``.
 
     Each result equals :func:`solve_grasp_force_qp` on the same QP (same settings;
-    a failed solve is retried the same way); ``solve_time`` is the batch's wall time.
+    a failed solve is retried the same way); ``solve_time`` is the wall time from
+    the start of the batch to that result.
     """
     eps_abs = positive_number("eps_abs", eps_abs)
     num_threads = int(number_in_range("num_threads", num_threads, 1, 1024))
