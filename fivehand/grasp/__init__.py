@@ -13,7 +13,7 @@ stated in each module's docstring:
 from .contact import CONTACT_MODELS, Contact, make_contacts
 from .force_closure import ForceClosureResult, force_closure, force_closure_test
 from .force_qp import GraspForceQP, build_grasp_force_qp
-from .force_solve import GraspForceResult, solve_batch, solve_grasp_force_qp
+from .force_solve import GraspForceResult, GraspForceSolver, solve_batch, solve_grasp_force_qp
 from .friction import cone_edges, cone_faces, cone_margin, tangent_basis
 from .grasp_matrix import grasp_matrix
 from .quality import GraspQuality, epsilon_l1, epsilon_linf, grasp_quality, gws_volume
@@ -25,6 +25,7 @@ __all__ = [
     "ForceClosureResult",
     "GraspForceQP",
     "GraspForceResult",
+    "GraspForceSolver",
     "GraspQuality",
     "build_grasp_force_qp",
     "cone_edges",
