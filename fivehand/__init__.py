@@ -8,8 +8,10 @@ Quick start::
 
 Sub-packages: :mod:`fivehand.kinematics` (FK, Jacobians, IK, workspace),
 :mod:`fivehand.grasp` (contacts, force closure, quality, grasp-force QPs),
-:mod:`fivehand.objects` (objects to grasp, coal geometry) and
-:mod:`fivehand.viewer` (meshcat; imported on first use of ``fivehand.Scene``).
+:mod:`fivehand.objects` (objects to grasp, coal geometry),
+:mod:`fivehand.synthesis` and :mod:`fivehand.batch` (grasp synthesis) and
+:mod:`fivehand.viewer` (meshcat). Their main names are re-exported here and
+imported on first use.
 """
 
 from .dh import FingerDH, dh_matrix, finger_dh, hand_dh
@@ -25,33 +27,42 @@ from .parameters import (
 )
 from .render import render_urdf, urdf_string
 from .errors import NotWithinJointLimits, ObjectError
-from .grasp import (
-    Contact,
-    GraspForceResult,
-    build_grasp_force_qp,
-    force_closure,
-    grasp_matrix,
-    grasp_quality,
-    solve_grasp_force_qp,
-)
-from .kinematics import (
-    IKResult,
-    LinkPoint,
-    TipKinematics,
-    compute_workspace,
-    hand_jacobian,
-    point_jacobian,
-    solve_ik,
-)
-from .objects import make_object
+
+#: Names re-exported from sub-packages, imported on first use so that
+#: ``import fivehand`` (and every CLI call) stays light: scipy, proxsuite,
+#: trimesh and meshcat load only when a feature needs them.
+_LAZY: dict[str, str] = {
+    **dict.fromkeys(
+        ("Contact", "GraspForceResult", "build_grasp_force_qp", "force_closure", "grasp_matrix",
+         "grasp_quality", "solve_grasp_force_qp"),
+        "grasp",
+    ),
+    **dict.fromkeys(
+        ("IKResult", "LinkPoint", "TipKinematics", "compute_workspace", "hand_jacobian",
+         "point_jacobian", "solve_ik"),
+        "kinematics",
+    ),
+    "make_object": "objects",
+    "synthesize": "synthesis",
+    "SynthesisJob": "synthesis",
+    "Scene": "viewer",
+}
 
 
-def __getattr__(name):  # lazy: meshcat is only imported when a view is wanted
-    if name == "Scene":
-        from .viewer import Scene
+def __getattr__(name):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'fivehand' has no attribute {name!r}")
+    import importlib
 
-        return Scene
-    raise AttributeError(f"module 'fivehand' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __version__ = "0.1.0"
 
@@ -74,6 +85,8 @@ __all__ = [
     "point_jacobian",
     "solve_grasp_force_qp",
     "solve_ik",
+    "synthesize",
+    "SynthesisJob",
     "FINGERS",
     "FINGER_JOINTS",
     "FingerDH",
