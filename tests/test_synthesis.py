@@ -243,6 +243,72 @@ def test_same_seed_same_grasps_other_seed_other_grasps(results):
     assert [g.q.tolist() for g in other.grasps] != [g.q.tolist() for g in first.grasps]
 
 
+#: Runs the jobs of argv[1] (a JSON list of [spec, kind, seed]) in one fresh process and prints
+#: the grasps of the last one.
+_IN_A_FRESH_PROCESS = """
+import json, sys
+from fivehand import HandParameters
+from fivehand.synthesis import SynthesisJob, synthesize
+jobs = [SynthesisJob(HandParameters(), spec, mu=0.5, kind=kind, n_grasps=2, seed=seed, max_attempts=60)
+        for spec, kind, seed in json.loads(sys.argv[1])]
+for j in jobs[:-1]:
+    synthesize(j)
+print(json.dumps(synthesize(jobs[-1]).to_dict()["grasps"]))
+"""
+
+
+def assert_same_grasps(a, b):
+    """Same kinds, q, poses and contact points bit for bit; forces and metrics to 1e-9."""
+    assert len(a) == len(b) >= 1
+    for ga, gb in zip(a, b):
+        assert (ga["kind"], ga["q"], ga["object_pose"]) == (gb["kind"], gb["q"], gb["object_pose"])
+        assert [(c["link"], c["position"], c["normal"]) for c in ga["contacts"]] == \
+               [(c["link"], c["position"], c["normal"]) for c in gb["contacts"]]
+        np.testing.assert_allclose([c["force"] for c in ga["contacts"]], [c["force"] for c in gb["contacts"]],
+                                   rtol=1e-9, atol=1e-9)
+        assert ga["metrics"].keys() == gb["metrics"].keys()
+        for name, value in ga["metrics"].items():
+            assert value == pytest.approx(gb["metrics"][name], rel=1e-9, abs=1e-9), name
+
+
+def test_a_job_does_not_depend_on_the_jobs_run_before_it():
+    """The box job alone in a fresh process, after a sphere job in another, and here (after the
+    module's jobs): the same grasps. (A sphere precision job run first
+    once changed the box's grasps by ~1e-10 rad through coal's Box support, see .object_model.)"""
+    import json
+    import subprocess
+    import sys
+
+    box = [BOX, "any", 0]
+    runs = [[box], [[SPHERE, "any", 0], box]]
+    procs = [subprocess.Popen([sys.executable, "-c", _IN_A_FRESH_PROCESS, json.dumps(r)], stdout=subprocess.PIPE,
+                              text=True) for r in runs]
+    alone, after = [json.loads(p.communicate(timeout=600)[0]) for p in procs]
+    assert all(p.returncode == 0 for p in procs)
+    here = synthesize(SynthesisJob(HAND, BOX, mu=0.5, kind="any", n_grasps=2, seed=0, max_attempts=60))
+    assert_same_grasps(alone, after)
+    assert_same_grasps(alone, here.to_dict()["grasps"])
+
+
+def test_box_as_a_convex_gives_the_closed_form_distances():
+    """The box the synthesiser queries (a coal.Convex, see .object_model) against a small sphere:
+    signed distances equal the closed form (outside: to the nearest surface point; inside: minus
+    the depth) to GJK/EPA's accuracy."""
+    from fivehand.synthesis.object_model import box_convex
+
+    h = np.asarray(BOX["size"]) / 2
+    geom, r = box_convex(h), 0.004
+    req = coal.DistanceRequest()
+    req.enable_signed_distance = True
+    rng = np.random.default_rng(5)
+    for p in rng.uniform(-2 * h, 2 * h, size=(300, 3)):
+        outside = np.linalg.norm(np.maximum(np.abs(p) - h, 0.0))
+        exact = (outside if outside > 0 else float(np.max(np.abs(p) - h))) - r
+        d = coal.distance(geom, coal.Transform3s(), coal.Sphere(r), coal.Transform3s(np.eye(3), p), req,
+                          coal.DistanceResult())
+        assert d == pytest.approx(exact, abs=2e-6), p
+
+
 def test_result_round_trips_and_view_file_replays(results, hand):
     from fivehand.viewer.grasp_file import parse_grasp
 

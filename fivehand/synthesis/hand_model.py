@@ -10,7 +10,8 @@ union of points: the URDF spells a capsule as a cylinder plus two spheres).
 Capsules go through coal's exact sphere/box/GJK routines, whereas coal 3.0's
 sphere-cylinder routine mis-reports depths near a cylinder's caps. End
 spheres inside a capsule of the same link are dropped; knuckle spheres, the
-``{finger}_tip`` pad spheres and the palm box stay. Positions are in the
+``{finger}_tip`` pad spheres and the palm box stay (the box as a ``coal.Convex``,
+:func:`.object_model.box_convex`). Positions are in the
 wrist frame [m]; q in Pinocchio's order [rad].
 """
 
@@ -27,6 +28,7 @@ from scipy.spatial import cKDTree
 from ..hand import load_hand
 from ..names import FINGER_JOINTS, FINGERS, ROOT_LINK
 from ..parameters import HandParameters
+from .object_model import box_convex
 
 #: Configurations sampled per finger for the fingertip clouds (seeded, fixed).
 CLOUD_SAMPLES = 4000
@@ -43,7 +45,7 @@ class ContactShape:
         link: Link name (``"wrist"`` for the palm, ``"{f}_tip"`` for a pad).
         finger: The finger whose joints move it, or None for the palm and the
             fixed (index, middle) metacarpals.
-        geometry: The coal shape (Capsule, Sphere or Box), in its own frame.
+        geometry: The coal shape (Capsule, Sphere, or the palm box as a Convex), in its own frame.
         joint: Pinocchio id of the joint it rides on.
         placement: Its frame in that joint's frame.
         kind: ``"capsule"`` | ``"sphere"`` | ``"box"``.
@@ -181,7 +183,8 @@ def _shapes(hand) -> tuple[ContactShape, ...]:
                 out.append(ContactShape(link, _finger_of(link), coal.Sphere(r), g.parentJoint, M,
                                         "sphere", r, 0.0, np.zeros(3)))
         elif isinstance(geom, coal.Box):
-            out.append(ContactShape(link, None, coal.Box(*(2.0 * np.asarray(geom.halfSide))), g.parentJoint, M,
+            # as a Convex, not a coal.Box (see .object_model: coal's Box support depends on history)
+            out.append(ContactShape(link, None, box_convex(geom.halfSide), g.parentJoint, M,
                                     "box", 0.0, 0.0, np.array(geom.halfSide, dtype=float)))
     return tuple(out)
 

@@ -5,6 +5,15 @@ Normals at surface points come in closed form (sphere, box, cylinder) or from
 the faces of the convex polyhedron (pyramid, prism, mesh hull). A non-convex
 mesh is handled through its convex hull: grasps of it are synthesised and
 verified on the hull (coal's BVH reports 0, not a depth, on overlap).
+
+A box (the object, and the hand's palm in :mod:`.hand_model`) is queried as a
+``coal.Convex`` of its 8 corners (:func:`box_convex`), never as a ``coal.Box``:
+coal 3.0's box support function scales the negative faces by a function-local
+``static const inflate``, set once per process to 1 or 1 + 1e-10 by whether the
+*first* box support direction of the process had a zero component. Every
+later GJK query with a box (box-capsule, box-box, box-ellipsoid) then
+depended, by up to ~1e-11 m, on which query the process ran first, and so did
+the synthesised grasps (the closing's stop is a root of those gaps).
 """
 
 from __future__ import annotations
@@ -17,6 +26,21 @@ import numpy as np
 
 from ..objects import Box, Cylinder, MeshObject, RigidObject, Sphere, make_object
 from ..objects.polyhedron import coal_convex
+
+
+#: Corners of the unit cube [-1, 1]^3 and its 12 outward-wound triangles.
+_CUBE_CORNERS = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
+_CUBE_TRIANGLES = np.array([
+    [0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5],  # x = -1, x = +1
+    [0, 4, 5], [0, 5, 1], [2, 3, 7], [2, 7, 6],  # y = -1, y = +1
+    [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3],  # z = -1, z = +1
+])
+
+
+def box_convex(half_sides) -> coal.Convex:
+    """The box of ``half_sides`` (3,) [m], centred at its frame's origin, as a ``coal.Convex``
+    (see the module doc: coal's ``Box`` support makes distances depend on process history)."""
+    return coal_convex(_CUBE_CORNERS * np.asarray(half_sides, dtype=float), _CUBE_TRIANGLES)
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,7 +142,9 @@ class ObjectModel:
 def object_model(spec) -> ObjectModel:
     """An :class:`ObjectModel` from a :func:`~fivehand.objects.make_object` spec or an object."""
     obj = spec if isinstance(spec, RigidObject) else make_object(spec)
-    if isinstance(obj, (Sphere, Box, Cylinder)):
+    if isinstance(obj, Box):
+        return ObjectModel(obj, box_convex(obj.half_extents), None, None, False)
+    if isinstance(obj, (Sphere, Cylinder)):
         return ObjectModel(obj, obj.collision_geometry(), None, None, isinstance(obj, Cylinder))
     if isinstance(obj, MeshObject):
         hull = obj._mesh.convex_hull
