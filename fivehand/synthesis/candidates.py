@@ -10,8 +10,11 @@ Two generators, each drawing every random choice from the ``rng`` it is given
   finger picks a surface sample whose pad-centre target ``p + r n`` (n the
   outward normal) its cloud reaches with the finger pointing into the surface,
   and a few damped Gauss-Newton steps on that finger's joints alone put the
-  pad centre there (the pad then touches the surface at p). The thumb and the
-  first two fingers must succeed; a third or fourth that cannot is left out.
+  pad centre there (the pad then touches the surface at p). A finger that
+  then hits the hand placed so far (its registered self-collision pairs) or
+  sinks more than :data:`PAD_SINK` into the object tries its next surface
+  point (up to :data:`IK_TRIES` in all). The thumb and the first two fingers
+  must succeed; a third or fourth that cannot is left out.
   Fingers not used are hyperextended, out of the way.
 * :func:`power_candidate`: the object is pressed against the palm (its top at
   the palm face), the fingers are pre-shaped (abductions, thumb opposition)
@@ -28,6 +31,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -45,6 +49,8 @@ REACH = 0.006
 POINTING = -0.2
 #: Surface points a finger tries IK on before the candidate is given up.
 IK_TRIES = 4
+#: A placed finger may sink this deep [m] into the object (the verifier's penetration bound).
+PAD_SINK = 1e-3
 #: IK tolerance on the pad centre [m].
 IK_TOL = 1e-4
 #: Pre-shapes of a power grasp drawn before giving up on self-collision.
@@ -130,7 +136,7 @@ def finger_ik(sh: SynthesisHand, data: pin.Data, q: np.ndarray, finger: str, tar
 
 def _supports(om: ObjectModel, R: np.ndarray, U: np.ndarray) -> np.ndarray:
     """Support values of the posed object along world directions ``U`` (k, 3) -> (k,)."""
-    return np.array([om.support(R.T @ u) for u in U])
+    return om.supports(U @ R)
 
 
 def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator,
@@ -157,6 +163,7 @@ def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.ran
     origin = t + u * centre_shift
     P = samples.points @ R.T + origin
     N = samples.normals @ R.T
+    Tc = coal_transform(pose_matrix(R, origin))
     q = open_configuration(sh, [f for f in FINGERS if f not in fingers])
     chosen = []
     for f in fingers:
@@ -171,19 +178,51 @@ def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.ran
             ok &= np.linalg.norm(targets - other_target, axis=1) > other_r + c.pad_radius + 0.002
         good = np.flatnonzero(ok)
         optional = len(chosen) >= 3  # the thumb and two fingers are needed, more are a bonus
-        reached = False
+        reached, clash = False, False
+        pending = fingers[fingers.index(f) + 1:]
         for i in rng.permutation(good)[:IK_TRIES]:
             q[list(c.q_indices)] = c.Q[j[i]]
             if finger_ik(sh, data, q, f, targets[i]):
+                # the finger must not hit the hand placed so far nor sink into the object
+                if _hits_hand(sh, data, f, pending) or min_distance(sh, data, sh.finger_shapes(f), om, Tc)[0] < -PAD_SINK:
+                    clash = True
+                    continue
                 reached = True
                 break
         if not reached:
             if not optional:
-                return Rejected("unreachable" if not len(good) else "ik")
+                return Rejected("unreachable" if not len(good) else ("finger_clash" if clash else "ik"))
             q[list(c.q_indices)] = open_configuration(sh, [f])[list(c.q_indices)]
             continue
         chosen.append((targets[i], c.pad_radius))
     return Candidate("precision", q, pose_matrix(R, origin))
+
+
+def _hits_hand(sh: SynthesisHand, data: pin.Data, finger: str, ignore) -> bool:
+    """True when a shape of ``finger`` at ``data.oMi`` overlaps one it may collide with
+    (the hand's registered self-collision pairs), leaving out the fingers in ``ignore``
+    (not placed yet): bounding spheres first, then coal."""
+    C = sh.shape_centres(data)
+    result = coal.DistanceResult()
+    for s in sh.finger_shapes(finger):
+        i = sh.index[s]
+        others = np.array([j for j in sh.obstacle_index[i] if sh.shapes[j].finger not in ignore], dtype=int)
+        if not len(others):
+            continue
+        near = others[np.linalg.norm(C[others] - C[i], axis=1) < sh.bounds[others] + sh.bounds[i]]
+        if not len(near):
+            continue
+        cs = coal_transform(sh.shape_transform(data, s))
+        for j in near:
+            t = sh.shapes[j]
+            result.clear()
+            if coal.distance(s.geometry, cs, t.geometry, coal_transform(sh.shape_transform(data, t)), _HAND_REQUEST,
+                             result) < 0.0:
+                return True
+    return False
+
+
+_HAND_REQUEST = coal.DistanceRequest()
 
 
 def _preshape(sh: SynthesisHand, rng: np.random.Generator, data: pin.Data,

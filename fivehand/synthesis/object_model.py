@@ -122,6 +122,18 @@ class ObjectModel:
             return float(o.radius * np.hypot(u[0], u[1]) + 0.5 * o.height * abs(u[2]))
         return float(np.max(self.vertices @ u))
 
+    def supports(self, U: np.ndarray) -> np.ndarray:
+        """:meth:`support` along each row of ``U`` (k, 3), object frame -> (k,) [m]."""
+        U = np.asarray(U, dtype=float)
+        o = self.obj
+        if isinstance(o, Sphere):
+            return o.radius * np.linalg.norm(U, axis=1)
+        if isinstance(o, Box):
+            return np.abs(U) @ np.asarray(o.half_extents)
+        if isinstance(o, Cylinder):
+            return o.radius * np.hypot(U[:, 0], U[:, 1]) + 0.5 * o.height * np.abs(U[:, 2])
+        return np.max(U @ self.vertices.T, axis=1)
+
     def min_width(self) -> float:
         """Width [m] of the object across its thinnest face direction (exact for
         sphere, box, cylinder; over the face normals for polyhedra)."""
