@@ -81,7 +81,7 @@ def _workspace_section(out: Path) -> tuple[str, list[Path]]:
         raise ImportError("the 'fivehand workspace' command is not available yet")
     d = out / "workspace"
     d.mkdir(exist_ok=True)
-    if cli.main(["workspace", "--out", str(d)]) != 0:
+    if cli.main(["workspace", "--out", str(d), "--quiet"]) != 0:
         raise RuntimeError("'fivehand workspace' failed")
     return "Fingertip workspaces (the paper's Fig. 2 and Fig. 3).", sorted(d.iterdir())
 
