@@ -18,7 +18,6 @@ from pathlib import Path
 import numpy as np
 import proxsuite
 import quadprog
-from scipy.optimize import linprog
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 

@@ -26,7 +26,7 @@ from fivehand.grasp import (
     tangent_basis,
 )
 
-from grasp_problems import TETRA_VERTICES, reference_wrenches, tetrahedron
+from grasp_problems import reference_wrenches, tetrahedron
 
 
 # --- the worked numbers of grasp-conventions.md -------------------------------------------

@@ -16,7 +16,6 @@ from fivehand.errors import FivehandError, InvalidParameter, ObjectError, Unknow
 from fivehand.objects import (
     OBJECT_TYPES,
     Box,
-    Cylinder,
     MeshObject,
     Pyramid,
     Sphere,
