@@ -160,6 +160,10 @@ def run_jobs(
                 _run_dask(client, synthesize_fn, pending, record)
             elif pending:
                 _run_local(synthesize_fn, pending, workers or os.cpu_count() or 1, record)
+        except KeyboardInterrupt:
+            # Ctrl-C may land between a job file and the tables: rebuild them from disk.
+            store.prepare()
+            raise
         finally:
             if bar is not None:
                 bar.close()
