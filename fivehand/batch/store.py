@@ -153,12 +153,16 @@ class ResultStore:
         self.write_tables()
 
     def _write_grasps(self, result: SynthesisResult, only_missing: bool = False) -> None:
+        from ..objects import make_object
         from ..synthesis.view_file import grasp_view_dict
 
+        job = result.job
+        obj = make_object(job.object_spec) if result.grasps else None  # once per job, not per grasp
         for rank, grasp in enumerate(result.grasps, start=1):
-            path = self.grasp_path(result.job.job_id, rank)
+            path = self.grasp_path(job.job_id, rank)
             if not (only_missing and path.exists()):
-                write_text_atomic(path, json.dumps(grasp_view_dict(grasp, result.job.object_spec, result.job.mu), indent=2) + "\n")
+                view = grasp_view_dict(grasp, job.object_spec, job.mu, obj)
+                write_text_atomic(path, json.dumps(view, indent=2) + "\n")
 
     def write_tables(self) -> None:
         """Rebuild ``results.csv`` and ``jobs.csv`` from the finished jobs, atomically."""

@@ -10,13 +10,17 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..names import JOINTS
-from ..objects import Box, Cylinder, MeshObject, Pyramid, Sphere, TriangularPrism, make_object
+from ..objects import Box, Cylinder, MeshObject, Pyramid, RigidObject, Sphere, TriangularPrism, make_object
 from .job import Grasp
 
 
-def viewer_object(object_spec: Mapping[str, Any], pose: np.ndarray) -> dict[str, Any]:
-    """The viewer's object dict (:mod:`fivehand.viewer.objects`) for a job's object spec at ``pose`` (4, 4)."""
-    obj = make_object(object_spec)
+def viewer_object(object_spec: Mapping[str, Any], pose: np.ndarray, obj: RigidObject | None = None) -> dict[str, Any]:
+    """The viewer's object dict (:mod:`fivehand.viewer.objects`) for a job's object spec at ``pose`` (4, 4).
+
+    ``obj`` is ``make_object(object_spec)`` when the caller has it already (a
+    mesh is then not read again for every grasp of a job).
+    """
+    obj = make_object(object_spec) if obj is None else obj
     T = np.asarray(pose, dtype=float)
     out: dict[str, Any]
     if isinstance(obj, Box):
@@ -37,18 +41,20 @@ def viewer_object(object_spec: Mapping[str, Any], pose: np.ndarray) -> dict[str,
     return out
 
 
-def grasp_view_dict(grasp: Grasp, object_spec: Mapping[str, Any], mu: float) -> dict[str, Any]:
+def grasp_view_dict(
+    grasp: Grasp, object_spec: Mapping[str, Any], mu: float, obj: RigidObject | None = None
+) -> dict[str, Any]:
     """The grasp file of ``grasp`` (JSON-able) that ``fivehand view --grasp`` replays.
 
     q is written as a ``{joint: angle}`` dict [rad]; the object at its pose; the
     contacts in the wrist frame with their forces [N]; ``mu`` draws the cones.
     Extra keys (``kind``, ``metrics``, each contact's ``link``) are ignored by
-    the viewer.
+    the viewer. ``obj`` as in :func:`viewer_object`.
     """
     q = np.asarray(grasp.q, dtype=float)
     return {
         "q": {j: float(q[i]) for j, i in _q_index().items()},
-        "object": viewer_object(object_spec, grasp.object_pose),
+        "object": viewer_object(object_spec, grasp.object_pose, obj),
         "contacts_frame": "wrist",
         "mu": float(mu),
         "kind": grasp.kind,
