@@ -236,3 +236,50 @@ def test_qp_builder_equals_the_definition_for_mixed_models(planar):
             assert np.abs(qp.A @ x - qp.b).max() < 1e-9
             N = np.linalg.svd(ref_A)[2][np.linalg.matrix_rank(ref_A):]  # null space of the reference
             assert np.abs(qp.A @ N.T).max() < 1e-9 if N.size else True
+
+
+def test_plain_spatial_builder_equals_the_definition_and_the_general_path(monkeypatch):
+    """Hard fingers in 3-D without joint torques take the one-product builder: the same QP as the
+    definition written contact by contact, and as the general construction, for either tangent
+    rule (|n_z| > 0.9 or not), any torque reference, objective, normal-force bounds and k."""
+    import fivehand.grasp.force_qp as FQ
+
+    rng = np.random.default_rng(33)
+    taken = 0
+    for it in range(60):
+        m = int(rng.integers(1, 9))
+        N = rng.normal(size=(m, 3))
+        if it % 3 == 0:  # some normals within 25° of ±z: the e_x tangent rule for those
+            N[: m // 2 + 1] = [0.1, -0.2, 1.0] * np.sign(rng.normal(size=(m // 2 + 1, 1)))
+        cs = [Contact(rng.normal(size=3) * 0.05, nn, float(rng.uniform(0.05, 1.5))) for nn in N]
+        k = int(rng.integers(3, 13))
+        c = None if it % 2 else rng.normal(size=3) * 0.02
+        w = rng.normal(size=6)
+        bounds = ({}, {"min_normal_force": 0.2}, {"max_normal_force": 5.0})[it % 3]
+        objective = ("l2", "normal")[(it // 2) % 2]
+        kw = dict(friction_edges=k, center=c, objective=objective, **bounds)
+        qp = build_grasp_force_qp(cs, w, **kw)
+        taken += FQ._build_plain(cs, w, k, c, objective, 1e-6, bounds.get("min_normal_force", 0.0),
+                                 bounds.get("max_normal_force")) is not None
+        G, T, C, l, u = reference_qp(cs, w, np.zeros(3) if c is None else c, k,
+                                     bounds.get("min_normal_force", 0.0), bounds.get("max_normal_force", np.inf))
+        np.testing.assert_allclose(qp.G, G, atol=1e-15)
+        np.testing.assert_allclose(qp.C, C, atol=1e-15)
+        np.testing.assert_array_equal(qp.l, l)
+        np.testing.assert_array_equal(qp.u, u)
+        x = np.linalg.lstsq(G, -w, rcond=None)[0]  # A x = b: the same solutions as G x = −w
+        assert np.linalg.matrix_rank(qp.A) == np.linalg.matrix_rank(G)
+        if np.abs(G @ x + w).max() < 1e-12:
+            assert np.abs(qp.A @ x - qp.b).max() < 1e-9
+            Zr = np.linalg.svd(G)[2][np.linalg.matrix_rank(G):]
+            assert np.abs(qp.A @ Zr.T).max() < 1e-9 if Zr.size else True
+        with monkeypatch.context() as mp:  # the general construction, on the same input
+            mp.setattr(FQ, "_build_plain", lambda *a: None)
+            ref = build_grasp_force_qp(cs, w, **kw)
+        for name in ("H", "g", "A", "b", "C", "normals", "G", "reference", "kept_rows"):
+            np.testing.assert_allclose(getattr(qp, name), getattr(ref, name), rtol=0, atol=1e-15, err_msg=name)
+        np.testing.assert_array_equal(qp.l, ref.l)
+        np.testing.assert_array_equal(qp.u, ref.u)
+        assert (qp.length, qp.blocks, qp.slices, qp.force_scale) == (ref.length, ref.blocks, ref.slices,
+                                                                      ref.force_scale)
+    assert taken == 60

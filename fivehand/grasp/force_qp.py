@@ -47,13 +47,13 @@ import numpy as np
 from ..errors import InvalidParameter
 from ..validation import choice, number_in_range
 from .contact import Contact, as_vector, check_contacts, coordinates, gather_contacts
-from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_faces
+from .friction import DEFAULT_EDGES, MAX_EDGES, MIN_EDGES, check_edges, contact_frames, pyramid_faces
 from .grasp_matrix import grasp_matrix_rows
 from .wrench import grasp_scale, moment_blocks
 
 OBJECTIVES: tuple[str, ...] = ("l2", "normal")
 #: Largest |component| of the external wrench [N, N·m] and of the normal-force bounds [N].
-from ..limits import MAX_FORCE  # noqa: E402
+from ..limits import MAX_CONTACTS, MAX_FORCE, MIN_TORQUE_LENGTH  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -133,6 +133,12 @@ class GraspForceQP:
         if rows.stop == rows.start:
             return math.inf
         return float(np.min(self.u[rows] - self.C[rows] @ x))
+
+
+@lru_cache(maxsize=256)
+def uniform_slices(m: int, nv: int) -> tuple[slice, ...]:
+    """The slices of ``m`` contacts with ``nv`` force coordinates each (one shared tuple)."""
+    return tuple(slice(nv * i, nv * (i + 1)) for i in range(m))
 
 
 @dataclass(frozen=True)
@@ -232,6 +238,10 @@ def build_grasp_force_qp(
         jacobian: hand Jacobian J, shape (n, nv), rows stacked like x; optional.
         tau_max: joint-torque limits [N·m], scalar or (nv,); needed with ``jacobian``.
     """
+    fast = _build_plain(contacts, external_wrench, friction_edges, center, objective, regularization,
+                        min_normal_force, max_normal_force) if jacobian is None else None
+    if fast is not None:
+        return fast
     contacts = check_contacts(contacts)
     arr = gather_contacts(contacts)
     k = check_edges(friction_edges)
@@ -341,3 +351,181 @@ def _moved_wrench(w: np.ndarray, dlt: np.ndarray, size: float) -> np.ndarray:
     out[4] = (w[4] + z * f0 - x * f2) / size
     out[5] = (w[5] + x * f1 - y * f0) / size
     return out
+
+
+# --- the common case in a handful of array operations -----------------------------------------
+#
+# Spatial hard-finger contacts with μ > 0 (``plain``) and no joint torques: every nonzero of A, G
+# and C that depends on the grasp is linear in the per-contact features
+# F_i = [μ_i n_i, t1_i, t2_i, n_i, q_i, r_i] (q_i = (p_i − c̄)/L, r_i = p_i − c), so one product
+# F @ M gives them all and one indexed store puts them in place; the constant entries (the
+# identity blocks of A and G) come from a template. Same matrices as the general path above
+# (to round-off), which the tests compare against.
+
+#: Rows of the stacked buffer [A; G; C]: A 0-5, G 6-11, C from 12.
+_A0, _G0, _C0 = 0, 6, 12
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What one build of ``m`` plain spatial contacts with ``k`` faces needs, made once."""
+
+    n: int
+    n_cone: int
+    M: np.ndarray  # (18, nnz per contact): feature → coefficient map
+    at: np.ndarray  # (m, nnz per contact): flat positions in the (12 + n_cone + m, n) buffer
+    template: np.ndarray  # the buffer with its constant entries (identity blocks of A and G)
+    u_cone: np.ndarray  # l, u templates with f_min = 0 and no f_max
+    l_cone: np.ndarray
+    eye: np.ndarray
+    slices: tuple[slice, ...]
+    kept_cone: np.ndarray  # arange(n_cone): the normal rows are implied
+    kept_all: np.ndarray
+
+
+_EPS3 = np.zeros((3, 3, 3))  # Levi-Civita: (q × f)_b = Σ_{c,a} ε_bca q_c f_a
+for _b, _c, _a in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    _EPS3[_b, _c, _a], _EPS3[_b, _a, _c] = 1.0, -1.0
+
+
+@lru_cache(maxsize=128)
+def _plan(m: int, k: int) -> _Plan:
+    n, n_cone = 3 * m, k * m
+    phi = 2.0 * np.pi * (np.arange(k) + 0.5) / k
+    nz = 3 * k + 3 + 9 + 9
+    M = np.zeros((18, nz))
+    eye3 = np.eye(3)
+    for j in range(k):  # face j: −μ cos(π/k) n + cos φ_j t1 + sin φ_j t2
+        M[0:3, 3 * j:3 * j + 3] = -np.cos(np.pi / k) * eye3
+        M[3:6, 3 * j:3 * j + 3] = np.cos(phi[j]) * eye3
+        M[6:9, 3 * j:3 * j + 3] = np.sin(phi[j]) * eye3
+    M[9:12, 3 * k:3 * k + 3] = eye3  # the normal-force row
+    for b in range(3):  # torque rows of A (from q) and of G (from r): coefficient of f_a in τ_b
+        for a in range(3):
+            M[12:15, 3 * k + 3 + 3 * b + a] = _EPS3[b, :, a]
+            M[15:18, 3 * k + 12 + 3 * b + a] = _EPS3[b, :, a]
+    rows = 12 + n_cone + m
+    at = np.empty((m, nz), dtype=np.intp)
+    for i in range(m):
+        cols = 3 * i + np.arange(3)
+        cone = (_C0 + k * i + np.arange(k))[:, None] * n + cols[None, :]
+        tau = np.arange(3)[:, None] * n + cols[None, :]
+        at[i] = np.concatenate([cone.ravel(), (_C0 + n_cone + i) * n + cols,
+                                ((_A0 + 3) * n + tau).ravel(), ((_G0 + 3) * n + tau).ravel()])
+    template = np.zeros((rows, n))
+    for i in range(m):
+        template[_A0:_A0 + 3, 3 * i:3 * i + 3] = eye3
+        template[_G0:_G0 + 3, 3 * i:3 * i + 3] = eye3
+    u_cone = np.zeros(n_cone + m)
+    u_cone[n_cone:] = np.inf
+    l_cone = np.full(n_cone + m, -np.inf)
+    l_cone[n_cone:] = 0.0
+    out = _Plan(n=n, n_cone=n_cone, M=M, at=at, template=template, u_cone=u_cone, l_cone=l_cone,
+                eye=np.eye(n), slices=uniform_slices(m, 3),
+                kept_cone=np.arange(n_cone), kept_all=np.arange(n_cone + m))
+    for a in (M, at, template, u_cone, l_cone, out.eye, out.kept_cone, out.kept_all):
+        a.setflags(write=False)
+    return out
+
+
+def _build_plain(contacts, external_wrench, friction_edges, center, objective, regularization,
+                 min_normal_force, max_normal_force) -> GraspForceQP | None:
+    """:func:`build_grasp_force_qp` for plain spatial contacts without joint torques, or None
+    (the general path then builds, and raises for bad input: every check here either passes
+    or defers to it)."""
+    cs = contacts if type(contacts) is tuple else tuple(contacts)
+    m = len(cs)
+    if not 0 < m <= MAX_CONTACTS or type(friction_edges) is not int or not (
+            MIN_EDGES <= friction_edges <= MAX_EDGES) or objective not in OBJECTIVES:
+        return None
+    for c in cs:
+        if type(c) is not Contact or c.model != "pcwf" or not c.mu > 0.0 or c.position.shape != (3,):
+            return None
+    k = friction_edges
+    X = np.array([c.position for c in cs] + [c.normal for c in cs])  # (2m, 3)
+    mu = np.array([c.mu for c in cs])
+    P, N = X[:m], X[m:]
+    nz = N[:, 2]
+    if center is None:
+        c = None
+    else:
+        c = coordinates("center", center, (3,))
+    w = np.zeros(6) if external_wrench is None else as_vector("external_wrench", external_wrench, (6,))
+    wl = w.tolist()
+    if max(map(abs, wl)) > MAX_FORCE:
+        return None
+    f_min = min_normal_force if type(min_normal_force) is float and 0.0 <= min_normal_force <= MAX_FORCE \
+        else number_in_range("min_normal_force", min_normal_force, 0.0, MAX_FORCE, "N")
+    f_max = math.inf
+    if max_normal_force is not None:
+        f_max = number_in_range("max_normal_force", max_normal_force, f_min, MAX_FORCE, "N")
+    if objective == "normal":
+        r = regularization if type(regularization) is float and 0.0 < regularization < math.inf \
+            else number_in_range("regularization", regularization, 0.0, math.inf, lo_open=True)
+
+    pl = _plan(m, k)
+    n, n_cone = pl.n, pl.n_cone
+    c_bar = np.add.reduce(P, axis=0) * (1.0 / m)
+    R = P - c_bar
+    size = math.sqrt(np.maximum.reduce(np.add.reduce(R * R, axis=1)))
+    if not size >= MIN_TORQUE_LENGTH:  # coincident contacts, or an underflow: the general rule
+        c_bar, size = grasp_scale(P)
+        R = P - c_bar
+    size = float(size)
+    F = np.empty((m, 18))
+    np.multiply(N, mu[:, None], out=F[:, 0:3])
+    big = np.abs(nz) > 0.9
+    if np.logical_or.reduce(big):  # e = e_x where |n_z| > 0.9 (the tangent rule): e = (bx, 0, bz)
+        bx = big.astype(float)
+        bz = 1.0 - bx
+        ne = np.where(big, N[:, 0], nz)
+        s = 1.0 / np.sqrt(1.0 - ne * ne)
+        ny = N[:, 1] * s
+        F[:, 3] = ny * bz  # t1 = (n × e) s
+        F[:, 4] = (nz * bx - N[:, 0] * bz) * s
+        F[:, 5] = -ny * bx
+        np.multiply(N, (ne * s)[:, None], out=F[:, 6:9])  # t2 = (n (n·e) − e) s
+        F[:, 6] -= bx * s
+        F[:, 8] -= bz * s
+    else:  # e = e_z throughout: t1 = (n × e_z) s, t2 = (n n_z − e_z) s, s = 1 / |n × e_z|
+        s = 1.0 / np.sqrt(1.0 - nz * nz)
+        F[:, 3] = N[:, 1] * s
+        F[:, 4] = -N[:, 0] * s
+        F[:, 5] = 0.0
+        np.multiply(N, (nz * s)[:, None], out=F[:, 6:9])
+        F[:, 8] -= s
+    F[:, 9:12] = N
+    np.multiply(R, 1.0 / size, out=F[:, 12:15])
+    if c is None:
+        F[:, 15:18] = P
+    else:
+        np.subtract(P, c, out=F[:, 15:18])
+    buf = pl.template.copy()
+    buf.reshape(-1)[pl.at] = F @ pl.M
+    A, G, C = buf[_A0:_A0 + 6], buf[_G0:_G0 + 6], buf[_C0:]
+    # b = −[f; (τ + (c − c̄) × f) / L], the load about c̄ with torques divided by L
+    f0, f1, f2, t0, t1, t2 = wl
+    x, y, z = (c_bar if c is None else c_bar - c).tolist()  # c − c̄ = −(this)
+    bl = [-f0, -f1, -f2, -(t0 - y * f2 + z * f1) / size, -(t1 - z * f0 + x * f2) / size,
+          -(t2 - x * f1 + y * f0) / size]
+    b = np.array(bl)
+    l, u = pl.l_cone.copy(), pl.u_cone.copy()
+    implied = f_min == 0.0 and f_max == math.inf  # the face rows imply n·f >= 0
+    if not implied:
+        l[n_cone:] = f_min
+        u[n_cone:] = f_max
+    normals = C[n_cone:]
+    if objective == "l2":
+        H, g = pl.eye.copy(), np.zeros(n)
+    else:
+        H, g = pl.eye * r, np.add.reduce(normals, axis=0)
+    return GraspForceQP(
+        H=H, g=g, A=A, b=b, C=C, l=l, u=u, contacts=cs, slices=pl.slices, normals=normals.copy(),
+        blocks={"cone": slice(0, n_cone), "normal": slice(n_cone, n_cone + m),
+                "torque": slice(n_cone + m, n_cone + m)},
+        G=G, external_wrench=w, friction_edges=k, objective=objective, reference=c_bar, length=size,
+        kept_rows=pl.kept_cone if implied else pl.kept_all,
+        force_scale=max(1.0, max(map(abs, bl)), f_min, f_max if f_max < math.inf else 0.0),
+    )
+
+

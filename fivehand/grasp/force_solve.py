@@ -44,6 +44,7 @@ from __future__ import annotations
 import threading
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Sequence
 
 import numpy as np
@@ -54,7 +55,7 @@ from scipy.linalg import lstsq as scipy_lstsq
 
 from ..errors import InvalidParameter
 from ..validation import number_in_range, positive_number
-from .force_qp import MAX_FORCE, GraspForceQP
+from .force_qp import MAX_FORCE, GraspForceQP, uniform_slices
 
 #: Default absolute tolerance handed to ProxQP.
 EPS_ABS = 1e-10
@@ -81,6 +82,9 @@ PROBE_ITER = 50
 
 #: Dense factorisation used for every solve (see the module docstring).
 DENSE_BACKEND = proxsuite.proxqp.dense.DenseBackend.PrimalDualLDLT
+# looked up once: proxsuite's module attributes go through a Python __getattr__
+_DENSE_QP, _DENSE = proxsuite.proxqp.dense.QP, proxsuite.proxqp.dense.Dense
+_WARM_START = proxsuite.proxqp.InitialGuess.WARM_START
 
 _STATUS = {
     proxsuite.proxqp.PROXQP_SOLVED: "solved",
@@ -101,6 +105,8 @@ class ReducedQP:
         H, g, C, l, u: the reduced QP in y (C, l, u: the rows ``rows`` of the QP's C).
         eq_gap: ‖A x0 − b‖_∞; > 0 means the equalities cannot hold.
         rows: indices of the QP's inequality rows kept (the others are implied).
+        h: when the QP's H is h·I (every objective the builder makes), H = h·I exactly here
+            too (Z is orthonormal) and this is h; else None.
     """
 
     x0: np.ndarray
@@ -112,13 +118,18 @@ class ReducedQP:
     u: np.ndarray
     eq_gap: float
     rows: np.ndarray | None = None
+    h: float | None = None
 
     def full_duals(self, z: np.ndarray, n_in: int) -> np.ndarray:
         """Multipliers of all ``n_in`` inequality rows from those of the kept rows (0 elsewhere)."""
-        if self.rows is None:
+        rows = self.rows
+        if rows is None:
             return np.array(z)
         out = np.zeros(n_in)
-        out[self.rows] = z
+        if len(rows) and rows[0] == 0 and rows[-1] == len(rows) - 1:  # a leading block
+            out[:len(rows)] = z
+        else:
+            out[rows] = z
         return out
 #: A QR of Aᵀ is trusted for the null space when min|R_ii| / max|R_ii| exceeds this;
 #: closer to rank deficiency the SVD decides the rank (tolerance 1e-10 relative).
@@ -126,25 +137,43 @@ QR_PIVOT_RATIO = 1e-6
 
 
 def _null_space_qr(A: np.ndarray):
-    """(P, Z) from a Householder QR of Aᵀ = Q R (LAPACK dgeqrf/dorgqr/dtrtri, ~8 µs
+    """(P, Z) from a Householder QR of Aᵀ = Q R (LAPACK dgeqrf/dorgqr/dtrtri, ~10 µs
     here against ~25 µs for numpy's SVD): P = Q₁ R⁻ᵀ, Z = Q₂; None when A is close
     to rank deficient."""
     m, n = A.shape
     if m == 0 or m >= n:
         return None
-    qr, tau, _, info = lapack.dgeqrf(A.T)
-    piv = np.abs(np.diagonal(qr[:m]))
+    # [Aᵀ 0] (n × n) factorises into the same reflectors (the zero columns add none), so
+    # dorgqr can build all of Q in place from dgeqrf's output
+    pad = np.zeros((n, n), order="F")
+    pad[:, :m] = A.T
+    qr, tau, _, info = lapack.dgeqrf(pad, overwrite_a=1)
+    piv = np.abs(qr.diagonal()[:m])
     if info != 0 or piv.min() <= QR_PIVOT_RATIO * piv.max():
         return None
-    full = np.zeros((n, n), order="F")
-    full[:, :m] = qr
-    Q, _, info = lapack.dorgqr(full, tau)
     # R⁻¹ by dtrtri: dtrtrs went through OpenBLAS threads here and stalled for
-    # milliseconds when the two cores were busy with other processes
-    Rinv, info2 = lapack.dtrtri(np.triu(qr[:m]), lower=0)
+    # milliseconds when the two cores were busy with other processes. dtrtri reads and
+    # writes the upper triangle only: the reflectors below it are masked off.
+    Rinv, info2 = lapack.dtrtri(qr[:m, :m], lower=0)
+    Q, _, info = lapack.dorgqr(qr, tau, overwrite_a=1)
     if info != 0 or info2 != 0:
         return None
+    Rinv *= _upper_mask(m)
     return Q[:, :m] @ Rinv.T, np.ascontiguousarray(Q[:, m:])
+
+
+@lru_cache(maxsize=64)
+def _upper_mask(m: int) -> np.ndarray:
+    out = np.triu(np.ones((m, m)))
+    out.setflags(write=False)
+    return out
+
+
+@lru_cache(maxsize=64)
+def _eye(n: int) -> np.ndarray:
+    out = np.eye(n)
+    out.setflags(write=False)
+    return out
 
 
 def _null_space_svd(A: np.ndarray):
@@ -199,22 +228,49 @@ def _implied_rows(qp: GraspForceQP) -> np.ndarray | None:
     return np.flatnonzero(keep)
 
 
+def _multiple_of_identity(H: np.ndarray) -> float | None:
+    """h when H = h·I exactly with h > 0, else None."""
+    n = H.shape[0]
+    h = float(H[0, 0]) if n else 0.0
+    if not h > 0.0 or np.count_nonzero(H) != n or not (H.diagonal() == h).all():
+        return None
+    return h
+
+
+def _leading(rows: np.ndarray | None) -> bool:
+    """True when ``rows`` (sorted, distinct) are 0, 1, …, len − 1: a slice, not a gather."""
+    return rows is not None and len(rows) > 0 and rows[0] == 0 and rows[-1] == len(rows) - 1
+
+
 def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
     """Eliminate the equalities of ``qp``: a QR of Aᵀ when A is well away from
     rank deficiency, else one SVD of A (which also decides the rank); the null
-    space of an A seen before is reused. Implied normal-force rows are dropped."""
+    space of an A seen before is reused. Implied normal-force rows are dropped.
+
+    With H = h·I (every objective the builder makes) the reduced Hessian is h·I and
+    the reduced gradient Zᵀg exactly: x0 lies in the range of Aᵀ, orthogonal to Z."""
     A, b = qp.A, qp.b
     P, Z = _null_space(A)
     x0 = P @ b
-    eq_gap = float(np.abs(A @ x0 - b).max()) if b.size else 0.0
+    eq_gap = float(np.maximum.reduce(np.abs(A @ x0 - b))) if b.size else 0.0
     rows = _implied_rows(qp)
-    C, l, u = (qp.C, qp.l, qp.u) if rows is None else (qp.C[rows], qp.l[rows], qp.u[rows])
+    if rows is None:
+        C, l, u = qp.C, qp.l, qp.u
+    elif _leading(rows):
+        k = len(rows)
+        C, l, u = qp.C[:k], qp.l[:k], qp.u[:k]
+    else:
+        C, l, u = qp.C[rows], qp.l[rows], qp.u[rows]
     shift = C @ x0
-    HZ = qp.H @ Z
-    return ReducedQP(
-        x0=x0, Z=Z, H=Z.T @ HZ, g=Z.T @ (qp.H @ x0 + qp.g), C=C @ Z,
-        l=l - shift, u=u - shift, eq_gap=eq_gap, rows=rows,
-    )
+    H, g = qp.H, qp.g
+    h = _multiple_of_identity(H)
+    if h is not None:
+        Hr = _eye(Z.shape[1]) * h
+        gr = Z.T @ g if g.any() else np.zeros(Z.shape[1])
+    else:
+        Hr, gr = Z.T @ (H @ Z), Z.T @ (H @ x0 + g)
+    return ReducedQP(x0=x0, Z=Z, H=Hr, g=gr, C=C @ Z, l=l - shift, u=u - shift, eq_gap=eq_gap,
+                     rows=rows, h=h)
 
 
 @dataclass(frozen=True)
@@ -270,14 +326,14 @@ class GraspForceResult:
 
 def _split(qp: GraspForceQP, x: np.ndarray):
     """(forces (m, d), torsion (m,)) from the stacked x, without a loop when all contacts alike."""
-    m, d = len(qp.contacts), qp.contacts[0].dim
-    nv = qp.n // m
-    if nv * m == qp.n and qp.slices[-1].start == (m - 1) * nv and all(
-            sl.stop - sl.start == nv for sl in qp.slices):
+    sl = qp.slices
+    m, d, n = len(sl), qp.contacts[0].dim, qp.n
+    nv = n // m
+    if nv * m == n and sl == uniform_slices(m, nv):
         X = x.reshape(m, nv)
         return X[:, :d].copy(), (X[:, d].copy() if nv > d else np.zeros(m))
-    forces = np.array([x[sl][:d] for sl in qp.slices])
-    torsion = np.array([x[sl][d] if sl.stop - sl.start > d else 0.0 for sl in qp.slices])
+    forces = np.array([x[s][:d] for s in sl])
+    torsion = np.array([x[s][d] if s.stop - s.start > d else 0.0 for s in sl])
     return forces, torsion
 
 
@@ -285,11 +341,11 @@ def make_result(qp: GraspForceQP, x, status: str, reason: str, iterations: int,
                 solve_time: float, tol: float = CHECK_TOL, duals=None) -> GraspForceResult:
     """Assemble a :class:`GraspForceResult` from a candidate ``x`` (or None).
 
-    One product with A and one with C give every reported residual and the
+    One product each with A, G, C and N gives every reported residual and the
     self-check (the same values as the :class:`GraspForceQP` methods).
     """
-    m, d = len(qp.contacts), qp.contacts[0].dim
     if x is None:
+        m, d = len(qp.contacts), qp.contacts[0].dim
         nan = np.full(qp.n, np.nan)
         return GraspForceResult(status, reason, nan, np.full((m, d), np.nan), np.full(m, np.nan),
                                 np.full(m, np.nan), float("nan"), float("nan"), float("nan"),
@@ -298,19 +354,31 @@ def make_result(qp: GraspForceQP, x, status: str, reason: str, iterations: int,
     forces, torsion = _split(qp, x)
     normal = qp.normals @ x
     mx = np.maximum.reduce
-    eq_res = mx(np.abs(qp.A @ x - qp.b)) if qp.b.size else 0.0
-    equilibrium = mx(np.abs(qp.G @ x + qp.external_wrench))  # in N, N·m about the caller's c
+    b = qp.b
+    if b.size:
+        r = qp.A @ x
+        r -= b
+        eq_res = float(mx(np.abs(r, out=r)))
+    else:
+        eq_res = 0.0
+    e = qp.G @ x  # in N, N·m about the caller's c
+    e += qp.external_wrench
+    equilibrium = float(mx(np.abs(e, out=e)))
     Cx = qp.C @ x
-    cone = qp.blocks["cone"]
-    margin = np.minimum.reduce(qp.u[cone] - Cx[cone]) if cone.stop > cone.start else np.inf
-    viol = max(0.0, mx(Cx - qp.u), mx(qp.l - Cx)) if Cx.size else 0.0
-    objective = 0.5 * (x @ (qp.H @ x)) + qp.g @ x
-    if status == "solved" and not (eq_res <= tol and viol <= tol and np.isfinite(x).all()):
+    if Cx.size:
+        over = Cx - qp.u
+        cone = qp.blocks["cone"]
+        margin = -float(mx(over[cone])) if cone.stop > cone.start else np.inf  # min(u − Cx)
+        viol = max(0.0, float(mx(over)), float(mx(qp.l - Cx)))
+    else:
+        margin, viol = np.inf, 0.0
+    objective = 0.5 * float(x @ (qp.H @ x)) + float(qp.g @ x)
+    # a NaN or inf in x reaches A x − b (0 · inf is NaN), so the residual test sees it
+    if status == "solved" and not (eq_res <= tol and viol <= tol and (b.size or np.isfinite(x).all())):
         status = "inaccurate"
         reason = f"solver reported success but a constraint is off by {max(eq_res, viol):.2e}"
-    return GraspForceResult(status, reason, x, forces, torsion, normal, float(normal.sum()),
-                            float(equilibrium), float(margin), float(objective), iterations,
-                            solve_time, qp, duals)
+    return GraspForceResult(status, reason, x, forces, torsion, normal, float(np.add.reduce(normal)),
+                            equilibrium, margin, objective, iterations, solve_time, qp, duals)
 
 
 INFEASIBLE_REASON = (
@@ -356,7 +424,7 @@ def setup_reduced(red: ReducedQP, eps_abs: float, max_iter: int, *,
                   precondition: bool = False, mu: float | None = None):
     """A ProxQP dense solver object (PrimalDualLDLT) initialised on a reduced QP."""
     n, n_in = red.H.shape[0], red.C.shape[0]
-    solver = proxsuite.proxqp.dense.QP(n, 0, n_in, False, proxsuite.proxqp.dense.Dense, DENSE_BACKEND)
+    solver = _DENSE_QP(n, 0, n_in, False, _DENSE, DENSE_BACKEND)
     configure(solver.settings, eps_abs, max_iter)
     solver.init(red.H, red.g, None, None, red.C, red.l, red.u,
                 compute_preconditioner=precondition, mu_eq=mu, mu_in=mu)
@@ -516,7 +584,7 @@ def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
         mu = LDP_MU
     solver = setup_reduced(red, bud.eps_abs, bud.max_iter, mu=None if warm is None else mu)
     if warm is not None:
-        solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
+        solver.settings.initial_guess = _WARM_START
     return _probe_and_finish(qp, red, solver, bud, warm)
 
 
@@ -544,25 +612,38 @@ def ldp_start(red: ReducedQP):
     n, m = H.shape[0], C.shape[0]
     if n == 0 or m == 0:
         return None
-    h = H[0, 0]
-    if not h > 0.0 or np.maximum.reduce(np.abs(H - h * np.eye(n)), axis=None) > 1e-12 * h:
-        return None
-    upper = u < np.inf
-    lower = l > -np.inf
-    if (upper & lower).any():  # torque rows (two-sided): left to ProxQP alone
-        return None
-    yc = red.g * (-1.0 / h)
-    Cy = C @ yc
-    sign = np.where(upper, -1.0, 1.0)  # G v >= h: −C v >= −(u − C y_c) above, C v >= l − C y_c below
-    rhs = np.where(upper, Cy - u, l - Cy)
+    h = red.h
+    if h is None:  # not known from the reduction: check
+        h = H[0, 0]
+        if not h > 0.0 or np.maximum.reduce(np.abs(H - h * np.eye(n)), axis=None) > 1e-12 * h:
+            return None
+    E = np.empty((n + 1, m))
+    if not np.logical_or.reduce(l > -np.inf):  # every row one-sided above (friction and normal rows)
+        sign = -1.0  # G v >= h: −C v >= −(u − C y_c)
+        if red.g.any():
+            yc = red.g * (-1.0 / h)
+            rhs = C @ yc - u
+        else:
+            yc, rhs = np.zeros(n), -u
+    else:
+        upper = u < np.inf
+        lower = l > -np.inf
+        if (upper & lower).any():  # torque rows (two-sided): left to ProxQP alone
+            return None
+        yc = red.g * (-1.0 / h)
+        Cy = C @ yc
+        sign = np.where(upper, -1.0, 1.0)  # G v >= h: −C v >= −(u − C y_c) above, C v >= l − C y_c below
+        rhs = np.where(upper, Cy - u, l - Cy)
     s = np.maximum.reduce(rhs)
     if not s > 0.0:  # v = 0 already satisfies every row
         return yc, np.zeros(m)
     # solve for v / s: r[n] = −1 / (1 + ‖v / s‖²) then stays far from 0 unless the rows
     # are inconsistent (unscaled, a distance of 1e6 would put it at 1e-12)
-    E = np.empty((n + 1, m))
-    E[:n] = (C * sign[:, None]).T
-    E[n] = rhs * (1.0 / s)
+    if type(sign) is float:
+        np.negative(C.T, out=E[:n])
+    else:
+        np.multiply(C.T, sign, out=E[:n])
+    np.multiply(rhs, 1.0 / s, out=E[n])
     e = np.zeros(n + 1)
     e[n] = 1.0
     from .force_closure import _nnls
@@ -571,9 +652,16 @@ def ldp_start(red: ReducedQP):
     if lam is None:  # pragma: no cover - Lawson–Hanson did not terminate
         return None
     r = E @ lam - e
-    if not abs(r[n]) > 1e-9:
+    rn = float(r[n])
+    # r = E λ − e carries round-off ~ eps ‖λ‖₁ (E's entries are O(1)): inconsistent rows leave
+    # |r[n]| at that level (<= 6e-16 ‖λ‖₁ on 879 infeasible problems), consistent ones far above
+    # (>= 3e-6 ‖λ‖₁ on 801); an absolute 1e-9 misread λ ~ 1e7 (a "normal" objective's far centre)
+    if not abs(rn) > 1e-9 * max(1.0, float(np.add.reduce(lam))):
         return INCONSISTENT
-    return yc - (s / r[n]) * r[:n], sign * (h * s / r[n]) * lam
+    y = r[:n] * (-s / rn)
+    if red.g.any():
+        y += yc
+    return y, lam * (sign * (h * s / rn))
 
 
 def _probe_and_finish(qp: GraspForceQP, red: ReducedQP | None, solver, bud: _Budget,
@@ -600,9 +688,11 @@ def _free_optimum(qp: GraspForceQP, red: ReducedQP) -> np.ndarray | None:
     (to ``CHECK_TOL``), else None. Tried for the ``"l2"`` objective, whose free optimum
     is x0 itself, the minimum-norm equilibrium (then g = Zᵀx0 = 0 and y = 0), and
     whenever nothing is left to optimise."""
-    if red.Z.shape[1] and not (qp.objective == "l2" and np.maximum.reduce(np.abs(red.g)) < 1e-12):
+    g = red.g
+    if red.Z.shape[1] and not (qp.objective == "l2" and (not g.any() or np.maximum.reduce(np.abs(g)) < 1e-12)):
         return None
-    if (red.l <= CHECK_TOL).all() and (red.u >= -CHECK_TOL).all():  # C y = 0 at y = 0
+    if not red.u.size or (np.minimum.reduce(red.u) >= -CHECK_TOL
+                          and np.maximum.reduce(red.l) <= CHECK_TOL):  # C y = 0 at y = 0
         return np.zeros(red.Z.shape[1])
     return None
 
