@@ -159,6 +159,11 @@ def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] |
     the analyses' fast path (no :class:`HandContact` objects are built).
     """
     contacts = contacts if isinstance(contacts, (list, tuple)) else list(contacts)
+    if (contact_model is None or type(contact_model) is str) and contacts and all(
+            type(c) is tuple and len(c) == 3 and type(c[0]) is str and c[0] for c in contacts):
+        fast = _tuple_arrays(contacts, contact_model or "pcwf")  # (link, point, normal) tuples
+        if fast is not None:
+            return fast
     models_in = _models(contacts, contact_model)
     fields = [_fields(i, c, m) for i, (c, m) in enumerate(zip(contacts, models_in))]
     links = tuple(f[0] for f in fields)
@@ -179,6 +184,25 @@ def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] |
         as_hand_contacts(contacts, contact_model)
         raise InvalidParameter("contacts", contacts, "contacts of link, point and normal")  # pragma: no cover
     return links, P, N / norm[:, None], models
+
+
+def _tuple_arrays(contacts, model: str):
+    """:func:`contact_arrays` of (link, point, normal) tuples with one model, or None to let the
+    general path validate (and name what is wrong)."""
+    if model not in HAND_CONTACT_MODELS:
+        return None
+    m = len(contacts)
+    try:
+        X = np.array([c[1] for c in contacts] + [c[2] for c in contacts], dtype=float)
+    except (TypeError, ValueError):
+        return None
+    if X.shape != (2 * m, 3) or not np.isfinite(X).all():
+        return None
+    N = X[m:]
+    norm = np.sqrt(np.add.reduce(N * N, axis=1))
+    if not np.minimum.reduce(norm) > 1e-12:
+        return None
+    return tuple(c[0] for c in contacts), X[:m], N / norm[:, None], (model,) * m
 
 
 def as_hand_contacts(contacts: Sequence[Any], contact_model: str | Sequence[str] | None = None

@@ -212,7 +212,7 @@ def grasp_stiffness(problem: ComplianceProblem) -> GraspStiffness:
     K = GR @ GR.T
     L = problem.length
     d = rotation_scale(L)
-    lam, W = sym_eig(K * np.outer(d, d))
+    lam, W = sym_eig(K * (d[:, None] * d))
     top = max(float(lam[-1]), 0.0)
     rank = int(np.count_nonzero(lam > RANK_RTOL * top)) if top > 0 else 0
     lam = np.where(lam > RANK_RTOL * top, lam, 0.0) if rank < 6 else lam

@@ -51,7 +51,8 @@ class GraspIndices:
 
 def scaled_grasp_matrix(G: np.ndarray, torque_length: float = 1.0) -> np.ndarray:
     """G with its torque rows divided by ``torque_length`` ρ [m], shape (6, nc)."""
-    rho = positive_number("torque_length", torque_length, "m")
+    rho = torque_length if type(torque_length) is float and 0.0 < torque_length < np.inf \
+        else positive_number("torque_length", torque_length, "m")
     return G if rho == 1.0 else np.vstack([G[:3], G[3:] / rho])
 
 
@@ -70,16 +71,18 @@ def grasp_singular_values(problem: ComplianceProblem, torque_length: float = 1.0
 
 def grasp_indices(problem: ComplianceProblem, torque_length: float = 1.0) -> GraspIndices:
     """The :class:`GraspIndices` of ``problem`` 's G and J (torque rows of G / ρ)."""
-    Gs = scaled_grasp_matrix(problem.G, torque_length)
-    s = grasp_singular_values(problem, torque_length)
+    rho = torque_length if type(torque_length) is float and 0.0 < torque_length < np.inf \
+        else positive_number("torque_length", torque_length, "m")
+    Gs = scaled_grasp_matrix(problem.G, rho)
+    s = grasp_singular_values(problem, rho)
     smax = float(s[0]) if s.size else 0.0
     smin = float(s[5]) if s.size >= 6 else 0.0
     rank = rank_of(s)
     volume = 0.0
-    if rank == 6:  # det(H Hᵀ) = det(G J S Sᵀ Jᵀ Gᵀ) / det(G Gᵀ)²
+    if rank == 6:  # det(H Hᵀ) = det(G J S Sᵀ Jᵀ Gᵀ) / det(G Gᵀ)², det(G Gᵀ) = ∏ σ_i²
         GJS = Gs @ (problem.J if problem.synergies is None else problem.J @ problem.S)
-        num, den = spd_logdet(GJS @ GJS.T), spd_logdet(Gs @ Gs.T)
-        if num is not None and den is not None:
-            volume = float(np.exp(0.5 * num - den))
+        num = spd_logdet(GJS @ GJS.T)
+        if num is not None:
+            volume = float(np.exp(0.5 * num - 2.0 * float(np.add.reduce(np.log(s[:6])))))
     iso = smin / smax if smax > 0 else 0.0
-    return GraspIndices(smin, smax, iso, volume, rank, float(positive_number("torque_length", torque_length, "m")))
+    return GraspIndices(smin, smax, iso, volume, rank, float(rho))

@@ -30,7 +30,7 @@ import numpy as np
 
 from ..names import FINGERS
 from ._linalg import rank_of, relative, svd, sym_eig
-from .quasistatic import QuasistaticMaps
+from .quasistatic import QuasistaticMaps, frobenius
 from .subspaces import GraspSubspaces
 
 
@@ -90,7 +90,8 @@ ELLIPSOID_RTOL = 1e-8
 def _gram_axes(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Singular values (ascending) and left singular vectors of ``M`` (d, n) from eigh(M Mᵀ)."""
     w, U = sym_eig(M @ M.T)
-    return np.sqrt(np.clip(w, 0.0, None)), U
+    np.maximum(w, 0.0, out=w)
+    return np.sqrt(w), U
 
 
 def _right_axes(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -113,6 +114,8 @@ def image_ellipsoid(M: np.ndarray, scale: float | None = None) -> Ellipsoid:
         return Ellipsoid(np.zeros((M.shape[0], 0)), np.zeros(0))
     s, U = _gram_axes(M)
     top = float(s[-1]) if scale is None else float(scale)
+    if top > 0 and s[0] > ELLIPSOID_RTOL * top:  # every axis kept
+        return Ellipsoid(U[:, ::-1].copy(), s[::-1].copy())
     keep = s > ELLIPSOID_RTOL * top if top > 0 else np.zeros(s.size, bool)
     return Ellipsoid(U[:, keep][:, ::-1].copy(), s[keep][::-1].copy())
 
@@ -235,9 +238,12 @@ class GraspManipulability:
 def contact_singular_values(maps: QuasistaticMaps) -> tuple[np.ndarray, np.ndarray]:
     """σ_k(J_i) (m, 3) descending and their directions (m, 3, 3), from eigh(J_i J_iᵀ)."""
     p = maps.problem
-    blocks = p.J[p.translation_index]  # (m, 3, nv)
+    J, m = p.J, p.n_contacts
+    # hard fingers' rows are contact by contact: a view, no gather
+    blocks = J.reshape(m, 3, J.shape[1]) if J.shape[0] == 3 * m else J[p.translation_index]  # (m, 3, nv)
     w, V = np.linalg.eigh(blocks @ blocks.transpose(0, 2, 1))
-    return np.sqrt(np.clip(w[:, ::-1], 0.0, None)), V[:, :, ::-1]
+    np.maximum(w, 0.0, out=w)
+    return np.sqrt(w[:, ::-1]), V[:, :, ::-1]
 
 
 def grasp_manipulability(maps: QuasistaticMaps, subspaces: GraspSubspaces) -> GraspManipulability:
@@ -252,7 +258,6 @@ def grasp_manipulability(maps: QuasistaticMaps, subspaces: GraspSubspaces) -> Gr
     p = maps.problem
     Pw = maps.contact_forces[1]
     JS = p.J if p.synergies is None else p.J @ p.S
-    force = preimage_ellipsoid(maps.synergy_forces[1], basis,
-                               scale=float(np.linalg.norm(JS) * np.linalg.norm(Pw)))
+    force = preimage_ellipsoid(maps.synergy_forces[1], basis, scale=frobenius(JS) * frobenius(Pw))
     sigma, directions = contact_singular_values(maps)
     return GraspManipulability(kin, force, sigma, directions, maps, subspaces)

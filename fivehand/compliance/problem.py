@@ -31,6 +31,7 @@ C = Ks⁻¹ + J Cθ Jᵀ (nc, nc), whose inverse Kc the analyses use.
 from __future__ import annotations
 
 import functools
+import math
 import threading
 import weakref
 from dataclasses import dataclass
@@ -263,6 +264,58 @@ def _stacked_jacobian(J_lin: np.ndarray, J_ang: np.ndarray | None, normals: np.n
     return J
 
 
+@functools.lru_cache(maxsize=64)
+def _hard_templates(m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For m hard fingers: G's template [I … I; 0] (6, 3m), the map K (3m, 9m) with
+    (d.ravel() @ K) = the torque rows [[d_1]x … [d_m]x].ravel(), and the flat positions of
+    the contacts' 3 x 3 blocks in a (3m, 3m) matrix."""
+    G0 = np.zeros((6, 3 * m))
+    G0[0:3] = np.tile(np.eye(3), m)
+    K = np.zeros((3 * m, 3, 3 * m))
+    skew = _SKEW.reshape(3, 3, 3)  # r @ _SKEW → [r]x: skew[k, a, b] is d[k]'s weight in [r]x[a, b]
+    for i in range(m):
+        K[3 * i:3 * i + 3, :, 3 * i:3 * i + 3] = skew
+    at = _block_positions(("pcwf",) * m)
+    for a in (G0, K, at):
+        a.setflags(write=False)
+    return G0, K.reshape(3 * m, 9 * m), at
+
+
+def _hard_grasp_matrix(d: np.ndarray) -> np.ndarray:
+    """G (6, 3m) of hard fingers at offsets ``d`` (m, 3) from the centre: [I₃ …; [d_i]x …]."""
+    m = len(d)
+    G0, K, _ = _hard_templates(m)
+    G = G0.copy()
+    np.matmul(d.reshape(-1), K, out=G[3:].reshape(-1))
+    return G
+
+
+def _hard_contact_compliance(normals: np.ndarray, ks: ContactStiffness) -> np.ndarray:
+    """Cs (3m, 3m) of hard fingers: blocks n nᵀ (1/k_n − 1/k_t) + I / k_t."""
+    m = len(normals)
+    inv_t = 1.0 / ks.tangential
+    a = 1.0 / ks.normal - inv_t
+    blocks = normals[:, :, None] * (normals * a[:, None])[:, None, :]
+    blocks += _EYE3 * inv_t[:, None, None]
+    Cs = np.zeros((3 * m, 3 * m))
+    Cs.put(_hard_templates(m)[2], blocks)
+    return Cs
+
+
+@functools.lru_cache(maxsize=16)
+def _identity(n: int) -> np.ndarray:
+    out = np.eye(n)
+    out.setflags(write=False)
+    return out
+
+
+@functools.lru_cache(maxsize=16)
+def _zeros(n: int) -> np.ndarray:
+    out = np.zeros(n)
+    out.setflags(write=False)
+    return out
+
+
 def _as_synergies(synergies: Any, nv: int) -> Synergies | None:
     if synergies is None:
         return None
@@ -281,18 +334,25 @@ def assemble_problem(positions: np.ndarray, normals: np.ndarray, models: Sequenc
     m = len(models)
     if len(ks) != m:
         raise InvalidParameter("ks", f"springs for {len(ks)} contacts", f"springs for {m} contacts")
-    c = positions.sum(axis=0) / m if center is None else vector3("center", center, "m")
+    c = np.add.reduce(positions, axis=0) * (1.0 / m) if center is None else vector3("center", center, "m")
     d = positions - c
-    length = max(float(np.sqrt(np.einsum("ij,ij->i", d, d).max())), MIN_LENGTH)
+    length = max(math.sqrt(np.maximum.reduce(np.add.reduce(d * d, axis=1))), MIN_LENGTH)
+    models = tuple(models)
     trans, tors = coordinate_indices(models)
-    G = _grasp_matrix(positions, normals, trans, tors, c)
-    nc = G.shape[1]
-    J = _stacked_jacobian(J_lin, J_ang, normals, trans, tors, nc)
-    Cs = _contact_compliance(normals, tuple(models), tors, ks, nc)
+    if "sfc" in models:
+        G = _grasp_matrix(positions, normals, trans, tors, c)
+        nc = G.shape[1]
+        J = _stacked_jacobian(J_lin, J_ang, normals, trans, tors, nc)
+        Cs = _contact_compliance(normals, models, tors, ks, nc)
+    else:  # hard fingers: contiguous 3 x 3 blocks, filled from templates
+        nc = 3 * m
+        G = _hard_grasp_matrix(d)
+        J = J_lin
+        Cs = _hard_contact_compliance(normals, ks)
     nv = J.shape[1]
     syn = _as_synergies(synergies, nv)
-    S = np.eye(nv) if syn is None else syn.matrix
-    cz = np.zeros(nv) if syn is None else 1.0 / syn.kz
+    S = _identity(nv) if syn is None else syn.matrix  # read-only, shared
+    cz = _zeros(nv) if syn is None else 1.0 / syn.kz
     for a in (G, J, Cs, c, positions, normals):
         a.setflags(write=False)
     problem = ComplianceProblem(G, J, Cs, 1.0 / kq, S, cz, c, length, positions, normals, tuple(models),

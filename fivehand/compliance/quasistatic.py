@@ -16,6 +16,7 @@ synergies are exact; the two agree wherever both are defined (tested).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -167,7 +168,12 @@ def quasistatic_maps(stiffness: GraspStiffness) -> QuasistaticMaps:
     if p.synergies is None:
         Sr, Sw = Tr, Tw
         Zr, Zw = np.eye(p.nr), np.zeros((p.nr, 6))
-        Qr, Qw = np.eye(p.nv) - p.cq[:, None] * Tr, -p.cq[:, None] * Tw
+        cq = p.cq[:, None]
+        Qr = cq * Tr
+        np.negative(Qr, out=Qr)
+        Qr.flat[::p.nv + 1] += 1.0  # I − Kq⁻¹ T_r
+        Qw = cq * Tw
+        np.negative(Qw, out=Qw)
     else:
         Sr, Sw = S.T @ Tr, S.T @ Tw
         Zr = np.eye(p.nr) - p.cz[:, None] * Sr
@@ -175,4 +181,9 @@ def quasistatic_maps(stiffness: GraspStiffness) -> QuasistaticMaps:
         Qr = S @ Zr - p.cq[:, None] * Tr
         Qw = S @ Zw - p.cq[:, None] * Tw
     return QuasistaticMaps((Vr, Vw), (Pr, Pw), (Tr, Tw), (Qr, Qw), (Zr, Zw), (Sr, Sw), stiffness,
-                           float(np.linalg.norm(KcJS)), float(np.linalg.norm(Vr)))
+                           frobenius(KcJS), frobenius(Vr))
+
+
+def frobenius(A: np.ndarray) -> float:
+    """‖A‖_F (what ``np.linalg.norm(A)`` gives, without its argument handling)."""
+    return math.sqrt(float(np.vdot(A, A)))

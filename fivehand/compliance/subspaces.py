@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._linalg import range_and_null, rank_of, relative, svd
+from ._linalg import full_row_rank_qr, range_and_null, rank_of, relative, svd
 from .problem import ComplianceProblem
 from .quasistatic import QuasistaticMaps
 
@@ -128,13 +128,26 @@ def grasp_subspaces(maps: QuasistaticMaps) -> GraspSubspaces:
     p = maps.problem
     _, sG, vtG = p.G_svd
     nullG = vtG[rank_of(sG):].T.copy()
+    Pr = maps.contact_forces[0]
+    qr = full_row_rank_qr(p.J) if p.synergies is None and nullG.shape[1] + 6 == p.nc else None
+    if qr is not None:
+        # J of full row rank (Jᵀ = Q₁ R): P_r = M J has range(M) = null(G) and kernel
+        # null(J) ⊕ J⁺ range(Gᵀ) (the joint motions that move the contacts rigidly), with
+        # null(J) = range(Q₂) and J⁺ = Q₁ R⁻ᵀ; no structural forces
+        Q, Rinv = qr
+        nc = p.nc
+        nullJ, nullJt = Q[:, nc:].copy(), np.zeros((nc, 0))
+        uh, sh, _ = svd(Rinv.T @ p.G.T, full=False)  # R⁻ᵀ Gᵀ, (nc, 6)
+        ker = np.hstack([nullJ, Q[:, :nc] @ uh[:, :rank_of(sh)]])
+        E = nullG
+        rb = RigidBodyMotions(ker, maps.object_motion[0] @ ker, maps.joint_motion[0] @ ker,
+                              Pr @ ker, maps.joint_torques[0] @ ker, p)
+        return GraspSubspaces(nullG, E, nullJ, nullJt, rb, maps)
     uJ, sJ, vtJ = svd(p.J, full=True)
     rJ = rank_of(sJ)
     nullJ, nullJt = vtJ[rJ:].T.copy(), uJ[:, rJ:].copy()
-    Pr = maps.contact_forces[0]
     if p.synergies is None and rJ == p.nc and nullG.shape[1] + 6 == p.nc:
-        # J of full row rank: P_r = M J has range(M) = null(G) and kernel
-        # null(J) ⊕ J⁺ range(Gᵀ) (the joint motions that move the contacts rigidly)
+        # the same, when only the SVD finds J of full row rank
         E = nullG
         uh, sh, _ = svd((uJ.T @ p.G.T) / sJ[:, None], full=False)  # Σ⁻¹ Uᵀ Gᵀ, (nc, 6)
         ker = np.hstack([nullJ, vtJ[:rJ].T @ uh[:, :rank_of(sh)]])

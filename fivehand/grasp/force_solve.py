@@ -55,6 +55,7 @@ from scipy.linalg import lstsq as scipy_lstsq
 
 from ..errors import InvalidParameter
 from ..validation import number_in_range, positive_number
+from .force_closure import _nnls
 from .force_qp import MAX_FORCE, GraspForceQP, uniform_slices
 
 #: Default absolute tolerance handed to ProxQP.
@@ -232,9 +233,16 @@ def _multiple_of_identity(H: np.ndarray) -> float | None:
     """h when H = h·I exactly with h > 0, else None."""
     n = H.shape[0]
     h = float(H[0, 0]) if n else 0.0
-    if not h > 0.0 or np.count_nonzero(H) != n or not (H.diagonal() == h).all():
+    if not h > 0.0:
         return None
-    return h
+    if H.dtype == np.float64 and H.shape == (n, n):  # one comparison of bytes with a cached h·I
+        return h if H.tobytes() == _scaled_eye_bytes(n, h) else None
+    return h if np.count_nonzero(H) == n and (H.diagonal() == h).all() else None
+
+
+@lru_cache(maxsize=64)
+def _scaled_eye_bytes(n: int, h: float) -> bytes:
+    return (np.eye(n) * h).tobytes()
 
 
 def _leading(rows: np.ndarray | None) -> bool:
@@ -558,6 +566,10 @@ def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
     bud = _budget(qp, eps_abs, max_iter, time_limit, t0, repeatable)
     if qp.n > DENSE_MAX_VARS:
         return _solve_sparse(qp, bud)
+    if warm_start is None and not repeatable:
+        res = _solve_from_projected_ldp(qp, bud)
+        if res is not None:
+            return res
     red = reduce_equalities(qp)
     if red.eq_gap > CHECK_TOL:
         return make_result(
@@ -586,6 +598,92 @@ def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
     if warm is not None:
         solver.settings.initial_guess = _WARM_START
     return _probe_and_finish(qp, red, solver, bud, warm)
+
+
+#: The projected start (:func:`_solve_from_projected_ldp`) is used when the Cholesky factor of
+#: A Aᵀ has min / max diagonal above this (cond(A) within ~1e3: the projector's round-off is then
+#: ~1e-10, which only moves the start); otherwise the QR elimination decides.
+PROJECTED_PIVOT_RATIO = 1e-3
+
+
+def _solve_from_projected_ldp(qp: GraspForceQP, bud: _Budget) -> GraspForceResult | None:
+    """A cold dense solve on the full problem (equalities kept), started at its exact optimum;
+    None when this path does not apply or ProxQP does not certify that point at once (the
+    elimination path then solves from scratch, so the answer never depends on this path).
+
+    The start: with N = I − Aᵀ(AAᵀ)⁻¹A the projector onto null(A) and x0 = Aᵀ(AAᵀ)⁻¹b, every
+    equality-feasible x is x0 + N v, and min ½h‖x‖² + gᵀx over them is the least-distance problem
+    of :func:`ldp_start` in v with the rows C N (its minimiser lies in the range of N, so it needs
+    no null-space basis): one Cholesky of the d × d matrix A Aᵀ and one NNLS. ProxQP (dense, with
+    the equalities) starts at that x, its row multipliers z and the equality multipliers
+    y = −(AAᵀ)⁻¹A(Hx + g + Cᵀz) (the dual residual is then 0), and its own convergence test
+    (primal and dual residuals and the duality gap, to ``eps_abs``) decides the answer.
+    """
+    H, A, b = qp.H, qp.A, qp.b
+    d, n = A.shape
+    if d == 0 or d >= n:
+        return None
+    h = _multiple_of_identity(H)
+    if h is None:
+        return None
+    rows = _implied_rows(qp)
+    if rows is None:
+        C, l, u = qp.C, qp.l, qp.u
+    elif _leading(rows):
+        k = len(rows)
+        C, l, u = qp.C[:k], qp.l[:k], qp.u[:k]
+    else:
+        C, l, u = qp.C[rows], qp.l[rows], qp.u[rows]
+    if not C.shape[0]:
+        return None
+    # Rᵀ R = A Aᵀ (dpotrf) and R⁻¹ (dtrtri; not dpotrs/dtrtrs, which went through OpenBLAS threads
+    # and stalled here when the cores were busy): W = R⁻ᵀA has orthonormal rows and N = I − WᵀW
+    R, info = lapack.dpotrf(A @ A.T, lower=0, clean=1)
+    if info != 0:
+        return None
+    piv = R.diagonal()
+    if not piv.min() > PROJECTED_PIVOT_RATIO * piv.max():
+        return None
+    Rinv, info = lapack.dtrtri(R, lower=0)
+    if info != 0:
+        return None
+    W = Rinv.T @ A
+    N = _eye(n) - W.T @ W
+    x0 = W.T @ (Rinv.T @ b)
+    g = qp.g
+    gnz = bool(g.any())
+    shift = C @ x0
+    if not gnz and np.maximum.reduce(shift - u) <= CHECK_TOL and np.minimum.reduce(shift - l) >= -CHECK_TOL:
+        return None  # the equality optimum satisfies every row: the elimination path returns it as is
+    proj = ReducedQP(x0=x0, Z=N, H=_eye(n) if h == 1.0 else _eye(n) * h, g=(N @ g) if gnz else np.zeros(n),
+                     C=C @ N,
+                     l=l - shift, u=u - shift, eq_gap=0.0, rows=rows, h=h)
+    start = ldp_start(proj)
+    if start is None or start is INCONSISTENT:
+        return None
+    x = x0 + start[0]
+    z = start[1]
+    dual = C.T @ z  # Hx + g + Cᵀz, which A y must cancel
+    dual += h * x
+    if gnz:
+        dual += g
+    y = Rinv @ (W @ dual)
+    np.negative(y, out=y)
+    k = C.shape[0]
+    solver = _DENSE_QP(n, d, k, False, _DENSE, DENSE_BACKEND)
+    configure(solver.settings, bud.eps_abs, min(PROBE_ITER, bud.max_iter))
+    solver.settings.initial_guess = _WARM_START
+    solver.init(H, g, A, b, C, l, u, compute_preconditioner=False, mu_eq=LDP_MU, mu_in=LDP_MU)
+    solver.solve(x, y, z)
+    r = solver.results
+    info = r.info
+    if _STATUS.get(info.status) != "solved":
+        return None
+    n_in = qp.C.shape[0]
+    duals = proj.full_duals(r.z, n_in) if rows is not None else np.array(r.z)
+    res = make_result(qp, np.array(r.x), "solved", "", int(info.iter), time.perf_counter() - bud.t0,
+                      duals=duals)
+    return res if res.status == "solved" else None
 
 
 #: Returned by :func:`ldp_start` when the inequalities are inconsistent.
@@ -617,14 +715,15 @@ def ldp_start(red: ReducedQP):
         h = H[0, 0]
         if not h > 0.0 or np.maximum.reduce(np.abs(H - h * np.eye(n)), axis=None) > 1e-12 * h:
             return None
-    E = np.empty((n + 1, m))
-    if not np.logical_or.reduce(l > -np.inf):  # every row one-sided above (friction and normal rows)
+    gz = not red.g.any()  # y_c = −g / h = 0
+    if np.maximum.reduce(l) == -np.inf:  # every row one-sided above (friction and normal rows)
         sign = -1.0  # G v >= h: −C v >= −(u − C y_c)
-        if red.g.any():
-            yc = red.g * (-1.0 / h)
-            rhs = C @ yc - u
+        if gz:
+            yc, rhs = None, -u
         else:
-            yc, rhs = np.zeros(n), -u
+            yc = red.g * (-1.0 / h)
+            rhs = C @ yc
+            rhs -= u
     else:
         upper = u < np.inf
         lower = l > -np.inf
@@ -634,11 +733,12 @@ def ldp_start(red: ReducedQP):
         Cy = C @ yc
         sign = np.where(upper, -1.0, 1.0)  # G v >= h: −C v >= −(u − C y_c) above, C v >= l − C y_c below
         rhs = np.where(upper, Cy - u, l - Cy)
-    s = np.maximum.reduce(rhs)
+    s = float(np.maximum.reduce(rhs))
     if not s > 0.0:  # v = 0 already satisfies every row
-        return yc, np.zeros(m)
+        return (np.zeros(n) if yc is None else yc), np.zeros(m)
     # solve for v / s: r[n] = −1 / (1 + ‖v / s‖²) then stays far from 0 unless the rows
     # are inconsistent (unscaled, a distance of 1e6 would put it at 1e-12)
+    E = np.empty((n + 1, m))
     if type(sign) is float:
         np.negative(C.T, out=E[:n])
     else:
@@ -646,22 +746,21 @@ def ldp_start(red: ReducedQP):
     np.multiply(rhs, 1.0 / s, out=E[n])
     e = np.zeros(n + 1)
     e[n] = 1.0
-    from .force_closure import _nnls
-
     lam, _ = _nnls(E, e, 50 * m)
     if lam is None:  # pragma: no cover - Lawson–Hanson did not terminate
         return None
-    r = E @ lam - e
-    rn = float(r[n])
+    r = E @ lam
+    rn = float(r[n]) - 1.0
     # r = E λ − e carries round-off ~ eps ‖λ‖₁ (E's entries are O(1)): inconsistent rows leave
     # |r[n]| at that level (<= 6e-16 ‖λ‖₁ on 879 infeasible problems), consistent ones far above
     # (>= 3e-6 ‖λ‖₁ on 801); an absolute 1e-9 misread λ ~ 1e7 (a "normal" objective's far centre)
     if not abs(rn) > 1e-9 * max(1.0, float(np.add.reduce(lam))):
         return INCONSISTENT
     y = r[:n] * (-s / rn)
-    if red.g.any():
+    if yc is not None:
         y += yc
-    return y, lam * (sign * (h * s / rn))
+    lam *= sign * (h * s / rn)
+    return y, lam
 
 
 def _probe_and_finish(qp: GraspForceQP, red: ReducedQP | None, solver, bud: _Budget,
