@@ -234,6 +234,25 @@ def bench_qp(rng, n):
     if ldp is not None:
         starts = [ldp(r) for r in reds]
         fns += [(ldp, reds), (lambda rs: _proxqp_from(*rs), list(zip(reds, starts)))]
+    proj = getattr(FS, "projected_ldp_start", None)
+    if proj is not None:  # the cold path since fast2: the full problem from its projected start
+        pstarts = [proj(q) for q in qps]
+        pairs = [(q, st) for q, st in zip(qps, pstarts) if st is not None]
+        n_proj = len(pairs)
+
+        def full_from(pair):
+            q, st = pair
+            s = FS.setup_full(q, st, FS.EPS_ABS, 1000)
+            s.solve(st.x, st.y, st.z)
+            return s
+
+        def result_of(pair):  # what the result and its self-check cost, given ProxQP's answer
+            q, st = pair
+            return FS.make_result(q, st.x, "solved", "", 0, 0.0)
+
+        i_proj = len(fns)
+        fns += [(proj, qps), (full_from, pairs + pairs[: len(qps) - n_proj]),
+                (result_of, pairs + pairs[: len(qps) - n_proj])]
     times = interleaved(fns)
     t_qpg, t_e2e, t_build, t_solve, t_red, t_raw = times[:6]
     cpu = {}
@@ -259,6 +278,13 @@ def bench_qp(rng, n):
         print(f"        least-distance start (one NNLS)               {med(times[6]):7.1f} us")
         print(f"        ProxQP from that start                        {med(times[7]):7.1f} us, "
               f"median {statistics.median(it_from):.0f} iterations")
+    if proj is not None:
+        it_full = [full_from(p).results.info.iter for p in pairs]
+        print(f"        projected start (Cholesky of A Aᵀ, one NNLS)  {med(times[i_proj]):7.1f} us, "
+              f"taken by {n_proj}/{len(qps)} problems")
+        print(f"        ProxQP on the full problem from it            {med(times[i_proj + 1]):7.1f} us, "
+              f"median {statistics.median(it_full):.0f} iterations")
+        print(f"        the result and its self-check                 {med(times[i_proj + 2]):7.1f} us")
     print(f"      median iterations of solve_grasp_force_qp {statistics.median(r.iterations for r in res):.0f}")
     print(f"    mean CPU time per call: quadprog {cpu['quadprog']:.1f} us, solve(build(...)) {cpu['e2e']:.1f} us "
           f"({cpu['e2e'] / cpu['quadprog']:.1f}x), build {cpu['build']:.1f} us")
@@ -398,7 +424,8 @@ def main():
     n = 60 if args.quick else 300
     only = set(args.only.split(","))
     rng = np.random.default_rng(2024)
-    print(f"numpy {np.__version__}, proxsuite {proxsuite.__version__}, load avg {os.getloadavg()[0]:.2f}")
+    print(f"numpy {np.__version__}, proxsuite {proxsuite.__version__}, load avg {os.getloadavg()[0]:.2f}, "
+          f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
     if "a" in only:
         lp = bench_fc(rng, n)
         bench_batch(rng, 2000 if args.quick else 20000, lp)
@@ -410,6 +437,7 @@ def main():
         bench_parallel(qps, copies=2 if args.quick else 10)
     if "d" in only:
         bench_contact_count(rng, [int(v) for v in args.sizes.split(",")])
+    print(f"load avg at the end {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

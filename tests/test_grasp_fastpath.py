@@ -179,3 +179,55 @@ def test_kept_solver_settings_are_validated():
         GraspForceSolver(eps_abs=0.0)
     with pytest.raises(InvalidParameter, match="max_iter"):
         GraspForceSolver(max_iter=0)
+
+
+def test_projected_start_is_the_kkt_point_quadprog_finds(monkeypatch):
+    """The start on the full problem (projector onto null(A), one NNLS) is quadprog's optimum with
+    multipliers that satisfy the KKT conditions; ProxQP then certifies it on the full problem, and
+    the answers equal the elimination path's."""
+    qps = _problems(14, 80)
+    used = 0
+    for qp in qps:
+        ref = quadprog_solve(qp)
+        st = FS.projected_ldp_start(qp)
+        res = solve_grasp_force_qp(qp)
+        if ref is None:
+            assert res.status == "infeasible"
+            continue
+        assert res.solved and res.objective == pytest.approx(ref[1], rel=1e-6, abs=1e-9)
+        if st is None:
+            continue
+        used += 1
+        # "normal": min Σ f_n + ½ r‖x‖² with r = 1e-6 is a least-distance problem about −g / r, ~1e6
+        # away, so the start carries round-off ~1e-16 · 1e6 · |x| (ProxQP removes it); "l2": ~eps
+        tol = (1e-7 if qp.objective == "normal" else 1e-10) * max(1.0, np.abs(ref[0]).max())
+        np.testing.assert_allclose(st.x, ref[0], atol=tol)
+        # KKT: H x + g + Aᵀ y + Cᵀ z = 0, z >= 0 on upper rows (<= 0 on lower), z = 0 off the active rows
+        grad = qp.H @ st.x + qp.g + qp.A.T @ st.y + st.C.T @ st.z
+        assert np.abs(grad).max() < 1e-9 * max(1.0, np.abs(st.z).max())
+        slack_u, slack_l = st.u - st.C @ st.x, st.C @ st.x - st.l
+        assert np.all(np.minimum(slack_u, slack_l) > -tol)
+        assert np.all(np.where(st.z > 0, np.abs(slack_u), 0.0) < tol)
+        assert np.all(np.where(st.z < 0, np.abs(slack_l), 0.0) < tol)
+        with monkeypatch.context() as mp:  # the elimination path on the same problem
+            mp.setattr(FS, "projected_ldp_start", lambda qp: None)
+            other = solve_grasp_force_qp(qp)
+        assert other.solved and np.abs(other.x - res.x).max() < 1e-7
+    assert used >= 30
+
+
+def test_projected_start_declines_a_nearly_singular_equality_block():
+    """Three nearly collinear contacts: A Aᵀ is close to singular, so the projected start is not
+    used (its Cholesky pivots would lose the digits) and the elimination path decides, as quadprog."""
+    from fivehand.grasp import Contact
+
+    cs = [Contact([0.0, 0.0, 0.0], [0, 1, 0.2], 0.8), Contact([0.05, 1e-5, 0.0], [0, -1, 0.2], 0.8),
+          Contact([-0.05, 0.0, 1e-5], [0, -1, 0.3], 0.8)]  # the torque about x is barely reachable
+    qp = build_grasp_force_qp(cs, np.r_[0.0, 0.0, -1.0, 0.0, 0.0, 0.0])
+    piv = np.linalg.cholesky(qp.A @ qp.A.T).diagonal()
+    assert piv.min() < FS.PROJECTED_PIVOT_RATIO * piv.max()
+    assert FS.projected_ldp_start(qp) is None
+    res, ref = solve_grasp_force_qp(qp), quadprog_solve(qp)
+    assert (ref is None) == (not res.solved)
+    if ref is not None:
+        assert res.objective == pytest.approx(ref[1], rel=1e-6, abs=1e-9)

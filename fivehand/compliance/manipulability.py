@@ -249,7 +249,7 @@ def contact_singular_values(maps: QuasistaticMaps) -> tuple[np.ndarray, np.ndarr
 def grasp_manipulability(maps: QuasistaticMaps, subspaces: GraspSubspaces) -> GraspManipulability:
     """The :class:`GraspManipulability` of a grasp from its maps and subspaces."""
     stiffness = maps.stiffness
-    kin = image_ellipsoid(maps.object_motion[0] @ subspaces.rigid_body_motions.reference,
+    kin = image_ellipsoid(subspaces.rigid_body_motions.object_motion,  # V_r ker(P_r)
                           scale=maps.motion_scale)
     basis = None
     if stiffness.rank < 6:  # only the wrenches the grasp resists: range(K) = range(G)

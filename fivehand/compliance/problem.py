@@ -447,6 +447,21 @@ def _row_masks(hand, links: tuple[str, ...]) -> np.ndarray:
     return rows
 
 
+@functools.lru_cache(maxsize=64)
+def _point_velocity_map(m: int) -> tuple[np.ndarray, np.ndarray]:
+    """(A0 (18m,), K (3m, 18m)) with (P.ravel() @ K + A0).reshape(m, 3, 6) = [I, −[p_i]x]."""
+    A0 = np.zeros((m, 3, 6))
+    A0[:, :, :3] = _EYE3
+    K = np.zeros((m, 3, m, 3, 6))
+    skew = _SKEW.reshape(3, 3, 3)
+    for i in range(m):
+        K[i, :, i, :, 3:] = -skew
+    A0, K = A0.reshape(-1), K.reshape(3 * m, 18 * m)
+    A0.setflags(write=False)
+    K.setflags(write=False)
+    return A0, K
+
+
 def link_point_jacobians(hand, q: np.ndarray, links: Sequence[str], P: np.ndarray, angular: bool = True):
     """:func:`contact_jacobians` of points ``P`` (m, 3) [m] fixed on ``links`` (unchecked).
 
@@ -458,10 +473,11 @@ def link_point_jacobians(hand, q: np.ndarray, links: Sequence[str], P: np.ndarra
     Jw = data.J  # (6, nv) [v_O; ω], a view into data
     rows = _row_masks(hand, tuple(links))
     m = len(links)
-    # v_p = v_O + ω × p = [I, −[p]x] [v_O; ω] for every contact: one (3m, 6) @ (6, nv) product
-    A = np.empty((m, 3, 6))
-    A[:, :, :3] = _EYE3
-    A[:, :, 3:] = _skews(-P)
+    # v_p = v_O + ω × p = [I, −[p]x] [v_O; ω] for every contact: one (3m, 6) @ (6, nv) product,
+    # [I, −[p]x] (m, 3, 6) itself one product of p with a fixed map
+    A0, K = _point_velocity_map(m)
+    A = P.reshape(-1) @ K
+    A += A0
     J_lin = (A.reshape(3 * m, 6) @ Jw) * rows
     J_ang = np.tile(Jw[3:], (m, 1)) * rows if angular else None
     return J_lin, J_ang

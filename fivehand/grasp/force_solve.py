@@ -606,18 +606,31 @@ def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
 PROJECTED_PIVOT_RATIO = 1e-3
 
 
-def _solve_from_projected_ldp(qp: GraspForceQP, bud: _Budget) -> GraspForceResult | None:
-    """A cold dense solve on the full problem (equalities kept), started at its exact optimum;
-    None when this path does not apply or ProxQP does not certify that point at once (the
-    elimination path then solves from scratch, so the answer never depends on this path).
+@dataclass(frozen=True)
+class ProjectedStart:
+    """The exact optimum of a QP (equalities kept) and its multipliers, from
+    :func:`projected_ldp_start`: x (n,), y (n_eq,) of A x = b, z (k,) of the rows ``rows``
+    of C (C, l, u: those rows)."""
 
-    The start: with N = I − Aᵀ(AAᵀ)⁻¹A the projector onto null(A) and x0 = Aᵀ(AAᵀ)⁻¹b, every
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    C: np.ndarray
+    l: np.ndarray
+    u: np.ndarray
+    rows: np.ndarray | None
+
+
+def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
+    """The optimum of ``qp`` by one least-distance problem on the full variables, or None when
+    it does not apply (H not h·I, A not clearly of full row rank, a two-sided row, inconsistent
+    rows, or no row binds at the equality optimum: the elimination path handles those).
+
+    With N = I − Aᵀ(AAᵀ)⁻¹A the projector onto null(A) and x0 = Aᵀ(AAᵀ)⁻¹b, every
     equality-feasible x is x0 + N v, and min ½h‖x‖² + gᵀx over them is the least-distance problem
     of :func:`ldp_start` in v with the rows C N (its minimiser lies in the range of N, so it needs
-    no null-space basis): one Cholesky of the d × d matrix A Aᵀ and one NNLS. ProxQP (dense, with
-    the equalities) starts at that x, its row multipliers z and the equality multipliers
-    y = −(AAᵀ)⁻¹A(Hx + g + Cᵀz) (the dual residual is then 0), and its own convergence test
-    (primal and dual residuals and the duality gap, to ``eps_abs``) decides the answer.
+    no null-space basis): one Cholesky of the d × d matrix A Aᵀ and one NNLS. The equality
+    multipliers y = −(AAᵀ)⁻¹A(Hx + g + Cᵀz) make the dual residual 0.
     """
     H, A, b = qp.H, qp.A, qp.b
     d, n = A.shape
@@ -656,8 +669,7 @@ def _solve_from_projected_ldp(qp: GraspForceQP, bud: _Budget) -> GraspForceResul
     if not gnz and np.maximum.reduce(shift - u) <= CHECK_TOL and np.minimum.reduce(shift - l) >= -CHECK_TOL:
         return None  # the equality optimum satisfies every row: the elimination path returns it as is
     proj = ReducedQP(x0=x0, Z=N, H=_eye(n) if h == 1.0 else _eye(n) * h, g=(N @ g) if gnz else np.zeros(n),
-                     C=C @ N,
-                     l=l - shift, u=u - shift, eq_gap=0.0, rows=rows, h=h)
+                     C=C @ N, l=l - shift, u=u - shift, eq_gap=0.0, rows=rows, h=h)
     start = ldp_start(proj)
     if start is None or start is INCONSISTENT:
         return None
@@ -669,18 +681,47 @@ def _solve_from_projected_ldp(qp: GraspForceQP, bud: _Budget) -> GraspForceResul
         dual += g
     y = Rinv @ (W @ dual)
     np.negative(y, out=y)
-    k = C.shape[0]
+    return ProjectedStart(x, y, z, C, l, u, rows)
+
+
+def setup_full(qp: GraspForceQP, start: ProjectedStart, eps_abs: float, max_iter: int):
+    """A ProxQP dense solver (PrimalDualLDLT) on the full problem with its equalities, its
+    inequality rows those of ``start``, set to start at ``start`` with μ = ``LDP_MU``."""
+    n, d, k = qp.n, qp.A.shape[0], start.C.shape[0]
     solver = _DENSE_QP(n, d, k, False, _DENSE, DENSE_BACKEND)
-    configure(solver.settings, bud.eps_abs, min(PROBE_ITER, bud.max_iter))
+    configure(solver.settings, eps_abs, max_iter)
     solver.settings.initial_guess = _WARM_START
-    solver.init(H, g, A, b, C, l, u, compute_preconditioner=False, mu_eq=LDP_MU, mu_in=LDP_MU)
-    solver.solve(x, y, z)
+    solver.init(qp.H, qp.g, qp.A, qp.b, start.C, start.l, start.u, compute_preconditioner=False,
+                mu_eq=LDP_MU, mu_in=LDP_MU)
+    return solver
+
+
+def _solve_from_projected_ldp(qp: GraspForceQP, bud: _Budget) -> GraspForceResult | None:
+    """A cold dense solve on the full problem (equalities kept), started at its exact optimum
+    (:func:`projected_ldp_start`); None when that does not apply or ProxQP does not certify
+    the point within ``PROBE_ITER`` iterations (the elimination path then solves from
+    scratch, so the answer never depends on this path). ProxQP's own convergence test
+    (primal and dual residuals and the duality gap, to ``eps_abs``) decides the answer; from
+    this start it usually passes at once (0 iterations).
+    """
+    start = projected_ldp_start(qp)
+    if start is None:
+        return None
+    solver = setup_full(qp, start, bud.eps_abs, min(PROBE_ITER, bud.max_iter))
+    solver.solve(start.x, start.y, start.z)
     r = solver.results
     info = r.info
     if _STATUS.get(info.status) != "solved":
         return None
-    n_in = qp.C.shape[0]
-    duals = proj.full_duals(r.z, n_in) if rows is not None else np.array(r.z)
+    rows = start.rows
+    if rows is None:
+        duals = np.array(r.z)
+    else:
+        duals = np.zeros(qp.C.shape[0])
+        if _leading(rows):
+            duals[:len(rows)] = r.z
+        else:
+            duals[rows] = r.z
     res = make_result(qp, np.array(r.x), "solved", "", int(info.iter), time.perf_counter() - bud.t0,
                       duals=duals)
     return res if res.status == "solved" else None
