@@ -14,7 +14,9 @@ same Pinocchio Jacobians: the peer's G and J are built by fivehand and given to 
     one grasp at a time (``analyze_compliance(...).columns()``);
 (c) a batch on arrays: ``stiffness_batch`` on B grasps, in grasps/s, against (b) in a loop;
 (d) what synthesis pays for them: ``compliance_columns`` on synthesised grasps of a box (precision
-    and power, 3-8 contacts) against the synthesis time per grasp found, same run.
+    and power, 3-8 contacts) against the synthesis time per grasp found, same run;
+(e) where (a)'s time goes: each stage timed in sequence (as ``compute()`` runs them) and on its
+    own in a loop, with the dense decompositions it makes timed alone (``--only e``).
 
 Every timing is the median over problems of the best of 3 back-to-back runs, the
 methods interleaved per problem (order rotated) so that the load of other jobs on
@@ -99,14 +101,20 @@ def interleaved(fns, problems, repeat=3):
 
 
 def main() -> None:
+    import argparse
+
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--only", default="a,b,c,d", help="comma-separated parts: a,b,c,d")
+    only = set(ap.parse_args().only.split(","))
     hand = fivehand.load_hand()
     problems = grasps(hand, N_PROBLEMS)
     print(f"fivehand {fivehand.__version__}, numpy {np.__version__}; {N_PROBLEMS} grasps of 5 fingertips; "
-          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+          f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; "
+          f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
     A = np.random.default_rng(0).normal(size=(15, 25))
     (t_svd,) = interleaved([lambda _: np.linalg.svd(A)], problems[:50])
     print(f"calibration: numpy's full SVD of a 15 x 25 matrix {t_svd:.1f} us (the load inflates every figure alike)")
-    for model in ("pcwf", "sfc"):
+    for model in ("pcwf", "sfc") if "a" in only else ():
         built = {}
         for q, contacts in problems:
             p = build_compliance_problem(hand, q, contacts, contact_model=model)
@@ -119,12 +127,71 @@ def main() -> None:
         print(f"(a) full analysis, {model}: fivehand {t_full:.0f} us (of which building G, J, springs "
               f"{t_build:.0f} us); SynGrasp transcribed {t_peer:.0f} us (G, J, springs given); "
               f"ratio {t_peer / t_full:.2f}x, {t_peer / (t_full - t_build):.2f}x on the analysis alone")
+    if "b" in only:
+        part_b(hand, problems)
+    if "c" in only:
+        part_c(hand)
+    if "d" in only:
+        synthesis_share(hand)
+    if "e" in only:
+        stages(hand, problems[:60])
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")
+
+
+def stages(hand, problems) -> None:
+    """(e): the stages of one analysis in sequence and alone (median over grasps, best of 3)."""
+    from fivehand.compliance.analysis import ComplianceAnalysis
+    from fivehand.compliance.grasp_stiffness import grasp_stiffness
+    from fivehand.compliance.indices import grasp_indices
+    from fivehand.compliance.manipulability import grasp_manipulability
+    from fivehand.compliance.quasistatic import quasistatic_maps
+    from fivehand.compliance.subspaces import grasp_subspaces
+
+    names = ["build", "stiffness", "maps", "subspaces", "manipulability", "indices"]
+    seq, alone = [], []
+    pc = time.perf_counter
+    for q, contacts in problems:
+        best = None
+        for _ in range(3):
+            t = [pc()]
+            p = build_compliance_problem(hand, q, contacts)
+            t.append(pc())
+            a = ComplianceAnalysis(p)
+            for part in names[1:]:
+                getattr(a, part)
+                t.append(pc())
+            if best is None or t[-1] - t[0] < best[-1] - best[0]:
+                best = t
+        seq.append(np.diff(best))
+        fns = [lambda: build_compliance_problem(hand, q, contacts), lambda: grasp_stiffness(p),
+               lambda: quasistatic_maps(a.stiffness), lambda: grasp_subspaces(a.maps),
+               lambda: grasp_manipulability(a.maps, a.subspaces), lambda: grasp_indices(p)]
+        row = []
+        for f in fns:
+            b = np.inf
+            for _ in range(5):
+                t0 = pc()
+                f()
+                b = min(b, pc() - t0)
+            row.append(b)
+        alone.append(row)
+    s_med, a_med = np.median(seq, axis=0) * 1e6, np.median(alone, axis=0) * 1e6
+    print("(e) stages of (a), hard fingers, median over grasps [us]: in sequence / alone in a loop")
+    for n, x, y in zip(names, s_med, a_med):
+        print(f"      {n:15s} {x:6.1f} / {y:6.1f}")
+    print(f"      {'total':15s} {s_med.sum():6.1f} / {a_med.sum():6.1f}")
+
+
+def part_b(hand, problems) -> None:
     t_cols, t_stiff = interleaved([
         lambda pr: analyze_compliance(hand, pr[0], pr[1]).columns(),
         lambda pr: analyze_compliance(hand, pr[0], pr[1]).stiffness_min,
     ], problems)
     print(f"(b) per grasp, stiffness_min + sigma_min_G: {t_cols:.0f} us ({1e6 / t_cols:.0f} grasps/s); "
           f"stiffness_min alone {t_stiff:.0f} us")
+
+
+def part_c(hand) -> None:
     many = grasps(hand, BATCH, seed=1)
     links = [c[0] for c in many[0][1]]
     Q = np.array([q for q, _ in many])
@@ -142,7 +209,6 @@ def main() -> None:
     tb, tl = statistics.median(t_batch), statistics.median(t_loop)
     print(f"(c) batch of {BATCH}: stiffness_batch {BATCH / tb:.0f} grasps/s ({tb / BATCH * 1e6:.1f} us each); "
           f"one at a time {BATCH / tl:.0f} grasps/s; ratio {tl / tb:.1f}x; max relative difference {agree:.1e}")
-    synthesis_share(hand)
 
 
 def synthesis_share(hand) -> None:

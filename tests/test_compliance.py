@@ -346,6 +346,39 @@ def test_subspaces_against_scipy_null_spaces_and_syngrasp_construction(hand, lin
         assert ours.shape == ref.shape and np.max(sla.subspace_angles(ours, ref)) < 1e-8
 
 
+def test_qr_of_a_full_row_rank_jacobian_gives_the_svd_subspaces(hand, monkeypatch):
+    """Fingertip grasps take one QR of Jᵀ instead of J's SVD: the same internal motions, rigid-body
+    motions and (empty) structural forces as the SVD path, and both as scipy's null spaces; a J
+    with a dependent row is left to the SVD."""
+    import fivehand.compliance.subspaces as SUB
+    from fivehand.compliance._linalg import full_row_rank_qr
+
+    from fivehand.poses import pose_q
+
+    rng = np.random.default_rng(4)
+    base = pose_q(hand, "power")
+    for _ in range(4):
+        q = np.clip(base + rng.normal(0, 0.08, hand.nq), hand.lower, hand.upper)
+        tips = hand.tip_positions(q)
+        P = np.array([tips[f] for f in fivehand.FINGERS])
+        contacts = [(f"{f}_tip", P[i], P.mean(axis=0) - P[i]) for i, f in enumerate(fivehand.FINGERS)]
+        a = analyze_compliance(hand, q, contacts)
+        assert full_row_rank_qr(a.problem.J) is not None
+        with monkeypatch.context() as mp:
+            mp.setattr(SUB, "full_row_rank_qr", lambda J: None)
+            ref = analyze_compliance(hand, q, contacts).subspaces
+        sub = a.subspaces
+        assert sub.check() and ref.check()
+        for ours, theirs in ((sub.internal_motions, ref.internal_motions),
+                             (sub.rigid_body_motions.reference, ref.rigid_body_motions.reference),
+                             (sub.internal_motions, sla.null_space(a.problem.J))):
+            assert ours.shape == theirs.shape and np.max(sla.subspace_angles(ours, theirs)) < 1e-9
+        assert sub.structural_forces.shape == ref.structural_forces.shape == (a.problem.nc, 0)
+    J = a.problem.J.copy()
+    J[4] = J[1] + 1e-9 * J[4]  # nearly a copy of another row: the QR declines, the SVD decides
+    assert full_row_rank_qr(J) is None
+
+
 def test_rigid_body_motions_change_no_contact_force(hand):
     q, links, P, N = hand_grasp(hand, links=("thumb_tip", "index_tip", "middle_tip"))
     a = analyze_compliance(hand, q, list(zip(links, P, N)), contact_model="sfc")

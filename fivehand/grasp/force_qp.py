@@ -28,7 +28,11 @@ in the object frame [N], plus the torsion m_i [N·m] of a soft finger).
 Construction: the contact frames, pyramid faces and grasp-matrix blocks of every
 contact come from the same array functions as the primitive wrenches
 (:mod:`.friction`, :mod:`.wrench`), and where each coefficient goes is computed once
-per structure of the grasp (dimension, models, k) and reused.
+per structure of the grasp (dimension, models, k) and reused. Spatial hard fingers without
+joint torques (the common case) take a shorter route to the same matrices: every
+grasp-dependent coefficient of A, G and C is linear in a few per-contact features
+(μn, t1, t2, n, (p − c̄)/L, p − c), so one product with a cached map and one indexed
+store fill them (about half the time of the general construction).
 
 Limits: external wrench components and normal-force bounds within ±``MAX_FORCE``
 = 1e6 N (N·m): the solver's absolute tolerance (1e-10) is then still above the

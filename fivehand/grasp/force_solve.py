@@ -18,9 +18,16 @@ and the solver statistics, and can re-check itself against the QP it came from.
 ProxQP dense runs with the PrimalDualLDLT backend (``Automatic`` picks PrimalLDLT for
 these shapes, ~1.5x slower here) and without Ruiz equilibration on the first
 attempt (these problems are already well scaled; setup drops from ~26 to ~8 µs).
-A cold solve starts at the optimum of the least-distance problem (:func:`ldp_start`:
-one Lawson–Hanson NNLS, the same kernel as the force-closure test), from which ProxQP
-needs 2-5 iterations instead of 11-19; ProxQP's own convergence test decides the answer.
+A cold solve starts at the optimum of a least-distance problem (:func:`ldp_start`:
+one Lawson–Hanson NNLS, the same kernel as the force-closure test). First on the full
+problem (:func:`projected_ldp_start`: the equalities handled by the projector onto
+null(A) from one Cholesky of A Aᵀ, so no elimination is needed): ProxQP dense runs on
+the full problem with its equalities from that point and its multipliers, and its own
+convergence test (primal and dual residuals and the duality gap) usually passes at
+once; when that start does not apply (H not h·I, A Aᵀ near singular, two-sided rows,
+no row binding) or ProxQP does not certify it within ``PROBE_ITER`` iterations, the
+elimination path above solves from scratch, from the LDP optimum of the reduced QP (then
+1-5 iterations instead of 11-19). Either way ProxQP's test decides the answer.
 A previous result can warm-start the next solve (``warm_start=``); a
 :class:`GraspForceSolver` keeps one ProxQP object for a sequence of QPs of one
 shape and updates it in place (the fastest path, ~5 iterations per step).
