@@ -752,7 +752,9 @@ def ldp_start(red: ReducedQP):
     v = −r[:n] / r[n] (r = E u − e) and the multipliers λ = −u / r[n]; r = 0 means the
     rows are inconsistent (``INCONSISTENT`` is returned, for the LP to confirm). The
     answer still comes from ProxQP, which only starts at this point; None when H is not
-    a multiple of I or a row is two-sided.
+    a multiple of I or a row is two-sided. ``red`` may also be the projected form of
+    :func:`projected_ldp_start` (Z the projector onto null(A), C the rows C Z): only H (or
+    ``red.h``), g, C, l and u are read.
     """
     H, C, l, u = red.H, red.C, red.l, red.u
     n, m = H.shape[0], C.shape[0]
