@@ -27,8 +27,8 @@ and one entry:
   every verified grasp and stores the value in the grasp's ``metrics`` (and
   so in ``results.csv``); its run value is the ``reduce`` of the grasps'
   values (``mean``: e.g. the share of grasps that hold; ``best``: the
-  best-ranked grasp's). One entry waits for its issue: ``hold_rate``
-  (MuJoCo hold test, issue 9, ``fivehand.sim``): set its ``function``.
+  best-ranked grasp's). ``hold_rate`` is the MuJoCo hold test
+  (:mod:`fivehand.sim.design_metric`, ``pip install fivehand[sim]``).
 
 :func:`spread` turns the per-seed values into mean, standard deviation (ddof
 1), min, max and the count of finite values.
@@ -166,8 +166,9 @@ RESULT_METRICS: dict[str, ResultMetric] = {m.name: m for m in (
 #: Optional per-grasp metrics (module doc). Plug the simulation and compliance functions in here.
 GRASP_METRICS: dict[str, GraspMetric] = {
     "hold_rate": GraspMetric(
-        "hold_rate", "", "max", "share of the grasps that hold the object in a MuJoCo simulation", None,
-        reduce="mean", source="issue 9, fivehand.sim: fn(grasp, job) -> 1.0 if held else 0.0"),
+        "hold_rate", "", "max", "share of the grasps that hold the object in a MuJoCo simulation",
+        "fivehand.sim.design_metric:hold_rate", reduce="mean",
+        source="issue 9, fivehand.sim (pip install fivehand[sim]): 1.0 when held along gravity"),
 }
 
 
