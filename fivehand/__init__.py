@@ -31,6 +31,7 @@ from .parameters import (
 )
 from .render import render_urdf, urdf_string
 from .errors import NotWithinJointLimits, ObjectError
+from ._lazy import attach
 
 #: Names re-exported from sub-packages, imported on first use so that
 #: ``import fivehand`` (and every CLI call) stays light: scipy, proxsuite,
@@ -58,19 +59,7 @@ _LAZY: dict[str, str] = {
 }
 
 
-def __getattr__(name):
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'fivehand' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = attach(__name__, _LAZY)
 
 
 __version__ = "0.1.0"

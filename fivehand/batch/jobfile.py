@@ -117,21 +117,12 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
         JobFileError: naming the field that is wrong.
     """
     from ..document.job import JobFileModel
-    from ..document.validate import validate
 
     path = Path(path).expanduser().absolute()
     if not isinstance(data, Mapping):
         raise JobFileError(path, "", "a job file must be a mapping with at least 'objects' and 'mu' "
                                      f"(got {type(data).__name__})")
-    try:
-        model = validate(JobFileModel, data, root="job file")
-    except InvalidParameter as exc:
-        m = re.match(r"objects\[(\d+)\]\.?(.*)", exc.name)
-        if m is None:
-            raise JobFileError(path, "", str(exc)) from None
-        i, rest = int(m.group(1)), m.group(2)
-        raise JobFileError(path, f"objects[{i}] ({_name(data['objects'][i], i)})",
-                           str(InvalidParameter(rest or "object", exc.value, exc.allowed))) from None
+    model = validate_file(JobFileModel, data, path, "job file", JobFileError)
 
     n_jobs = len(model.objects) * len(model.hands) * (len(model.mu) if isinstance(model.mu, list) else 1) * \
         (len(model.grasps) if isinstance(model.grasps, list) else 1)
@@ -162,6 +153,25 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
                     names[job.job_id] = name
                     jobs.append(job)
     return JobList(path, tuple(jobs), names)
+
+
+def validate_file(model, data: Mapping, path: Path, root: str, error: type[JobFileError] = JobFileError):
+    """``data`` checked against the pydantic ``model``; a bad field raises ``error(path, field, reason)``.
+
+    A field inside ``objects[i]`` is named by the object's name, e.g. ``objects[1] (block): mass=-1 ...``
+    (job files and design sweep files share this).
+    """
+    from ..document.validate import validate
+
+    try:
+        return validate(model, data, root=root)
+    except InvalidParameter as exc:
+        m = re.match(r"objects\[(\d+)\]\.?(.*)", exc.name)
+        if m is None:
+            raise error(path, "", str(exc)) from None
+        i, rest = int(m.group(1)), m.group(2)
+        raise error(path, f"objects[{i}] ({_name(data['objects'][i], i)})",
+                    str(InvalidParameter(rest or "object", exc.value, exc.allowed))) from None
 
 
 def _name(entry: Any, i: int) -> str:

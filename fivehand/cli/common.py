@@ -35,6 +35,16 @@ def hand_parameters(args: argparse.Namespace):
                           radius_scale=args.radius_scale, density=args.density)
 
 
+def add_batch_arguments(parser: argparse.ArgumentParser, unit: str = "jobs") -> None:
+    """Add the batch runner's flags ``--out --workers --scheduler --resume`` (``synthesize``, ``design``);
+    ``unit`` names what ``--resume`` skips."""
+    parser.add_argument("--out", required=True, help="results folder (created if missing)")
+    parser.add_argument("--workers", default=None, help="local worker processes (default: all cores)")
+    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                        help="run on this Dask scheduler instead (needs pip install fivehand[dask])")
+    parser.add_argument("--resume", action="store_true", help=f"finish a run in --out, skipping finished {unit}")
+
+
 def add_force_argument(parser: argparse.ArgumentParser) -> None:
     """Add ``--force``: replace an output that is a symbolic link (the link itself)."""
     parser.add_argument("--force", action="store_true",

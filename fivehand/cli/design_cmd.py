@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .common import add_batch_arguments
 from .synthesize_cmd import _workers
 
 
@@ -36,11 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("sweep", metavar="SWEEP.yaml", help="sweep file (YAML or JSON)")
-    p.add_argument("--out", required=True, help="results folder (created if missing)")
-    p.add_argument("--workers", default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                   help="run on this Dask scheduler instead (needs pip install fivehand[dask])")
-    p.add_argument("--resume", action="store_true", help="finish a run in --out, skipping finished work")
+    add_batch_arguments(p, "work")
     p.add_argument("--optimize", default=None, metavar="METRIC",
                    help="search the sweep's optimize box of HL and HB/HL for the best METRIC")
     p.add_argument("--no-figures", action="store_true", help="skip the heat maps and the Pareto front")

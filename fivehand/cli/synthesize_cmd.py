@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InvalidParameter
+from .common import add_batch_arguments
 
 #: Jobs listed in the closing table at most.
 TABLE_ROWS = 20
@@ -32,11 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("jobs", metavar="JOBS.yaml", help="job file (YAML or JSON)")
-    p.add_argument("--out", required=True, help="results folder (created if missing)")
-    p.add_argument("--workers", default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                   help="run on this Dask scheduler instead (needs pip install fivehand[dask])")
-    p.add_argument("--resume", action="store_true", help="finish a run in --out, skipping finished jobs")
+    add_batch_arguments(p, "jobs")
     p.add_argument("--simulate", action="store_true",
                    help="MuJoCo hold test of every grasp, as 'simulate: true' in the job file (pip install fivehand[sim])")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

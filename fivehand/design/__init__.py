@@ -12,6 +12,7 @@
 ``fivehand design SWEEP.yaml --out DIR`` runs a sweep; docs/design-study.md describes it all.
 """
 
+from .._lazy import attach
 from .anthropometry import PERCENTILES, PercentileHand, percentile_hand, percentile_hands
 from .sweep import DesignHand, Sweep, SweepFileError, expand_sweep, load_sweep
 
@@ -24,12 +25,4 @@ _LAZY = {"run_design": "runner", "optimize_design": "optimize", "kinematic_metri
          "register_grasp_metric": "grasp_metrics"}
 
 
-def __getattr__(name):
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'fivehand.design' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__ = attach(__name__, _LAZY)

@@ -50,7 +50,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import re
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -58,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from ..batch.jobfile import JobFileError, _name, _objects
+from ..batch.jobfile import JobFileError, _objects, validate_file
 from ..document.read import DocumentError, read_value
 from ..errors import FivehandError, InvalidParameter
 from ..parameters import HB_RANGE, HandParameters
@@ -205,21 +204,12 @@ def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:
         SweepFileError: naming the field that is wrong.
     """
     from ..document.sweep import SweepFileModel
-    from ..document.validate import validate
 
     path = Path(path).expanduser().absolute()
     if not isinstance(data, Mapping):
         raise SweepFileError(path, "", "a sweep file must be a mapping with at least 'hands', 'objects' and 'mu' "
                                        f"(got {type(data).__name__})")
-    try:
-        model = validate(SweepFileModel, data, root="sweep file")
-    except InvalidParameter as exc:
-        m = re.match(r"objects\[(\d+)\]\.?(.*)", exc.name)
-        if m is None:
-            raise SweepFileError(path, "", str(exc)) from None
-        i, rest = int(m.group(1)), m.group(2)
-        raise SweepFileError(path, f"objects[{i}] ({_name(data['objects'][i], i)})",
-                             str(InvalidParameter(rest or "object", exc.value, exc.allowed))) from None
+    model = validate_file(SweepFileModel, data, path, "sweep file", SweepFileError)
     try:
         objects = tuple(_objects(list(data["objects"]), path))
     except JobFileError as exc:

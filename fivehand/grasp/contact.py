@@ -25,7 +25,6 @@ the units and the placement of the grasp (see :mod:`.wrench`).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, Sequence
 

@@ -16,6 +16,8 @@ says ``pip install fivehand[sim]`` when it is missing.
 
 from __future__ import annotations
 
+from .._lazy import attach
+
 _LAZY: dict[str, str] = {
     **dict.fromkeys(("HoldProtocol", "hold_test", "hold_along_gravity", "pose_change", "STANDARD_GRAVITY"), "protocol"),
     **dict.fromkeys(("AXES", "AXIS_LABELS", "DirectionHold", "HoldResult", "Thresholds", "Trajectory"), "result"),
@@ -29,19 +31,7 @@ _LAZY: dict[str, str] = {
 }
 
 
-def __getattr__(name):
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'fivehand.sim' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = attach(__name__, _LAZY)
 
 
 __all__ = sorted(_LAZY)
