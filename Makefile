@@ -22,7 +22,7 @@ demo: $(STAMP)
 	@echo "wrote out/fivehand_right.urdf"
 	rm -rf out/synthesis
 	$(VENV)/bin/fivehand synthesize examples/jobs/primitives.yaml --out out/synthesis --quiet
-	$(VENV)/bin/fivehand report --out report --synthesis out/synthesis --screenshot docs/report.png
+	$(VENV)/bin/fivehand report --out report --synthesis out/synthesis --screenshot report/report.png
 
 test: $(STAMP)
 	$(PY) -m pytest

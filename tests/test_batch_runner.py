@@ -19,6 +19,7 @@ import pandas as pd
 import pytest
 import yaml
 from batch_fakes import fake_synthesize, wrong_result
+from processes import group_gone
 
 from fivehand.atomic import OutputError
 from fivehand.batch import expand_jobs, load_job_file
@@ -180,17 +181,6 @@ def _start(tmp_path, *extra):
     return proc, path, out
 
 
-def _group_gone(pgid: int, timeout: float = 10.0) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        try:
-            os.killpg(pgid, 0)
-        except ProcessLookupError:
-            return True
-        time.sleep(0.05)
-    return False
-
-
 def _resume_and_check(path, out, finished_before):
     done = subprocess.run([sys.executable, "-c", PRELUDE, "synthesize", str(path), "--out", str(out), "--resume",
                            "--quiet"], capture_output=True, text=True, timeout=120)
@@ -212,7 +202,7 @@ def test_killed_run_resumes_with_every_job_done_once(tmp_path):
     try:
         os.kill(proc.pid, signal.SIGKILL)  # the main process only: its workers must not outlive it
         proc.wait(timeout=10)
-        assert _group_gone(proc.pid), "worker processes outlived the killed run"
+        assert group_gone(proc.pid), "worker processes outlived the killed run"
     finally:
         try:
             os.killpg(proc.pid, signal.SIGKILL)
@@ -231,7 +221,7 @@ def test_ctrl_c_stops_the_workers_keeps_finished_results_and_exits_130(tmp_path)
         os.kill(proc.pid, signal.SIGINT)
         _, err = proc.communicate(timeout=30)
         assert proc.returncode == 130, err
-        assert _group_gone(proc.pid), "worker processes outlived the interrupted run"
+        assert group_gone(proc.pid), "worker processes outlived the interrupted run"
     finally:
         try:
             os.killpg(proc.pid, signal.SIGKILL)

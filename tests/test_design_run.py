@@ -19,6 +19,7 @@ import pytest
 import yaml
 
 import design_fakes
+from processes import group_gone
 from fivehand.cli import main
 from fivehand.design import load_sweep
 from fivehand.design.grasp_metrics import RESULT_METRICS, GraspMetric, run_values
@@ -128,17 +129,6 @@ def _finished(out: Path) -> dict[str, bytes]:
     return {str(p.relative_to(out)): p.read_bytes() for p in files}
 
 
-def _group_gone(pgid: int, timeout: float = 10.0) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        try:
-            os.killpg(pgid, 0)
-        except ProcessLookupError:
-            return True
-        time.sleep(0.05)
-    return False
-
-
 def test_a_killed_sweep_loses_no_finished_hand_and_resumes_to_the_same_rows(run, tmp_path):
     path, clean = run
     out = tmp_path / "out"
@@ -152,7 +142,7 @@ def test_a_killed_sweep_loses_no_finished_hand_and_resumes_to_the_same_rows(run,
             time.sleep(0.02)
         os.kill(proc.pid, signal.SIGKILL)  # the main process only: its workers must die with it
         proc.wait(timeout=10)
-        assert _group_gone(proc.pid), "worker processes outlived the killed sweep"
+        assert group_gone(proc.pid), "worker processes outlived the killed sweep"
     finally:
         try:
             os.killpg(proc.pid, signal.SIGKILL)

@@ -216,6 +216,18 @@ def _null_space(A: np.ndarray):
     return out
 
 
+def _kept_rows(qp: GraspForceQP) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
+    """``rows, C, l, u``: the indices ``_implied_rows`` keeps (None: all) and those inequality
+    rows (a leading block is sliced, not gathered)."""
+    rows = _implied_rows(qp)
+    if rows is None:
+        return rows, qp.C, qp.l, qp.u
+    if _leading(rows):
+        k = len(rows)
+        return rows, qp.C[:k], qp.l[:k], qp.u[:k]
+    return rows, qp.C[rows], qp.l[rows], qp.u[rows]
+
+
 def _implied_rows(qp: GraspForceQP) -> np.ndarray | None:
     """Indices of the inequality rows to keep: all but the normal-force rows n·f >= 0
     that the friction rows imply (f_min = 0, no f_max, a contact with cone rows and
@@ -268,14 +280,7 @@ def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
     P, Z = _null_space(A)
     x0 = P @ b
     eq_gap = float(np.maximum.reduce(np.abs(A @ x0 - b))) if b.size else 0.0
-    rows = _implied_rows(qp)
-    if rows is None:
-        C, l, u = qp.C, qp.l, qp.u
-    elif _leading(rows):
-        k = len(rows)
-        C, l, u = qp.C[:k], qp.l[:k], qp.u[:k]
-    else:
-        C, l, u = qp.C[rows], qp.l[rows], qp.u[rows]
+    rows, C, l, u = _kept_rows(qp)
     shift = C @ x0
     H, g = qp.H, qp.g
     h = _multiple_of_identity(H)
@@ -646,14 +651,7 @@ def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
     h = _multiple_of_identity(H)
     if h is None:
         return None
-    rows = _implied_rows(qp)
-    if rows is None:
-        C, l, u = qp.C, qp.l, qp.u
-    elif _leading(rows):
-        k = len(rows)
-        C, l, u = qp.C[:k], qp.l[:k], qp.u[:k]
-    else:
-        C, l, u = qp.C[rows], qp.l[rows], qp.u[rows]
+    rows, C, l, u = _kept_rows(qp)
     if not C.shape[0]:
         return None
     # Rᵀ R = A Aᵀ (dpotrf) and R⁻¹ (dtrtri; not dpotrs/dtrtrs, which went through OpenBLAS threads
