@@ -70,8 +70,23 @@ def brief(value: Any, limit: int = MAX_VALUE_CHARS) -> str:
     return shorten(_BRIEF.repr(value), limit)
 
 
+def _rebuild(cls: type, args: tuple, state: dict) -> "FivehandError":
+    """Unpickle a :class:`FivehandError` without calling its ``__init__`` (see ``__reduce__``)."""
+    exc = cls.__new__(cls)
+    BaseException.__init__(exc, *args)
+    exc.__dict__.update(state)
+    return exc
+
+
 class FivehandError(Exception):
-    """Base class of every exception raised by fivehand."""
+    """Base class of every exception raised by fivehand.
+
+    Every subclass pickles (its message and attributes, whatever its ``__init__`` takes), so an
+    error raised in a worker process of a pool reaches the parent as itself.
+    """
+
+    def __reduce__(self):
+        return _rebuild, (type(self), self.args, dict(self.__dict__))
 
 
 class InvalidParameter(FivehandError, ValueError):
