@@ -85,6 +85,26 @@ def mujoco_normal_angles(scene) -> list[float]:
     return out
 
 
+#: Bins of the grip ratio in the table that compares it with the hold.
+GRIP_BINS = ((0.0, 0.25), (0.25, 0.5), (0.5, 1.0), (1.0, math.inf))
+
+
+def grip_ratio(scene) -> float:
+    """Total normal force of the grasp's minimal-force solution over that of its squeeze.
+
+    Both over the contacts the squeeze presses or uses (``scene.squeeze``); above 1 the grasp needs
+    more grip than a 1 mm squeeze of the position servos gives it."""
+    sq = scene.squeeze
+    by_link = {(c.link, tuple(np.round(c.position, 9))): c for c in scene.grasp.contacts}
+    need = 0.0
+    for link, p, n in zip(sq.links, sq.points, sq.normals):
+        c = by_link.get((link, tuple(np.round(p, 9))))
+        if c is not None and c.force is not None:
+            need += float(np.dot(c.force, n))
+    have = float(np.einsum("ij,ij->", sq.forces, sq.normals))
+    return need / have if have > 0 else math.inf
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--jobs", default=str(ROOT / "bench" / "jobs" / "physical.yaml"))
@@ -113,11 +133,13 @@ def main() -> None:
     stats: dict = collections.defaultdict(lambda: collections.Counter())
     t = time.perf_counter()
     failures = []
+    grips = []  # (grip ratio, held along gravity, directions held)
     for r in rows:
         grasp = Grasp.load(out / r["grasp_file"])
         scene = build_scene(grasp)
         result = hold_test(scene)
         angles = mujoco_normal_angles(scene)
+        grips.append((grip_ratio(scene), bool(result.held_gravity), result.hold_count))
         good_normals = sum(a <= NORMAL_ANGLE for a in angles)
         for key in ((r["object"], r["kind"]), (r["object"], "all"), ("all", r["kind"]), ("all", "all")):
             s = stats[key]
@@ -151,6 +173,14 @@ def main() -> None:
                   f"{s['all6'] / n:.0%} | "
                   f"{s['normals'] / max(s['loaded'], 1):.0%} ({s['normals']}/{s['loaded']}) | "
                   f"{s['gravity_ok_normals'] / max(right, 1):.0%} of {right} |")
+    print("\ngrip ratio (normal force the grasp needs / normal force of its squeeze) against the hold:")
+    print("| grip ratio | grasps | held along gravity | directions held |\n|---|---|---|---|")
+    for lo, hi in GRIP_BINS:
+        sel = [g for g in grips if lo < g[0] <= hi]
+        if sel:
+            held = sum(g[1] for g in sel)
+            print(f"| {lo:g}–{hi:g} | {len(sel)} | {held} ({held / len(sel):.0%}) | "
+                  f"{sum(g[2] for g in sel) / (6 * len(sel)):.0%} |")
     if failures:
         print("\nnot held along gravity: (object, kind, file, all normals right, worst normal [deg], moved [mm])")
         for f in failures:
