@@ -15,17 +15,11 @@ from __future__ import annotations
 import argparse
 import time
 
-from fivehand import HandParameters
-from fivehand.synthesis import SynthesisJob, synthesize
+from bench_synthesis import OBJECTS  # the same primitives (bench/ is on sys.path when run as a script)
 
-OBJECTS = {
-    "sphere r 3 cm": {"type": "sphere", "radius": 0.03, "mass": 0.1},
-    "box 5x4x6 cm": {"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.1},
-    "cylinder r 2.5 h 8 cm": {"type": "cylinder", "radius": 0.025, "height": 0.08, "mass": 0.1},
-    "pyramid b 5 h 5 cm": {"type": "pyramid", "base_side": 0.05, "height": 0.05, "mass": 0.1},
-    "prism 4/4/4 x 7 cm": {"type": "prism", "sides": [0.04, 0.04, 0.04], "length": 0.07, "mass": 0.1},
-}
-PALM = ("wrist", "index_metacarpal", "middle_metacarpal", "ring_metacarpal", "little_metacarpal")
+from fivehand import HandParameters
+from fivehand.self_collision import PALM_PAD_LINKS
+from fivehand.synthesis import SynthesisJob, synthesize
 
 
 def main() -> None:
@@ -43,7 +37,7 @@ def main() -> None:
             valid += len(r.grasps)
             tried += r.attempts
             for g in r.grasps:
-                n = sum(c.link in PALM for c in g.contacts)
+                n = sum(c.link in PALM_PAD_LINKS for c in g.contacts)
                 with_palm += n > 0
                 palm_contacts += n
         print(f"{name:22s} {valid:6d} {tried:6d} {100 * valid / max(tried, 1):7.1f}% "

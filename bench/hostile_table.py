@@ -453,7 +453,7 @@ def main(argv=None) -> int:
     for r in rows:
         print(f"| {r['area']} | " + " | ".join(str(r[c]) for c in cols) + f" | {r.get('duplicate job runs', '')} |")
     total = {c: sum(r[c] for r in rows) for c in cols}
-    print(f"| **total** | " + " | ".join(str(total[c]) for c in cols)
+    print("| **total** | " + " | ".join(str(total[c]) for c in cols)
           + f" | {sum(r.get('duplicate job runs', 0) for r in rows)} |")
     for b in bad[:40]:
         print(json.dumps(b)[:700], file=sys.stderr)

@@ -54,6 +54,9 @@ PALM_LINKS: frozenset[str] = frozenset(
     [ROOT_LINK, "thumb_tm_knuckle", "ring_cmc_knuckle", "little_cmc_knuckle"]
     + [f"{f}_metacarpal" for f in FINGERS]
 )
+#: The links that carry the palm's boxes (its contact surface): the carpal block in the wrist and
+#: the pad under each long-finger metacarpal.
+PALM_PAD_LINKS: frozenset[str] = frozenset([ROOT_LINK] + [f"{f}_metacarpal" for f in FINGERS if f != "thumb"])
 #: The palm part that moves across the palm: its pairs apart at rest are checked.
 THUMB_METACARPAL = "thumb_metacarpal"
 

@@ -44,7 +44,11 @@ def main(argv: list[str]) -> int:
     if len(argv) != 1:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
         return 2
-    table = per_seed(pd.read_csv(Path(argv[0]) / "seeds.csv"))
+    seeds = Path(argv[0]) / "seeds.csv"
+    if not seeds.is_file():
+        print(f"read_study.py: {seeds} not found: give the --out folder of `fivehand design`", file=sys.stderr)
+        return 2
+    table = per_seed(pd.read_csv(seeds))
     hands = sorted(table.index.get_level_values("label").unique(), key=lambda h: table.loc[h, "hl"].iloc[0])
     print("per hand, mean ± std over the seeds:")
     for h in hands:

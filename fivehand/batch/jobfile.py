@@ -45,12 +45,9 @@ from typing import Any
 
 from ..document.read import DocumentError, read_value
 from ..errors import FivehandError, InvalidParameter
-from ..limits import MAX_JOBS, MAX_MU
+from ..limits import MAX_JOBS
 from ..parameters import HandParameters
 from ..synthesis.job import SynthesisJob
-
-#: Largest friction coefficient (SynthesisJob's bound).
-MU_MAX = MAX_MU
 
 
 class JobFileError(DocumentError):
@@ -101,11 +98,15 @@ def load_job_file(path: str | Path) -> JobList:
         JobFileError: the file is unreadable, malformed, or a field is wrong.
     """
     path = Path(path).expanduser()
+    return expand_jobs(read_spec(path, JobFileError), path)
+
+
+def read_spec(path: Path, error: type[JobFileError]) -> Any:
+    """The parsed YAML or JSON of a job or sweep file; an unreadable or malformed one raises ``error``."""
     try:
-        data = read_value(path, syntax="yaml")
+        return read_value(path, syntax="yaml")
     except DocumentError as exc:
-        raise JobFileError(path, "", exc.reason) from None
-    return expand_jobs(data, path)
+        raise error(path, "", exc.reason) from None
 
 
 def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:

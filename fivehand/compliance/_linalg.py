@@ -99,11 +99,6 @@ def upper_mask(m: int) -> np.ndarray:
     return out
 
 
-def null_space(A: np.ndarray, rtol: float = RANK_RTOL) -> np.ndarray:
-    """Orthonormal basis (n, n - r) of null(A) for ``A`` (m, n)."""
-    return range_and_null(A, rtol)[1]
-
-
 def cholesky_inverse_factor(C: np.ndarray) -> np.ndarray | None:
     """R⁻¹ (upper triangular) with C = Rᵀ R, so C⁻¹ = R⁻¹ R⁻ᵀ; ``None`` if C is not SPD.
 
@@ -118,11 +113,6 @@ def cholesky_inverse_factor(C: np.ndarray) -> np.ndarray | None:
         return None
     return rinv
 
-
-def spd_inverse(C: np.ndarray) -> np.ndarray | None:
-    """Inverse (symmetric) of a symmetric positive-definite ``C``; ``None`` if not SPD."""
-    rinv = cholesky_inverse_factor(C)
-    return None if rinv is None else rinv @ rinv.T
 
 
 def spd_logdet(C: np.ndarray) -> float | None:

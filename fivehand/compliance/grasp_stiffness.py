@@ -198,11 +198,6 @@ def _inverse_factor(problem: ComplianceProblem) -> np.ndarray:
     return Rinv
 
 
-def equivalent_contact_stiffness(problem: ComplianceProblem) -> np.ndarray:
-    """Kc = C⁻¹, shape (nc, nc) (C is positive definite for positive springs)."""
-    Rinv = _inverse_factor(problem)
-    return Rinv @ Rinv.T
-
 
 def grasp_stiffness(problem: ComplianceProblem) -> GraspStiffness:
     """The :class:`GraspStiffness` of ``problem`` (formulas in the module docstring)."""

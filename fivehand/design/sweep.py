@@ -57,8 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from ..batch.jobfile import JobFileError, _objects, validate_file
-from ..document.read import DocumentError, read_value
+from ..batch.jobfile import JobFileError, _objects, read_spec, validate_file
 from ..errors import FivehandError, InvalidParameter
 from ..parameters import HB_RANGE, HandParameters
 from ..synthesis.job import SynthesisJob
@@ -190,11 +189,7 @@ def load_sweep(path: str | Path) -> Sweep:
         SweepFileError: the file is unreadable, malformed, or a field is wrong.
     """
     path = Path(path).expanduser()
-    try:
-        data = read_value(path, syntax="yaml")
-    except DocumentError as exc:
-        raise SweepFileError(path, "", exc.reason) from None
-    return expand_sweep(data, path)
+    return expand_sweep(read_spec(path, SweepFileError), path)
 
 
 def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:

@@ -11,13 +11,10 @@ from typing import Annotated, Literal, Union
 
 from pydantic import Field, create_model
 
-from ..limits import MAX_GRAVITY, MAX_JOBS, MAX_MU, MAX_NAME_CHARS, MAX_TAU
+from ..limits import MAX_GRAVITY, MAX_JOBS, MAX_NAME_CHARS, MAX_TAU
 from .hand import HandModel
 from .object import SPEC_MODELS
 from .validate import FileModel, Mu
-
-#: Largest friction coefficient.
-MU_MAX = MAX_MU
 
 #: Each object type with an optional ``name`` (a label for the results table, not part of the job).
 _NAMED = tuple(

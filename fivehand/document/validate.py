@@ -18,7 +18,6 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import InvalidParameter
 from ..limits import (
-    MAX_CONTACTS,
     MAX_COORDINATE,
     MAX_FORCE,
     MAX_GAMMA,
@@ -44,8 +43,6 @@ Gamma = Annotated[float, Field(ge=0, le=MAX_GAMMA, description="soft-finger tors
 Name = Annotated[str, Field(min_length=1, max_length=MAX_NAME_CHARS)]
 #: Free text (provenance, paths): at most MAX_TEXT_CHARS characters.
 Text = Annotated[str, Field(max_length=MAX_TEXT_CHARS)]
-#: The most contacts of a grasp.
-CONTACTS_MAX = MAX_CONTACTS
 
 
 class FileModel(BaseModel):

@@ -99,14 +99,6 @@ def column_scales(W: np.ndarray) -> np.ndarray:
     return np.where(s > 0.0, s, 1.0)
 
 
-def stack_rank(W: np.ndarray) -> np.ndarray:
-    """Numerical rank of each wrench set of the stack ``W`` (N, n, d), shape (N,)."""
-    N, n, d = W.shape
-    if n == 0:
-        return np.zeros(N, dtype=int)
-    s = np.linalg.svd(W, compute_uv=False)
-    return np.sum(s > RANK_TOL * s[:, :1], axis=1)
-
 
 def _nnls(A: np.ndarray, b: np.ndarray, maxiter: int):
     """(μ, ‖Aμ − b‖) of min ‖Aμ − b‖, μ >= 0; (None, nan) when it does not terminate."""

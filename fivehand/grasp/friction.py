@@ -152,10 +152,6 @@ def tangent_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return S[1], S[2]
 
 
-def planar_tangent(n: np.ndarray) -> np.ndarray:
-    """Tangent t = (−n_y, n_x), shape (2,), of the planar unit normal ``n`` (2,)."""
-    return np.array([-n[1], n[0]])
-
 
 def cone_edges(n: np.ndarray, mu: float, k: int = DEFAULT_EDGES) -> np.ndarray:
     """Edges of the friction cone at normal ``n``, shape (k, 3) or (2, 2); (1, d) if μ = 0.

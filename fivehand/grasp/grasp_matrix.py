@@ -41,23 +41,7 @@ def grasp_matrix_rows(arr: ContactArrays, center: np.ndarray, rho: float = 1.0) 
     return np.concatenate([Gt, tors], axis=1)[keep]
 
 
-def force_offsets(arr: ContactArrays) -> np.ndarray:
-    """Start of each contact's coordinates in the stacked force vector, shape (m + 1,)."""
-    return np.concatenate([[0], np.cumsum(arr.dim + arr.soft.astype(int))])
 
-
-def force_slices(contacts: Sequence[Contact]) -> list[slice]:
-    """Where each contact's coordinates sit in the stacked force vector."""
-    out, start = [], 0
-    for ct in contacts:
-        out.append(slice(start, start + ct.n_vars))
-        start += ct.n_vars
-    return out
-
-
-def contact_block(contact: Contact, center: np.ndarray, rho: float = 1.0) -> np.ndarray:
-    """Columns of G for one contact, shape (3, 2) planar or (6, 3 | 4) spatial."""
-    return grasp_matrix_rows(contact_arrays([contact]), np.asarray(center, dtype=float), rho).T
 
 
 def grasp_matrix(contacts: Sequence[Contact], center=None, torque_length: float = 1.0) -> np.ndarray:

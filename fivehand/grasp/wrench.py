@@ -32,7 +32,6 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import InvalidParameter
 from ..validation import number_in_range
 from .contact import Contact, ContactArrays, contact_arrays, coordinates
 from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges
@@ -234,20 +233,4 @@ def user_convention(arr: ContactArrays, center=None, rho=None) -> tuple[np.ndarr
     """The caller's torque reference and length, checked: (c (d,), ρ)."""
     c = np.zeros(arr.dim) if center is None else coordinates("center", center, (arr.dim,))
     return c, _rho(arr, c, rho)
-
-
-def primitive_owner(contacts: Sequence[Contact], friction_edges: int = DEFAULT_EDGES) -> np.ndarray:
-    """Index of the contact that owns each row of :func:`primitive_wrenches`, shape (n_prim,)."""
-    arr = contact_arrays(contacts)
-    kk = 2 if arr.dim == 2 else check_edges(friction_edges)
-    counts = np.where(arr.mu > 0.0, kk, 1) + 2 * (arr.soft & (arr.gamma > 0.0))
-    return np.repeat(np.arange(len(arr)), counts)
-
-
-def wrench_dim(contacts: Sequence[Contact]) -> int:
-    """3 for planar grasps, 6 for spatial ones."""
-    d = contacts[0].dim
-    if d not in (2, 3):  # pragma: no cover - Contact enforces it
-        raise InvalidParameter("contacts", d, "2-D or 3-D")
-    return 3 if d == 2 else 6
 

@@ -25,7 +25,7 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("PhysicsSettings",), "physics"),
     **dict.fromkeys(("MassProperties", "object_inertia", "object_geoms"), "object_body"),
     **dict.fromkeys(("ConvexPiece", "surface_pieces", "SHELL_DEPTH"), "pieces"),
-    **dict.fromkeys(("Squeeze", "plan_squeeze", "SQUEEZE_DEPTH", "PALM_LINKS"), "squeeze"),
+    **dict.fromkeys(("Squeeze", "plan_squeeze", "SQUEEZE_DEPTH"), "squeeze"),
     **dict.fromkeys(("replay_scene",), "replay"),
     "mujoco_module": "engine",
 }

@@ -33,7 +33,8 @@ from ..errors import InvalidParameter
 from .engine import mujoco_module
 from .object_body import BODY, HOLD, add_object_body, contact_attributes
 from .physics import PhysicsSettings
-from .squeeze import PALM_LINKS, SQUEEZE_DEPTH, Squeeze, plan_squeeze
+from ..self_collision import PALM_PAD_LINKS
+from .squeeze import SQUEEZE_DEPTH, Squeeze, plan_squeeze
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,7 +149,7 @@ def build_scene(grasp, physics: PhysicsSettings | None = None, squeeze_depth: fl
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, BODY)
     joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, BODY)
     # the loaded contacts are pushed; every palm contact (loaded or not) takes part as a reaction
-    loaded = [c for c in grasp.contacts if c.loaded is not False or c.link in PALM_LINKS]
+    loaded = [c for c in grasp.contacts if c.loaded is not False or c.link in PALM_PAD_LINKS]
     mus = [grasp.mu if c.mu is None else c.mu for c in loaded]
     qpos0 = model.qpos0.copy()
     qpos0[hand_qpos] = grasp.q

@@ -29,7 +29,7 @@ normal. It has two parts:
    normals all lean one way squeezes the ball out of the hand before any load
    is applied; with it, the hand held at q feels forces the object can take.
 
-Contacts on the palm (:data:`PALM_LINKS`: the wrist, and the long fingers'
+Contacts on the palm (:data:`~fivehand.self_collision.PALM_PAD_LINKS`: the wrist, and the long fingers'
 metacarpals, which the stiff CMC servos of the palm arch barely move: 1 mm
 there would take tens of newtons) are not pushed; no servo presses them (their
 rows of J are left out of dq); the fingers press the object onto them and
@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidParameter
+from ..self_collision import PALM_PAD_LINKS
 
 #: How far each loaded contact is pushed along its normal past the surface [m].
 SQUEEZE_DEPTH = 1e-3
@@ -56,10 +57,6 @@ SQUEEZE_CONE = 0.8
 TANGENTIAL_WEIGHT = 1e-2
 #: Edges of the friction pyramids.
 PYRAMID_EDGES = 8
-#: The palm: links the squeeze does not push (the wrist, and the long fingers' metacarpals, which
-#: the CMC palm arch moves only a little on stiff servos).
-PALM_LINKS: frozenset[str] = frozenset({"wrist", "index_metacarpal", "middle_metacarpal", "ring_metacarpal",
-                                        "little_metacarpal"})
 #: Relative singular-value cut-off of the least-squares solves.
 RCOND = 1e-9
 
@@ -77,7 +74,7 @@ class Squeeze:
         gaps: Their gaps to the object at q (m,) [m] (negative: penetration).
         push: The push asked of each contact along its normal (m,) [m]: its gap + depth (0 on the palm).
         forces: The squeeze force f_k at each contact (m, 3) [N] when the hand is held at q.
-        movable: Which contacts the squeeze pushes (m,) (False on the palm, :data:`PALM_LINKS`).
+        movable: Which contacts the squeeze pushes (m,) (False on the palm, :data:`~fivehand.self_collision.PALM_PAD_LINKS`).
         depth: The push past the surface asked for [m].
         balanced: True when ``forces`` balance on the object inside the friction cones (the QP
             solved); False for the fallback.
@@ -150,7 +147,7 @@ def plan_squeeze(hand, q, contacts, mu, center, depth: float = SQUEEZE_DEPTH, ga
     points = np.array([np.asarray(c.position, dtype=float) for c in contacts])
     normals = np.array([np.asarray(c.normal, dtype=float) / np.linalg.norm(c.normal) for c in contacts])
     J = hand_jacobian(hand, q, [(c.link, p) for c, p in zip(contacts, points)], point_frame="wrist")
-    movable = np.array([c.link not in PALM_LINKS and bool(np.any(J[3 * k:3 * k + 3] != 0.0))
+    movable = np.array([c.link not in PALM_PAD_LINKS and bool(np.any(J[3 * k:3 * k + 3] != 0.0))
                         for k, c in enumerate(contacts)])
     J = J * np.repeat(movable, 3)[:, None]  # the servos press only the movable contacts
     close = np.where(movable, gaps, 0.0)
