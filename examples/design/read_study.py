@@ -11,6 +11,8 @@ seed):
 * every pair of hands compared seed by seed (all hands saw the same seeds): the mean paired
   difference with its 95 % Student-t interval, and how many of these intervals exclude zero
   against how many would by chance (5 %).
+
+Needs pandas, which the ``notebooks`` and ``test`` extras install (``make test`` and ``make lab`` do).
 """
 
 from __future__ import annotations
