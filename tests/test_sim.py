@@ -17,6 +17,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 import sys
 import xml.etree.ElementTree as ET
 
@@ -41,6 +42,7 @@ HAND = HandParameters()
 ROD = {"radius": 0.012, "length": 0.12, "mass": 0.05}
 #: The fist's plan closes each finger flexion joint this much past the contact [rad].
 FIST_SQUEEZE = 0.05
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "grasps"
 SHORT = HoldProtocol(close_time=0.2, close_stages=5, settle_time=0.05, pull_time=0.3)
 
 
@@ -206,6 +208,35 @@ def test_gravity_off_the_axes_gets_its_own_run(fist):
 
 
 # -- the criterion, the result --------------------------------------------------------------------------------
+
+def test_a_run_that_comes_to_rest_ends_early_with_the_verdict_of_the_full_pull(fist):
+    """The early end at rest (HoldProtocol.rest_speed) against the whole 2 s pull, the protocol it
+    shortens: the same verdict in every direction, a held run ends within its bound, a failed one
+    fails at the same check."""
+    full = HoldProtocol(rest_speed=None)
+    docs = [fist[1.0], fist[0.0], Grasp.load(EXAMPLES / "ball_power.json")]
+    ended_early = 0
+    for g in docs:
+        scene = build_scene(g)
+        a, b = hold_test(scene, full), hold_test(scene)
+        for x, y in zip(a.axes, b.axes):
+            assert x.held == y.held, (g.object, x.label)
+            assert x.seconds == pytest.approx(2.0) or not x.held
+            if not x.held:  # a run that fails fails at the same check, before any rest
+                assert y.seconds == pytest.approx(x.seconds) and y.translation == x.translation
+            else:
+                assert y.translation <= x.translation + 1e-12 and y.seconds >= 0.2 - 1e-9
+                ended_early += y.seconds < 2.0 - 1e-9
+    assert ended_early >= 6  # the fist alone holds six runs still
+
+
+def test_the_rest_rule_is_validated():
+    for kwargs in ({"rest_speed": 0.0}, {"rest_speed": -1.0}, {"rest_turn_rate": 0.0}, {"rest_checks": 1},
+                   {"rest_checks": 2.5}, {"rest_checks": True}):
+        with pytest.raises(InvalidParameter, match=next(iter(kwargs))):
+            HoldProtocol(**kwargs)
+    assert HoldProtocol(rest_speed=None).as_dict()["rest_speed"] is None
+
 
 def test_pose_change_against_rotations_built_in_closed_form():
     rng = np.random.default_rng(3)

@@ -8,7 +8,9 @@ without one), then the object is pulled with its weight along +x, -x, +y,
 -y, +z, -z of the wrist frame for 2 s each; a direction holds when the
 object moves less than 2 cm and turns less than 15 deg. ``--preset
 dexgraspbench`` uses DexGraspBench's settings instead: condim 4 with
-torsional friction, a pull of 10 m/s^2 x m, 5 cm / 15 deg. Prints one line per direction and the counts (``--json``: the whole
+torsional friction, a pull of 10 m/s^2 x m, 5 cm / 15 deg. A pull ends early,
+held, once the object has come to rest in the grip; ``--full-pull`` pulls
+for the whole 2 s (DOC only). Prints one line per direction and the counts (``--json``: the whole
 result), with ``--html OUT`` also a self-contained page replaying the motion.
 Needs MuJoCo (``pip install fivehand[sim]``). Exit 0 when the test ran,
 whatever it found; 2 for a bad document or a missing MuJoCo.
@@ -53,6 +55,8 @@ def register(subparsers) -> None:
     p.add_argument("--html", metavar="OUT", help="also write a self-contained HTML replay of the motion (DOC only)")
     p.add_argument("--preset", choices=PRESETS, default="fivehand",
                    help="the protocol and physics: fivehand's (default) or DexGraspBench's (DOC only)")
+    p.add_argument("--full-pull", action="store_true",
+                   help="pull for the whole 2 s, not ending a run once the object is at rest (DOC only)")
     add_force_argument(p)
     add_runner_arguments(p, "grasps (DIR only)", where="DIR")
     p.add_argument("--quiet", action="store_true", help="print nothing (errors still go to stderr)")
@@ -114,6 +118,12 @@ def run(args: argparse.Namespace) -> int:
 
         g = 0.0 if grasp.gravity is None else float(np.linalg.norm(grasp.gravity))
         protocol, physics = HoldProtocol.dexgraspbench(g if g > 0 else 9.81), PhysicsSettings.dexgraspbench()
+    if args.full_pull:
+        from dataclasses import replace
+
+        from ..sim import HoldProtocol
+
+        protocol = replace(HoldProtocol() if protocol is None else protocol, rest_speed=None)
     result = hold_test(grasp, protocol, physics, record_fps=REPLAY_FPS if args.html else None)
     if args.html:
         from ..atomic import write_text_atomic
@@ -136,7 +146,8 @@ def run_folder(args: argparse.Namespace) -> int:
     from ..errors import InvalidParameter
 
     for flag, value in (("--json", args.json), ("--html", args.html), ("--force", args.force),
-                        ("--preset", None if args.preset == "fivehand" else args.preset)):
+                        ("--preset", None if args.preset == "fivehand" else args.preset),
+                        ("--full-pull", args.full_pull)):
         if value not in (None, False):
             raise InvalidParameter(flag, value, "only with a grasp document (fivehand simulate DOC.json)",
                                    hint=f"{args.grasp} is a folder")

@@ -35,6 +35,15 @@ check (:class:`~.result.Thresholds`); a run that fails stops there
 (DexGraspBench stops early too). DexGraspBench's thresholds are 5 cm and
 15 deg; the 2 cm here is stricter. The turn is the angle of R R0^T.
 
+A run also ends, held, once the object **has come to rest** in the grip: from
+the ``rest_checks``-th check on, when it moved less than ``rest_speed`` x
+``check_every`` and turned less than ``rest_turn_rate`` x ``check_every``
+since the check before, and at those rates it would stay within the
+thresholds for the rest of the pull. A constant pull on a grip that no longer
+moves decides the run; the rule is the one measured against full pulls
+(``bench/README.md``, "Hold-test cost"). ``rest_speed=None`` pulls for the
+whole ``pull_time``.
+
 Steps 1-4 are the same for every direction, so they run once: each pull
 starts from a copy of the settled state (``mujoco.mj_copyData``). MuJoCo on
 one thread repeats a run bit for bit, so this gives the verdicts of seven
@@ -84,6 +93,10 @@ class HoldProtocol:
         pull_time: Duration of the pull [s].
         check_every: Interval between pose checks during the pull [s].
         thresholds: When a run holds.
+        rest_speed: The object is at rest below this speed [m/s] between two checks (module
+            doc); None: never stop a held run early.
+        rest_turn_rate: ... and below this turn rate [rad/s].
+        rest_checks: The earliest check at which a run may end at rest (>= 2).
     """
 
     load_factor: float = 1.0
@@ -95,6 +108,9 @@ class HoldProtocol:
     pull_time: float = 2.0
     check_every: float = 0.1
     thresholds: Thresholds = Thresholds()
+    rest_speed: float | None = 1e-3
+    rest_turn_rate: float = 1e-2
+    rest_checks: int = 2
 
     def __post_init__(self) -> None:
         number_in_range("load_factor", self.load_factor, 0.0, 100.0, lo_open=True)
@@ -109,6 +125,11 @@ class HoldProtocol:
         number_in_range("check_every", self.check_every, 0.0, self.pull_time, "s", lo_open=True)
         if not isinstance(self.thresholds, Thresholds):
             raise InvalidParameter("thresholds", self.thresholds, "a fivehand.sim.Thresholds")
+        if self.rest_speed is not None:
+            number_in_range("rest_speed", self.rest_speed, 0.0, 1.0, "m/s", lo_open=True)
+        number_in_range("rest_turn_rate", self.rest_turn_rate, 0.0, 10.0, "rad/s", lo_open=True)
+        if isinstance(self.rest_checks, bool) or not isinstance(self.rest_checks, int) or not 2 <= self.rest_checks <= 10000:
+            raise InvalidParameter("rest_checks", self.rest_checks, "an integer in [2, 10000]")
 
     @classmethod
     def dexgraspbench(cls, gravity: float = STANDARD_GRAVITY) -> "HoldProtocol":
@@ -125,7 +146,8 @@ class HoldProtocol:
                 "close_stages": self.close_stages, "settle_time": self.settle_time, "pull_time": self.pull_time,
                 "check_every": self.check_every,
                 "max_translation": self.thresholds.translation,
-                "max_rotation_deg": math.degrees(self.thresholds.rotation)}
+                "max_rotation_deg": math.degrees(self.thresholds.rotation),
+                "rest_speed": self.rest_speed, "rest_turn_rate": self.rest_turn_rate, "rest_checks": self.rest_checks}
 
 
 def pose_change(p0, R0, p, R) -> tuple[float, float]:
@@ -259,15 +281,25 @@ def _pull(scene: HoldScene, settled: _Settled, label: str, direction, force: flo
     checks = max(1, int(round(protocol.pull_time / protocol.check_every)))
     check_steps = max(1, int(round(protocol.check_every / dt)))
     worst_t, worst_r, pulled = 0.0, 0.0, 0.0
+    last = None
     for k in range(checks):
         _advance(scene, data, check_steps, settled.t0, settled.every, frames)
         pulled += check_steps * dt
-        moved, turned = pose_change(p0, R0, *scene.object_pose(data))
+        pose = scene.object_pose(data)
+        moved, turned = pose_change(p0, R0, *pose)
         if not (np.isfinite(moved) and np.isfinite(turned)):  # a diverged run has not held
             moved, turned = math.inf, math.pi
         worst_t, worst_r = max(worst_t, moved), max(worst_r, turned)
         if not protocol.thresholds.holds(worst_t, worst_r):
             break
+        if last is not None and protocol.rest_speed is not None and k + 1 >= protocol.rest_checks:
+            step_t, step_r = pose_change(*last, *pose)
+            left = protocol.pull_time - pulled
+            v, w = step_t / (check_steps * dt), step_r / (check_steps * dt)
+            if v < protocol.rest_speed and w < protocol.rest_turn_rate \
+                    and protocol.thresholds.holds(worst_t + v * left, worst_r + w * left):
+                break  # at rest: the run has held (module doc)
+        last = pose
     if trajectory is not None:
         for t, q, T in frames:
             trajectory.add(label, t, q, T)

@@ -59,7 +59,8 @@ class DirectionHold:
         rotation: Largest turn [rad] over the checks.
         settle_translation: COM displacement [m] after the squeeze, before the pull.
         settle_rotation: Turn [rad] after the squeeze, before the pull.
-        seconds: Simulated pulling time [s] before the run ended (the full pull when held).
+        seconds: Simulated pulling time [s] before the run ended: the full pull, or less when it failed
+            or the object came to rest (:class:`~.protocol.HoldProtocol`).
         thresholds: The criterion.
     """
 
