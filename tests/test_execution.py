@@ -307,3 +307,19 @@ def test_forces_balance_the_load_and_respect_the_contacts_whenever_held(dq, load
     stick = cf.active & ~cf.sliding
     assert np.all(ft[stick] <= 0.5 * fn[stick] + 1e-9)
     assert np.all(cf.forces[~cf.active] == 0)
+
+
+def test_a_plan_repeats_bit_for_bit_while_the_heap_moves():
+    """ProxSuite's SIMD sums follow where its buffers land, so the squeeze QP's raw answer differs in
+    its last digits from run to run (the synthesiser's documents did); the plan polishes it on its
+    active set and must give the same bits however memory is laid out."""
+    from pathlib import Path
+
+    g = replace(Grasp.load(Path(__file__).resolve().parents[1] / "examples" / "grasps" / "ball_power.json"), plan=None)
+    rng = np.random.default_rng(5)
+    answers, junk = set(), []
+    for _ in range(12):
+        junk.append(np.empty(int(rng.integers(1, 300))))  # moves every later allocation
+        p = plan_grasp(g)
+        answers.add(p.plan.squeeze.tobytes() + p.plan.forces.tobytes())
+    assert len(answers) == 1

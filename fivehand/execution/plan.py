@@ -168,7 +168,9 @@ def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
     target = np.clip(q + dq_c + sp.dq, hand.lower, hand.upper)
     dq = target - q - dq_c
     prediction = predict_hold(model, dq, loads, grasp.tau_max)
-    forces = contact_forces(model, dq, weight).forces
+    forces = next((p.forces for p in prediction.loads if np.array_equal(p.wrench, weight)), None)
+    if forces is None:
+        forces = contact_forces(model, dq, weight).forces
 
     back = normal_motion(model, np.full(len(links), -BACKOFF), movable)
     pre, clearance = pregrasp_state(sh, om, grasp.pose, q, back, movable, links, BACKOFF_SCALES)

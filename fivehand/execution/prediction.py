@@ -113,8 +113,9 @@ def predict_hold(model: ServoContactModel, dq: np.ndarray, loads: Mapping[str, n
     """Predict every load case of ``loads`` (label -> wrench (6,)) for the servo offset ``dq``
     (25,) [rad] past the contact pose (module doc)."""
     out = []
+    cache: dict = {}
     for label, w in loads.items():
-        cf = contact_forces(model, dq, w)
+        cf = contact_forces(model, dq, w, cache)
         if not cf.held:
             out.append(LoadPrediction(label, w, cf.forces, cf.active, FREE_MARGIN, 0.0, False))
             continue

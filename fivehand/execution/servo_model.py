@@ -138,7 +138,8 @@ class ContactForces:
     held: bool
 
 
-def contact_forces(model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray) -> ContactForces:
+def contact_forces(model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray,
+                   cache: dict | None = None) -> ContactForces:
     """The contact forces when servos offset by ``dq`` (25,) [rad] from the contact pose hold the
     object under the external ``wrench`` (6,) [N, N m] (module doc).
 
@@ -146,6 +147,8 @@ def contact_forces(model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray)
     force would be negative separates (the most negative first); else a sticking contact whose
     force leaves its friction cone slides (the one furthest out first), keeping its normal spring
     and losing its tangential one (its kinetic friction is not counted: a conservative choice).
+    ``cache``, a dict shared by calls on one model, keeps the responses of the contact states met
+    (the same answers, computed once).
 
     Raises:
         InvalidParameter: ``dq`` not one finite offset per joint, or ``wrench`` not 6 finite numbers.
@@ -162,16 +165,24 @@ def contact_forces(model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray)
     active = np.ones(m, dtype=bool)
     sliding = np.zeros(m, dtype=bool)
     press = model.jacobian @ dq
+    spread = _spread(model.points)
     for _ in range(2 * m + 1):
-        resp = model.response(active, sliding)
+        key = (active.tobytes(), sliding.tobytes())
+        if cache is not None and key in cache:
+            resp, G = cache[key]
+        else:
+            resp = model.response(active, sliding)
+            G = model.grasp_matrix(active)
+            if cache is not None:
+                cache[key] = resp, G
         if resp is None:
             break
         Kc, R, P = resp
         lam = (P @ (Kc @ press[_rows(m, active)]) - R @ wrench).reshape(-1, 3)
-        residual = model.grasp_matrix(active) @ lam.ravel() + wrench
+        residual = G @ lam.ravel() + wrench
         scale = max(float(np.linalg.norm(wrench)), float(np.abs(lam).max(initial=0.0)), 1e-9)
         if np.linalg.norm(residual[:3]) > EQUILIBRIUM_RTOL * scale or \
-                np.linalg.norm(residual[3:]) > EQUILIBRIUM_RTOL * scale * max(_spread(model.points), 1e-3):
+                np.linalg.norm(residual[3:]) > EQUILIBRIUM_RTOL * scale * max(spread, 1e-3):
             break  # the load (or the preload) pushes along a direction nothing resists
         idx = np.flatnonzero(active)
         normal = np.einsum("ij,ij->i", lam, model.normals[idx])

@@ -16,8 +16,9 @@ that the servos control, plus the load's compliant share. The press ``dq_p``
 servo-energy ``dq`` among those giving the same forces), and ``q + dq`` within
 the joint limits. The cases fall in two groups, rest and gravity first and then
 all seven, each with a slack on its rows (an exact penalty, the first group's a
-thousand times heavier), so the QP always has a solution; the press is then the
-least servo-energy offset with the QP's forces (:func:`least_energy`). The
+thousand times heavier), so the QP always has a solution; ProxQP's answer is
+polished on its active set (:func:`polish`, so that it repeats bit for bit);
+the press is then the least servo-energy offset with the QP's forces (:func:`least_energy`). The
 squeeze forces are ``f* = lambda(m g) = f_hold + f_int``, with ``f_hold = -R m g``
 balancing the weight along the grasp's gravity; :attr:`SqueezePress.cases` names
 the load cases met, and the compliant check (:mod:`.prediction`) judges the
@@ -190,7 +191,7 @@ def _solve(model: ServoContactModel, A: np.ndarray, shares, first, weight: np.nd
     solved = res.info.status == proxsuite.proxqp.PROXQP_SOLVED or res.info.pri_res <= PRIMAL_TOL
     if not solved or not np.all(np.isfinite(x)):
         return np.zeros(n), np.full(L, np.inf)
-    dq = x[:n]
+    dq = polish(H, g, C, lo, hi, x)[:n]
     # each case's own shortfall (in weights): how far its rows are from their bounds
     out = []
     for s in shares:
@@ -200,6 +201,50 @@ def _solve(model: ServoContactModel, A: np.ndarray, shares, first, weight: np.nd
             short = max(short, float(np.max(np.abs(t) - 1.0, initial=0.0)))
         out.append(max(short, 0.0))
     return dq, np.array(out)
+
+
+#: Rows within this of a bound [weights] are active in :func:`polish` (ProxQP's eps_abs is 1e-7).
+ACTIVE_TOL = 1e-6
+#: Active-set refinements of :func:`polish`, and how much worse than ProxQP's its optimum may be
+#: (relative: ProxQP's answer meets the rows only to its tolerance).
+POLISH_ROUNDS, OBJECTIVE_RTOL = 4, 1e-5
+
+
+def polish(H: np.ndarray, g: np.ndarray, C: np.ndarray, lo: np.ndarray, hi: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The optimum of ``min x^T H x / 2 + g^T x, lo <= C x <= hi`` on the rows active at ProxQP's
+    answer ``x`` (within :data:`ACTIVE_TOL`), by one KKT solve.
+
+    ProxSuite's SIMD builds sum in an order that depends on where their buffers land in memory, so
+    one QP solved in two runs gives answers a few ulps apart; the KKT solve is a function of the
+    problem and the active set alone and repeats bit for bit. ``x`` is returned when the polished
+    point leaves the bounds (by more than the QP's tolerance) or is worse.
+    """
+    from scipy.linalg import lstsq
+
+    Cx = C @ x
+    at_lo = (lo > -BIG) & (Cx - lo <= ACTIVE_TOL * (1.0 + np.abs(lo)))
+    at_hi = ~at_lo & (hi < BIG) & (hi - Cx <= ACTIVE_TOL * (1.0 + np.abs(hi)))
+
+    def objective(v):
+        return 0.5 * v @ (H @ v) + g @ v
+
+    k = len(x)
+    for _ in range(POLISH_ROUNDS):  # a row the solve crosses joins the active set
+        rows = np.flatnonzero(at_lo | at_hi)
+        K = np.zeros((k + len(rows), k + len(rows)))
+        K[:k, :k] = H
+        K[k:, :k] = C[rows]
+        K[:k, k:] = C[rows].T
+        rhs = np.r_[-g, np.where(at_hi, hi, lo)[rows]]
+        y = lstsq(K, rhs, lapack_driver="gelsy", check_finite=False)[0][:k]
+        if not np.all(np.isfinite(y)):
+            return x
+        Cy = C @ y
+        below, above = Cy < lo - 10 * PRIMAL_TOL, Cy > hi + 10 * PRIMAL_TOL
+        if not (np.any(below) or np.any(above)):
+            return y if objective(y) <= objective(x) + OBJECTIVE_RTOL * (1.0 + abs(objective(x))) else x
+        at_lo, at_hi = at_lo | below, at_hi | (above & ~below)
+    return x
 
 
 def gap_motion(model: ServoContactModel, gaps: np.ndarray, movable: np.ndarray) -> np.ndarray:
