@@ -25,7 +25,7 @@ noise** when that interval contains 0. A kinematic metric has no seeds: it is
 computed once per design, exactly, and compared as such.
 
 Each round's runs live in ``DIR/round-<k>/`` and the validation's in
-``DIR/validation/`` (design-study folders, :mod:`.store`), so the optimiser
+``DIR/validation/`` (design-study folders, :mod:`~fivehand.design.store`), so the optimiser
 resumes like a sweep; ``DIR/optimize.json``, ``DIR/optimize.csv`` and
 ``DIR/optimize.png`` hold the result.
 """

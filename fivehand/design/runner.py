@@ -77,7 +77,7 @@ def design_task(task, metrics: Sequence[GraspMetric] = (), synthesize_fn: Callab
 def run_design(sweep: Sweep, out_dir: str | os.PathLike, workers: int | None = None, scheduler: str | None = None,
                resume: bool = False, progress: bool = True, synthesize_fn: Callable | None = None,
                figures: bool = True, kinematics: bool = True) -> DesignSummary:
-    """Run ``sweep`` into ``out_dir`` (layout in :mod:`.store`) and write its outputs.
+    """Run ``sweep`` into ``out_dir`` (layout in :mod:`~fivehand.design.store`) and write its outputs.
 
     Args:
         workers: Local processes (default all cores); not with ``scheduler``.
