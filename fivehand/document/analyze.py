@@ -8,7 +8,7 @@ configuration and a link on every contact, the contact Jacobian
 J (3m x 25, wrist frame, :func:`fivehand.kinematics.hand_jacobian`) adds the
 joint torques tau = Jᵀ f of the solved forces f (the torque each joint must
 apply to push with f), checked against ``tau_max``: the QP then also bounds
-|tau| <= tau_max (for ``pcwf`` contacts, as the synthesiser does), so that on a
+``|tau| <= tau_max`` (for ``pcwf`` contacts, as the synthesiser does), so that on a
 synthesised document the analysis reproduces its metrics
 (:meth:`DocumentAnalysis.metrics`), including the compliance metrics
 ``stiffness_min`` and ``sigma_min_G`` (:mod:`fivehand.compliance.document`). Torsional moments of ``sfc`` contacts are
@@ -54,12 +54,12 @@ class DocumentAnalysis:
 
     @property
     def max_torque(self) -> float | None:
-        """max |tau| [N m], or None."""
+        """``max |tau|`` [N m], or None."""
         return None if self.torques is None else float(np.max(np.abs(self.torques)))
 
     @property
     def within_tau_max(self) -> bool | None:
-        """max |tau| <= tau_max (relative tolerance :data:`TAU_RTOL`), or None when either is unknown."""
+        """``max |tau| <= tau_max`` (relative tolerance :data:`TAU_RTOL`), or None when either is unknown."""
         if self.max_torque is None or self.grasp.tau_max is None:
             return None
         return self.max_torque <= self.grasp.tau_max * (1.0 + TAU_RTOL)

@@ -10,7 +10,7 @@
   "torque": "N m", "acceleration": "m/s^2"}`` (fixed; written for readers);
 * ``frame``: ``"wrist"``: every position, normal, force, gravity, centre and
   wrench of the document is in the hand's wrist frame (root link ``wrist``);
-* ``hand``: every :class:`~fivehand.HandParameters` field (:mod:`.hand`);
+* ``hand``: every :class:`~fivehand.HandParameters` field (:mod:`~fivehand.document.hand`);
 * ``q``: joint angles [rad] by joint name (:mod:`.configuration`);
 * ``object``: an object spec (:mod:`.object`), ``object_pose`` its placement
   in the wrist frame (:mod:`.pose`), ``mass`` [kg] (equal to the object's);
@@ -24,7 +24,7 @@
   carries no load there: ``|force| <= LOAD_TOL``), optional ``mu``, ``gamma``;
 * ``plan``: the execution plan, servo targets ``pregrasp``, ``grasp`` (= q)
   and ``squeeze`` with the ``kp``, ``tau_max``, contact stiffness and squeeze
-  forces they assume (:mod:`.plan`, :mod:`fivehand.execution`); written by
+  forces they assume (:mod:`~fivehand.document.plan`, :mod:`fivehand.execution`); written by
   ``synthesize``, absent from a document that has no hand or object. A
   document read without one (a ``/1`` document) gets its plan computed when
   it is executed (:attr:`Grasp.execution_plan`; ``fivehand plan DOC`` writes it);
@@ -34,7 +34,7 @@
 
 The analysis settings ``planar``, ``center`` [m] (torque reference, default the
 object's COM at its pose, else the origin), ``torque_length`` [m] (default the
-object's max radius, else max |p_i - c|), ``external_wrench`` [N, N m] (default
+object's max radius, else ``max |p_i - c|``), ``external_wrench`` [N, N m] (default
 the weight, mass x gravity, when both are given), ``min_normal_force``,
 ``max_normal_force`` [N] and ``objective`` (``l2 | normal``) complete it.
 
@@ -405,7 +405,7 @@ class Grasp:
         return np.zeros(2 if self.planar else 3)
 
     def analysis_torque_length(self) -> float | None:
-        """``torque_length``, else the object's max radius, else None (max |p_i - c|)."""
+        """``torque_length``, else the object's max radius, else None (``max |p_i - c|``)."""
         if self.torque_length is not None:
             return self.torque_length
         return None if self.object is None else float(self.rigid_object.max_radius)

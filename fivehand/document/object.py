@@ -11,12 +11,12 @@ type         fields                                        object frame
 ``cylinder`` ``radius``, ``height``                         centred, axis along z (z in [-h/2, h/2])
 ``sphere``   ``radius``                                     at the centre
 ``pyramid``  ``base_side``, ``height`` (square base)        base in z = 0 centred on the z axis, edges along x
-                                                           and y, apex at (0, 0, height); COM at (0, 0, h/4)
+                                                            and y, apex at (0, 0, height); COM at (0, 0, h/4)
 ``prism``    ``sides: [a, b, c]`` or ``vertices: [[x, y]]   triangle in the xy plane (from ``sides``: centroid
              x 3``, and ``length``                          at the origin), extruded along z in [-L/2, L/2]
 ``mesh``     ``path`` (STL, OBJ or PLY), ``scale``          the mesh file's own frame, times ``scale`` (metres
              (metres per file unit, default 1)              per file unit); a relative path is taken from the
-                                                           folder of the file that names it
+                                                            folder of the file that names it
 ============ ============================================= ===================================================
 
 A grasp document places the object in the wrist frame with its

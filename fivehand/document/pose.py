@@ -19,7 +19,7 @@ from ..errors import InvalidParameter
 from ..limits import MAX_QUATERNION_COMPONENT
 from .validate import Coordinate, FileModel
 
-#: Largest accepted | |q| - 1 | of a quaternion; it is then normalised (4-digit hand-written ones pass).
+#: Largest accepted ``| |q| - 1 |`` of a quaternion; it is then normalised (4-digit hand-written ones pass).
 QUATERNION_TOL = 1e-3
 
 

@@ -3,7 +3,7 @@
 The format (YAML or JSON) is documented in :mod:`fivehand.design.sweep`,
 which expands it into hands and synthesis jobs; this module is its schema
 (``fivehand schema design``). Objects are the one object schema
-(:mod:`.object`) with an optional ``name``, as in job files (:mod:`.job`).
+(:mod:`.object`) with an optional ``name``, as in job files (:mod:`~fivehand.document.job`).
 """
 
 from __future__ import annotations
