@@ -4,7 +4,7 @@ Servos aimed at ``q + dq`` hold the object, once it is let go and loaded by an
 external wrench ``w``, with the contact forces ``lambda(w) = P Kc J dq - R w``
 (:mod:`.servo_model`): an internal part ``f_int = P Kc J dq`` (``G f_int = 0``)
 that the servos control, plus the load's compliant share. The press ``dq_p``
-(25,) [rad] is the solution of a small dense QP (ProxSuite) over ``dq``:
+(25,) [rad] is the solution of a small dense QP (ProxSuite) over ``dq``::
 
     min   |P Kc J dq|^2 / F^2  +  EPS dq^T Kp dq / (F^2 / k)
     s.t.  for every test load w_j (:func:`.prediction.load_cases`: none, and the
