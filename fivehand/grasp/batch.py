@@ -209,7 +209,7 @@ def batch_force_closure(positions: Any, normals: Any, mu: Any = 0.5,
     """Force closure, margin, rank and (optionally) ε L1 of N grasps at once.
 
     Args:
-        positions: contact points, shape (N, m, 3) or (N, m, 2) [m], |coordinates| <= 10 m.
+        positions: contact points, shape (N, m, 3) or (N, m, 2) [m], ``|coordinates| <= 10 m``.
         normals: inward normals, same shape (normalised here; zero is refused).
         mu: friction coefficients in [0, 10]: a scalar, (m,) or (N, m).
         friction_edges: k in [3, 64] (spatial; a planar cone has its 2 exact edges).

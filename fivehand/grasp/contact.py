@@ -11,7 +11,7 @@ Conventions (``docs/conventions.md``):
   - ``"fpc"``  frictionless point contact, force λ n with λ >= 0;
   - ``"pcwf"`` point contact with friction (hard finger), ‖f_t‖ <= μ f_n;
   - ``"sfc"``  soft finger: pcwf plus a torsional moment m_n about n with
-    |m_n| <= γ f_n, ``gamma`` γ in metres (spatial grasps only).
+    ``|m_n| <= γ f_n``, ``gamma`` γ in metres (spatial grasps only).
 
 A contact is *planar* when p and n have 2 components (the paper's section 4–5,
 wrenches (f_x, f_y, m_z)) and *spatial* when they have 3.
@@ -63,7 +63,7 @@ def as_vector(name: str, value: Any, sizes: Sequence[int] = (2, 3)) -> np.ndarra
 def unit_vector(name: str, value: Any, sizes: Sequence[int] = (2, 3)) -> np.ndarray:
     """``value`` normalised to unit length; the zero vector is refused.
 
-    Any finite non-zero vector is a direction: it is divided by its largest |component|
+    Any finite non-zero vector is a direction: it is divided by its largest ``|component|``
     before its norm is taken, so neither 1e200 nor 1e-300 components overflow or
     underflow (and no numpy warning is raised).
     """

@@ -83,7 +83,7 @@ class GraspForceQP:
         kept_rows: indices of the rows of C that are not implied by the others (the
             normal-force rows n·f >= 0 of contacts with μ > 0 are implied by their
             friction rows when f_min = 0 and there is no f_max); None if not known.
-        force_scale: max(1, |b|, finite |l|, |u|) [N], the size of the forces asked
+        force_scale: ``max(1, |b|, finite |l|, |u|)`` [N], the size of the forces asked
             for (the solver's tolerances are relative to it); None if not known.
     """
 

@@ -413,7 +413,7 @@ def _reason(qp: GraspForceQP) -> str:
 
 
 def force_scale(qp: GraspForceQP) -> float:
-    """The size of the forces the problem asks for [N]: max(1, |b|, finite |l|, |u|);
+    """The size of the forces the problem asks for [N]: ``max(1, |b|, finite |l|, |u|)``;
     ProxQP's absolute tolerances are taken relative to it."""
     if qp.force_scale is not None:  # found by the builder
         return qp.force_scale
@@ -863,7 +863,7 @@ def _stopped_reason(run: _Run, bud: _Budget, elapsed: float) -> str:
             f"iterations, {bud.time_limit:g} s) before reaching its tolerance {bud.eps_abs:.1e}")
 
 
-#: A row of C y within this of its bound (relative to 1 + |bound|) is active when polishing.
+#: A row of C y within this of its bound (relative to ``1 + |bound|``) is active when polishing.
 POLISH_ACTIVE_TOL = 1e-9
 
 
@@ -937,7 +937,7 @@ def _finish(qp, red, y, status, run: _Run, bud: _Budget, retry=None, duals=None,
 
 
 def feasible_within_cap(qp: GraspForceQP, cap: float = MAX_FORCE) -> bool:
-    """Exact check (HiGHS LP) that some x with |x_i| <= ``cap`` satisfies A x = b and
+    """Exact check (HiGHS LP) that some x with ``|x_i| <= cap`` satisfies A x = b and
     l <= C x <= u."""
     from scipy.optimize import linprog
 

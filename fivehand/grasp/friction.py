@@ -2,7 +2,7 @@
 
 Conventions (``docs/conventions.md``):
 
-* Spatial tangent basis: e = (0, 0, 1) unless |n · e_z| > 0.9, then e = (1, 0, 0);
+* Spatial tangent basis: e = (0, 0, 1) unless ``|n · e_z| > 0.9``, then e = (1, 0, 0);
   t1 = normalize(n × e), t2 = n × t1 (so (t1, t2, n) is right-handed).
 * Friction pyramid with k edges (default 8):
   f_j = n + μ (cos(2πj/k) t1 + sin(2πj/k) t2), j = 0 … k−1, NOT normalised (each

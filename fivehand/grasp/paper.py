@@ -67,7 +67,7 @@ def paper_contacts(shape: str, mu: float = MU) -> list[Contact]:
 
 
 def paper_force_vectors(shape: str) -> np.ndarray:
-    """The paper's finger forces as vectors, shape (5, 2) [N]: |F_i| at θ_i, tilted up."""
+    """The paper's finger forces as vectors, shape (5, 2) [N]: ``|F_i|`` at θ_i, tilted up."""
     out = []
     for c, F, th in zip(paper_contacts(shape), PAPER_FORCES[shape], ANGLES_DEG):
         t = math.radians(th)

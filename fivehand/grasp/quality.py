@@ -13,10 +13,10 @@ Conventions (``docs/conventions.md``):
 * Volume: the d-dimensional volume of the L1 hull (0 if flat).
 
 Scale: the hull is computed on well-conditioned wrenches (the grasp's normalised
-wrenches, or the given ones with each column divided by its largest |entry|) and
+wrenches, or the given ones with each column divided by its largest ``|entry|``) and
 mapped back exactly: a linear map w' = M w sends the facet a·w + o <= 0 to
 (M⁻ᵀa)·w' + o <= 0, whose distance from the origin is −o / ‖M⁻ᵀa‖, and multiplies
-the volume by |det M|. So ε and the volume are those of the caller's convention at
+the volume by ``|det M|``. So ε and the volume are those of the caller's convention at
 any ρ in [1e-12, 1e9] m and any torque reference within the coordinate limits.
 
 Cost: qhull's time grows with the number of facets; at 200 contacts × 8 edges

@@ -24,7 +24,7 @@ class GraspSpec:
         planar: 2-D problem.
         friction_edges: Edges of each spatial friction pyramid (>= 3).
         center: Torque reference c [m].
-        torque_length: rho [m], or None for max |p_i - c|.
+        torque_length: rho [m], or None for ``max |p_i - c|``.
         external_wrench: Wrench on the object to balance [N, N m] about c, or None (zero).
         min_normal_force, max_normal_force: Bounds on each normal force [N] (max None: unbounded).
         objective: ``"l2"`` or ``"normal"`` (see :func:`~fivehand.grasp.build_grasp_force_qp`).

@@ -17,7 +17,7 @@ Construction (one for every path, vectorised): a force f of contact i maps to it
 wrench by the row product f @ Gᵢᵀ with Gᵢᵀ = [I, [p_i − c]×ᵀ / ρ] (:func:`moment_blocks`,
 the transposed grasp-matrix block), and the pyramid edges come from the contact
 frames of :mod:`.friction`; so the primitives of m contacts are one batched product
-(m, k, 3) @ (m, 3, 6), for one grasp or for N grasps at once (:mod:`.batch`).
+(m, k, 3) @ (m, 3, 6), for one grasp or for N grasps at once (:mod:`~fivehand.grasp.batch`).
 
 Scale: the verdicts (force closure, rank) do not depend on c or ρ, so they are
 computed on the *normalised* wrenches of :func:`grasp_scale` (c = the contacts'
@@ -60,7 +60,7 @@ def max_distance(r: np.ndarray) -> np.ndarray:
 
     Coordinates are bounded (±10 m), so the squares cannot overflow; a result below
     1e-150 (where they could underflow) is recomputed with the rows divided by their
-    largest |component| first.
+    largest ``|component|`` first.
     """
     out = np.sqrt(np.maximum.reduce(np.add.reduce(r * r, axis=-1), axis=-1))
     if np.minimum.reduce(out, axis=None) < 1e-150:
