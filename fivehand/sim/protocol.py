@@ -23,7 +23,7 @@ its own.
 4. **release and settle**: the weld lets go; ``settle_time`` (0.1 s) with no
    load, for the grip to find its balance;
 5. **pull**: a constant force ``load_factor`` x the object's weight
-   (m |g|, with the document's gravity) along the direction, at the object's
+   (``m |g|``, with the document's gravity) along the direction, at the object's
    COM, for ``pull_time`` (2 s). DexGraspBench pulls with 10 m/s^2 x m,
    1.02 weights at 9.81 m/s^2; fivehand pulls with the weight itself, the
    load the synthesiser verified.
@@ -75,7 +75,7 @@ class HoldProtocol:
     """The hold test's parameters (see the module doc).
 
     Attributes:
-        load_factor: Pull = load_factor x m |g| [-], > 0.
+        load_factor: Pull = load_factor x ``m |g|`` [-], > 0.
         approach_time: Duration of the approach, pregrasp to grasp [s].
         approach_stages: Equal steps of the servo targets from the pregrasp to the grasp.
         close_time: Duration of the squeeze, grasp to squeeze targets [s].
@@ -113,7 +113,7 @@ class HoldProtocol:
     @classmethod
     def dexgraspbench(cls, gravity: float = STANDARD_GRAVITY) -> "HoldProtocol":
         """DexGraspBench's pull and thresholds (``config/task/eval.yaml``): a force of 10 m/s^2 x m
-        (``load_factor`` 10 / |g| for a grasp whose gravity is ``gravity`` [m/s^2]) for 2 s, held
+        (``load_factor`` ``10 / |g|`` for a grasp whose gravity is ``gravity`` [m/s^2]) for 2 s, held
         while the object moves < 5 cm and turns < 15 deg."""
         number_in_range("gravity", gravity, 0.0, 1e3, "m/s^2", lo_open=True)
         return cls(load_factor=10.0 / gravity, thresholds=Thresholds(translation=0.05, rotation=math.radians(15.0)))
