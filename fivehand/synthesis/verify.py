@@ -26,7 +26,7 @@ In order (the first failure is the rejection reason, a key of :data:`REASONS`):
    torque reference the object's COM, torque length its max radius, wrist
    frame), and ε L1;
 6. ``force_infeasible``: the minimal total normal force holding the object's
-   weight m g against ``gravity`` with |Jᵀ f| <= τ_max (QP with the contact
+   weight m g against ``gravity`` with ``|Jᵀ f| <= τ_max`` (QP with the contact
    Jacobian). With ``worst_axis`` the same for gravity along ±x, ±y, ±z.
 
 Metrics (:attr:`Verification.metrics`): ``epsilon``, ``force_closure``,
