@@ -111,8 +111,8 @@ def fit_distance(rotation: np.ndarray, target: np.ndarray, points: np.ndarray,
     """The camera distance [m] at which every point (N, 3) lies inside the view, with ``margin``.
 
     A point at screen coordinates (a toward the camera, b right, v up) relative
-    to the target is inside when |v| <= (D - a) tan(fov/2) and
-    |b| <= (D - a) aspect tan(fov/2).
+    to the target is inside when ``|v| <= (D - a) tan(fov/2)`` and
+    ``|b| <= (D - a) aspect tan(fov/2)``.
     """
     s = (np.asarray(points, dtype=float) - target) @ rotation.T
     if len(s) == 0:
