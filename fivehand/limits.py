@@ -59,7 +59,7 @@ MAX_TEXT_CHARS = 4096
 
 # -- values ------------------------------------------------------------------------------------------------------
 
-#: Largest |coordinate| [m] of a position, a torque reference, an object pose or an object dimension.
+#: Largest ``|coordinate|`` [m] of a position, a torque reference, an object pose or an object dimension.
 MAX_COORDINATE = 10.0
 #: Smallest object dimension (radius, side, height, length) [m].
 MIN_OBJECT_LENGTH = 1e-4
@@ -71,7 +71,7 @@ MAX_GAMMA = 10.0
 MAX_CONTACTS = 200
 #: Fewest and most edges of a friction pyramid.
 MIN_FRICTION_EDGES, MAX_FRICTION_EDGES = 3, 64
-#: Largest |component| of a force, an external wrench [N, N m] or a normal-force bound [N].
+#: Largest ``|component|`` of a force, an external wrench [N, N m] or a normal-force bound [N].
 MAX_FORCE = 1e6
 #: Range of the torque length ρ that turns moments into force units [m].
 MIN_TORQUE_LENGTH, MAX_TORQUE_LENGTH = 1e-12, 1e9
@@ -79,13 +79,13 @@ MIN_TORQUE_LENGTH, MAX_TORQUE_LENGTH = 1e-12, 1e9
 MAX_MASS = 1e3
 #: Largest object density [kg/m^3] (osmium: 22,590).
 MAX_DENSITY = 1e5
-#: Largest |component| of gravity [m/s^2].
+#: Largest ``|component|`` of gravity [m/s^2].
 MAX_GRAVITY = 1e3
 #: Largest joint-torque bound τ_max [N m].
 MAX_TAU = 1e3
 #: Range of a mesh's ``scale`` [m per file unit].
 MIN_MESH_SCALE, MAX_MESH_SCALE = 1e-6, 1e3
-#: Largest |component| of a quaternion as written (it must have norm 1 within 1e-3).
+#: Largest ``|component|`` of a quaternion as written (it must have norm 1 within 1e-3).
 MAX_QUATERNION_COMPONENT = 1.5
 #: Most jobs one job file expands into (objects x hands x mu x grasps entries).
 MAX_JOBS = 10_000
