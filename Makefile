@@ -3,13 +3,16 @@
 # `make test-all` both (what CI runs, .ci/run).
 # `make lab` opens the notebooks in JupyterLab; `make notebooks` re-executes them and stores
 # their outputs (the 3-D views as pictures, which needs Debian's chromium).
+# `make docs` builds the documentation site (docs/, Sphinx) into docs/_build/html, offline,
+# with every warning an error.
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 NB_STAMP := $(VENV)/.notebooks
+DOCS_STAMP := $(VENV)/.docs
 
-.PHONY: demo test test-slow test-all bench clean lab notebooks
+.PHONY: demo test test-slow test-all bench clean lab notebooks docs
 
 # The editable install puts the repository root on sys.path (setuptools' compat mode), so the
 # package is found ahead of a same-named folder in the working directory (a clone named
@@ -51,5 +54,15 @@ lab: $(NB_STAMP)
 notebooks: $(NB_STAMP)
 	$(PY) notebooks/execute.py
 
+$(DOCS_STAMP): $(STAMP) pyproject.toml
+	$(PY) -m pip install $(EDITABLE) -e ".[test,docs]"
+	touch $(DOCS_STAMP)
+
+# The API reference is generated from the package as it is: pages generated for modules
+# that have since moved are removed first.
+docs: $(DOCS_STAMP)
+	rm -rf docs/_autosummary
+	$(PY) -m sphinx -W --keep-going -b html docs docs/_build/html
+
 clean:
-	rm -rf $(VENV) out report build dist *.egg-info
+	rm -rf $(VENV) out report build dist *.egg-info docs/_build docs/_autosummary
