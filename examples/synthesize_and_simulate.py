@@ -5,7 +5,7 @@
 Synthesis picks contacts on the hand's links and the ball, solves the hand's configuration and checks force
 closure, the contact forces and the joint torques. The hold test then squeezes the ball in MuJoCo and pulls
 it along each of the six axes with its weight; the grasp holds along an axis when the ball moves less than
-the protocol's thresholds (README, "The hold test"). Writes the grasp document OUT/ball_grasp.json (try
+the protocol's thresholds (docs/hold-test.md). Writes the grasp document OUT/ball_grasp.json (try
 ``fivehand simulate OUT/ball_grasp.json --html replay.html``) and needs MuJoCo (``pip install fivehand[sim]``).
 """
 

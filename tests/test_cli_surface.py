@@ -1,7 +1,7 @@
-"""The command line's surface: the README synopsis against argparse, plain-text help,
+"""The command line's surface: the synopsis of docs/cli.md against argparse, plain-text help,
 ``--version``, closed pipes, progress output in logs, the hand flags on every hand command.
 
-The synopsis test parses the README's "Command line" block and walks the real parsers, so a
+The synopsis test parses the "Synopsis" block of docs/cli.md and walks the real parsers, so a
 command or flag added later is checked as soon as it exists.
 """
 
@@ -27,10 +27,10 @@ FLAG = re.compile(r"(?<![\w-])(--?[A-Za-z][\w-]*)")
 
 
 def synopsis() -> dict[str, set[str]]:
-    """``{command: flags}`` of the README's "Command line" block (``""``: the top level)."""
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    block = re.search(r"## Command line\n\n```sh\n(.*?)```", text, re.S)
-    assert block, "README has no Command line block"
+    """``{command: flags}`` of the "Synopsis" block of docs/cli.md (``""``: the top level)."""
+    text = (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
+    block = re.search(r"## Synopsis\n\n```sh\n(.*?)```", text, re.S)
+    assert block, "docs/cli.md has no Synopsis block"
     variables, commands, current = {}, {}, None
     for line in block.group(1).splitlines():
         if m := re.match(r'^([A-Z_]+)="(.*)"$', line):
@@ -71,17 +71,17 @@ def test_the_synopsis_parser_reads_flags_variables_and_continuations():
     assert "--html" in commands["view"]  # a continuation line
 
 
-def test_the_readme_synopsis_lists_every_command_and_flag_and_nothing_else():
+def test_the_synopsis_lists_every_command_and_flag_and_nothing_else():
     listed, real = synopsis(), parsers()
-    assert sorted(listed) == sorted(real), "commands in the README vs in argparse"
+    assert sorted(listed) == sorted(real), "commands in docs/cli.md vs in argparse"
     problems = []
     for name, parser in real.items():
         known = {s for strings in flags_of(parser) for s in strings}
         for strings in flags_of(parser):
             if not set(strings) & listed[name]:
-                problems.append(f"fivehand {name}: {'/'.join(strings)} is missing from the README")
+                problems.append(f"fivehand {name}: {'/'.join(strings)} is missing from docs/cli.md")
         for flag in sorted(listed[name] - known):
-            problems.append(f"fivehand {name}: the README lists {flag}, which does not exist")
+            problems.append(f"fivehand {name}: docs/cli.md lists {flag}, which does not exist")
     assert problems == []
 
 

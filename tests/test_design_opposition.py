@@ -165,7 +165,7 @@ def default_result():
 
 def test_default_hand_reaches_the_fingertips_and_every_reach_is_certified(default_result):
     hand, result = default_result
-    assert result.reached[2:6] == (True, True, True, True)  # README: the thumb meets all four fingertips
+    assert result.reached[2:6] == (True, True, True, True)  # docs/hand-model.md: the thumb meets all four fingertips
     assert result.score == sum(result.reached) and result.pattern.count("+") == result.score
     assert 4 <= result.score <= 10
     assert_certified(hand, result)

@@ -111,13 +111,13 @@ def test_the_json_schema_accepts_the_example_and_refuses_what_the_reader_refuses
     assert json.loads((tmp_path / "s.json").read_text()) == schema
 
 
-def test_the_readme_sweep_format_is_a_valid_sweep():
-    """The README's annotated sweep file passes the schema and the reader (its mesh is the example's)."""
+def test_the_documented_sweep_format_is_a_valid_sweep():
+    """The annotated sweep file of docs/design-study.md passes the schema and the reader (its mesh is the example's)."""
     import re
 
     from fivehand.design import expand_sweep
 
-    text = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
+    text = (Path(__file__).parents[1] / "docs" / "design-study.md").read_text(encoding="utf-8")
     block = re.search(r"A sweep file .*?```yaml\n(.*?)```", text, flags=re.S).group(1)
     data = yaml.safe_load(block)
     jsonschema.Draft202012Validator(json_schema("design")).validate(data)

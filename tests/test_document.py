@@ -324,15 +324,16 @@ def test_an_old_results_folder_is_refused_with_how_to_rerun_it(tmp_path, capsys)
         Grasp.load(old / "grasps" / "0123456789abcdef-1.json")
 
 
-def test_the_readme_document_is_a_valid_grasp_document(capsys, tmp_path):
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
+def test_the_documented_grasp_document_is_valid(capsys, tmp_path):
+    """The example of docs/grasp-document.md is a valid, complete grasp document."""
+    text = (ROOT / "docs" / "grasp-document.md").read_text(encoding="utf-8")
     (block,) = [b for b in re.findall(r"```json\n(.*?)```", text, flags=re.S) if "fivehand-grasp/2" in b]
     data = json.loads(block)
     jsonschema.validate(data, json_schema("grasp"))
     grasp = Grasp.from_dict(data)
     assert grasp.hand == HandParameters() and grasp.kind == "precision"
     assert set(data) == set(Grasp.from_dict(data).to_dict())  # every field a document has is shown
-    path = tmp_path / "readme.json"
+    path = tmp_path / "example.json"
     path.write_text(block)
     assert main(["analyze", str(path), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)

@@ -192,7 +192,7 @@ def test_mesh_files_are_regular_files_within_the_limits(tmp_path):
 
 
 def test_mesh_paths_outside_the_job_folder_are_read_as_documented(tmp_path):
-    """Absolute paths, ``..`` and symbolic links are allowed (README): the mesh read is the one named."""
+    """Absolute paths, ``..`` and symbolic links are allowed (docs/jobs.md): the mesh read is the one named."""
     import trimesh
 
     meshes = tmp_path / "meshes"

@@ -23,7 +23,7 @@ def _job_error(**fields) -> str:
 
 
 def test_a_hand_length_in_millimetres_gets_the_range_in_metres_and_a_hint():
-    # The README's parameter table: hl in [0.05, 0.50] m, hb in [0.02, 0.25] m.
+    # The parameter table (docs/parameters.md): hl in [0.05, 0.50] m, hb in [0.02, 0.25] m.
     text = _job_error(hands=[{"hl": 190, "hb": 0.09}])
     assert "hands[0].hl=190 is invalid: allowed [0.05, 0.5] m (did you mean 0.19 m?" in text, text
     text = _job_error(hands=[{"hl": 0.19, "hb": 90}])

@@ -46,7 +46,7 @@ GLOSSARY = ("TM", "CMC", "MCP", "PIP", "DIP", "IP", "fpc", "pcwf", "sfc")
 
 
 def test_the_glossary_defines_each_abbreviation_before_its_first_use():
-    start = README.index("### Glossary")
+    start = README.index("## Glossary")
     table_end = README.index("\n\n", README.index("| term |", start))
     for term in GLOSSARY:
         # any use: the word, or inside a joint name such as index_mcp_flex or dip_pip

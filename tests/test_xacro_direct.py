@@ -1,4 +1,4 @@
-"""The xacro template used on its own, as the README shows: defaults, side check, same hand."""
+"""The xacro template used on its own, as docs/hand-model.md shows: defaults, side check, same hand."""
 
 import subprocess
 import sys

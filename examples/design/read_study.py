@@ -1,4 +1,4 @@
-"""What a design study's numbers allow one to conclude: the statistics the README quotes.
+"""What a design study's numbers allow one to conclude: the statistics docs/design-study.md quotes.
 
     python examples/design/read_study.py DIR        # DIR: the --out folder of `fivehand design`
 
