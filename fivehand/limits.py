@@ -4,7 +4,7 @@ Every file a user passes may come from someone else (a shared job file, a
 grasp from another lab, a mesh from the web). These bounds are checked at the
 file boundary, before any work: a value outside them is refused with exit
 code 2 and one line naming the file and the field, in bounded time and memory.
-The README's "Limits" table lists them; tests read them from here.
+The "Limits" table of docs/parameters.md lists them; tests read them from here.
 
 Reading (:func:`fivehand.document.read.read_value`):
 

@@ -3,7 +3,7 @@
 Without ``--html`` it serves the scene on 127.0.0.1 (``--host`` to change),
 prints the URL and serves until Ctrl-C. With ``--html OUT`` it writes one
 self-contained page (no network needed to open it) and exits. ``--grasp`` takes
-a grasp document (the README's "The grasp document"; :mod:`fivehand.document.grasp`)
+a grasp document (docs/grasp-document.md; :mod:`fivehand.document.grasp`)
 and draws the document's own hand: hand flags that disagree with it are an
 error. ``--q`` takes a configuration by joint name (:mod:`fivehand.document.configuration`).
 """

@@ -1,8 +1,8 @@
 """The grasp document ``fivehand-grasp/2`` and :class:`Grasp`, the one grasp of fivehand.
 
 ``synthesize`` returns and writes these grasps, ``analyze`` analyses them,
-``view --grasp`` draws them. A document is a JSON object (the README's
-"The grasp document" section shows a complete, annotated one):
+``view --grasp`` draws them. A document is a JSON object (docs/grasp-document.md
+shows a complete, annotated one):
 
 * ``format``: ``"fivehand-grasp/2"`` (always written; optional when read;
   ``fivehand-grasp/1``, the same document without ``plan``, is read too);
