@@ -52,7 +52,7 @@ SLOW_TESTS = {
                              "test_results_csv_is_byte_identical_across_processes_and_hash_seeds",
                              "test_a_killed_run_releases_its_folder_and_resume_loses_nothing",
                              "test_two_fresh_starts_into_one_folder_run_each_job_once"},
-    "test_readme.py": {"test_readme_example_runs[block2]"},
+    "test_readme.py": {"test_readme_example_runs[README.md:block2]"},
     "test_sim.py": {"test_simulate_prints_the_six_pulls_and_writes_a_replay",
                     "test_a_non_convex_mesh_becomes_pieces_of_its_own_surface_spanning_no_hole",
                     "test_simulate_in_a_job_file_adds_the_hold_columns_and_keeps_old_job_ids"},
