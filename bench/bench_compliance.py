@@ -35,7 +35,7 @@ import scipy.linalg as sla
 
 import fivehand
 from fivehand.compliance import analyze_compliance, build_compliance_problem, stiffness_batch
-from fivehand.poses import pose_q
+from fivehand.hand.poses import pose_q
 
 N_PROBLEMS = 150
 BATCH = 2000

@@ -84,7 +84,7 @@ def bench_widths() -> None:
 def bench_read(repeats: int = 200) -> None:
     from fivehand.document.read import read_value
     from fivehand.synthesis.job import SynthesisJob
-    from fivehand.parameters import HandParameters
+    from fivehand.hand.parameters import HandParameters
     from fivehand.synthesis.synthesize import synthesize
 
     job = SynthesisJob(HandParameters(), {"type": "sphere", "radius": 0.03, "mass": 0.1}, 0.5, n_grasps=1,

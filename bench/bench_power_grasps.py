@@ -18,7 +18,7 @@ import time
 from bench_synthesis import OBJECTS  # the same primitives (bench/ is on sys.path when run as a script)
 
 from fivehand import HandParameters
-from fivehand.self_collision import PALM_PAD_LINKS
+from fivehand.hand.self_collision import PALM_PAD_LINKS
 from fivehand.synthesis import SynthesisJob, synthesize
 
 

@@ -121,7 +121,7 @@ def blobs(folder: Path) -> list[tuple[str, Path]]:
 
 def intake(name: str, path: Path) -> dict:
     """The object spec for ``path`` (scale to EXTENT, repair when suggested), or the refusal."""
-    from fivehand.errors import ObjectError
+    from fivehand._util.errors import ObjectError
     from fivehand.objects import load_mesh
 
     raw = trimesh.load(str(path), force="mesh", process=False)

@@ -394,7 +394,7 @@ def hand_model(params: dict) -> HandModel:
     """The hand of ``params`` by yourdfpy, and the link pairs the hand checks for self-collision
     (its registered pairs: a property of the model, read from ``fivehand.load_hand``)."""
     import fivehand
-    from fivehand.render import render_urdf
+    from fivehand.hand.render import render_urdf
 
     hp = fivehand.HandParameters(**params)
     robot = yourdfpy.URDF.load(io.StringIO(render_urdf(hp)), build_scene_graph=True, load_meshes=False,

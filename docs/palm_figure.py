@@ -19,7 +19,7 @@ from matplotlib.patches import Polygon  # noqa: E402
 from scipy.spatial import ConvexHull  # noqa: E402
 
 import fivehand  # noqa: E402
-from fivehand.poses import pose_q  # noqa: E402
+from fivehand.hand.poses import pose_q  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "palm.png"
 PALM = {"wrist", "index_metacarpal", "middle_metacarpal", "ring_metacarpal", "little_metacarpal"}

@@ -18,20 +18,38 @@ meshes) and :mod:`fivehand.sim` (the MuJoCo hold test). Their main names are re-
 imported on first use.
 """
 
-from .dh import FingerDH, dh_matrix, finger_dh, hand_dh
-from .errors import FivehandError, InvalidParameter, ModelError, RenderError, UnknownName
-from .hand import Hand, hand_from_urdf, load_hand
-from .names import FINGER_JOINTS, FINGERS, JOINTS, tip_frame
-from .parameters import (
+from ._util.errors import (
+    FivehandError,
+    InvalidParameter,
+    MissingDependency,
+    ModelError,
+    NotWithinJointLimits,
+    ObjectError,
+    RenderError,
+    UnknownName,
+)
+from ._util.atomic import OutputError
+from .hand import (
+    FINGER_JOINTS,
+    FINGERS,
     HB_RANGE,
     HL_RANGE,
+    JOINTS,
     RATIO_RANGE,
+    FingerDH,
+    Hand,
     HandParameters,
+    dh_matrix,
+    finger_dh,
+    hand_dh,
+    hand_from_urdf,
+    load_hand,
+    render_urdf,
     segment_lengths,
+    tip_frame,
+    urdf_string,
 )
-from .render import render_urdf, urdf_string
-from .errors import NotWithinJointLimits, ObjectError
-from ._lazy import attach
+from ._util.lazy import attach
 
 #: Names re-exported from sub-packages, imported on first use so that
 #: ``import fivehand`` (and every CLI call) stays light: scipy, proxsuite,
@@ -73,6 +91,7 @@ __all__ = [
     "LinkPoint",
     "NotWithinJointLimits",
     "ObjectError",
+    "OutputError",
     "Scene",
     "TipKinematics",
     "analyze_compliance",
@@ -104,6 +123,7 @@ __all__ = [
     "HandParameters",
     "InvalidParameter",
     "JOINTS",
+    "MissingDependency",
     "ModelError",
     "RATIO_RANGE",
     "RenderError",

@@ -189,7 +189,7 @@ def stamp(nb) -> None:
 
 def build(path: Path) -> nbformat.NotebookNode:
     """Execute ``path``, turn its scenes into pictures, stamp it and write it back atomically."""
-    from fivehand.atomic import write_text_atomic
+    from fivehand._util.atomic import write_text_atomic
 
     nb = execute(path)
     errors = [o for c in code_cells(nb) for o in c.get("outputs", []) if o.get("output_type") == "error"]

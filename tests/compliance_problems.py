@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.optimize import root
 
-from fivehand.poses import pose_q
+from fivehand.hand.poses import pose_q
 
 # -- a planar two-finger pinch (bare matrices) --------------------------------------
 PINCH = dict(a=0.03, r=(0.05, 0.07), kq=(0.8, 1.5), kn=(3000.0, 4500.0), kt=(2000.0, 2500.0),

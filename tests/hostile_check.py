@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from fivehand.cli import main
-from fivehand.limits import MAX_HINT_CHARS, MAX_MESSAGE_CHARS
+from fivehand._util.input_limits import MAX_HINT_CHARS, MAX_MESSAGE_CHARS
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "tests" / "data" / "hostile"

@@ -5,8 +5,8 @@ import math
 import pytest
 
 from fivehand import HandParameters, InvalidParameter
-from fivehand.actuators import joint_gains, joint_levers
-from fivehand.names import JOINTS
+from fivehand.hand.actuators import joint_gains, joint_levers
+from fivehand.hand.names import JOINTS
 
 
 @pytest.mark.parametrize("hl, hb", [(0.19, 0.09), (0.15, 0.07), (0.21, 0.1)])

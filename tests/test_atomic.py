@@ -5,7 +5,7 @@ import stat
 
 import pytest
 
-from fivehand.atomic import OutputError, write_bytes_atomic, write_text_atomic
+from fivehand._util.atomic import OutputError, write_bytes_atomic, write_text_atomic
 from fivehand.grasp.paper import write_paper
 
 

@@ -21,7 +21,7 @@ import yaml
 from batch_fakes import GATE_ENV, fake_synthesize, wrong_result
 from processes import group_gone
 
-from fivehand.atomic import OutputError
+from fivehand._util.atomic import OutputError
 from fivehand.batch import expand_jobs, load_job_file
 from fivehand.batch import runner as runner_mod
 from fivehand.batch.runner import MissingDependency, SchedulerError, run_jobs

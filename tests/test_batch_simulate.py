@@ -26,13 +26,13 @@ from batch_fakes import fake_counts, fake_hold_test, fake_synthesize, passing_fa
 from processes import group_gone
 
 from fivehand import Grasp
-from fivehand.atomic import OutputError
+from fivehand._util.atomic import OutputError
 from fivehand.batch import expand_jobs
 from fivehand.batch.runner import run_jobs
 from fivehand.batch.simulate import SUMMARY_COLUMNS, run_simulations
 from fivehand.batch.store import SIM_COLUMNS, FolderInUse, ResultStore
 from fivehand.cli import main
-from fivehand.limits import MAX_DOCUMENT_BYTES, MAX_MU
+from fivehand._util.input_limits import MAX_DOCUMENT_BYTES, MAX_MU
 
 TESTS = Path(__file__).parent
 #: Run the CLI with the slow stand-in hold test in place of the real one.

@@ -8,7 +8,7 @@ import pytest
 import fivehand
 from fivehand.batch.jobfile import JobFileError, expand_jobs
 from fivehand.design.grasp_metrics import success_rate
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 
 BALL = {"type": "sphere", "radius": 0.03, "mass": 0.1}
 

@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 
 from fivehand.cli import build_parser, plain_text
-from fivehand.progress import ProgressBar
+from fivehand._util.progress import ProgressBar
 
 ROOT = Path(__file__).resolve().parents[1]
 FLAG = re.compile(r"(?<![\w-])(--?[A-Za-z][\w-]*)")

@@ -35,7 +35,7 @@ from fivehand.compliance import (
     synergies_from,
 )
 from fivehand.compliance.analysis import ComplianceAnalysis
-from fivehand.errors import InvalidParameter, UnknownName
+from fivehand._util.errors import InvalidParameter, UnknownName
 from fivehand.kinematics import hand_jacobian, point_positions
 
 from compliance_problems import (
@@ -192,7 +192,7 @@ def test_default_pads_are_the_urdf_collision_radii(hand):
 
 
 def test_default_joint_stiffness_is_the_mjcf_servo_gain(hand):
-    from fivehand.actuators import joint_gains
+    from fivehand.hand.actuators import joint_gains
 
     p = build_compliance_problem(hand, hand.q_neutral(), [("index_tip", [0.1, 0, 0], [0, 0, 1])])
     gains = joint_gains(hand.params)
@@ -353,7 +353,7 @@ def test_qr_of_a_full_row_rank_jacobian_gives_the_svd_subspaces(hand, monkeypatc
     import fivehand.compliance.subspaces as SUB
     from fivehand.compliance._linalg import full_row_rank_qr
 
-    from fivehand.poses import pose_q
+    from fivehand.hand.poses import pose_q
 
     rng = np.random.default_rng(4)
     base = pose_q(hand, "power")

@@ -273,7 +273,7 @@ def hertz(R, E=1e6, nu=0.5, P=1.0):
 
 
 def test_synthesis_records_syngrasp_stiffness_and_sigma_min_g(docs):
-    from fivehand.actuators import joint_gains
+    from fivehand.hand.actuators import joint_gains
     from fivehand.kinematics import hand_jacobian
 
     for kind, path in docs.items():

@@ -9,7 +9,7 @@ from meshcat.servers.tree import find_node
 
 from fivehand.compliance import ContactStiffness, SingularGrasp, problem_from_jacobians
 from fivehand.compliance.analysis import ComplianceAnalysis
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 from fivehand.viewer import Scene
 from fivehand.viewer.ellipsoids import compliance_ellipsoid, show_compliance
 

@@ -21,7 +21,7 @@ from fivehand.design.anthropometry import PERCENTILES, SAMPLE_SIZES, percentile_
 from fivehand.design.grasp_metrics import RESULT_METRICS, run_values, spread
 from fivehand.design.kinematic_metrics import KinematicMetrics, kinematic_metrics
 from fivehand.design.table import pareto_front
-from fivehand.parameters import RATIO_RANGE
+from fivehand.hand.parameters import RATIO_RANGE
 from fivehand.synthesis import SynthesisJob, synthesize
 
 DOCS = Path(__file__).parents[1] / "docs" / "design-study.md"

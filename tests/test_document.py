@@ -27,7 +27,7 @@ from fivehand import Grasp, HandParameters
 from fivehand.cli import COMMANDS, build_parser, main
 from fivehand.document import DocumentError
 from fivehand.document.schema import SCHEMAS, json_schema
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 
 ROOT = Path(__file__).resolve().parents[1]
 BOX = {"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.15}

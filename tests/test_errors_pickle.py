@@ -13,7 +13,7 @@ from concurrent.futures import ProcessPoolExecutor
 import pytest
 
 import fivehand
-from fivehand.errors import FivehandError, InvalidParameter
+from fivehand._util.errors import FivehandError, InvalidParameter
 
 
 def _all_subclasses(cls: type) -> list[type]:

@@ -29,7 +29,7 @@ from hypothesis import strategies as st
 from fivehand import Grasp, GraspContact, HandParameters, load_hand
 from fivehand.cli import main
 from fivehand.document import DocumentError
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 from fivehand.execution import ExecutionPlan, ServoContactModel, contact_forces, plan_grasp, predict_hold, load_cases
 from fivehand.sim import PhysicsSettings, build_scene
 
@@ -43,7 +43,7 @@ def pinch_box_grasp(mu: float = 1.0) -> Grasp:
     """A box between the thumb and index pads of the (opened) pinch pose, its faces 0.01 mm from the
     pad spheres, normals along the line of the pads; the forces hold the weight with a grip of
     2 m|g| / mu on each pad (equal and opposite along the line, each carrying half the weight)."""
-    from fivehand.poses import fitted_pose_angles
+    from fivehand.hand.poses import fitted_pose_angles
 
     hand = load_hand(HAND)
     q = hand.q_from_angles({k: 0.8 * v for k, v in fitted_pose_angles(hand, "pinch").items()})
@@ -167,7 +167,7 @@ def test_a_squeeze_set_too_weak_is_refused_and_drops_in_mujoco(pinch):
     plan = planned.plan
     weak = replace(plan, squeeze=plan.grasp + 0.02 * (plan.squeeze - plan.grasp))
     hand = g.load_hand()
-    from fivehand.actuators import joint_gains
+    from fivehand.hand.actuators import joint_gains
     from fivehand.kinematics import hand_jacobian
 
     J = hand_jacobian(hand, g.q, [(c.link, c.position) for c in g.contacts], point_frame="wrist")

@@ -9,7 +9,7 @@ import trimesh
 import fivehand
 from fivehand.cli import main
 from fivehand.export.mesh import hand_mesh, hand_scene, mesh_bytes
-from fivehand.poses import pose_q
+from fivehand.hand.poses import pose_q
 
 
 def test_mjcf_cli_writes_the_hand_and_its_scene(tmp_path):

@@ -8,7 +8,7 @@ import pytest
 import yourdfpy
 
 import fivehand
-from fivehand.names import FINGERS, JOINTS
+from fivehand.hand.names import FINGERS, JOINTS
 
 from conftest import random_q
 

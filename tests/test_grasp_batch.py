@@ -11,7 +11,7 @@ import warnings
 import numpy as np
 import pytest
 
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 from fivehand.grasp import Contact, build_grasp_force_qp, force_closure, grasp_quality, primitive_wrenches
 from fivehand.grasp import batch as B
 from fivehand.grasp.batch import BatchClosure, batch_force_closure, batch_wrenches

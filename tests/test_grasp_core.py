@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from fivehand.errors import FivehandError, InvalidParameter
+from fivehand._util.errors import FivehandError, InvalidParameter
 from fivehand.grasp import (
     Contact,
     build_grasp_force_qp,

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 from fivehand.grasp import build_grasp_force_qp, solve_batch, solve_grasp_force_qp
 from fivehand.grasp import force_solve as FS
 from fivehand.grasp.force_solve import GraspForceSolver, _null_space_qr, _null_space_svd, reduce_equalities

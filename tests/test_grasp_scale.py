@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 from fivehand.grasp import (
     Contact,
     build_grasp_force_qp,

@@ -7,7 +7,7 @@ import pinocchio as pin
 import pytest
 
 import fivehand
-from fivehand.names import FINGER_SEGMENTS
+from fivehand.hand.names import FINGER_SEGMENTS
 
 from conftest import random_q
 from reference import BASE_POINTS, BUCHHOLZ_PROXIMAL, DOF, HAND_SIZES, JOINTS, LIMITS_DEG, MCP_CENTRES, TABLES

@@ -24,7 +24,7 @@ import pytest
 import yaml
 
 from fivehand import atomic
-from fivehand.atomic import OutputError, write_text_atomic
+from fivehand._util.atomic import OutputError, write_text_atomic
 from fivehand.batch import load_job_file
 from fivehand.batch.store import LOCK, FolderInUse, ResultStore
 from hostile_check import ROOT, assert_refusal, run_cli

@@ -5,7 +5,7 @@ import pytest
 from conftest import random_q
 
 from fivehand import FINGERS, InvalidParameter, UnknownName
-from fivehand.errors import NotWithinJointLimits
+from fivehand._util.errors import NotWithinJointLimits
 from fivehand.kinematics import (
     IKTarget,
     LinkPoint,

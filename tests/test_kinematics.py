@@ -6,7 +6,7 @@ import pytest
 from conftest import random_q
 
 from fivehand import FINGERS, UnknownName, finger_dh
-from fivehand.errors import FivehandError, InvalidParameter, NotWithinJointLimits
+from fivehand._util.errors import FivehandError, InvalidParameter, NotWithinJointLimits
 from fivehand.kinematics import (
     LinkPoint,
     TipKinematics,

@@ -9,7 +9,7 @@ import pytest
 
 import fivehand
 from fivehand.batch.jobfile import JobFileError, expand_jobs
-from fivehand.errors import InvalidParameter, one_line
+from fivehand._util.errors import InvalidParameter, one_line
 from hostile_check import assert_refusal, run_cli
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -16,8 +16,8 @@ mujoco = pytest.importorskip("mujoco")
 import fivehand  # noqa: E402
 from fivehand.export.mjcf import MjcfOptions, actuator_index, build_mjcf, joint_qpos_index, mjcf_string, \
     scene_string  # noqa: E402
-from fivehand.names import FINGERS, JOINTS  # noqa: E402
-from fivehand.poses import POSE_NAMES, pose_q  # noqa: E402
+from fivehand.hand.names import FINGERS, JOINTS  # noqa: E402
+from fivehand.hand.poses import POSE_NAMES, pose_q  # noqa: E402
 
 from conftest import random_q  # noqa: E402
 from reference import HAND_SIZES  # noqa: E402
@@ -154,7 +154,7 @@ def test_two_seconds_under_gravity_hold_every_keyframe_within_a_degree(coupling,
 
 
 def test_actuator_gains_limits_damping_and_armature_follow_the_drive_model():
-    from fivehand.actuators import joint_gains
+    from fivehand.hand.actuators import joint_gains
 
     hand = fivehand.load_hand()
     model, _ = compiled(mjcf_string(tau_max=0.7))

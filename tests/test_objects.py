@@ -12,7 +12,7 @@ import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fivehand.errors import FivehandError, InvalidParameter, ObjectError, UnknownName
+from fivehand._util.errors import FivehandError, InvalidParameter, ObjectError, UnknownName
 from fivehand.objects import (
     OBJECT_TYPES,
     Box,

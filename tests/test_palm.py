@@ -11,7 +11,7 @@ import pytest
 import trimesh
 
 import fivehand
-from fivehand.poses import pose_q
+from fivehand.hand.poses import pose_q
 
 from reference import BASE_POINTS, MCP_CENTRES
 

@@ -14,7 +14,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 import fivehand
-from fivehand.errors import ObjectError
+from fivehand._util.errors import ObjectError
 from fivehand.objects import MeshObject, make_object
 
 mujoco = pytest.importorskip("mujoco")
@@ -392,7 +392,7 @@ def test_the_hold_test_of_a_mesh_at_the_face_limit_costs_at_most_2_s_and_1_gb(tm
     import subprocess
     import sys
 
-    from fivehand.limits import MAX_MESH_FACES
+    from fivehand._util.input_limits import MAX_MESH_FACES
 
     mesh = _uv_blob((158, 159))
     assert MAX_MESH_FACES - 1000 < len(mesh.faces) <= MAX_MESH_FACES and not mesh.is_convex

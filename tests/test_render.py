@@ -3,8 +3,8 @@
 import os
 
 import fivehand
-from fivehand.parameters import HandParameters
-from fivehand.render import cache_dir, cache_key, render_urdf
+from fivehand.hand.parameters import HandParameters
+from fivehand.hand.render import cache_dir, cache_key, render_urdf
 
 
 def test_render_is_deterministic_and_matches_cache(tmp_path, monkeypatch):

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 import fivehand
-from fivehand.atomic import OutputError
+from fivehand._util.atomic import OutputError
 from fivehand.batch.runner import run_jobs
 from fivehand.report import best_grasps, job_rows, write_report
 from fivehand.synthesis import SynthesisJob

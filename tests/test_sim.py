@@ -28,9 +28,9 @@ import trimesh
 
 from fivehand import Grasp, GraspContact, HandParameters, load_hand
 from fivehand.cli import main
-from fivehand.actuators import joint_gains
+from fivehand.hand.actuators import joint_gains
 from fivehand.execution import ExecutionPlan
-from fivehand.errors import FivehandError, InvalidParameter, MissingDependency
+from fivehand._util.errors import FivehandError, InvalidParameter, MissingDependency
 from fivehand.export.mjcf import MjcfOptions, build_mjcf, joint_qpos_index, to_text
 from fivehand.objects import make_object
 from fivehand.sim import (AXES, DirectionHold, HoldProtocol, HoldResult, Thresholds, build_scene, hold_along_gravity,

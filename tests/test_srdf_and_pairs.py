@@ -10,8 +10,8 @@ import pytest
 
 import fivehand
 from fivehand.export.srdf import srdf_string
-from fivehand.poses import POSE_NAMES, pose_q
-from fivehand.self_collision import PALM_LINKS, REASONS, DisabledPair, KinematicTree
+from fivehand.hand.poses import POSE_NAMES, pose_q
+from fivehand.hand.self_collision import PALM_LINKS, REASONS, DisabledPair, KinematicTree
 
 from conftest import random_q
 from reference import HAND_SIZES

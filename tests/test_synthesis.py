@@ -20,7 +20,7 @@ from scipy.optimize import linprog
 
 import fivehand
 from fivehand import HandParameters
-from fivehand.errors import InvalidParameter, UnknownName
+from fivehand._util.errors import InvalidParameter, UnknownName
 from fivehand.synthesis import SynthesisJob, SynthesisResult, grasp_score, synthesize
 
 HAND = HandParameters()

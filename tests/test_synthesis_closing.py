@@ -14,7 +14,7 @@ import pinocchio as pin
 import pytest
 
 from fivehand import HandParameters
-from fivehand.names import FINGERS
+from fivehand.hand.names import FINGERS
 from fivehand.synthesis.candidates import _preshape
 from fivehand.synthesis.closing import OBSTACLE_GAP, _Closing, closing_plan, obstacle_clearance
 from fivehand.synthesis.distances import coal_transform, min_distance

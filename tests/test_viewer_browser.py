@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fivehand.poses import pose_q
+from fivehand.hand.poses import pose_q
 from fivehand.viewer import Scene
 from fivehand.viewer.browser import chromium_path, screenshot
 

@@ -17,8 +17,8 @@ import pytest
 import umsgpack
 from meshcat.servers.tree import find_node
 
-from fivehand.errors import InvalidParameter
-from fivehand.poses import pose_q
+from fivehand._util.errors import InvalidParameter
+from fivehand.hand.poses import pose_q
 from fivehand.viewer import Scene
 from fivehand.viewer.camera import VIEWS
 

@@ -11,19 +11,19 @@ import pinocchio as pin
 import pytest
 
 import fivehand
-import fivehand.hand_data
+import fivehand.hand.data
 import umsgpack
 
 import fivehand
 from meshcat.servers.tree import find_node
 
-from fivehand.errors import InvalidParameter, UnknownName
-from fivehand.names import FINGERS, JOINTS
-from fivehand.poses import POSE_NAMES, pose_angles, pose_q
+from fivehand._util.errors import InvalidParameter, UnknownName
+from fivehand.hand.names import FINGERS, JOINTS
+from fivehand.hand.poses import POSE_NAMES, pose_angles, pose_q
 from fivehand import Grasp
 from fivehand.document import DocumentError
 from fivehand.document.configuration import load_configuration
-from fivehand.errors import ObjectError
+from fivehand._util.errors import ObjectError
 from fivehand.viewer import Scene
 from fivehand.viewer.clouds import sample_tip_clouds
 from fivehand.viewer.markers import HEAD_FRACTION, y_to
@@ -233,7 +233,7 @@ def test_named_poses_do_what_their_names_say(right_hand):
         assert tips["open"][f][0] - tips["fist"][f][0] > 0.06, f
     # The pinch puts the thumb pad on the index pad: centres one pad radius each apart, within 1 mm.
     hb = right_hand.params.hb
-    pads = fivehand.hand_data.hand_data()["radius"]
+    pads = fivehand.hand.data.hand_data()["radius"]
     gap = np.linalg.norm(tips["pinch"]["thumb"] - tips["pinch"]["index"]) - hb * (pads["thumb"][-1] + pads["index"][-1])
     assert 0.0 <= gap < 1e-3
     assert np.linalg.norm(tips["open"]["thumb"] - tips["open"]["index"]) > 0.1

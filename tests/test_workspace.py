@@ -49,7 +49,7 @@ def test_grid_and_uniform_clouds_equal_pinocchio(right_hand):
 @settings(max_examples=30, deadline=None)
 @given(st.integers(0, 2**32 - 1), st.sampled_from(FINGERS))
 def test_vectorised_tips_equal_dh_product(seed, finger):
-    """Against Eq. 1 (fivehand.dh), which is built without the URDF."""
+    """Against Eq. 1 (fivehand.hand.dh), which is built without the URDF."""
     hand = _default_hand()
     chain = finger_chain(hand, finger)
     Q = np.random.default_rng(seed).uniform(chain.lower, chain.upper, (20, chain.dof))

@@ -45,9 +45,9 @@ from pathlib import Path
 from typing import Any
 
 from ..document.read import DocumentError, read_value
-from ..errors import FivehandError, InvalidParameter
-from ..limits import MAX_JOBS
-from ..parameters import HandParameters
+from .._util.errors import FivehandError, InvalidParameter
+from .._util.input_limits import MAX_JOBS
+from ..hand.parameters import HandParameters
 from ..synthesis.job import SynthesisJob
 
 

@@ -35,8 +35,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import FivehandError, InvalidParameter, MissingDependency
-from ..progress import ProgressBar
+from .._util.errors import FivehandError, InvalidParameter, MissingDependency
+from .._util.progress import ProgressBar
 from ..synthesis.job import SynthesisJob, SynthesisResult
 from .jobfile import JobList
 from .store import ResultStore

@@ -34,11 +34,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..atomic import OutputError, write_text_atomic
+from .._util.atomic import OutputError, write_text_atomic
 from ..document.grasp import Grasp
 from ..document.read import DocumentError
-from ..errors import InvalidParameter
-from ..progress import ProgressBar
+from .._util.errors import InvalidParameter
+from .._util.progress import ProgressBar
 from .runner import check_workers, dask_client, run_tasks
 from .store import SIM_DIR, SIM_SUMMARY_CSV, ResultStore, sim_columns
 

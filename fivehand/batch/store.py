@@ -16,7 +16,7 @@ Layout of ``DIR``::
                              SHA-256 of its bytes and ``HoldResult.to_dict()``
     sim_summary.csv          ``fivehand simulate DIR``: hold rates per object and grasp kind
 
-Every file is written atomically (:mod:`fivehand.atomic`). A job counts as
+Every file is written atomically (:mod:`fivehand._util.atomic`). A job counts as
 finished once ``jobs/<job_id>.json`` exists and loads; its grasp files are
 written before it, and both tables are rebuilt from the finished jobs (in the
 manifest's order, so two runs of one job file give the same ``results.csv``
@@ -42,7 +42,7 @@ second run or ``--resume`` on a folder in use is refused, naming that process.
 A folder belongs to one job file: opening a folder that already holds results
 needs ``resume=True``, and with ``resume=True`` its manifest must list the
 same jobs (a folder holding another job file's results is refused with
-:class:`~fivehand.atomic.OutputError`, so results are never silently mixed).
+:class:`~fivehand.OutputError`, so results are never silently mixed).
 """
 
 from __future__ import annotations
@@ -59,10 +59,10 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from ..atomic import OutputError, write_text_atomic
+from .._util.atomic import OutputError, write_text_atomic
 from ..document.grasp import Grasp
 from ..document.read import DocumentError, read_value
-from ..limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
+from .._util.input_limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
 from ..sim.result import AXIS_LABELS
 from ..synthesis.job import SynthesisJob, SynthesisResult
 

@@ -4,7 +4,7 @@ Each sub-command lives in its own module of this package and exposes
 ``register(subparsers)``, which adds its parser and sets ``func`` to a callable
 ``func(args) -> int``. :func:`main` dispatches, and for every command alike:
 
-* turns every :class:`~fivehand.errors.FivehandError` into exit code 2 with a
+* turns every :class:`~fivehand.FivehandError` into exit code 2 with a
   one-line message, and Ctrl-C into exit code 130;
 * ends quietly with exit code 141 (128 + SIGPIPE, what a shell reports) when
   whoever reads the output stops reading (``fivehand info --json | head -1``);
@@ -22,7 +22,7 @@ import re
 import sys
 from typing import Sequence
 
-from ..errors import FivehandError, one_line
+from .._util.errors import FivehandError, one_line
 
 #: Sub-command modules, in the order ``fivehand --help`` lists them.
 COMMANDS: tuple[str, ...] = (
@@ -135,7 +135,7 @@ def _keep_hint(exc: FivehandError) -> FivehandError:
     """A file's error re-raised from one with advice (``raise DocumentError(path, str(err)) from None``,
     as ``Grasp.load`` does) cuts the advice with the reason: rebuild it with the advice as its hint."""
     from ..document.read import DocumentError
-    from ..errors import hint_suffix
+    from .._util.errors import hint_suffix
 
     cause = exc.__cause__ or exc.__context__
     hint = getattr(cause, "hint", "")

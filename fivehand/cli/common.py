@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..atomic import OutputError, check_target, write_text_atomic
+from .._util.atomic import OutputError, check_target, write_text_atomic
 
 __all__ = ["OutputError", "add_batch_arguments", "add_force_argument", "add_hand_arguments", "add_quiet_argument",
            "add_runner_arguments", "check_output", "emit", "hand_parameters", "workers_count", "wrote",
@@ -36,7 +36,7 @@ def add_hand_arguments(parser: argparse.ArgumentParser) -> None:
 
 def hand_parameters(args: argparse.Namespace):
     """The validated :class:`~fivehand.HandParameters` named by the hand arguments."""
-    from ..parameters import HandParameters
+    from ..hand.parameters import HandParameters
 
     return HandParameters(hl=args.hl, hb=args.hb, side=args.side, proportions=args.proportions,
                           radius_scale=args.radius_scale, density=args.density)
@@ -60,7 +60,7 @@ def add_runner_arguments(parser: argparse.ArgumentParser, unit: str = "jobs", wh
 
 def workers_count(text: str | None) -> int | None:
     """The value of ``--workers``: None (all cores) or an integer >= 1 (InvalidParameter otherwise)."""
-    from ..errors import InvalidParameter
+    from .._util.errors import InvalidParameter
 
     if text is None:
         return None
@@ -80,7 +80,7 @@ def add_force_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def check_output(output: str | None, force: bool = False) -> None:
-    """Refuse, before any work, an output that may not be written (:func:`fivehand.atomic.check_target`)."""
+    """Refuse, before any work, an output that may not be written (:func:`fivehand._util.atomic.check_target`)."""
     if output not in (None, "-"):
         check_target(output, force)
 

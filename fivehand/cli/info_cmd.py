@@ -16,8 +16,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..hand import load_hand
-    from ..info import format_info, hand_info
+    from ..hand.hand import load_hand
+    from ..report.info import format_info, hand_info
 
     info = hand_info(load_hand(hand_parameters(args)))
     print(json.dumps(info, indent=2) if args.json else format_info(info), end="" if not args.json else "\n")

@@ -20,8 +20,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..export.mesh import export_mesh, format_of
-    from ..hand import load_hand
-    from ..poses import fitted_pose_angles, pose_angles
+    from ..hand.hand import load_hand
+    from ..hand.poses import fitted_pose_angles, pose_angles
 
     fmt = format_of(args.output, args.format)
     check_output(args.output, args.force)

@@ -24,7 +24,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import InvalidParameter
+    from .._util.errors import InvalidParameter
     from ..export.mjcf import MjcfOptions, build_mjcf, scene_string, to_text
     if args.scene and args.output in (None, "-"):
         raise InvalidParameter("--output", args.output, "a file path (--scene writes the scene beside it)")

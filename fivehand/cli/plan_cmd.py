@@ -31,7 +31,7 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..document.grasp import Grasp
     from ..document.read import DocumentError
-    from ..errors import InvalidParameter
+    from .._util.errors import InvalidParameter
     from ..execution import plan_grasp
 
     check_output(args.output, args.force)

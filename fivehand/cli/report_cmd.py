@@ -28,8 +28,8 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..hand import load_hand
-    from ..report import screenshot_report, write_report
+    from ..hand.hand import load_hand
+    from ..report.page import screenshot_report, write_report
     from ..viewer.browser import BrowserError
 
     index = write_report(args.out, load_hand(hand_parameters(args)), figures=not args.no_figures,

@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
     from ..sim.replay import REPLAY_FPS, replay_scene
 
     from ..document.read import DocumentError
-    from ..errors import InvalidParameter
+    from .._util.errors import InvalidParameter
     from ..sim.scene import check_simulable
 
     mujoco_module("fivehand simulate")  # a missing MuJoCo fails before any work
@@ -116,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
         protocol, physics = HoldProtocol.dexgraspbench(g if g > 0 else 9.81), PhysicsSettings.dexgraspbench()
     result = hold_test(grasp, protocol, physics, record_fps=REPLAY_FPS if args.html else None)
     if args.html:
-        from ..atomic import write_text_atomic
+        from .._util.atomic import write_text_atomic
 
         write_text_atomic(args.html, replay_scene(grasp, result).static_html(), args.force)
     if args.quiet:
@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
 def run_folder(args: argparse.Namespace) -> int:
     """``fivehand simulate DIR``: :func:`fivehand.batch.simulate.run_simulations` on the folder."""
     from ..batch.simulate import rates_table, run_simulations
-    from ..errors import InvalidParameter
+    from .._util.errors import InvalidParameter
 
     for flag, value in (("--json", args.json), ("--html", args.html), ("--force", args.force),
                         ("--preset", None if args.preset == "fivehand" else args.preset)):

@@ -25,7 +25,7 @@ import json
 import math
 import re
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .common import add_force_argument, add_quiet_argument, check_output, emit, wrote
 
 _KS = "KN[,KT[,KTHETA]] for every contact, or CONTACT=KN[,KT[,KTHETA]] (CONTACT: an index from 0 or a link)"
@@ -213,7 +213,7 @@ def run(args: argparse.Namespace) -> int:
     from ..compliance import PadModel
     from ..compliance.document import check_document, compliance_report, default_springs, grasp_compliance
     from ..document.grasp import Grasp
-    from ..validation import choice
+    from .._util.validation import choice
 
     check_output(args.output, args.force)
     check_output(args.html, args.force)

@@ -17,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..render import render_urdf
+    from ..hand.render import render_urdf
 
     check_output(args.output, args.force)
     emit(render_urdf(hand_parameters(args)), args.output, args.force, args)

@@ -44,7 +44,7 @@ def register(subparsers) -> None:
 
 
 def _hand_fields():
-    from ..parameters import HandParameters
+    from ..hand.parameters import HandParameters
 
     return fields(HandParameters)
 
@@ -55,8 +55,8 @@ def view_hand_parameters(args: argparse.Namespace, grasp=None):
     Raises:
         InvalidParameter: a flag (e.g. ``--hl``) disagrees with the document's hand, naming both values.
     """
-    from ..errors import InvalidParameter
-    from ..parameters import HandParameters
+    from .._util.errors import InvalidParameter
+    from ..hand.parameters import HandParameters
 
     given = {f.name: getattr(args, f.name) for f in _hand_fields() if getattr(args, f.name, None) is not None}
     if grasp is None or grasp.hand is None:
@@ -75,9 +75,9 @@ def build_scene(args: argparse.Namespace):
     """The :class:`~fivehand.viewer.Scene` the arguments describe."""
     from ..document.configuration import load_configuration
     from ..document.grasp import Grasp
-    from ..errors import InvalidParameter
-    from ..hand import load_hand
-    from ..poses import pose_q
+    from .._util.errors import InvalidParameter
+    from ..hand.hand import load_hand
+    from ..hand.poses import pose_q
     from ..viewer import Scene
     from ..viewer.clouds import sample_tip_clouds
 
@@ -103,7 +103,7 @@ def build_scene(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..atomic import write_text_atomic
+    from .._util.atomic import write_text_atomic
     from ..viewer import serve
     from ..viewer.window import check_host, is_loopback
 

@@ -23,9 +23,9 @@ import json
 import time
 from pathlib import Path
 
-from ..errors import InvalidParameter
-from ..atomic import write_bytes_atomic
-from ..progress import ProgressBar
+from .._util.errors import InvalidParameter
+from .._util.atomic import write_bytes_atomic
+from .._util.progress import ProgressBar
 from .common import OutputError, add_hand_arguments, add_quiet_argument, hand_parameters, write_text_atomic, wrote
 
 DEFAULT_GRID = 8
@@ -51,7 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _cloud_points(value: str) -> int:
-    from ..validation import number_in_range
+    from .._util.validation import number_in_range
 
     n = number_in_range("--cloud-points", value, 1, 10**9)
     if n != int(n):
@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
     cloud_points = None if args.cloud_points is None else _cloud_points(args.cloud_points)
     out = _output_dir(args.out)
 
-    from ..hand import load_hand
+    from ..hand.hand import load_hand
     from ..kinematics import compute_workspace, hand_chains
     from ..kinematics.figures import figure_hull, figure_workspace
 

@@ -12,8 +12,8 @@ from typing import Any, Mapping
 import numpy as np
 import pinocchio as pin
 
-from ..actuators import joint_gains
-from ..errors import UnknownName
+from ..hand.actuators import joint_gains
+from .._util.errors import UnknownName
 
 _TABLES: "weakref.WeakKeyDictionary[Any, dict]" = weakref.WeakKeyDictionary()
 

@@ -15,7 +15,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..validation import positive_number
+from .._util.validation import positive_number
 from .errors import SingularGrasp
 from .grasp_stiffness import GraspStiffness, grasp_stiffness
 from .indices import GraspIndices, grasp_indices, grasp_singular_values
@@ -164,7 +164,7 @@ def analyze_compliance(hand, q: Any, contacts: Sequence[Any], *,
 
     Arguments as :func:`~fivehand.compliance.problem.build_compliance_problem`
     (contacts: link, point and inward normal in the wrist frame; ks default the
-    pad model, kq default the servo gains of :func:`fivehand.actuators.joint_gains`,
+    pad model, kq default the servo gains of :func:`fivehand.hand.actuators.joint_gains`,
     centre default the contacts' centroid), plus ``torque_length`` ρ [m] for
     the grasp-matrix indices.
 

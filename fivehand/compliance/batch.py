@@ -17,8 +17,8 @@ from typing import Any, Sequence
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InvalidParameter
-from ..validation import choice, positive_number
+from .._util.errors import InvalidParameter
+from .._util.validation import choice, positive_number
 from ._hand_tables import link_supports, parent_joint
 from .contacts import HAND_CONTACT_MODELS
 from .problem import _data, coordinate_indices

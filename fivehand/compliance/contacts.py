@@ -25,8 +25,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import choice
+from .._util.errors import InvalidParameter
+from .._util.validation import choice
 
 #: Contact models of compliance analysis: hard finger and soft finger.
 HAND_CONTACT_MODELS: tuple[str, ...] = ("pcwf", "sfc")

@@ -37,8 +37,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..names import JOINTS
+from .._util.errors import InvalidParameter
+from ..hand.names import JOINTS
 from .analysis import ComplianceAnalysis
 from .problem import build_compliance_problem
 from .stiffness import ContactStiffness, PadModel, contact_stiffness

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import FivehandError
+from .._util.errors import FivehandError
 
 
 class SingularGrasp(FivehandError):

@@ -28,7 +28,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from ._linalg import RANK_RTOL, cholesky_inverse_factor, relative, sym_eig, sym_eigvals
 from .errors import SingularGrasp
 from .problem import ComplianceProblem

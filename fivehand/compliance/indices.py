@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import positive_number
+from .._util.validation import positive_number
 from ._linalg import rank_of, singular_values, spd_logdet
 from .problem import ComplianceProblem
 

@@ -28,7 +28,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..names import FINGERS
+from ..hand.names import FINGERS
 from ._linalg import rank_of, relative, svd, sym_eig
 from .quasistatic import QuasistaticMaps, frobenius
 from .subspaces import GraspSubspaces

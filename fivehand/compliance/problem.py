@@ -41,7 +41,7 @@ from typing import Any, Sequence
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from ._hand_tables import hand_table, link_supports, parent_joint
 from ._linalg import svd
 from .contacts import HandContact, as_hand_contacts, contact_arrays, vector3
@@ -499,7 +499,7 @@ def build_compliance_problem(hand, q: Any, contacts: Sequence[Any], *,
         ks: Contact springs: a :class:`ContactStiffness`, or a :class:`PadModel`
             (default ``PadModel()``) evaluated on each link's pad radius.
         kq: Joint stiffness (see :func:`~fivehand.compliance.stiffness.joint_stiffness`);
-            default the servo gains of :func:`fivehand.actuators.joint_gains`.
+            default the servo gains of :func:`fivehand.hand.actuators.joint_gains`.
         center: Reference point c of the object's twist and wrench [m], wrist
             frame; default the contacts' centroid.
         synergies: A :class:`Synergies` or a matrix (25, s); ``None``: every joint

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from ._linalg import relative
 from .grasp_stiffness import GraspStiffness, _wrench
 from .problem import ComplianceProblem
@@ -67,7 +67,7 @@ class QuasistaticMaps:
         Either may be omitted (zero). A wrench the grasp cannot resist (rank
         deficient K) raises :class:`~fivehand.compliance.SingularGrasp`; a load
         whose response overflows (a motion, force or torque that is not a finite
-        number) raises :class:`~fivehand.errors.InvalidParameter`.
+        number) raises :class:`~fivehand.InvalidParameter`.
         """
         p = self.problem
         r = np.zeros(p.nr) if reference is None else _vector("reference", reference, p.nr)

@@ -26,7 +26,7 @@ index fingertip of the default hand (R = 7.2 mm) they give a = 1.6 mm,
 k_n ≈ 4.3 kN/m, k_t ≈ 2.8 kN/m, k_θ ≈ 7.2 mN m/rad.
 
 **Joint stiffness** Kq (25,) [N m/rad], Pinocchio's q order: by default the
-position-servo gains ``kp`` of :func:`fivehand.actuators.joint_gains`, the very
+position-servo gains ``kp`` of :func:`fivehand.hand.actuators.joint_gains`, the very
 gains the MJCF export gives the simulated hand. ``inf`` makes a joint rigid.
 """
 
@@ -39,9 +39,9 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ..errors import InvalidParameter, UnknownName
-from ..names import JOINTS
-from ..validation import number_in_range
+from .._util.errors import InvalidParameter, UnknownName
+from ..hand.names import JOINTS
+from .._util.validation import number_in_range
 from ._hand_tables import default_joint_stiffness, hand_table, link_pad_radii, parent_joint
 
 #: Allowed ranges of the pad model's parameters.

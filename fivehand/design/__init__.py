@@ -12,7 +12,7 @@
 ``fivehand design SWEEP.yaml --out DIR`` runs a sweep; docs/design-study.md describes it all.
 """
 
-from .._lazy import attach
+from .._util.lazy import attach
 from .anthropometry import PERCENTILES, PercentileHand, percentile_hand, percentile_hands
 from .sweep import DesignHand, Sweep, SweepFileError, expand_sweep, load_sweep
 

@@ -22,9 +22,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import InvalidParameter
-from ..parameters import HandParameters
-from ..validation import choice
+from .._util.errors import InvalidParameter
+from ..hand.parameters import HandParameters
+from .._util.validation import choice
 
 #: The source of :data:`PERCENTILES`, as cited in docs/design-study.md.
 SOURCE = ("ANSUR II (2012 U.S. Army Anthropometric Survey), Gordon et al. 2014, NATICK/TR-15/007; "

@@ -47,9 +47,9 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import FivehandError, InvalidParameter
+from .._util.errors import FivehandError, InvalidParameter
 from ..synthesis.job import SynthesisJob, SynthesisResult
-from ..validation import choice
+from .._util.validation import choice
 
 DIRECTIONS: tuple[str, ...] = ("max", "min")
 REDUCTIONS: tuple[str, ...] = ("mean", "best", "median", "max", "min")

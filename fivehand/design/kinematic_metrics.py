@@ -29,8 +29,8 @@ import time
 from dataclasses import asdict, dataclass
 from typing import Any, Mapping
 
-from ..names import FINGERS
-from ..parameters import HandParameters
+from ..hand.names import FINGERS
+from ..hand.parameters import HandParameters
 
 OPPOSED: tuple[str, ...] = tuple(f for f in FINGERS if f != "thumb")
 
@@ -73,7 +73,7 @@ class KinematicMetrics:
     seconds: float = 0.0
 
     def __post_init__(self) -> None:
-        from ..errors import InvalidParameter
+        from .._util.errors import InvalidParameter
 
         for name, value in self.columns().items():
             if isinstance(value, float) and not (math.isfinite(value) and value >= 0):
@@ -111,7 +111,7 @@ class KinematicMetrics:
 
 def kinematic_metrics(params: HandParameters, grid: int = 6) -> KinematicMetrics:
     """Measure the hand ``params`` (module doc); ``grid`` intervals per joint for the workspace."""
-    from ..hand import load_hand
+    from ..hand.hand import load_hand
     from ..kinematics.sampling import WorkspaceSampling
     from ..kinematics.workspace import compute_workspace
     from ..synthesis.hand_model import synthesis_hand

@@ -46,9 +46,9 @@ import pinocchio as pin
 from scipy.optimize import least_squares, linprog
 from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError
 
-from ..errors import FivehandError
+from .._util.errors import FivehandError
 from ..kinematics.finger_chain import hand_chains
-from ..names import FINGERS, ROOT_LINK
+from ..hand.names import FINGERS, ROOT_LINK
 
 M3_TO_CM3 = 1e6
 #: Half-angle [rad] of the pad cones (thumb pulp and fingertip pulp): 60 degrees.

@@ -42,9 +42,9 @@ from typing import Any
 
 import numpy as np
 
-from ..atomic import OutputError, write_bytes_atomic, write_text_atomic
-from ..errors import FivehandError, InvalidParameter
-from ..parameters import HandParameters
+from .._util.atomic import OutputError, write_bytes_atomic, write_text_atomic
+from .._util.errors import FivehandError, InvalidParameter
+from ..hand.parameters import HandParameters
 from .anthropometry import percentile_hand
 from .grasp_metrics import RESULT_METRICS
 from .kinematic_metrics import KINEMATIC_COLUMNS

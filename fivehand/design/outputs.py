@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ..atomic import write_bytes_atomic, write_text_atomic
+from .._util.atomic import write_bytes_atomic, write_text_atomic
 from .grasp_metrics import GRASP_METRICS, RESULT_METRICS
 from .kinematic_metrics import KINEMATIC_COLUMNS
 from .table import DesignTable, design_table, pareto_front
@@ -291,7 +291,7 @@ def read_summary(design_dir) -> dict[str, Any]:
     """
     from pathlib import Path
 
-    from ..atomic import OutputError
+    from .._util.atomic import OutputError
     from ..document.read import DocumentError, read_value
 
     path = Path(design_dir) / SUMMARY

@@ -25,7 +25,7 @@ from pathlib import Path
 
 from ..batch.runner import check_workers, dask_client, run_tasks
 from ..batch.store import ResultStore
-from ..parameters import HandParameters
+from ..hand.parameters import HandParameters
 from ..synthesis.job import SynthesisResult
 from .grasp_metrics import GraspMetric, design_synthesize
 from .kinematic_metrics import KinematicMetrics, kinematic_metrics
@@ -96,7 +96,7 @@ def run_design(sweep: Sweep, out_dir: str | os.PathLike, workers: int | None = N
         MissingDependency, SchedulerError: as :func:`fivehand.batch.runner.run_jobs`.
         KeyboardInterrupt: after stopping the workers; finished tasks are kept.
     """
-    from ..progress import ProgressBar
+    from .._util.progress import ProgressBar
     from .outputs import write_outputs, write_tables
 
     t0 = time.perf_counter()

@@ -27,7 +27,7 @@ import json
 from dataclasses import asdict
 from pathlib import Path
 
-from ..atomic import OutputError, write_text_atomic
+from .._util.atomic import OutputError, write_text_atomic
 from ..document.read import DocumentError, read_value
 from .kinematic_metrics import KinematicMetrics
 from .sweep import DesignHand, Sweep

@@ -58,8 +58,8 @@ from typing import Any
 import numpy as np
 
 from ..batch.jobfile import JobFileError, _objects, read_spec, validate_file
-from ..errors import FivehandError, InvalidParameter
-from ..parameters import HB_RANGE, HandParameters
+from .._util.errors import FivehandError, InvalidParameter
+from ..hand.parameters import HB_RANGE, HandParameters
 from ..synthesis.job import SynthesisJob
 from .anthropometry import percentile_hand
 from .grasp_metrics import RESULT_METRICS, GraspMetric, grasp_metric
@@ -271,7 +271,7 @@ def _axis(value, path: Path, field: str, lo: float, hi: float) -> list[float]:
 
 
 def _hands(model, path: Path) -> tuple[DesignHand, ...]:
-    from ..parameters import HL_RANGE, RATIO_RANGE
+    from ..hand.parameters import HL_RANGE, RATIO_RANGE
 
     spec = model.hands
     if spec.grid is None and spec.percentiles is None and spec.explicit is None:

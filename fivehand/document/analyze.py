@@ -24,7 +24,7 @@ import numpy as np
 
 from ..grasp.analysis import GraspAnalysis, analyze_grasp
 from ..grasp.spec import GraspSpec
-from ..names import JOINTS
+from ..hand.names import JOINTS
 from .grasp import Grasp
 
 #: A torque within ``tau_max * (1 + TAU_RTOL)`` is within the bound (the QP's tolerance).

@@ -21,9 +21,9 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ..errors import InvalidParameter, UnknownName
-from ..names import JOINTS
-from ..validation import number_in_range, real_number
+from .._util.errors import InvalidParameter, UnknownName
+from ..hand.names import JOINTS
+from .._util.validation import number_in_range, real_number
 from .read import DocumentError, read_value
 
 #: The allowed forms, for messages.

@@ -56,9 +56,9 @@ from typing import Annotated, Any, Literal, Mapping
 import numpy as np
 from pydantic import Field
 
-from ..errors import InvalidParameter, UnknownName
-from ..parameters import HandParameters
-from ..validation import choice, number_in_range
+from .._util.errors import InvalidParameter, UnknownName
+from ..hand.parameters import HandParameters
+from .._util.validation import choice, number_in_range
 from .configuration import angles_dict, angles_from, q_vector
 from .hand import HandModel, hand_dict, hand_parameters
 from .object import ObjectSpec, build_object, object_spec
@@ -66,7 +66,7 @@ from .plan import PlanModel, plan_dict, plan_from
 from .pose import PoseModel, pose_dict, pose_matrix
 from .read import DocumentError, read_value
 from .validate import Coordinate, FileModel, ForceComponent, Gamma, Mu, Name, Text, validate
-from ..limits import (MAX_CONTACTS, MAX_COORDINATE, MAX_FORCE, MAX_FRICTION_EDGES, MAX_GAMMA, MAX_GRAVITY, MAX_MASS,
+from .._util.input_limits import (MAX_CONTACTS, MAX_COORDINATE, MAX_FORCE, MAX_FRICTION_EDGES, MAX_GAMMA, MAX_GRAVITY, MAX_MASS,
                       MAX_MU, MAX_TAU, MAX_TORQUE_LENGTH, MIN_FRICTION_EDGES, MIN_TORQUE_LENGTH)
 
 #: The ``format`` of the documents this module writes.
@@ -215,7 +215,7 @@ class Grasp:
     the (25,) configuration in Pinocchio's order (:attr:`angles` gives it by
     name), ``object_pose`` a 4x4 transform (object frame -> wrist frame),
     vectors are numpy arrays. Everything is checked on construction; a bad
-    value raises :class:`~fivehand.errors.InvalidParameter` naming the
+    value raises :class:`~fivehand.InvalidParameter` naming the
     document field (e.g. ``contacts[1].normal``). Normals are normalised.
 
     Build one with :meth:`load` / :meth:`from_dict`, or directly; write it with
@@ -272,7 +272,7 @@ class Grasp:
 
     def save(self, path: str | Path) -> None:
         """Write the document to ``path`` atomically (UTF-8 JSON)."""
-        from ..atomic import write_text_atomic
+        from .._util.atomic import write_text_atomic
 
         write_text_atomic(path, self.to_json())
 
@@ -603,7 +603,7 @@ def _refuse_old_formats(data: Any) -> None:
 
 @functools.lru_cache(maxsize=16)
 def _hand(params: HandParameters):
-    from ..hand import load_hand
+    from ..hand.hand import load_hand
 
     return load_hand(params)
 

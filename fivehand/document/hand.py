@@ -7,8 +7,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field
 
-from ..errors import FivehandError, InvalidParameter
-from ..parameters import DENSITY_RANGE, HB_RANGE, HL_RANGE, RADIUS_SCALE_RANGE, HandParameters
+from .._util.errors import FivehandError, InvalidParameter
+from ..hand.parameters import DENSITY_RANGE, HB_RANGE, HL_RANGE, RADIUS_SCALE_RANGE, HandParameters
 from .validate import FileModel, validate
 
 

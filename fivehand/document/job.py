@@ -11,7 +11,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import Field, create_model, model_validator
 
-from ..limits import MAX_GRAVITY, MAX_JOBS, MAX_NAME_CHARS, MAX_TAU
+from .._util.input_limits import MAX_GRAVITY, MAX_JOBS, MAX_NAME_CHARS, MAX_TAU
 from .hand import HandModel
 from .object import SPEC_MODELS
 from .validate import FileModel, Mu

@@ -33,8 +33,8 @@ from typing import Annotated, Any, Literal, Union
 import numpy as np
 from pydantic import Field
 
-from ..errors import InvalidParameter, ObjectError, UnknownName
-from ..limits import (MAX_COORDINATE, MAX_DENSITY, MAX_MASS, MAX_MESH_BYTES, MAX_MESH_FACES, MAX_MESH_SCALE,
+from .._util.errors import InvalidParameter, ObjectError, UnknownName
+from .._util.input_limits import (MAX_COORDINATE, MAX_DENSITY, MAX_MASS, MAX_MESH_BYTES, MAX_MESH_FACES, MAX_MESH_SCALE,
                       MAX_TEXT_CHARS, MIN_MESH_SCALE, MIN_OBJECT_LENGTH)
 from .read import DocumentError, check_file
 from .validate import Coordinate, FileModel, validate
@@ -148,7 +148,7 @@ def build_object(spec: dict[str, Any], base_dir: str | Path | None = None, prefi
     """:func:`fivehand.objects.make_object` of a validated spec, errors named ``prefix.field``.
 
     Returns the :class:`~fivehand.objects.RigidObject`; mesh errors stay
-    :class:`~fivehand.errors.ObjectError` (they name the file).
+    :class:`~fivehand.ObjectError` (they name the file).
     """
     import json
 

@@ -25,8 +25,8 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import Field
 
-from ..errors import InvalidParameter
-from ..limits import MAX_TAU
+from .._util.errors import InvalidParameter
+from .._util.input_limits import MAX_TAU
 from .configuration import angles_dict, angles_from
 from .validate import FileModel, ForceComponent, Name
 

@@ -15,8 +15,8 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import Field
 
-from ..errors import InvalidParameter
-from ..limits import MAX_QUATERNION_COMPONENT
+from .._util.errors import InvalidParameter
+from .._util.input_limits import MAX_QUATERNION_COMPONENT
 from .validate import Coordinate, FileModel
 
 #: Largest accepted | |q| - 1 | of a quaternion; it is then normalised (4-digit hand-written ones pass).

@@ -4,16 +4,16 @@ Every file fivehand reads as data goes through :func:`read_value`: grasp
 documents, ``--q`` configuration files, job files (and the object specs inside
 them), a results folder's job and manifest files. Limits on what an input may
 be (size, nesting, YAML aliases, regular files only) therefore belong here and
-nowhere else; their numbers live in :mod:`fivehand.limits`:
+nowhere else; their numbers live in :mod:`fivehand._util.input_limits`:
 
 * only a regular file is read (a device such as ``/dev/zero``, a FIFO, a
   socket or a directory is refused without reading; a FIFO is opened
   non-blocking, so it cannot hang the reader), and at most ``max_bytes`` of it;
-* at most :data:`~fivehand.limits.MAX_DEPTH` nested lists/objects and
+* at most :data:`~fivehand._util.input_limits.MAX_DEPTH` nested lists/objects and
   ``max_values`` values, counted with YAML aliases expanded, without expanding
   them (an alias "bomb" is refused in milliseconds; an alias cycle is refused);
   YAML merge keys (``<<``) count the entries they copy;
-* an integer of more than :data:`~fivehand.limits.MAX_INT_DIGITS` digits is read
+* an integer of more than :data:`~fivehand._util.input_limits.MAX_INT_DIGITS` digits is read
   as a :class:`HugeInteger`, which every schema refuses naming its field;
 * YAML is read with PyYAML's safe loader (no Python tags), through libyaml when
   it is installed; a YAML file whose text is JSON is read as JSON (PyYAML's
@@ -28,8 +28,8 @@ import stat
 from pathlib import Path
 from typing import Any
 
-from ..errors import FivehandError, escape, hint_suffix, shorten
-from ..limits import MAX_DEPTH, MAX_DOCUMENT_BYTES, MAX_INT_DIGITS, MAX_VALUES, MiB
+from .._util.errors import FivehandError, escape, hint_suffix, shorten
+from .._util.input_limits import MAX_DEPTH, MAX_DOCUMENT_BYTES, MAX_INT_DIGITS, MAX_VALUES, MiB
 
 #: The syntaxes :func:`read_value` parses.
 SYNTAXES: tuple[str, ...] = ("json", "yaml")
@@ -53,7 +53,7 @@ class DocumentError(FivehandError, ValueError):
 
 
 class HugeInteger:
-    """Stands for an integer literal of more than :data:`~fivehand.limits.MAX_INT_DIGITS`
+    """Stands for an integer literal of more than :data:`~fivehand._util.input_limits.MAX_INT_DIGITS`
     digits (which no schema accepts); never converted, so it costs nothing.
 
     Attributes:

@@ -22,7 +22,7 @@ def json_schema(name: str) -> dict[str, Any]:
     """The JSON Schema of the format ``name`` (one of :data:`SCHEMAS`)."""
     from pydantic import TypeAdapter
 
-    from ..validation import choice
+    from .._util.validation import choice
 
     choice("schema", name, SCHEMAS)
     if name == "grasp":

@@ -12,7 +12,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from ..parameters import DENSITY_RANGE, HB_RANGE, HL_RANGE, RATIO_RANGE
+from ..hand.parameters import DENSITY_RANGE, HB_RANGE, HL_RANGE, RATIO_RANGE
 from .job import GraspsWanted, Mu, NamedObjectSpec
 from .validate import FileModel
 

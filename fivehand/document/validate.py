@@ -3,7 +3,7 @@
 The file formats are pydantic models (strict: no string-to-number coercion,
 no NaN or infinity, no unknown keys), so that one definition both checks a
 file and publishes its JSON Schema (:mod:`.schema`). :func:`validate` turns
-the first of pydantic's errors into an :class:`~fivehand.errors.InvalidParameter`
+the first of pydantic's errors into an :class:`~fivehand.InvalidParameter`
 named by the field path as a user writes it (``contacts[1].normal``) with the
 allowed values, never pydantic's multi-line report.
 """
@@ -18,8 +18,8 @@ from typing import Annotated, Any, TypeVar
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from pydantic.fields import FieldInfo
 
-from ..errors import InvalidParameter
-from ..limits import (
+from .._util.errors import InvalidParameter
+from .._util.input_limits import (
     MAX_COORDINATE,
     MAX_FORCE,
     MAX_GAMMA,
@@ -32,7 +32,7 @@ from .read import HugeInteger
 
 M = TypeVar("M", bound=BaseModel)
 
-# Bounded types of the file models: the limits of fivehand.limits, published in the JSON Schemas too.
+# Bounded types of the file models: the limits of fivehand._util.input_limits, published in the JSON Schemas too.
 #: A coordinate or signed length [m], within ±MAX_COORDINATE.
 Coordinate = Annotated[float, Field(ge=-MAX_COORDINATE, le=MAX_COORDINATE, description="[m]")]
 #: A force or wrench component [N, N m], within ±MAX_FORCE.

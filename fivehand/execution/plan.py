@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 
 if TYPE_CHECKING:
     from .prediction import HoldPrediction
@@ -129,9 +129,9 @@ def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
     """
     import pinocchio as pin
 
-    from ..actuators import joint_gains
+    from ..hand.actuators import joint_gains
     from ..kinematics import hand_jacobian
-    from ..self_collision import PALM_PAD_LINKS
+    from ..hand.self_collision import PALM_PAD_LINKS
     from ..synthesis.hand_model import synthesis_hand as make_synthesis_hand
     from ..synthesis.object_model import object_model as make_object_model
     from .geometry import contact_gaps, pregrasp_state

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 
 #: Relative singular-value cut-off of ``G Kc G^T``: directions below it are not resisted.
 SINGULAR_RTOL = 1e-7

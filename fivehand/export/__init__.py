@@ -6,13 +6,13 @@
 
 Every exporter reads the same hand: the URDF rendered for a
 :class:`~fivehand.HandParameters` and the pair rules of
-:mod:`fivehand.self_collision`. Names are imported on first use (trimesh,
+:mod:`fivehand.hand.self_collision`. Names are imported on first use (trimesh,
 MuJoCo are never needed to write XML).
 """
 
 from __future__ import annotations
 
-from .._lazy import attach
+from .._util.lazy import attach
 
 _LAZY = {
     **dict.fromkeys(("MjcfOptions", "build_mjcf", "mjcf_string", "scene_string",

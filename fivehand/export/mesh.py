@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atomic import write_bytes_atomic
-from ..errors import InvalidParameter
-from ..hand import Hand
-from ..validation import choice
+from .._util.atomic import write_bytes_atomic
+from .._util.errors import InvalidParameter
+from ..hand.hand import Hand
+from .._util.validation import choice
 
 #: Formats :func:`export_mesh` writes.
 MESH_FORMATS: tuple[str, ...] = ("stl", "glb", "obj")

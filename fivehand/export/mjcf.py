@@ -17,15 +17,15 @@ Allegro models (google-deepmind/mujoco_menagerie):
   ``fivehand_visual``, contype = conaffinity = 0). A site ``{finger}_tip`` at
   each fingertip frame (group 4).
 * **contact excludes** for every disabled pair of
-  :mod:`fivehand.self_collision` (the pairs that touch by design, the same
+  :mod:`fivehand.hand.self_collision` (the pairs that touch by design, the same
   filter as :attr:`fivehand.Hand.collision_model`), each after a comment with
   its reason.
 * **actuators**: one ``<position>`` per joint, ``{joint}_act``, with ``kp``
-  and ``kv`` from :func:`fivehand.actuators.joint_gains`, ``ctrlrange`` the
+  and ``kv`` from :func:`fivehand.hand.actuators.joint_gains`, ``ctrlrange`` the
   joint's limits and ``forcerange`` +-``tau_max``; each joint states its
   ``armature`` and passive ``damping`` (same module).
 * **keyframes** ``open``, ``fist``, ``pinch``, ``power`` with their ``ctrl``:
-  :func:`fivehand.poses.fitted_pose_angles` (the named poses, never with two
+  :func:`fivehand.hand.poses.fitted_pose_angles` (the named poses, never with two
   links in contact).
 * optional **DIP-PIP coupling** (``coupling="dip_pip"``): a joint equality
   ``dip = ratio * pip`` per long finger, whose DIP actuator is then dropped.
@@ -35,7 +35,7 @@ Allegro models (google-deepmind/mujoco_menagerie):
   (rolling).
 
 MuJoCo's joint order (``qpos``, and ``ctrl`` without coupling) is the order the
-bodies are written: :data:`fivehand.names.JOINTS` (thumb, index, middle, ring,
+bodies are written: :data:`fivehand.hand.names.JOINTS` (thumb, index, middle, ring,
 little), see :func:`qpos_joint_names`; :func:`joint_qpos_index` and
 :func:`actuator_index` read it from a compiled model. Lengths in m, masses in
 kg, angles in rad.
@@ -49,14 +49,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..actuators import DAMPING_TIME, joint_gains
-from ..errors import InvalidParameter
-from ..hand import Hand, load_hand
-from ..hand_data import hand_data
-from ..names import FINGERS, JOINTS, ROOT_LINK, tip_frame
-from ..parameters import HandParameters
-from ..poses import LONG_FINGERS, POSE_NAMES, fitted_pose_angles
-from ..validation import choice, number_in_range, positive_number
+from ..hand.actuators import DAMPING_TIME, joint_gains
+from .._util.errors import InvalidParameter
+from ..hand.hand import Hand, load_hand
+from ..hand.data import hand_data
+from ..hand.names import FINGERS, JOINTS, ROOT_LINK, tip_frame
+from ..hand.parameters import HandParameters
+from ..hand.poses import LONG_FINGERS, POSE_NAMES, fitted_pose_angles
+from .._util.validation import choice, number_in_range, positive_number
 
 #: Joint couplings :func:`build_mjcf` can add.
 COUPLINGS: tuple[str, ...] = ("dip_pip",)
@@ -78,7 +78,7 @@ class MjcfOptions:
         tau_max: Actuator force limit [N m] (``forcerange`` +-tau_max), > 0;
             default the URDF's joint effort (``urdf/hand_data.yaml``).
         tip_stiffness: Fingertip stiffness [N/m] behind the servo gains, default
-            scaled with the hand (:func:`fivehand.actuators.joint_gains`).
+            scaled with the hand (:func:`fivehand.hand.actuators.joint_gains`).
         damping_time: kv / kp [s] of the servos.
         coupling: None (25 independent joints) or ``"dip_pip"``.
         coupling_ratio: dip / pip of the coupling, in [0, the smallest
@@ -120,7 +120,7 @@ def max_coupling_ratio() -> float:
 
 
 def qpos_joint_names() -> tuple[str, ...]:
-    """Joint names in MuJoCo's ``qpos`` order for the exported hand (= :data:`~fivehand.names.JOINTS`)."""
+    """Joint names in MuJoCo's ``qpos`` order for the exported hand (= :data:`~fivehand.hand.names.JOINTS`)."""
     return JOINTS
 
 

@@ -5,10 +5,10 @@
 * one planning group per finger (a chain from ``wrist`` to ``{finger}_tip``)
   and a group ``hand`` holding the five;
 * a ``group_state`` of ``hand`` per named pose (``open``, ``fist``, ``pinch``,
-  ``power``; :func:`fivehand.poses.fitted_pose_angles`, radians);
+  ``power``; :func:`fivehand.hand.poses.fitted_pose_angles`, radians);
 * one ``<disable_collisions link1 link2 reason>`` per pair of links never
   checked for self-collision (reasons ``Adjacent``, ``Default``, ``Never``),
-  each after a comment saying why (:mod:`fivehand.self_collision`).
+  each after a comment saying why (:mod:`fivehand.hand.self_collision`).
 
 Pinocchio reads it back with ``addAllCollisionPairs`` then
 ``removeCollisionPairsFromXML``: the pairs left are exactly those of
@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-from ..hand import Hand, load_hand
-from ..names import FINGERS, JOINTS, ROOT_LINK, tip_frame
-from ..parameters import HandParameters
-from ..poses import POSE_NAMES, fitted_pose_angles
+from ..hand.hand import Hand, load_hand
+from ..hand.names import FINGERS, JOINTS, ROOT_LINK, tip_frame
+from ..hand.parameters import HandParameters
+from ..hand.poses import POSE_NAMES, fitted_pose_angles
 from .mjcf import _num, to_text
 
 

@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .contact import MAX_CONTACTS, MAX_COORDINATE, MAX_MU
 from .force_closure import closure_stack
 from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges

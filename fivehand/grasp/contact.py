@@ -16,7 +16,7 @@ Conventions (``docs/conventions.md``):
 A contact is *planar* when p and n have 2 components (the paper's section 4–5,
 wrenches (f_x, f_y, m_z)) and *spatial* when they have 3.
 
-Limits (refused with :class:`~fivehand.errors.InvalidParameter` naming the field and
+Limits (refused with :class:`~fivehand.InvalidParameter` naming the field and
 the range, before any work): coordinates within ±``MAX_COORDINATE`` = 10 m, μ within
 [0, ``MAX_MU`` = 10], γ within [0, 10] m, at most ``MAX_CONTACTS`` = 200 contacts per
 grasp. Inside these limits every verdict of :mod:`fivehand.grasp` is independent of
@@ -30,17 +30,17 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import choice, number_in_range, real_number
+from .._util.errors import InvalidParameter
+from .._util.validation import choice, number_in_range, real_number
 
 #: The contact models, in the order the docs list them.
 CONTACT_MODELS: tuple[str, ...] = ("fpc", "pcwf", "sfc")
 
-# The bounds (one place, fivehand.limits): |coordinate| [m] of a contact position or a torque
+# The bounds (one place, fivehand._util.input_limits): |coordinate| [m] of a contact position or a torque
 # reference (a hand grasps centimetre objects; 10 m leaves room for a world frame); friction μ
 # (rubber on rubber is about 1-2); the soft finger's torsional length γ [m]; contacts per grasp
 # (every metric stays within seconds up to this size, see bench/README.md).
-from ..limits import MAX_CONTACTS, MAX_COORDINATE, MAX_GAMMA, MAX_MU  # noqa: E402
+from .._util.input_limits import MAX_CONTACTS, MAX_COORDINATE, MAX_GAMMA, MAX_MU  # noqa: E402
 
 
 def as_vector(name: str, value: Any, sizes: Sequence[int] = (2, 3)) -> np.ndarray:

@@ -45,7 +45,7 @@ try:  # scipy >= 1.15 runs Lawson–Hanson in compiled code behind a Python wrap
 except ImportError:  # pragma: no cover - older scipy: the public function only
     _nnls_kernel = None
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .contact import Contact, contact_arrays
 from .friction import DEFAULT_EDGES, check_edges
 from .wrench import normalized_wrenches, user_convention

@@ -48,8 +48,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import choice, number_in_range
+from .._util.errors import InvalidParameter
+from .._util.validation import choice, number_in_range
 from .contact import Contact, as_vector, check_contacts, coordinates, gather_contacts
 from .friction import DEFAULT_EDGES, MAX_EDGES, MIN_EDGES, check_edges, contact_frames, pyramid_faces
 from .grasp_matrix import grasp_matrix_rows
@@ -57,7 +57,7 @@ from .wrench import grasp_scale, moment_blocks
 
 OBJECTIVES: tuple[str, ...] = ("l2", "normal")
 #: Largest |component| of the external wrench [N, N·m] and of the normal-force bounds [N].
-from ..limits import MAX_CONTACTS, MAX_FORCE, MIN_TORQUE_LENGTH  # noqa: E402
+from .._util.input_limits import MAX_CONTACTS, MAX_FORCE, MIN_TORQUE_LENGTH  # noqa: E402
 
 
 @dataclass(frozen=True)

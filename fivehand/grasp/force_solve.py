@@ -60,8 +60,8 @@ from numpy.linalg import solve as lapack_solve
 from scipy.linalg import lapack
 from scipy.linalg import lstsq as scipy_lstsq
 
-from ..errors import InvalidParameter
-from ..validation import number_in_range, positive_number
+from .._util.errors import InvalidParameter
+from .._util.validation import number_in_range, positive_number
 from .force_closure import _nnls
 from .force_qp import MAX_FORCE, GraspForceQP, uniform_slices
 

@@ -29,14 +29,14 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 
 #: Default number of edges of the spatial friction pyramid.
 DEFAULT_EDGES = 8
 #: Smallest and largest number of pyramid edges accepted. Three is the smallest
 #: pyramid that bounds the tangent plane; 64 edges approximate the circular cone to
 #: 0.12 % (1 − cos(π/64)) while the cost of every metric grows with k.
-from ..limits import MAX_FRICTION_EDGES as MAX_EDGES, MIN_FRICTION_EDGES as MIN_EDGES  # noqa: E402
+from .._util.input_limits import MAX_FRICTION_EDGES as MAX_EDGES, MIN_FRICTION_EDGES as MIN_EDGES  # noqa: E402
 
 
 def check_edges(k) -> int:

@@ -252,7 +252,7 @@ def write_paper(out_dir) -> list[Path]:
     """Write report.md, fig6a_force_vs_angle.png and fig6b_force_vs_mu.png into ``out_dir``."""
     import io
 
-    from ..atomic import write_bytes_atomic, write_text_atomic
+    from .._util.atomic import write_bytes_atomic, write_text_atomic
 
     out_dir = Path(out_dir)
     paths = []

@@ -32,7 +32,7 @@ from typing import Sequence
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .contact import Contact, contact_arrays
 from .force_closure import ForceClosureResult, as_wrench_array, closure_one, column_scales
 from .friction import DEFAULT_EDGES, check_edges

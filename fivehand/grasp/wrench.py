@@ -32,14 +32,14 @@ from typing import Sequence
 
 import numpy as np
 
-from ..validation import number_in_range
+from .._util.validation import number_in_range
 from .contact import Contact, ContactArrays, contact_arrays, coordinates
 from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges
 
 #: Accepted range of the torque length ρ [m]: the verdicts are independent of ρ
 #: throughout (they are computed on normalised wrenches); beyond it ε and the volume
 #: would be dominated by one block of the wrench.
-from ..limits import MAX_TORQUE_LENGTH, MIN_TORQUE_LENGTH  # noqa: E402
+from .._util.input_limits import MAX_TORQUE_LENGTH, MIN_TORQUE_LENGTH  # noqa: E402
 
 
 def torque_reference(contacts: Sequence[Contact], center=None) -> np.ndarray:

@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 from scipy.spatial import ConvexHull
 
-from ..names import FINGERS
+from ..hand.names import FINGERS
 from .workspace import Workspace
 
 #: One colour per finger (thumb, index, middle, ring, little).

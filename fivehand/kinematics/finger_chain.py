@@ -24,9 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InvalidParameter, ModelError
-from ..validation import choice
-from ..names import FINGERS
+from .._util.errors import InvalidParameter, ModelError
+from .._util.validation import choice
+from ..hand.names import FINGERS
 
 #: Configurations evaluated per numpy pass (keeps the work arrays in cache).
 CHUNK = 8192

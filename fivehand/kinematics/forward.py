@@ -11,7 +11,7 @@ from typing import Iterable
 import numpy as np
 import pinocchio as pin
 
-from ..names import FINGERS
+from ..hand.names import FINGERS
 from .points import as_link_point, joint_anchor
 
 

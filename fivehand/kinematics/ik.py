@@ -15,7 +15,7 @@ decreases. Outcomes (:attr:`IKResult.status`):
 * ``"max_iterations"``: still improving when the iterations ran out.
 
 Unreachable targets are results, not exceptions; bad arguments raise
-:class:`~fivehand.errors.InvalidParameter`.
+:class:`~fivehand.InvalidParameter`.
 """
 
 from __future__ import annotations
@@ -26,8 +26,8 @@ from typing import Sequence
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InvalidParameter
-from ..validation import number_in_range
+from .._util.errors import InvalidParameter
+from .._util.validation import number_in_range
 from .forward import point_positions_from_data
 from .ik_step import build_ik_step, solve_ik_step
 from .jacobians import jacobian_from_data

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from proxsuite import proxqp
 
-from ..errors import FivehandError
+from .._util.errors import FivehandError
 
 #: Floor of the damping [m^2/rad^2], keeps H positive definite at singular poses.
 LAMBDA_MIN = 1e-10

@@ -17,7 +17,7 @@ from typing import Iterable
 import numpy as np
 import pinocchio as pin
 
-from ..validation import choice
+from .._util.validation import choice
 from .points import joint_anchor, link_points_at
 
 #: ``"linear"``: 3 x 25 point-velocity Jacobian; ``"spatial"``: 6 x 25, [linear; angular].

@@ -10,9 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import NotWithinJointLimits
-from ..names import JOINTS
-from ..validation import number_in_range
+from .._util.errors import NotWithinJointLimits
+from ..hand.names import JOINTS
+from .._util.validation import number_in_range
 
 
 @dataclass(frozen=True)

@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InvalidParameter, UnknownName
-from ..validation import choice, real_number
+from .._util.errors import InvalidParameter, UnknownName
+from .._util.validation import choice, real_number
 
 
 @dataclass(frozen=True, eq=False)

@@ -19,9 +19,9 @@ from typing import Iterator
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..names import FINGERS
-from ..validation import choice
+from .._util.errors import InvalidParameter
+from ..hand.names import FINGERS
+from .._util.validation import choice
 from .finger_chain import CHUNK, FingerChain
 
 SCHEMES: tuple[str, ...] = ("grid", "uniform")

@@ -31,8 +31,8 @@ import numpy as np
 from scipy.optimize import linprog
 from scipy.spatial import ConvexHull, cKDTree
 
-from ..errors import FivehandError
-from ..names import FINGERS
+from .._util.errors import FivehandError
+from ..hand.names import FINGERS
 from .finger_chain import FingerChain, hand_chains
 from .sampling import WorkspaceSampling
 

@@ -12,8 +12,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import positive_number
+from .._util.errors import InvalidParameter
+from .._util.validation import positive_number
 
 
 class SurfaceSamples(NamedTuple):

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import coal
 import numpy as np
 
-from ..validation import positive_number
+from .._util.validation import positive_number
 from .base import RigidObject, SurfaceSamples, sample_count
 
 

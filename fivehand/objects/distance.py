@@ -7,7 +7,7 @@ from typing import Any, NamedTuple
 import coal
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .base import RigidObject
 
 

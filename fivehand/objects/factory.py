@@ -6,7 +6,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Callable
 
-from ..errors import InvalidParameter, UnknownName
+from .._util.errors import InvalidParameter, UnknownName
 from .base import RigidObject
 from .box import Box
 from .cylinder import Cylinder

@@ -11,8 +11,8 @@ import coal
 import numpy as np
 import trimesh
 
-from ..errors import InvalidParameter, ObjectError
-from ..validation import positive_number
+from .._util.errors import InvalidParameter, ObjectError
+from .._util.validation import positive_number
 from .mesh_check import inspect_mesh, repair_mesh, repairable, union_of_bodies, weld
 from .base import RigidObject, SurfaceSamples, farthest_distance, sample_count
 from .polyhedron import coal_bvh, coal_convex

@@ -9,8 +9,8 @@ from typing import Any
 import coal
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import positive_number, real_number
+from .._util.errors import InvalidParameter
+from .._util.validation import positive_number, real_number
 from .base import RigidObject, SurfaceSamples, farthest_distance, positive_vector, sample_count
 from .polyhedron import coal_convex, sample_triangles
 

@@ -16,7 +16,7 @@ says ``pip install fivehand[sim]`` when it is missing.
 
 from __future__ import annotations
 
-from .._lazy import attach
+from .._util.lazy import attach
 
 _LAZY: dict[str, str] = {
     **dict.fromkeys(("HoldProtocol", "hold_test", "hold_along_gravity", "pose_change", "STANDARD_GRAVITY"), "protocol"),

@@ -8,7 +8,7 @@ inside a call.
 
 from __future__ import annotations
 
-from ..errors import MissingDependency
+from .._util.errors import MissingDependency
 
 #: The extra that installs MuJoCo.
 EXTRA = "sim"

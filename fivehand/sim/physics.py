@@ -23,8 +23,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import InvalidParameter
-from ..validation import number_in_range
+from .._util.errors import InvalidParameter
+from .._util.validation import number_in_range
 
 #: Allowed integration step [s] (MuJoCo needs solref's time constant >= 2 steps).
 TIMESTEP_RANGE = (1e-4, 0.004)

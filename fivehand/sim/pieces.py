@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 
 #: Largest inward extent of a piece [m].
 SHELL_DEPTH = 0.003
@@ -294,7 +294,7 @@ def _load_cached(digest: str) -> SimModel | None:
 def _store_cached(model: SimModel) -> None:
     import io
 
-    from ..atomic import write_bytes_atomic
+    from .._util.atomic import write_bytes_atomic
 
     numbers = [model.faces, model.simplified, model.slivers_merged, model.slivers_dropped]
     buf = io.BytesIO()
@@ -312,7 +312,7 @@ def _store_cached(model: SimModel) -> None:
 def _build_model(obj, digest: str) -> SimModel:
     import trimesh
 
-    from ..errors import ObjectError
+    from .._util.errors import ObjectError
 
     faces = sum(len(f) for _, f in obj.bodies)
     pieces: list[np.ndarray] = []
@@ -348,7 +348,7 @@ def _hull_fits(body) -> bool:
 def _simplify(body):
     """``body`` decimated to :data:`SIM_FACE_BUDGET` faces (fast-simplification), or as it is when
     decimation does not keep it closed."""
-    from ..errors import MissingDependency
+    from .._util.errors import MissingDependency
 
     try:
         import fast_simplification  # noqa: F401 - trimesh's simplify_quadric_decimation uses it
@@ -360,7 +360,7 @@ def _simplify(body):
 
 def _coacd(body) -> list[np.ndarray]:
     """CoACD's convex pieces of a closed body (vertices of each)."""
-    from ..errors import MissingDependency
+    from .._util.errors import MissingDependency
 
     try:
         import coacd
@@ -462,7 +462,7 @@ def sim_model_error(obj) -> str | None:
     Raises:
         MissingDependency: as :func:`sim_model` (an install problem, not the mesh's).
     """
-    from ..errors import ObjectError
+    from .._util.errors import ObjectError
     from ..objects import MeshObject
 
     if not isinstance(obj, MeshObject):

@@ -59,8 +59,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import number_in_range
+from .._util.errors import InvalidParameter
+from .._util.validation import number_in_range
 from .engine import mujoco_module
 from .physics import PhysicsSettings
 from .result import AXES, AXIS_LABELS, DirectionHold, HoldResult, Thresholds, Trajectory

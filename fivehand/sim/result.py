@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 
 #: The six pulling directions, in the order they are run (wrist frame).
 AXIS_LABELS: tuple[str, ...] = ("+x", "-x", "+y", "-y", "+z", "-z")

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .engine import mujoco_module
 from .object_body import BODY, HOLD, add_object_body, contact_attributes
 from .physics import PhysicsSettings

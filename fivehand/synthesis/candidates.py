@@ -38,7 +38,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from ..names import FINGERS
+from ..hand.names import FINGERS
 from .closing import SCREEN, close_finger
 from .distances import coal_transform, min_distance
 from .hand_model import SynthesisHand

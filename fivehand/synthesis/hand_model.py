@@ -2,7 +2,7 @@
 
 One :class:`SynthesisHand` per hand size and process (:func:`synthesis_hand`
 caches it with :func:`functools.lru_cache` keyed by the
-:class:`~fivehand.parameters.HandParameters`), so a worker builds it once.
+:class:`~fivehand.hand.parameters.HandParameters`), so a worker builds it once.
 
 Contact shapes are the hand's collision geometry with each segment's
 cylinder replaced by the capsule it forms with its two end spheres (the same
@@ -31,9 +31,9 @@ import numpy as np
 import pinocchio as pin
 from scipy.spatial import cKDTree
 
-from ..hand import load_hand
-from ..names import FINGER_JOINTS, FINGERS, ROOT_LINK
-from ..parameters import HandParameters
+from ..hand.hand import load_hand
+from ..hand.names import FINGER_JOINTS, FINGERS, ROOT_LINK
+from ..hand.parameters import HandParameters
 from .object_model import box_convex
 
 #: Configurations sampled per finger for the fingertip clouds (seeded, fixed).

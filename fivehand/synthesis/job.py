@@ -21,9 +21,9 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..document.grasp import Grasp
-from ..errors import InvalidParameter
-from ..parameters import HandParameters
-from ..validation import choice, number_in_range
+from .._util.errors import InvalidParameter
+from ..hand.parameters import HandParameters
+from .._util.validation import choice, number_in_range
 
 GRASP_KINDS: tuple[str, ...] = ("precision", "power", "any")
 

@@ -73,7 +73,7 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
     per core anyway (processes, not threads).
     """
     if not isinstance(job, SynthesisJob):
-        from ..errors import InvalidParameter
+        from .._util.errors import InvalidParameter
 
         raise InvalidParameter("job", job, "a fivehand.synthesis.SynthesisJob")
     with threadpool_limits(limits=1, user_api="blas"):

@@ -2,7 +2,7 @@
 
 >>> from fivehand import load_hand
 >>> from fivehand.viewer import Scene
->>> from fivehand.poses import pose_q
+>>> from fivehand.hand.poses import pose_q
 >>> hand = load_hand()
 >>> scene = Scene()
 >>> _ = scene.show_hand(hand, pose_q(hand, "fist"))

@@ -16,7 +16,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from ..errors import FivehandError
+from .._util.errors import FivehandError
 
 #: Where Debian installs it; ``FIVEHAND_CHROMIUM`` overrides.
 CHROMIUM = "/usr/bin/chromium"

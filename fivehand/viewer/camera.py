@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import choice
+from .._util.validation import choice
 
 #: The named views, default first in the docs' order.
 VIEWS: tuple[str, ...] = ("front", "side", "top", "iso")

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..names import FINGERS
+from ..hand.names import FINGERS
 
 
 def sample_tip_clouds(hand, n: int = 1500, seed: int = 0) -> dict[str, np.ndarray]:

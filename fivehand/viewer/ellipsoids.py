@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import meshcat.geometry as mg
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import number_in_range, positive_number
+from .._util.errors import InvalidParameter
+from .._util.validation import number_in_range, positive_number
 from . import markers
 
 ELLIPSOID_COLOR = 0xFDB462

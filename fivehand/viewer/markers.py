@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import number_in_range, positive_number
+from .._util.errors import InvalidParameter
+from .._util.validation import number_in_range, positive_number
 
 #: Fraction of an arrow's length taken by its head.
 HEAD_FRACTION = 0.25

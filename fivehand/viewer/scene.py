@@ -27,9 +27,9 @@ import meshcat.transformations as tf
 import numpy as np
 from pinocchio.visualize import MeshcatVisualizer
 
-from ..errors import InvalidParameter, UnknownName
-from ..names import FINGERS
-from ..validation import choice, positive_number
+from .._util.errors import InvalidParameter, UnknownName
+from ..hand.names import FINGERS
+from .._util.validation import choice, positive_number
 from . import camera as cam
 from . import markers
 from .window import offline_visualizer
@@ -318,7 +318,7 @@ class Scene:
 
     def save_html(self, path: str | os.PathLike, force: bool = False) -> None:
         """Write :meth:`static_html` to ``path`` atomically (``force``: also replace a symbolic link)."""
-        from ..atomic import write_text_atomic
+        from .._util.atomic import write_text_atomic
 
         write_text_atomic(path, self.static_html(), force)
 

@@ -21,7 +21,7 @@ import umsgpack
 from meshcat.servers.tree import SceneTree, find_node
 from meshcat.servers.zmqserver import ZMQWebSocketBridge
 
-from ..errors import FivehandError, brief
+from .._util.errors import FivehandError, brief
 
 
 class ServerError(FivehandError):

@@ -33,11 +33,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InvalidParameter
-from .hand_data import hand_data
+from .._util.errors import InvalidParameter
+from .data import hand_data
 from .names import FINGER_JOINTS, FINGERS
 from .parameters import HandParameters
-from .validation import choice
+from .._util.validation import choice
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """Small validators used at every public boundary of fivehand.
 
-Each returns the cleaned value or raises :class:`~fivehand.errors.InvalidParameter`
+Each returns the cleaned value or raises :class:`~fivehand.InvalidParameter`
 naming the value received and the allowed range.
 """
 

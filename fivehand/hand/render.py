@@ -18,8 +18,8 @@ import tempfile
 import threading
 from pathlib import Path
 
-from .errors import RenderError
-from .hand_data import TEMPLATE_NAME, template_files
+from .._util.errors import RenderError
+from .data import TEMPLATE_NAME, template_files
 from .parameters import HandParameters
 
 _XACRO_LOCK = threading.Lock()  # xacro keeps module-global state while it runs

@@ -51,7 +51,7 @@ import numpy as np
 
 from .names import FINGER_JOINTS, FINGERS, JOINTS
 from .parameters import HandParameters
-from .validation import number_in_range
+from .._util.validation import number_in_range
 
 #: Fingertip stiffness one joint gives at the neutral pose [N/m], on the
 #: reference hand (REFERENCE_HB, REFERENCE_DENSITY); other hands scale it.

@@ -44,7 +44,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Callable, Iterable, Mapping
 
-from .errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .names import FINGERS, ROOT_LINK
 
 #: Links that make up the palm: the wrist (carpal block), the carpal knuckles

@@ -10,10 +10,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import InvalidParameter
-from .hand_data import hand_data
+from .._util.errors import InvalidParameter
+from .data import hand_data
 from .names import FINGERS, PROPORTIONS, SIDES
-from .validation import choice, number_in_range
+from .._util.validation import choice, number_in_range
 
 #: Plausible hand length HL [m]: from a small robot hand to twice a large adult hand.
 HL_RANGE: tuple[float, float] = (0.05, 0.50)

@@ -8,8 +8,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .hand import Hand
-from .names import FINGER_JOINTS, FINGER_SEGMENTS, FINGERS
+from ..hand.hand import Hand
+from ..hand.names import FINGER_JOINTS, FINGER_SEGMENTS, FINGERS
 
 
 def hand_info(hand: Hand) -> dict[str, Any]:

@@ -21,7 +21,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .errors import InvalidParameter, ModelError, UnknownName
+from .._util.errors import InvalidParameter, ModelError, UnknownName
 from .names import FINGER_JOINTS, FINGER_SEGMENTS, FINGERS, JOINTS, ROOT_LINK, tip_frame
 from .parameters import HandParameters
 from .render import render_urdf
@@ -41,7 +41,7 @@ class Hand:
         collision_model: Collision geometry, with the self-collision pairs that
             are checked: every pair of geometries on different links and joints
             whose links are not in :attr:`disabled_pairs` (rules in
-            :mod:`fivehand.self_collision`).
+            :mod:`fivehand.hand.self_collision`).
         visual_model: Visual geometry (the same primitives).
         finger_joint_ids: ``{finger: (joint id, ...)}`` Pinocchio joint ids in
             chain order.

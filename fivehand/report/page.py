@@ -5,7 +5,7 @@
 * ``index.html``: the 3-D view of the hand (``hand.html`` in an iframe), the
   hand's info table, the workspace and paper figures, links to the files;
 * ``hand.html``: the self-contained meshcat page (open pose, fingertip clouds);
-* ``fivehand_<side>.urdf`` and ``info.json`` (:func:`fivehand.info.hand_info`);
+* ``fivehand_<side>.urdf`` and ``info.json`` (:func:`fivehand.report.info.hand_info`);
 * ``workspace/`` (``fivehand workspace``) and ``paper/``
   (:func:`fivehand.grasp.paper.write_paper`) when that code is available;
   otherwise the page says the section is skipped and why;
@@ -32,11 +32,11 @@ import json
 from pathlib import Path
 from typing import Callable
 
-from .atomic import OutputError, write_text_atomic
-from .hand import Hand, load_hand
+from .._util.atomic import OutputError, write_text_atomic
+from ..hand.hand import Hand, load_hand
 from .info import hand_info
-from .names import FINGERS
-from .poses import pose_q
+from ..hand.names import FINGERS
+from ..hand.poses import pose_q
 
 _CSS = """
 body { font-family: system-ui, sans-serif; margin: 0.8em auto; padding: 0 1em; max-width: 1100px; color: #222; }
@@ -59,7 +59,7 @@ def _table(head: list[str], rows: list[list]) -> str:
 
 
 def info_tables(info: dict) -> str:
-    """HTML tables of :func:`fivehand.info.hand_info`: segments [mm], joints [deg], totals."""
+    """HTML tables of :func:`fivehand.report.info.hand_info`: segments [mm], joints [deg], totals."""
     seg_rows = []
     for f in FINGERS:
         s = info["segments"][f]
@@ -88,7 +88,7 @@ REPORT_CLOUD_POINTS = 20_000
 
 
 def _workspace_section(out: Path, full_clouds: bool = False) -> tuple[str, list[Path]]:
-    from . import cli
+    from .. import cli
 
     if "workspace" not in cli.COMMANDS:
         raise ImportError("the 'fivehand workspace' command is not available yet")
@@ -101,7 +101,7 @@ def _workspace_section(out: Path, full_clouds: bool = False) -> tuple[str, list[
 
 
 def _paper_section(out: Path) -> tuple[str, list[Path]]:
-    from .grasp.paper import write_paper
+    from ..grasp.paper import write_paper
 
     d = out / "paper"
     d.mkdir(exist_ok=True)
@@ -155,7 +155,7 @@ def job_rows(results_dir: str | Path) -> list[dict[str, str]]:
     Raises:
         OutputError: ``results_dir`` is not a current results folder, or a table is missing.
     """
-    from .batch.store import check_results_folder
+    from ..batch.store import check_results_folder
 
     check_results_folder(results_dir)
     best = {r["job_id"]: r for r in best_grasps(results_dir)}
@@ -166,8 +166,8 @@ def job_rows(results_dir: str | Path) -> list[dict[str, str]]:
 
 def _synthesis_section(results_dir: Path, hand: Hand, out: Path, links: list[Path]) -> str:
     """Every job as a table row (its best grasp, or why it has none), and a 3-D view of the best one for ``hand``."""
-    from .document.grasp import Grasp
-    from .viewer import Scene
+    from ..document.grasp import Grasp
+    from ..viewer import Scene
 
     rows = job_rows(results_dir)
     head = ["object", "HL [m]", "HB [m]", "μ", "kind", "contacts", "ε", "normal force [N]", "score"]
@@ -220,9 +220,9 @@ def stiffness_rows(results_dir: str | Path, limit: int = STIFFNESS_ROWS) -> list
     ``fpc`` contacts). Computed from the documents, so a folder written before
     synthesis recorded ``stiffness_min`` is reported too.
     """
-    from .compliance.document import compliance_report, grasp_compliance
-    from .document.grasp import Grasp
-    from .errors import FivehandError
+    from ..compliance.document import compliance_report, grasp_compliance
+    from ..document.grasp import Grasp
+    from .._util.errors import FivehandError
 
     rows = []
     for r in best_grasps(results_dir)[:limit]:
@@ -294,7 +294,7 @@ def _stiffness_figure(rows: list[dict], path: Path) -> None:
 
     from matplotlib.figure import Figure  # not pyplot: leaves the caller's backend alone
 
-    from .atomic import write_bytes_atomic
+    from .._util.atomic import write_bytes_atomic
 
     fig = Figure(figsize=(4.6, 3.2), dpi=100)
     ax = fig.add_subplot()
@@ -327,14 +327,14 @@ def write_report(
         full_clouds: Keep every workspace sample in ``workspace/clouds.npz`` (tens of MB) instead of
             at most :data:`REPORT_CLOUD_POINTS` per finger.
     """
-    from .viewer import Scene
-    from .viewer.clouds import sample_tip_clouds
+    from ..viewer import Scene
+    from ..viewer.clouds import sample_tip_clouds
 
     out = Path(out)
     if synthesis is not None:
         job_rows(synthesis)  # a bad results folder fails before anything is written
     if design is not None:
-        from .design.outputs import read_summary
+        from ..design.outputs import read_summary
 
         read_summary(design)
     try:
@@ -358,7 +358,7 @@ def write_report(
         sections.append(_synthesis_section(Path(synthesis), hand, out, links))
         sections.append(_stiffness_section(Path(synthesis), out))
     if design is not None:
-        from .design.outputs import report_section
+        from ..design.outputs import report_section
 
         html_text, files = report_section(design, out)
         sections.append(html_text)
@@ -388,7 +388,7 @@ def screenshot_report(index: str | Path, png: str | Path, size: tuple[int, int] 
     """PNG of the report page, ``size`` [px], reduced to ``colors`` colours (small file)."""
     from PIL import Image
 
-    from .viewer.browser import screenshot
+    from ..viewer.browser import screenshot
 
     png = Path(png)
     tmp = png.with_name(f".{png.name}.tmp.png")

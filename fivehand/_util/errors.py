@@ -11,7 +11,7 @@ from __future__ import annotations
 import reprlib
 from typing import Any, Sequence
 
-from .limits import MAX_HINT_CHARS, MAX_MESSAGE_CHARS, MAX_VALUE_CHARS
+from .input_limits import MAX_HINT_CHARS, MAX_MESSAGE_CHARS, MAX_VALUE_CHARS
 
 #: The escapes of :func:`escape`: every C0 control character, DEL and the C1 controls and line/paragraph separators.
 _CONTROL = {c: f"\\x{c:02x}" for c in (*range(0x20), 0x7F, *range(0x80, 0xA0))}

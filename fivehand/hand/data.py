@@ -28,7 +28,7 @@ def template_files():
     try:
         return importlib.resources.files(TEMPLATE_PACKAGE)
     except ModuleNotFoundError:
-        source = Path(__file__).resolve().parent.parent / "urdf"
+        source = Path(__file__).resolve().parents[2] / "urdf"
         if (source / TEMPLATE_NAME).is_file():
             return source
         raise

@@ -20,7 +20,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .errors import InvalidParameter, UnknownName
+from .._util.errors import InvalidParameter, UnknownName
 
 #: The long fingers (a DIP-PIP coupling applies to them).
 LONG_FINGERS: tuple[str, ...] = ("index", "middle", "ring", "little")
