@@ -9,7 +9,7 @@ One job set (default ``bench/jobs/held.yaml``: six primitives x the default hand
 * **simulate: true**: the hold test inside the synthesiser (a grasp that does not hold
   along gravity is rejected and the search goes on), as ``fivehand synthesize --simulate``;
 * **synthesize, then simulate DIR**: the folder of synthesis alone, then
-  ``fivehand simulate DIR`` (:func:`fivehand.batch.simulate.run_simulations`) on it.
+  ``fivehand simulate DIR`` (:func:`fivehand.synthesis.batch.simulate.run_simulations`) on it.
 
 Each configuration runs ``--rounds`` times (default 3), the configurations of a round one
 after another, so that the shared machine's load falls on all of them. Per run: wall time,
@@ -44,10 +44,10 @@ import psutil
 
 from bench_synthesis import ceiling  # the machine's ceiling, measured as the synthesis bench does
 
-from fivehand.batch import load_job_file
-from fivehand.batch.jobfile import JobList
-from fivehand.batch.runner import run_jobs
-from fivehand.batch.simulate import run_simulations
+from fivehand.synthesis.batch import load_job_file
+from fivehand.synthesis.batch.jobfile import JobList
+from fivehand.synthesis.batch.runner import run_jobs
+from fivehand.synthesis.batch.simulate import run_simulations
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Where each configuration runs: local processes (run_jobs' workers) or the Dask LocalCluster.

@@ -11,7 +11,7 @@ measure the cost against the face count.
 Each mesh is scaled to a largest extent of 8 cm, 0.1 kg. A mesh refused at intake is retried
 with ``repair: true`` when the message suggests it; a refusal is reported with its reason.
 Jobs: every object x mu {0.5, 1} x {precision, power}, 2 grasps each (``max_attempts`` 100),
-the default right hand, seed 0, synthesised by ``fivehand.batch.run_jobs`` on ``--workers``.
+the default right hand, seed 0, synthesised by ``fivehand.synthesis.batch.run_jobs`` on ``--workers``.
 
 Per object it reports: faces, bodies, convexity, the intake (ok / repaired / refused), the
 hold test's model (method, pieces) and the seconds to build it (once per mesh, then cached),
@@ -149,8 +149,8 @@ def synthesize(rows: list[dict], out: Path, workers: int, simulate: bool = False
     """Run the jobs; returns {object name: [(kind, mu, job dict, [grasp dicts])]} and the seconds."""
     import yaml
 
-    from fivehand.batch import load_job_file
-    from fivehand.batch.runner import run_jobs
+    from fivehand.synthesis.batch import load_job_file
+    from fivehand.synthesis.batch.runner import run_jobs
 
     objects = [r["spec"] for r in rows if r["intake"] != "refused"]
     jobfile = out / ("real_objects_simulate.yaml" if simulate else "real_objects.yaml")

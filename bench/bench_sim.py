@@ -38,8 +38,8 @@ from pathlib import Path
 import numpy as np
 
 from fivehand import Grasp
-from fivehand.batch import load_job_file
-from fivehand.batch.runner import run_jobs
+from fivehand.synthesis.batch import load_job_file
+from fivehand.synthesis.batch.runner import run_jobs
 from fivehand.sim import build_scene, hold_test
 
 ROOT = Path(__file__).resolve().parents[1]

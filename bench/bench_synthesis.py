@@ -7,7 +7,7 @@ grasps wanted, <= 100 candidates, seeds 0..R-1 (``--repeats R``); or the jobs of
 **alternately** (``--pairs P`` pairs, >= 3), so that outside load on the shared
 machine falls on both:
 
-* **user's path**: ``fivehand.batch.run_jobs(jobs, DIR, workers=W)`` (what
+* **user's path**: ``fivehand.synthesis.batch.run_jobs(jobs, DIR, workers=W)`` (what
   ``fivehand synthesize --workers W`` runs): pool start, the workers' first-job
   set-up, pickling, the results folder and its tables all counted;
 * **kernel**: ``synthesize`` in this process vs a fork pool of 2 warmed workers
@@ -81,7 +81,7 @@ def measured(label: str, fn) -> dict:
 
 
 def user_path(todo, workers: int) -> int:
-    from fivehand.batch.runner import run_jobs
+    from fivehand.synthesis.batch.runner import run_jobs
 
     with tempfile.TemporaryDirectory() as out:
         return run_jobs(todo, out, workers=workers, progress=False).grasps
@@ -137,7 +137,7 @@ def main() -> None:
     ap.add_argument("--path", default="both", choices=("user", "kernel", "both"))
     args = ap.parse_args()
     if args.jobs:
-        from fivehand.batch import load_job_file
+        from fivehand.synthesis.batch import load_job_file
 
         todo = list(load_job_file(args.jobs).jobs)
     else:

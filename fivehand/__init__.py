@@ -11,7 +11,7 @@ Sub-packages: :mod:`fivehand.kinematics` (FK, Jacobians, IK, workspace),
 :mod:`fivehand.compliance` (grasp stiffness, quasi-static response, manipulability),
 :mod:`fivehand.objects` (objects to grasp, coal geometry),
 :mod:`fivehand.document` (file formats: the grasp document :class:`Grasp`),
-:mod:`fivehand.synthesis` and :mod:`fivehand.batch` (grasp synthesis),
+:mod:`fivehand.synthesis` and :mod:`fivehand.synthesis.batch` (grasp synthesis),
 :mod:`fivehand.design` (design studies over hand sizes),
 :mod:`fivehand.viewer` (meshcat), :mod:`fivehand.export` (MJCF, SRDF,
 meshes) and :mod:`fivehand.sim` (the MuJoCo hold test). Their main names are re-exported here and

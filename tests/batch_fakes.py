@@ -70,7 +70,7 @@ def wrong_result(job: SynthesisJob):
 
 
 def fake_hold_test(task) -> dict:
-    """A stand-in for ``fivehand.batch.simulate.simulate_task`` (the runner's mechanics only): a real
+    """A stand-in for ``fivehand.synthesis.batch.simulate.simulate_task`` (the runner's mechanics only): a real
     :class:`fivehand.sim.HoldResult` whose verdicts come from the grasp's mu (the first ``round(10 mu) % 7``
     axis directions held; gravity is -z), with ``wall_seconds`` the moment it ran, so a result computed
     twice is told apart. A grasp with ``mu == 0.2`` raises, to test failed grasps."""

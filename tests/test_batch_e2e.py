@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from fivehand.batch import load_job_file
+from fivehand.synthesis.batch import load_job_file
 from fivehand.cli import main
 from fivehand.synthesis import synthesize
 from fivehand.synthesis.job import SynthesisResult

@@ -9,7 +9,7 @@ import trimesh
 import yaml
 
 from fivehand import HandParameters
-from fivehand.batch import JobFileError, expand_jobs, load_job_file
+from fivehand.synthesis.batch import JobFileError, expand_jobs, load_job_file
 from fivehand.cli import main
 
 SPHERE = {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}

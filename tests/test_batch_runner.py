@@ -22,9 +22,9 @@ from batch_fakes import GATE_ENV, fake_synthesize, wrong_result
 from processes import group_gone
 
 from fivehand._util.atomic import OutputError
-from fivehand.batch import expand_jobs, load_job_file
-from fivehand.batch import runner as runner_mod
-from fivehand.batch.runner import MissingDependency, SchedulerError, run_jobs
+from fivehand.synthesis.batch import expand_jobs, load_job_file
+from fivehand.synthesis.batch import runner as runner_mod
+from fivehand.synthesis.batch.runner import MissingDependency, SchedulerError, run_jobs
 from fivehand.synthesis.job import SynthesisResult
 from fivehand import Grasp
 

@@ -27,16 +27,16 @@ from processes import group_gone
 
 from fivehand import Grasp
 from fivehand._util.atomic import OutputError
-from fivehand.batch import expand_jobs
-from fivehand.batch.runner import run_jobs
-from fivehand.batch.simulate import SUMMARY_COLUMNS, run_simulations
-from fivehand.batch.store import SIM_COLUMNS, FolderInUse, ResultStore
+from fivehand.synthesis.batch import expand_jobs
+from fivehand.synthesis.batch.runner import run_jobs
+from fivehand.synthesis.batch.simulate import SUMMARY_COLUMNS, run_simulations
+from fivehand.synthesis.batch.store import SIM_COLUMNS, FolderInUse, ResultStore
 from fivehand.cli import main
 from fivehand._util.input_limits import MAX_DOCUMENT_BYTES, MAX_MU
 
 TESTS = Path(__file__).parent
 #: Run the CLI with the slow stand-in hold test in place of the real one.
-PRELUDE = (f"import sys; sys.path.insert(0, {str(TESTS)!r}); import batch_fakes, fivehand.batch.simulate as s; "
+PRELUDE = (f"import sys; sys.path.insert(0, {str(TESTS)!r}); import batch_fakes, fivehand.synthesis.batch.simulate as s; "
            "s.simulate_task = batch_fakes.slow_fake_hold_test; "
            "from fivehand.cli import main; sys.exit(main(sys.argv[1:]))")
 MUS = (0.1, 0.3, 0.5)

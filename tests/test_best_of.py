@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 import fivehand
-from fivehand.batch.jobfile import JobFileError, expand_jobs
+from fivehand.synthesis.batch.jobfile import JobFileError, expand_jobs
 from fivehand.design.grasp_metrics import success_rate
 from fivehand._util.errors import InvalidParameter
 

@@ -92,11 +92,11 @@ def test_every_help_text_is_plain():
     for name, parser in parsers().items():
         text = parser.format_help()
         assert ROLE.search(text) is None, f"fivehand {name} --help:\n{text}"
-    assert "fivehand.batch.jobfile" in parsers()["synthesize"].format_help()  # the role's target stays
+    assert "fivehand.synthesis.batch.jobfile" in parsers()["synthesize"].format_help()  # the role's target stays
 
 
 @pytest.mark.parametrize("rst, plain", [
-    ("see :mod:`fivehand.batch.jobfile` and ``--out DIR``", "see fivehand.batch.jobfile and --out DIR"),
+    ("see :mod:`fivehand.synthesis.batch.jobfile` and ``--out DIR``", "see fivehand.synthesis.batch.jobfile and --out DIR"),
     (":class:`~fivehand.viewer.Scene` draws", "Scene draws"),
     (":py:func:`load_hand <fivehand.hand.load_hand>`", "load_hand"),
     ("**bold** and a block::\n\n    x", "bold and a block:\n\n    x"),
@@ -164,7 +164,7 @@ def test_progress_on_a_terminal_redraws_in_place():
 def test_the_batch_runner_writes_plain_lines_into_a_log(tmp_path, capsys):
     from batch_fakes import fake_synthesize  # noqa: F401  (a picklable stand-in synthesiser)
     from fivehand import HandParameters
-    from fivehand.batch.runner import run_jobs
+    from fivehand.synthesis.batch.runner import run_jobs
     from fivehand.synthesis import SynthesisJob
 
     jobs = [SynthesisJob(HandParameters(), {"type": "sphere", "radius": r, "mass": 0.1}, mu=0.5, n_grasps=1)

@@ -298,7 +298,7 @@ def test_synthesis_records_syngrasp_stiffness_and_sigma_min_g(docs):
 
 
 def test_results_csv_has_the_columns_and_the_report_a_stiffness_section(tmp_path):
-    from fivehand.batch.runner import run_jobs
+    from fivehand.synthesis.batch.runner import run_jobs
     from fivehand.report import stiffness_rows, write_report
 
     out = tmp_path / "out"
@@ -329,7 +329,7 @@ def test_results_csv_has_the_columns_and_the_report_a_stiffness_section(tmp_path
 
 
 def test_a_run_without_grasps_has_a_stiffness_section_that_says_so(tmp_path):
-    from fivehand.batch.runner import run_jobs
+    from fivehand.synthesis.batch.runner import run_jobs
     from fivehand.report import write_report
 
     crate = {"type": "box", "size": [0.3, 0.3, 0.3], "mass": 0.5}  # wider than the hand's pad gap

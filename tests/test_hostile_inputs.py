@@ -25,8 +25,8 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fivehand.batch import load_job_file
-from fivehand.batch.jobfile import JobFileError
+from fivehand.synthesis.batch import load_job_file
+from fivehand.synthesis.batch.jobfile import JobFileError
 from fivehand._util.input_limits import MAX_CONTACTS, MAX_DOCUMENT_BYTES, MAX_MESH_FACES, MAX_MESSAGE_CHARS, MAX_MU
 from hostile_check import CORPUS, ROOT, assert_refusal, check_analysis, run_cli, run_process
 

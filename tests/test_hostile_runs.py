@@ -23,10 +23,10 @@ import numpy as np
 import pytest
 import yaml
 
-from fivehand import atomic
+from fivehand._util import atomic
 from fivehand._util.atomic import OutputError, write_text_atomic
-from fivehand.batch import load_job_file
-from fivehand.batch.store import LOCK, FolderInUse, ResultStore
+from fivehand.synthesis.batch import load_job_file
+from fivehand.synthesis.batch.store import LOCK, FolderInUse, ResultStore
 from hostile_check import ROOT, assert_refusal, run_cli
 
 TESTS = Path(__file__).parent
@@ -52,7 +52,7 @@ def _start(path: Path, out: Path, *extra: str) -> subprocess.Popen:
 # -- one run per results folder -----------------------------------------------------------------------------------
 
 
-HOLDER = ("import sys; from fivehand.batch import load_job_file; from fivehand.batch.store import ResultStore; "
+HOLDER = ("import sys; from fivehand.synthesis.batch import load_job_file; from fivehand.synthesis.batch.store import ResultStore; "
           "store = ResultStore.open(sys.argv[2], load_job_file(sys.argv[1]).jobs); store.lock(); "
           "print('locked', flush=True); sys.stdin.read()")
 

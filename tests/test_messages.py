@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 import fivehand
-from fivehand.batch.jobfile import JobFileError, expand_jobs
+from fivehand.synthesis.batch.jobfile import JobFileError, expand_jobs
 from fivehand._util.errors import InvalidParameter, one_line
 from hostile_check import assert_refusal, run_cli
 

@@ -332,8 +332,8 @@ def test_a_mesh_the_hold_test_cannot_model_is_a_row_of_jobs_csv_with_the_reason_
     import pandas as pd
     import yaml
 
-    from fivehand.batch import load_job_file
-    from fivehand.batch.runner import run_jobs
+    from fivehand.synthesis.batch import load_job_file
+    from fivehand.synthesis.batch.runner import run_jobs
 
     _write(_box([0, 0, 0], [0.05, 0.04, 0.0003]), tmp_path / "foil.stl")
     _write(_box([0, 0, 0], [0.05, 0.04, 0.03]), tmp_path / "block.stl")

@@ -9,7 +9,7 @@ import pytest
 
 import fivehand
 from fivehand._util.atomic import OutputError
-from fivehand.batch.runner import run_jobs
+from fivehand.synthesis.batch.runner import run_jobs
 from fivehand.report import best_grasps, job_rows, write_report
 from fivehand.synthesis import SynthesisJob
 

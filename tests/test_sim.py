@@ -362,7 +362,7 @@ def test_simulate_in_a_job_file_adds_the_hold_columns_and_keeps_old_job_ids(tmp_
 
     import yaml
 
-    from fivehand.batch import load_job_file
+    from fivehand.synthesis.batch import load_job_file
     from fivehand.synthesis import SynthesisJob
 
     spec = {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}

@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fivehand import FivehandError, Grasp
-from fivehand.batch.jobfile import expand_jobs
+from fivehand.synthesis.batch.jobfile import expand_jobs
 from fivehand.design.sweep import expand_sweep
 from fivehand.document.schema import json_schema
 

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fivehand import cli, report
+from fivehand import cli
+from fivehand.report import page as report
 from fivehand.viewer.browser import chromium_path
 
 

@@ -1,7 +1,7 @@
 # A small batch: four primitives (one too wide for the hand) x two hand sizes x two
 # friction coefficients, best 3 grasps of any kind each. 16 jobs, a few seconds on 2 cores:
 #   fivehand synthesize examples/jobs/primitives.yaml --out out/synthesis
-# Format: fivehand/batch/jobfile.py (lengths in metres, masses in kg).
+# Format: fivehand/synthesis/batch/jobfile.py (lengths in metres, masses in kg).
 objects:
   - {name: ball, type: sphere, radius: 0.03, mass: 0.1}
   - {name: block, type: box, size: [0.05, 0.04, 0.06], mass: 0.15}

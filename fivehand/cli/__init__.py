@@ -56,8 +56,8 @@ def plain_text(text: str | None) -> str | None:
     """``text`` without reStructuredText markup: roles, literals, bold, ``::`` blocks.
 
     ``:class:`~fivehand.Hand``` becomes ``Hand`` (a leading ``~`` keeps the last
-    component, as Sphinx shows it), ``:mod:`fivehand.batch``` becomes
-    ``fivehand.batch``, double back-quoted literals lose their quotes, and a
+    component, as Sphinx shows it), ``:mod:`fivehand.synthesis.batch``` becomes
+    ``fivehand.synthesis.batch``, double back-quoted literals lose their quotes, and a
     paragraph-ending ``::`` becomes ``:``.
     """
     if not text:

@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     if args.quiet:
         return 0
     d = result.to_dict()
-    from ..batch.store import json_safe
+    from ..synthesis.batch.store import json_safe
 
     emit(json.dumps(json_safe(d), indent=2) + "\n" if args.json else table(d), None)
     if args.html:
@@ -131,8 +131,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def run_folder(args: argparse.Namespace) -> int:
-    """``fivehand simulate DIR``: :func:`fivehand.batch.simulate.run_simulations` on the folder."""
-    from ..batch.simulate import rates_table, run_simulations
+    """``fivehand simulate DIR``: :func:`fivehand.synthesis.batch.simulate.run_simulations` on the folder."""
+    from ..synthesis.batch.simulate import rates_table, run_simulations
     from .._util.errors import InvalidParameter
 
     for flag, value in (("--json", args.json), ("--html", args.html), ("--force", args.force),

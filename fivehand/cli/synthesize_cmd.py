@@ -1,10 +1,10 @@
 """``fivehand synthesize``: run a job file of grasp syntheses, resumably, locally or on Dask.
 
-Reads JOBS.yaml (format in :mod:`fivehand.batch.jobfile`), checks every field
+Reads JOBS.yaml (format in :mod:`fivehand.synthesis.batch.jobfile`), checks every field
 and the output folder before any work, then runs the jobs on all local cores
 (``--workers N`` processes) or on the Dask cluster at ``--scheduler``, with a
 progress bar on stderr. Writes into ``--out DIR`` (layout in
-:mod:`fivehand.batch.store`): ``jobs/<job_id>.json`` per finished job,
+:mod:`fivehand.synthesis.batch.store`): ``jobs/<job_id>.json`` per finished job,
 ``grasps/<job_id>-<k>.json`` per grasp (``fivehand view --grasp`` replays it),
 ``results.csv`` (one row per grasp) and ``jobs.csv`` (one row per job).
 
@@ -40,8 +40,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..batch import load_job_file
-    from ..batch.runner import run_jobs
+    from ..synthesis.batch import load_job_file
+    from ..synthesis.batch.runner import run_jobs
 
     job_list = load_job_file(args.jobs)
     if args.simulate:

@@ -1,9 +1,9 @@
 """Run a design sweep, resumably, on local processes or a Dask cluster.
 
 :func:`run_design` checks the results folder (:class:`.store.DesignStore`,
-and its ``synthesis/`` sub-folder, a :class:`fivehand.batch.store.ResultStore`)
+and its ``synthesis/`` sub-folder, a :class:`fivehand.synthesis.batch.store.ResultStore`)
 before any work, then sends every unfinished task to the batch runner's
-machinery (:func:`fivehand.batch.runner.run_tasks`: local processes by
+machinery (:func:`fivehand.synthesis.batch.runner.run_tasks`: local processes by
 default, the Dask cluster at ``scheduler`` when given). Tasks go hand by
 hand: a hand's kinematics (:class:`HandTask`), then its synthesis runs, one
 per (object, mu, seed), each :func:`.grasp_metrics.design_synthesize` (which
@@ -23,8 +23,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..batch.runner import check_workers, dask_client, run_tasks
-from ..batch.store import ResultStore
+from ..synthesis.batch.runner import check_workers, dask_client, run_tasks
+from ..synthesis.batch.store import ResultStore
 from ..hand.parameters import HandParameters
 from ..synthesis.job import SynthesisResult
 from .grasp_metrics import GraspMetric, design_synthesize
@@ -93,7 +93,7 @@ def run_design(sweep: Sweep, out_dir: str | os.PathLike, workers: int | None = N
     Raises:
         InvalidParameter: a bad ``workers`` or ``scheduler``.
         OutputError: ``out_dir`` cannot take this sweep (see DesignStore.open).
-        MissingDependency, SchedulerError: as :func:`fivehand.batch.runner.run_jobs`.
+        MissingDependency, SchedulerError: as :func:`fivehand.synthesis.batch.runner.run_jobs`.
         KeyboardInterrupt: after stopping the workers; finished tasks are kept.
     """
     from .._util.progress import ProgressBar

@@ -4,7 +4,7 @@ Layout of ``DIR``::
 
     manifest.json          format "fivehand-design/1", the sweep file, its digest, the hands
     hands/<hand_id>.json   KinematicMetrics.to_dict() of each finished hand
-    synthesis/             a `fivehand synthesize` results folder (fivehand.batch.store) holding every
+    synthesis/             a `fivehand synthesize` results folder (fivehand.synthesis.batch.store) holding every
                            (hand, object, mu, seed) run: jobs/, grasps/ (grasp documents), results.csv, jobs.csv
     seeds.csv              one row per hand x object x mu x seed: the run's grasp metrics
     design.csv             one row per hand x object x mu: the hand's kinematic metrics and each grasp
@@ -14,7 +14,7 @@ Layout of ``DIR``::
 
 Every file is written atomically. A hand's kinematics count as finished once
 its file loads, a run once its synthesis job file loads
-(:class:`~fivehand.batch.store.ResultStore`): a kill at any moment keeps every
+(:class:`~fivehand.synthesis.batch.store.ResultStore`): a kill at any moment keeps every
 finished one, and ``--resume`` runs only the rest. The tables are rebuilt from
 those files. A folder belongs to one sweep: it is refused without ``resume``
 when it holds results, and with ``resume`` when they are another sweep's

@@ -57,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from ..batch.jobfile import JobFileError, _objects, read_spec, validate_file
+from ..synthesis.batch.jobfile import JobFileError, _objects, read_spec, validate_file
 from .._util.errors import FivehandError, InvalidParameter
 from ..hand.parameters import HB_RANGE, HandParameters
 from ..synthesis.job import SynthesisJob

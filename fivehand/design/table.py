@@ -116,7 +116,7 @@ class DesignTable:
 
 def design_table(sweep: Sweep, store, synth) -> DesignTable:
     """The :class:`DesignTable` of what ``store`` (:class:`.store.DesignStore`) and ``synth`` (its
-    :class:`~fivehand.batch.store.ResultStore`) hold."""
+    :class:`~fivehand.synthesis.batch.store.ResultStore`) hold."""
     runs, info = {}, {}
     for (hand, name, _, mu, seed, job), job_id in zip(sweep.cells(), sweep.job_ids):
         result = synth.results.get(job_id)

@@ -1,6 +1,6 @@
 """The job file of ``fivehand synthesize``: objects x hands x mu x grasps wanted.
 
-The format (YAML or JSON) is documented in :mod:`fivehand.batch.jobfile`,
+The format (YAML or JSON) is documented in :mod:`fivehand.synthesis.batch.jobfile`,
 which expands it into jobs; this module is its schema (``fivehand schema job``).
 Objects are the one object schema (:mod:`.object`) plus an optional ``name``.
 """
@@ -44,7 +44,7 @@ class GraspsWanted(FileModel):
 
 
 class JobFileModel(FileModel):
-    """A job file (see :mod:`fivehand.batch.jobfile`)."""
+    """A job file (see :mod:`fivehand.synthesis.batch.jobfile`)."""
 
     objects: Annotated[list[NamedObjectSpec], Field(min_length=1, max_length=MAX_JOBS)]
     hands: Annotated[list[HandModel], Field(min_length=1, max_length=MAX_JOBS)] = [HandModel()]

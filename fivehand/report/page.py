@@ -155,7 +155,7 @@ def job_rows(results_dir: str | Path) -> list[dict[str, str]]:
     Raises:
         OutputError: ``results_dir`` is not a current results folder, or a table is missing.
     """
-    from ..batch.store import check_results_folder
+    from ..synthesis.batch.store import check_results_folder
 
     check_results_folder(results_dir)
     best = {r["job_id"]: r for r in best_grasps(results_dir)}

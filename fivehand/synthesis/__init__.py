@@ -4,7 +4,8 @@
 is in :mod:`.job`, candidates in :mod:`.candidates`, contact points and normals
 from closest-point pairs in :mod:`.distances` (``docs/contact-geometry.md``), the
 from-scratch check in :mod:`.verify`, the ranking score in :mod:`.score`. Grasps are
-:class:`fivehand.Grasp` documents (:mod:`fivehand.document.grasp`).
+:class:`fivehand.Grasp` documents (:mod:`fivehand.document.grasp`). :mod:`.batch` runs many
+jobs from a job file into a results folder (``fivehand synthesize``).
 """
 
 from ..document.grasp import Grasp, GraspContact

@@ -1,6 +1,6 @@
 """One unit of synthesis work and its result: the contract between the grasp
 synthesiser (:mod:`fivehand.synthesis.synthesize`) and the batch runner
-(:mod:`fivehand.batch`).
+(:mod:`fivehand.synthesis.batch`).
 
 A :class:`SynthesisJob` is plain data (picklable, JSON-able) so that it can be
 shipped to a worker process or a Dask worker; its :attr:`~SynthesisJob.job_id`

@@ -82,7 +82,7 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
 
 def warm_up(jobs) -> None:
     """Build the synthesis hand of every distinct hand of ``jobs`` (cached per process), so that
-    processes forked afterwards inherit them (:func:`fivehand.batch.run_jobs` calls it)."""
+    processes forked afterwards inherit them (:func:`fivehand.synthesis.batch.run_jobs` calls it)."""
     for params in dict.fromkeys(job.hand for job in jobs):
         synthesis_hand(params)
 

@@ -1,16 +1,16 @@
 """The MuJoCo hold test of every grasp of a results folder (``fivehand simulate DIR``), resumably.
 
 :func:`run_simulations` opens a folder written by ``fivehand synthesize``
-(:meth:`fivehand.batch.store.ResultStore.existing`: its manifest, jobs and
+(:meth:`fivehand.synthesis.batch.store.ResultStore.existing`: its manifest, jobs and
 lock), reads and checks every grasp document of its finished jobs before any
 work, then sends one task per grasp not yet tested to the batch runner's
-machinery (:func:`fivehand.batch.runner.run_tasks`: local processes, all cores
+machinery (:func:`fivehand.synthesis.batch.runner.run_tasks`: local processes, all cores
 by default, or the Dask cluster at ``scheduler``). Each task runs
 :func:`fivehand.sim.hold_test` on the grasp; each result is written
 atomically as it comes back, as ``sim/<job_id>-<k>.json`` beside
-``grasps/<job_id>-<k>.json`` (layout and format in :mod:`fivehand.batch.store`).
+``grasps/<job_id>-<k>.json`` (layout and format in :mod:`fivehand.synthesis.batch.store`).
 ``results.csv`` gains the hold-test columns
-(:data:`~fivehand.batch.store.SIM_COLUMNS`) whenever all grasps of a job are
+(:data:`~fivehand.synthesis.batch.store.SIM_COLUMNS`) whenever all grasps of a job are
 tested and at the end, and ``sim_summary.csv`` gives the hold rates per object
 and grasp kind (:func:`hold_rates`).
 
@@ -34,11 +34,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .._util.atomic import OutputError, write_text_atomic
-from ..document.grasp import Grasp
-from ..document.read import DocumentError
-from .._util.errors import InvalidParameter
-from .._util.progress import ProgressBar
+from ..._util.atomic import OutputError, write_text_atomic
+from ...document.grasp import Grasp
+from ...document.read import DocumentError
+from ..._util.errors import InvalidParameter
+from ..._util.progress import ProgressBar
 from .runner import check_workers, dask_client, run_tasks
 from .store import SIM_DIR, SIM_SUMMARY_CSV, ResultStore, sim_columns
 
@@ -58,7 +58,7 @@ class SimTask:
 
 def simulate_task(task: SimTask) -> dict[str, Any]:
     """The work of one task, in a worker: ``hold_test(task.grasp).to_dict()``."""
-    from ..sim import hold_test
+    from ...sim import hold_test
 
     return hold_test(task.grasp).to_dict()
 
@@ -95,7 +95,7 @@ def run_simulations(out_dir: str | os.PathLike, workers: int | None = None, sche
     """Hold-test every grasp of the results folder ``out_dir`` (see the module doc).
 
     Args:
-        out_dir: A folder written by ``fivehand synthesize`` (or :func:`fivehand.batch.runner.run_jobs`).
+        out_dir: A folder written by ``fivehand synthesize`` (or :func:`fivehand.synthesis.batch.runner.run_jobs`).
         workers: Local processes (default ``os.cpu_count()``); not with ``scheduler``.
         scheduler: Address of a Dask scheduler, e.g. ``"tcp://127.0.0.1:8786"``.
         resume: Finish an earlier run: test only the grasps without a hold-test file.
@@ -107,7 +107,7 @@ def run_simulations(out_dir: str | os.PathLike, workers: int | None = None, sche
         OutputError: ``out_dir`` is not a results folder, or holds hold tests and ``resume`` is False.
         FolderInUse: another run is writing ``out_dir``.
         DocumentError: a grasp document does not load or cannot be simulated (nothing is written).
-        MissingDependency, SchedulerError: as :func:`fivehand.batch.runner.run_jobs`.
+        MissingDependency, SchedulerError: as :func:`fivehand.synthesis.batch.runner.run_jobs`.
         KeyboardInterrupt: after stopping the workers; written results are kept and the tables rebuilt.
     """
     t0 = time.perf_counter()
@@ -179,7 +179,7 @@ def _read_grasps(store: ResultStore, finished: Mapping[str, Any]) -> list[SimTas
     Raises:
         DocumentError: naming the grasp file that does not load or lacks a hand, q, an object or mu.
     """
-    from ..sim.scene import check_simulable
+    from ...sim.scene import check_simulable
 
     tasks = []
     for job in store.jobs:

@@ -1,6 +1,6 @@
 """Run synthesis jobs on local processes or a Dask cluster, writing each result as it finishes.
 
-:func:`run_jobs` checks the results folder (:class:`~fivehand.batch.store.ResultStore`)
+:func:`run_jobs` checks the results folder (:class:`~fivehand.synthesis.batch.store.ResultStore`)
 before any work, skips finished jobs when resuming, then sends the rest to
 
 * local processes: a :class:`concurrent.futures.ProcessPoolExecutor` with
@@ -35,9 +35,9 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .._util.errors import FivehandError, InvalidParameter, MissingDependency
-from .._util.progress import ProgressBar
-from ..synthesis.job import SynthesisJob, SynthesisResult
+from ..._util.errors import FivehandError, InvalidParameter, MissingDependency
+from ..._util.progress import ProgressBar
+from ..job import SynthesisJob, SynthesisResult
 from .jobfile import JobList
 from .store import ResultStore
 
@@ -82,7 +82,7 @@ def run_jobs(
     names: Mapping[str, str] | None = None,
     progress: bool = True,
 ) -> BatchSummary:
-    """Run ``jobs`` and write their results into ``out_dir`` (layout in :mod:`fivehand.batch.store`).
+    """Run ``jobs`` and write their results into ``out_dir`` (layout in :mod:`fivehand.synthesis.batch.store`).
 
     Args:
         jobs: A :class:`JobList` (its object names label the tables) or jobs.
@@ -118,7 +118,7 @@ def run_jobs(
         raise InvalidParameter("jobs", f"{len(jobs)} jobs", "distinct jobs", hint="some jobs are repeated")
     check_workers(workers, scheduler)
     if synthesize_fn is None:
-        from ..synthesis.synthesize import synthesize as synthesize_fn
+        from ..synthesize import synthesize as synthesize_fn
 
     store = ResultStore.open(out_dir, jobs, names, job_file, resume)
     client = _dask_client(scheduler) if scheduler is not None else None  # before anything is written
@@ -202,7 +202,7 @@ def _run_local(fn, pending: Sequence[SynthesisJob], workers: int, record: Record
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    from ..synthesis.synthesize import synthesize, warm_up
+    from ..synthesize import synthesize, warm_up
 
     if fn is synthesize and workers > 1 and multiprocessing.get_start_method() == "fork":
         warm_up(pending)  # built once here, inherited by every forked worker instead of built in each

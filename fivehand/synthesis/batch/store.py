@@ -11,7 +11,7 @@ Layout of ``DIR``::
                              columns :data:`SIM_COLUMNS`, when any grasp has them)
     jobs.csv                 one row per finished job: job fields, grasps found,
                              attempts, seconds and the reason when fewer were found
-    sim/<job_id>-<k>.json    ``fivehand simulate DIR`` (:mod:`fivehand.batch.simulate`): the hold test
+    sim/<job_id>-<k>.json    ``fivehand simulate DIR`` (:mod:`fivehand.synthesis.batch.simulate`): the hold test
                              of grasps/<job_id>-<k>.json, format "fivehand-sim/1": the grasp file, the
                              SHA-256 of its bytes and ``HoldResult.to_dict()``
     sim_summary.csv          ``fivehand simulate DIR``: hold rates per object and grasp kind
@@ -59,12 +59,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .._util.atomic import OutputError, write_text_atomic
-from ..document.grasp import Grasp
-from ..document.read import DocumentError, read_value
-from .._util.input_limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
-from ..sim.result import AXIS_LABELS
-from ..synthesis.job import SynthesisJob, SynthesisResult
+from ..._util.atomic import OutputError, write_text_atomic
+from ...document.grasp import Grasp
+from ...document.read import DocumentError, read_value
+from ..._util.input_limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
+from ...sim.result import AXIS_LABELS
+from ..job import SynthesisJob, SynthesisResult
 
 MANIFEST = "manifest.json"
 #: The lock file of a folder in use (holds the holder's process id).

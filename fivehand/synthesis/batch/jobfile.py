@@ -44,11 +44,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..document.read import DocumentError, read_value
-from .._util.errors import FivehandError, InvalidParameter
-from .._util.input_limits import MAX_JOBS
-from ..hand.parameters import HandParameters
-from ..synthesis.job import SynthesisJob
+from ...document.read import DocumentError, read_value
+from ..._util.errors import FivehandError, InvalidParameter
+from ..._util.input_limits import MAX_JOBS
+from ...hand.parameters import HandParameters
+from ..job import SynthesisJob
 
 
 class JobFileError(DocumentError):
@@ -118,7 +118,7 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
     Raises:
         JobFileError: naming the field that is wrong.
     """
-    from ..document.job import JobFileModel
+    from ...document.job import JobFileModel
 
     path = Path(path).expanduser().absolute()
     if not isinstance(data, Mapping):
@@ -164,7 +164,7 @@ def validate_file(model, data: Mapping, path: Path, root: str, error: type[JobFi
     A field inside ``objects[i]`` is named by the object's name, e.g. ``objects[1] (block): mass=-1 ...``
     (job files and design sweep files share this).
     """
-    from ..document.validate import validate
+    from ...document.validate import validate
 
     try:
         return validate(model, data, root=root)
@@ -187,7 +187,7 @@ def _name(entry: Any, i: int) -> str:
 
 def _objects(entries: list, path: Path) -> list[tuple[str, dict]]:
     """``(name, object spec)`` of each entry: names unique, mesh paths absolute, each object built once."""
-    from ..document.object import build_object
+    from ...document.object import build_object
 
     out: list[tuple[str, dict]] = []
     seen: dict[str, int] = {}
