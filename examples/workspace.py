@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    from fivehand.kinematics.figures import figure_workspace
+    from fivehand.paper.workspace_figures import figure_workspace
 
     args.out.mkdir(parents=True, exist_ok=True)
     png = args.out / "fig2_workspace.png"

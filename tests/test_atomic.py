@@ -6,7 +6,7 @@ import stat
 import pytest
 
 from fivehand._util.atomic import OutputError, write_bytes_atomic, write_text_atomic
-from fivehand.grasp.paper import write_paper
+from fivehand.paper.grasp_examples import write_paper
 
 
 def usual_mode():

@@ -12,9 +12,9 @@ import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from fivehand.grasp import paper
+from fivehand.paper import grasp_examples as paper
 from fivehand.kinematics import WorkspaceSampling, compute_workspace
-from fivehand.kinematics.figures import figure_hull, figure_workspace
+from fivehand.paper.workspace_figures import figure_hull, figure_workspace
 
 #: Pixels a text may overhang the canvas (anti-aliasing).
 SLACK = 0.5

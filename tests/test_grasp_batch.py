@@ -1,4 +1,4 @@
-"""The array path (fivehand.grasp.batch) against the per-grasp path and independent
+"""The array path (fivehand.grasp.vectorised) against the per-grasp path and independent
 references: scipy linprog for the verdict, ConvexHull on the wrenches written from the
 definition for ε, on random grasps and on degenerate ones (coplanar, duplicated, two
 contacts in 3-D, all at one point); and the vectorised QP builder against a QP written
@@ -13,8 +13,8 @@ import pytest
 
 from fivehand._util.errors import InvalidParameter
 from fivehand.grasp import Contact, build_grasp_force_qp, force_closure, grasp_quality, primitive_wrenches
-from fivehand.grasp import batch as B
-from fivehand.grasp.batch import BatchClosure, batch_force_closure, batch_wrenches
+from fivehand.grasp import vectorised as B
+from fivehand.grasp.vectorised import BatchClosure, batch_force_closure, batch_wrenches
 
 from grasp_problems import hull_epsilon, linprog_force_closure, reference_qp, reference_wrenches
 

@@ -131,7 +131,7 @@ def test_paper_writes_report_and_figures(tmp_path, capsys):
 
 
 def test_paper_numbers():
-    from fivehand.grasp import paper
+    from fivehand.paper import grasp_examples as paper
 
     for shape in ("rectangle", "pyramid"):
         res = paper.optimal_forces(shape)

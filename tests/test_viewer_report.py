@@ -47,7 +47,7 @@ def test_report_links_only_files_it_wrote_and_shows_the_info_table(right_hand, t
 
 def test_missing_or_failing_sections_are_skipped_with_a_note(right_hand, tmp_path, monkeypatch):
     def broken(out):
-        raise ImportError("no module named fivehand.kinematics.figures")
+        raise ImportError("no module named fivehand.paper.workspace_figures")
 
     def fine(out):
         (out / "f.png").write_bytes(b"png")
@@ -56,7 +56,7 @@ def test_missing_or_failing_sections_are_skipped_with_a_note(right_hand, tmp_pat
 
     monkeypatch.setattr(report, "SECTIONS", (("Workspace", broken), ("Grasp analysis", fine)))
     page = report.write_report(tmp_path, right_hand).read_text()
-    assert "<h2>Workspace</h2><p class='note'>Skipped: no module named fivehand.kinematics.figures.</p>" in page
+    assert "<h2>Workspace</h2><p class='note'>Skipped: no module named fivehand.paper.workspace_figures.</p>" in page
     assert "<img src='f.png'" in page and "<a href='summary.json'>" in page and "A caption." in page
 
 

@@ -6,7 +6,7 @@ from reference import TABLES
 
 from fivehand import FINGERS
 from fivehand.kinematics import WorkspaceSampling, compute_workspace
-from fivehand.kinematics.figures import figure_hull, figure_workspace, skeleton
+from fivehand.paper.workspace_figures import figure_hull, figure_workspace, skeleton
 
 
 @pytest.mark.parametrize("finger", FINGERS)

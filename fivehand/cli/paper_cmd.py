@@ -20,7 +20,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..grasp.paper import write_paper
+    from ..paper.grasp_examples import write_paper
 
     out = Path(args.out)
     try:

@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
 
     from ..hand.hand import load_hand
     from ..kinematics import compute_workspace, hand_chains
-    from ..kinematics.figures import figure_hull, figure_workspace
+    from ..paper.workspace_figures import figure_hull, figure_workspace
 
     hand = load_hand(params)
     dofs = [c.dof for c in hand_chains(hand).values()]

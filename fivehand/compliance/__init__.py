@@ -14,12 +14,12 @@ Modules, one concept each: :mod:`.contacts` (hand contacts), :mod:`.stiffness`
 :mod:`.quasistatic` (response maps), :mod:`.subspaces` (internal forces,
 rigid-body and internal motions, structural forces), :mod:`.manipulability`
 (ellipsoids), :mod:`.indices` (σ_min(G), isotropy, volume), :mod:`.analysis`
-(all of them), :mod:`.batch` (many grasps on arrays), :mod:`.document` (a grasp
+(all of them), :mod:`.vectorised` (many grasps on arrays), :mod:`.document` (a grasp
 document: ``fivehand stiffness``, the synthesis metrics).
 """
 
 from .analysis import ComplianceAnalysis, analyze_compliance
-from .batch import StiffnessBatch, stiffness_batch
+from .vectorised import StiffnessBatch, stiffness_batch
 from .contacts import HAND_CONTACT_MODELS, HandContact, as_hand_contacts
 from .document import compliance_metrics, compliance_report, grasp_compliance
 from .errors import SingularGrasp

@@ -9,11 +9,11 @@ stated in each module's docstring:
 * wrench w = [f; (p − c) × f / ρ], default c = origin, ρ = max ‖p_i − c‖;
 * not force closure → ε = 0; degenerate sets are not force closure (no exception).
 
-:mod:`.batch` analyses N grasps given as arrays at once (:func:`batch_force_closure`);
+:mod:`.vectorised` analyses N grasps given as arrays at once (:func:`batch_force_closure`);
 the per-grasp functions and the QP builder share its vectorised construction.
 """
 
-from .batch import BatchClosure, batch_force_closure, batch_wrenches
+from .vectorised import BatchClosure, batch_force_closure, batch_wrenches
 from .contact import CONTACT_MODELS, Contact, make_contacts
 from .force_closure import ForceClosureResult, force_closure, force_closure_test
 from .force_qp import GraspForceQP, build_grasp_force_qp

@@ -7,7 +7,7 @@
 * ``hand.html``: the self-contained meshcat page (open pose, fingertip clouds);
 * ``fivehand_<side>.urdf`` and ``info.json`` (:func:`fivehand.report.info.hand_info`);
 * ``workspace/`` (``fivehand workspace``) and ``paper/``
-  (:func:`fivehand.grasp.paper.write_paper`) when that code is available;
+  (:func:`fivehand.paper.grasp_examples.write_paper`) when that code is available;
   otherwise the page says the section is skipped and why;
 * with ``synthesis=DIR`` (a ``fivehand synthesize`` results folder): a table
   of every job, with its best grasp or the reason it has none, and
@@ -101,7 +101,7 @@ def _workspace_section(out: Path, full_clouds: bool = False) -> tuple[str, list[
 
 
 def _paper_section(out: Path) -> tuple[str, list[Path]]:
-    from ..grasp.paper import write_paper
+    from ..paper.grasp_examples import write_paper
 
     d = out / "paper"
     d.mkdir(exist_ok=True)

@@ -20,7 +20,7 @@ from matplotlib.patches import Circle, Polygon
 from scipy.spatial import ConvexHull
 
 from ..hand.names import FINGERS
-from .workspace import Workspace
+from ..kinematics.workspace import Workspace
 
 #: One colour per finger (thumb, index, middle, ring, little).
 FINGER_COLOURS: dict[str, str] = dict(zip(FINGERS, ("#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd")))
