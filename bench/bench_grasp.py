@@ -43,8 +43,13 @@ from fivehand.grasp import (  # noqa: E402
     solve_batch,
     solve_grasp_force_qp,
 )
-from fivehand.grasp import force_solve as FS  # noqa: E402
-from fivehand.grasp.force_solve import _NULL_SPACES, GraspForceSolver, batch_solvers, configure, reduce_equalities  # noqa: E402
+from fivehand.grasp import GraspForceSolver  # noqa: E402
+from fivehand.grasp.force import proxqp  # noqa: E402
+from fivehand.grasp.force import starts as FS  # noqa: E402
+from fivehand.grasp.force.proxqp import batch_solvers, configure  # noqa: E402
+from fivehand.grasp.force.reduce import _NULL_SPACES, reduce_equalities  # noqa: E402
+from fivehand.grasp.force.result import make_result  # noqa: E402
+from fivehand.grasp.force.starts import LDP_MU  # noqa: E402
 
 from grasp_problems import linprog_force_closure  # noqa: E402  (the same LP the tests use)
 
@@ -185,7 +190,7 @@ def _proxqp_from(red, start):
     s = D.QP(red.H.shape[0], 0, red.C.shape[0], False, D.Dense, D.DenseBackend.PrimalDualLDLT)
     configure(s.settings)
     s.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
-    s.init(red.H, red.g, None, None, red.C, red.l, red.u, compute_preconditioner=False, mu_in=FS.LDP_MU)
+    s.init(red.H, red.g, None, None, red.C, red.l, red.u, compute_preconditioner=False, mu_in=LDP_MU)
     s.solve(start[0], None, start[1])
     return s
 
@@ -242,13 +247,13 @@ def bench_qp(rng, n):
 
         def full_from(pair):
             q, st = pair
-            s = FS.setup_full(q, st, FS.EPS_ABS, 1000)
+            s = proxqp.setup_full(q, st, proxqp.EPS_ABS, 1000)
             s.solve(st.x, st.y, st.z)
             return s
 
         def result_of(pair):  # what the result and its self-check cost, given ProxQP's answer
             q, st = pair
-            return FS.make_result(q, st.x, "solved", "", 0, 0.0)
+            return make_result(q, st.x, "solved", "", 0, 0.0)
 
         i_proj = len(fns)
         fns += [(proj, qps), (full_from, pairs + pairs[: len(qps) - n_proj]),
@@ -344,7 +349,7 @@ def bench_parallel(qps, copies=10, repeats=5):
         if with_starts:
             out = []
             for r, st in zip(reds, starts):
-                q = FS.setup_reduced(r, FS.EPS_ABS, 1000, mu=FS.LDP_MU)
+                q = proxqp.setup_reduced(r, proxqp.EPS_ABS, 1000, mu=LDP_MU)
                 q.results.x[:] = st[0]
                 q.results.z[:] = st[1]
                 q.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START

@@ -351,7 +351,7 @@ def test_qr_of_a_full_row_rank_jacobian_gives_the_svd_subspaces(hand, monkeypatc
     motions and (empty) structural forces as the SVD path, and both as scipy's null spaces; a J
     with a dependent row is left to the SVD."""
     import fivehand.compliance.subspaces as SUB
-    from fivehand.compliance._linalg import full_row_rank_qr
+    from fivehand._util.linalg import full_row_rank_qr
 
     from fivehand.hand.poses import pose_q
 

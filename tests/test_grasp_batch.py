@@ -242,7 +242,7 @@ def test_plain_spatial_builder_equals_the_definition_and_the_general_path(monkey
     """Hard fingers in 3-D without joint torques take the one-product builder: the same QP as the
     definition written contact by contact, and as the general construction, for either tangent
     rule (|n_z| > 0.9 or not), any torque reference, objective, normal-force bounds and k."""
-    import fivehand.grasp.force_qp as FQ
+    import fivehand.grasp.force.problem as FQ
 
     rng = np.random.default_rng(33)
     taken = 0

@@ -9,8 +9,9 @@ import pytest
 
 from fivehand._util.errors import InvalidParameter
 from fivehand.grasp import build_grasp_force_qp, solve_batch, solve_grasp_force_qp
-from fivehand.grasp import force_solve as FS
-from fivehand.grasp.force_solve import GraspForceSolver, _null_space_qr, _null_space_svd, reduce_equalities
+from fivehand.grasp import GraspForceSolver
+from fivehand.grasp.force import starts as FS
+from fivehand.grasp.force.reduce import _null_space_qr, _null_space_svd, reduce_equalities
 
 from grasp_problems import quadprog_solve, random_grasp
 

@@ -28,7 +28,9 @@ from fivehand.grasp import (
     primitive_wrenches,
     solve_grasp_force_qp,
 )
-from fivehand.grasp import force_solve as FS
+from fivehand.grasp.force import proxqp as PQ
+from fivehand.grasp.force import solve as SV
+from fivehand.grasp.force import starts as ST
 from fivehand.grasp.analysis import analyze_grasp
 from fivehand.document.analyze import analysis_spec
 from fivehand.document.grasp import Grasp
@@ -230,7 +232,7 @@ def test_hostile_planar_case_stops_quickly_with_a_clear_status():
     spec = parse_grasp(json.loads((HOSTILE / "planar_fpc_qp_max_iter.json").read_text()))
     res = analyze_grasp(spec).forces
     assert res.status == "infeasible" and "1e+06 N" in res.reason
-    assert res.iterations <= 100 * (FS.PROBE_ITER + 1)
+    assert res.iterations <= 100 * (PQ.PROBE_ITER + 1)
     assert not _lp_feasible_within(spec, 1e6)  # independently: nothing within the limit
     assert _lp_feasible_within(spec, 1e9)  # ... while 1e9 N would do
 
@@ -239,9 +241,9 @@ def test_time_budget_stops_with_max_iter_and_a_reason(monkeypatch):
     cs = random_grasp(np.random.default_rng(8))
     qp = build_grasp_force_qp(cs, [0.3, 0.1, -2.0, 0.0, 0.01, 0.0])
     assert solve_grasp_force_qp(qp).solved
-    monkeypatch.setattr(FS, "CHUNK", 1)
-    monkeypatch.setattr(FS, "PROBE_ITER", 1)
-    monkeypatch.setattr(FS, "ldp_start", lambda red: None)  # a cold start: more than one iteration
+    monkeypatch.setattr(PQ, "CHUNK", 1)
+    monkeypatch.setattr(PQ, "PROBE_ITER", 1)
+    monkeypatch.setattr(ST, "ldp_start", lambda red: None)  # a cold start: more than one iteration
     res = solve_grasp_force_qp(qp, time_limit=1e-9)
     assert res.status == "max_iter" and "time budget" in res.reason and res.iterations >= 1
     with pytest.raises(InvalidParameter, match="time_limit"):
@@ -256,7 +258,7 @@ def test_large_grasp_goes_to_the_sparse_path_and_matches_quadprog():
     P *= 0.05 / np.linalg.norm(P, axis=1)[:, None]
     cs = [Contact(p, -p + 0.01 * rng.normal(size=3), 0.6) for p in P]
     qp = build_grasp_force_qp(cs, [0, 0, -3.0, 0.01, 0, 0], min_normal_force=0.05)
-    assert qp.n > FS.DENSE_MAX_VARS
+    assert qp.n > SV.DENSE_MAX_VARS
     res = solve_grasp_force_qp(qp)
     ref = quadprog_solve(qp)
     assert res.solved and res.check()

@@ -1,16 +1,16 @@
 """Small dense linear algebra for the compliance analyses (LAPACK called directly).
 
-numpy's wrappers cost 5-20 µs per call on these small matrices, which is most of
-a grasp's analysis; these helpers call LAPACK through ``scipy.linalg.lapack``
-and fall back to numpy if LAPACK reports a failure.
+numpy's wrappers cost most of a grasp's analysis on these small matrices; these
+helpers call LAPACK through ``scipy.linalg.lapack`` and fall back to numpy if LAPACK
+reports a failure.
 
 Rank decisions use one relative tolerance, :data:`RANK_RTOL`, on singular
-values (or on eigenvalues of a symmetric positive semi-definite matrix).
+values (or on eigenvalues of a symmetric positive semi-definite matrix). The QR of a
+full-row-rank matrix and the cross-product matrix shared with other packages are in
+:mod:`fivehand._util.linalg`.
 """
 
 from __future__ import annotations
-
-import functools
 
 import numpy as np
 from scipy.linalg import lapack
@@ -58,52 +58,11 @@ def range_and_null(A: np.ndarray, rtol: float = RANK_RTOL, scale: float | None =
     return u[:, :r], vt[r:].T.copy(), u[:, r:].copy(), r
 
 
-#: :func:`full_row_rank_qr` trusts the QR when LAPACK's estimate of 1/κ₁(R) is above this:
-#: κ₂ <= n κ₁, so even an estimate 10x off leaves σ_min / σ_max far above :data:`RANK_RTOL`
-#: (the SVD's rank test would find full rank too); below it the SVD decides.
-QR_RCOND = 1e-6
-
-
-def full_row_rank_qr(A: np.ndarray):
-    """``(Q, R⁻¹)`` with Aᵀ = Q[:, :m] R for ``A`` (m, n), m < n, when A clearly has full row
-    rank (:data:`QR_RCOND`), else None. Q (n, n) is orthogonal: its last n − m columns span
-    null(A); R⁻¹ (m, m) is upper triangular. One Householder QR (dgeqrf, dtrcon, dtrtri,
-    dorgqr): ~12 µs for 15 x 25, where the SVD takes ~36 µs."""
-    m, n = A.shape
-    if m == 0 or m >= n:
-        return None
-    qr, tau, _, info = lapack.dgeqrf(A.T)
-    if info != 0:  # pragma: no cover
-        return None
-    top = qr[:m]  # R in its upper triangle (dtrcon and dtrtri read only that)
-    rcond, info = lapack.dtrcon(top)
-    if info != 0 or not rcond > QR_RCOND:
-        return None
-    Rinv, info = lapack.dtrtri(top, lower=0)
-    if info != 0:  # pragma: no cover
-        return None
-    Rinv *= upper_mask(m)  # dtrtri leaves the strict lower part of its input there
-    full = np.zeros((n, n), order="F")
-    full[:, :m] = qr
-    Q, _, info = lapack.dorgqr(full, tau, overwrite_a=1)
-    if info != 0:  # pragma: no cover
-        return None
-    return Q, Rinv
-
-
-@functools.lru_cache(maxsize=64)
-def upper_mask(m: int) -> np.ndarray:
-    """The (m, m) matrix of ones on and above the diagonal, zeros below (read-only)."""
-    out = np.triu(np.ones((m, m)))
-    out.setflags(write=False)
-    return out
-
-
 def cholesky_inverse_factor(C: np.ndarray) -> np.ndarray | None:
     """R⁻¹ (upper triangular) with C = Rᵀ R, so C⁻¹ = R⁻¹ R⁻ᵀ; ``None`` if C is not SPD.
 
-    Uses ``dpotrf`` and ``dtrtri``: ``dpotri`` (the direct inverse) runs through
-    OpenBLAS threads and stalls for milliseconds when the cores are busy.
+    Uses ``dpotrf`` and ``dtrtri`` (``dpotri``, the direct inverse, goes through OpenBLAS
+    threads).
     """
     r, info = lapack.dpotrf(C, lower=0, clean=1)
     if info != 0:
@@ -137,12 +96,6 @@ def sym_eigvals(A: np.ndarray) -> np.ndarray:
     if info != 0:  # pragma: no cover
         return np.linalg.eigvalsh(A)
     return w
-
-
-def skew(r: np.ndarray) -> np.ndarray:
-    """The cross-product matrix [r]x of ``r`` (3,): ``skew(r) @ f == cross(r, f)``."""
-    x, y, z = r.tolist()
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
 def relative(residual: float, *scales: float) -> float:

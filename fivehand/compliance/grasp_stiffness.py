@@ -100,7 +100,7 @@ class GraspStiffness:
         :attr:`free_motions` is undetermined and returned as 0; a wrench with a
         component along them raises :class:`SingularGrasp`.
         """
-        w = _wrench("wrench", wrench)
+        w = wrench_vector("wrench", wrench)
         return self.pseudo_solve(w, f"the displacement under the wrench {w.tolist()}")
 
     @cached_property
@@ -181,7 +181,8 @@ def rotation_scale(length: float) -> np.ndarray:
     return np.array([1.0, 1.0, 1.0, r, r, r])
 
 
-def _wrench(name: str, value) -> np.ndarray:
+def wrench_vector(name: str, value) -> np.ndarray:
+    """``value`` as a finite wrench (6,) [N, N m]; :class:`~fivehand.InvalidParameter` naming ``name`` otherwise."""
     try:
         w = np.array(value, dtype=float)
     except (TypeError, ValueError):

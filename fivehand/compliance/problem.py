@@ -42,6 +42,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._util.errors import InvalidParameter
+from .._util.linalg import SKEW_MAP
 from ._hand_tables import hand_table, link_supports, parent_joint
 from ._linalg import svd
 from .contacts import HandContact, as_hand_contacts, contact_arrays, vector3
@@ -184,23 +185,9 @@ def _eye_rows(m: int) -> np.ndarray:
     return rows
 
 
-def _skew_matrix_map() -> np.ndarray:
-    """E (3, 9) with ``(r @ E).reshape(3, 3) == [r]x``: the cross-product matrix is linear in r."""
-    E = np.zeros((3, 3, 3))
-    E[2, 0, 1], E[1, 0, 2] = -1.0, 1.0  # row 0: (0, -z, y)
-    E[2, 1, 0], E[0, 1, 2] = 1.0, -1.0  # row 1: (z, 0, -x)
-    E[1, 2, 0], E[0, 2, 1] = -1.0, 1.0  # row 2: (-y, x, 0)
-    E = E.reshape(3, 9)
-    E.setflags(write=False)
-    return E
-
-
-_SKEW = _skew_matrix_map()
-
-
 def _skews(r: np.ndarray) -> np.ndarray:
-    """[r_i]x of every row of ``r`` (m, 3), shape (m, 3, 3): one product with :data:`_SKEW`."""
-    return (r @ _SKEW).reshape(len(r), 3, 3)
+    """[r_i]x of every row of ``r`` (m, 3), shape (m, 3, 3): one product with :data:`SKEW_MAP`."""
+    return (r @ SKEW_MAP).reshape(len(r), 3, 3)
 
 
 def _skew_rows(r: np.ndarray) -> np.ndarray:
@@ -272,7 +259,7 @@ def _hard_templates(m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     G0 = np.zeros((6, 3 * m))
     G0[0:3] = np.tile(np.eye(3), m)
     K = np.zeros((3 * m, 3, 3 * m))
-    skew = _SKEW.reshape(3, 3, 3)  # r @ _SKEW → [r]x: skew[k, a, b] is d[k]'s weight in [r]x[a, b]
+    skew = SKEW_MAP.reshape(3, 3, 3)  # r @ SKEW_MAP → [r]x: skew[k, a, b] is d[k]'s weight in [r]x[a, b]
     for i in range(m):
         K[3 * i:3 * i + 3, :, 3 * i:3 * i + 3] = skew
     at = _block_positions(("pcwf",) * m)
@@ -408,7 +395,8 @@ def problem_from_jacobians(positions: Any, normals: Any, J_lin: Any, J_ang: Any 
 _LOCAL = threading.local()
 
 
-def _data(hand) -> pin.Data:
+def pinocchio_data(hand) -> pin.Data:
+    """A Pinocchio ``Data`` of ``hand``'s model, one per hand and thread, kept for reuse."""
     cache = getattr(_LOCAL, "data", None)
     if cache is None:
         cache = _LOCAL.data = weakref.WeakKeyDictionary()
@@ -453,7 +441,7 @@ def _point_velocity_map(m: int) -> tuple[np.ndarray, np.ndarray]:
     A0 = np.zeros((m, 3, 6))
     A0[:, :, :3] = _EYE3
     K = np.zeros((m, 3, m, 3, 6))
-    skew = _SKEW.reshape(3, 3, 3)
+    skew = SKEW_MAP.reshape(3, 3, 3)
     for i in range(m):
         K[i, :, i, :, 3:] = -skew
     A0, K = A0.reshape(-1), K.reshape(3 * m, 18 * m)
@@ -468,7 +456,7 @@ def link_point_jacobians(hand, q: np.ndarray, links: Sequence[str], P: np.ndarra
     With ``angular=False`` the second result is ``None`` (hard fingers do not need it).
     """
     model = hand.model
-    data = _data(hand)
+    data = pinocchio_data(hand)
     pin.computeJointJacobians(model, data, q)
     Jw = data.J  # (6, nv) [v_O; ω], a view into data
     rows = _row_masks(hand, tuple(links))

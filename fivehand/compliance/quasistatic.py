@@ -23,7 +23,7 @@ import numpy as np
 
 from .._util.errors import InvalidParameter
 from ._linalg import relative
-from .grasp_stiffness import GraspStiffness, _wrench
+from .grasp_stiffness import GraspStiffness, wrench_vector
 from .problem import ComplianceProblem
 
 
@@ -71,7 +71,7 @@ class QuasistaticMaps:
         """
         p = self.problem
         r = np.zeros(p.nr) if reference is None else _vector("reference", reference, p.nr)
-        w = np.zeros(6) if wrench is None else _wrench("wrench", wrench)
+        w = np.zeros(6) if wrench is None else wrench_vector("wrench", wrench)
         if w.any():
             self.stiffness.displacement(w)  # raises if w is not resisted
 

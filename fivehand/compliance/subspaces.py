@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._linalg import full_row_rank_qr, range_and_null, rank_of, relative, svd
+from .._util.linalg import full_row_rank_qr
+from ._linalg import range_and_null, rank_of, relative, svd
 from .problem import ComplianceProblem
 from .quasistatic import QuasistaticMaps
 

@@ -21,7 +21,7 @@ from .._util.errors import InvalidParameter
 from .._util.validation import choice, positive_number
 from ._hand_tables import link_supports, parent_joint
 from .contacts import HAND_CONTACT_MODELS
-from .problem import _data, coordinate_indices
+from .problem import pinocchio_data, coordinate_indices
 from .stiffness import ContactStiffness, PadModel, contact_stiffness, joint_stiffness
 
 
@@ -109,7 +109,7 @@ def stiffness_batch(hand, q: Any, links: Sequence[str], positions: Any, normals:
 
     # Jacobians, grasp by grasp (Pinocchio), then everything batched.
     mask = np.array([link_supports(hand)[link] for link in links])  # (m, nv)
-    model_, data = hand.model, _data(hand)
+    model_, data = hand.model, pinocchio_data(hand)
     Jw = np.empty((B, 6, hand.nq))
     for b in range(B):
         pin.computeJointJacobians(model_, data, Q[b])

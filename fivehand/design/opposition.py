@@ -47,6 +47,7 @@ from scipy.optimize import least_squares, linprog
 from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError
 
 from .._util.errors import FivehandError
+from .._util.linalg import skew
 from ..kinematics.finger_chain import hand_chains
 from ..hand.names import FINGERS, ROOT_LINK
 
@@ -355,10 +356,10 @@ class _Problem:
             return c, u, o, n
         Jt = pin.getJointJacobian(model, data, self.thumb_joint, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         Jo = pin.getJointJacobian(model, data, target.joint, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        Jc = Jt[:3] - _skew(c - Mt.translation) @ Jt[3:]
-        Ju = -_skew(u) @ Jt[3:]
-        Jp = Jo[:3] - _skew(o - Mo.translation) @ Jo[3:]
-        Jn = -_skew(n) @ Jo[3:]
+        Jc = Jt[:3] - skew(c - Mt.translation) @ Jt[3:]
+        Ju = -skew(u) @ Jt[3:]
+        Jp = Jo[:3] - skew(o - Mo.translation) @ Jo[3:]
+        Jn = -skew(n) @ Jo[3:]
         return c, u, o, n, Jc, Ju, Jp, Jn
 
     def residuals(self, target: KapandjiTarget, q: np.ndarray, idx: list[int]):
@@ -424,11 +425,6 @@ class _Problem:
             if err <= REACH_TOL and cone <= cone_ok:
                 return q.copy(), err
         return None, float(best)
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    """The matrix of ``v x .``, (3, 3)."""
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def kapandji_score(hand) -> KapandjiResult:

@@ -271,9 +271,9 @@ def _csv(result: OptimizeResult) -> str:
 
 
 def _figure(result: OptimizeResult) -> bytes:
-    from .outputs import _figure as plt_, _png
+    from .outputs import new_figure, png_bytes
 
-    plt = plt_()
+    plt = new_figure()
     fig, ax = plt.subplots(figsize=(6.2, 4.6), layout="constrained")
     evals = list(result.evaluations)
     means = np.array([e.mean for e in evals])
@@ -287,7 +287,7 @@ def _figure(result: OptimizeResult) -> bytes:
     ax.set_title(f"optimising {result.metric} ({'max' if result.direction == 'max' else 'min'}): "
                  f"{len(evals)} designs", fontsize=10)
     ax.legend(fontsize=8, loc="best")
-    return _png(fig)
+    return png_bytes(fig)
 
 
 def _clean(value: Any) -> Any:

@@ -106,7 +106,8 @@ def summarize(table: DesignTable) -> dict[str, Any]:
 # -- figures --------------------------------------------------------------------------------------------------
 
 
-def _figure():
+def new_figure():
+    """matplotlib's pyplot on the Agg backend (unless one is already chosen), for a new figure."""
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -115,10 +116,11 @@ def _figure():
     return plt
 
 
-def _png(fig) -> bytes:
+def png_bytes(fig) -> bytes:
+    """The PNG of ``fig`` (110 dpi), and ``fig`` closed."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
-    _figure().close(fig)
+    new_figure().close(fig)
     return buf.getvalue()
 
 
@@ -133,7 +135,7 @@ def _fmt(v: float) -> str:
 
 def heatmap_png(table: DesignTable, name: str) -> bytes:
     """PNG of metric ``name`` over HL x HB/HL (module doc)."""
-    plt = _figure()
+    plt = new_figure()
     sweep = table.sweep
     kinematic = name in KINEMATIC_COLUMNS
     panels = [(None, None)] if kinematic else [(o, mu) for o, _ in sweep.objects for mu in sweep.mus]
@@ -176,7 +178,7 @@ def heatmap_png(table: DesignTable, name: str) -> bytes:
     spread_txt = "" if kinematic else f"; mean ± std over {len(sweep.seeds)} seeds"
     fig.suptitle(f"{name}{spread_txt} ({'higher' if table.direction(name) == 'max' else 'lower'} is better)",
                  fontsize=11)
-    return _png(fig)
+    return png_bytes(fig)
 
 
 def _draw_cells(ax, cells, cmap, vmin, vmax):
@@ -219,7 +221,7 @@ def _edges(v: Sequence[float]) -> np.ndarray:
 
 def pareto_png(table: DesignTable) -> bytes:
     """PNG of the sweep's two Pareto metrics per hand (module doc)."""
-    plt = _figure()
+    plt = new_figure()
     x, y = table.sweep.pareto
     dirs = (table.direction(x), table.direction(y))
     pts, err = {}, {}
@@ -242,7 +244,7 @@ def pareto_png(table: DesignTable) -> bytes:
     ax.set_xlabel(f"{_label(x)} ({'higher' if dirs[0] == 'max' else 'lower'} is better)")
     ax.set_ylabel(f"{_label(y)} ({'higher' if dirs[1] == 'max' else 'lower'} is better)")
     ax.set_title("Pareto front over the hands (error bars: 1 std over seeds)", fontsize=10)
-    return _png(fig)
+    return png_bytes(fig)
 
 
 # -- helpers --------------------------------------------------------------------------------------------------

@@ -57,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from ..synthesis.batch.jobfile import JobFileError, _objects, read_spec, validate_file
+from ..synthesis.batch.jobfile import JobFileError, read_objects, read_spec, validate_file
 from .._util.errors import FivehandError, InvalidParameter
 from ..hand.parameters import HB_RANGE, HandParameters
 from ..synthesis.job import SynthesisJob
@@ -207,7 +207,7 @@ def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:
                                        f"(got {type(data).__name__})")
     model = validate_file(SweepFileModel, data, path, "sweep file", SweepFileError)
     try:
-        objects = tuple(_objects(list(data["objects"]), path))
+        objects = tuple(read_objects(list(data["objects"]), path))
     except JobFileError as exc:
         raise SweepFileError(path, exc.field, exc.reason, exc.hint) from None
     hands = _hands(model, path)

@@ -177,7 +177,7 @@ def build_mjcf(params: HandParameters | None = None, options: MjcfOptions | None
         + " ".join(f"{k}:={v}" for k, v in params.xacro_args().items())
         + ". Conventions of the MuJoCo Menagerie hands; see fivehand.export.mjcf. "))
     ET.SubElement(root, "compiler", angle="radian", autolimits="true")
-    ET.SubElement(root, "option", timestep=_num(options.timestep), integrator="implicitfast",
+    ET.SubElement(root, "option", timestep=number_text(options.timestep), integrator="implicitfast",
                   cone="elliptic", impratio="10")
     _defaults(root, options)
     asset = ET.SubElement(root, "asset")
@@ -204,7 +204,7 @@ def build_mjcf(params: HandParameters | None = None, options: MjcfOptions | None
         for f in LONG_FINGERS:
             coupled.add(f"{f}_dip_flex")
             ET.SubElement(equality, "joint", name=f"{f}_dip_pip", joint1=f"{f}_dip_flex", joint2=f"{f}_pip_flex",
-                          polycoef=f"0 {_num(options.coupling_ratio)} 0 0 0")
+                          polycoef=f"0 {number_text(options.coupling_ratio)} 0 0 0")
 
     actuator = ET.SubElement(root, "actuator")
     lower, upper = hand.lower, hand.upper
@@ -212,9 +212,9 @@ def build_mjcf(params: HandParameters | None = None, options: MjcfOptions | None
         if j in coupled:
             continue
         i = hand.q_index[j]
-        ET.SubElement(actuator, "position", name=f"{j}_act", joint=j, kp=_num(gains.kp[j]), kv=_num(gains.kv[j]),
-                      ctrlrange=f"{_num(lower[i])} {_num(upper[i])}",
-                      forcerange=f"{_num(-options.tau_max)} {_num(options.tau_max)}")
+        ET.SubElement(actuator, "position", name=f"{j}_act", joint=j, kp=number_text(gains.kp[j]), kv=number_text(gains.kv[j]),
+                      ctrlrange=f"{number_text(lower[i])} {number_text(upper[i])}",
+                      forcerange=f"{number_text(-options.tau_max)} {number_text(options.tau_max)}")
 
     if options.keyframes:
         keyframe = ET.SubElement(root, "keyframe")
@@ -223,8 +223,8 @@ def build_mjcf(params: HandParameters | None = None, options: MjcfOptions | None
             angles = fitted_pose_angles(hand, pose, ratio)
             qpos = [angles.get(j, 0.0) for j in order]
             ctrl = [angles.get(j, 0.0) for j in order if j not in coupled]
-            ET.SubElement(keyframe, "key", name=pose, qpos=" ".join(map(_num, qpos)),
-                          ctrl=" ".join(map(_num, ctrl)))
+            ET.SubElement(keyframe, "key", name=pose, qpos=" ".join(map(number_text, qpos)),
+                          ctrl=" ".join(map(number_text, ctrl)))
     ET.indent(root, space="  ")
     return root
 
@@ -253,7 +253,7 @@ def scene_string(hand_file: str, params: HandParameters | None = None) -> str:
     hl = params.hl
     root = ET.Element("mujoco", model=f"fivehand_{params.side} scene")
     ET.SubElement(root, "include", file=str(hand_file))
-    ET.SubElement(root, "statistic", center=f"{_num(0.45 * hl)} 0 {_num(-0.1 * hl)}", extent=_num(1.2 * hl))
+    ET.SubElement(root, "statistic", center=f"{number_text(0.45 * hl)} 0 {number_text(-0.1 * hl)}", extent=number_text(1.2 * hl))
     visual = ET.SubElement(root, "visual")
     ET.SubElement(visual, "headlight", diffuse="0.6 0.6 0.6", ambient="0.3 0.3 0.3", specular="0 0 0")
     ET.SubElement(visual, "rgba", haze="0.15 0.25 0.35 1")
@@ -266,9 +266,9 @@ def scene_string(hand_file: str, params: HandParameters | None = None) -> str:
     ET.SubElement(asset, "material", name="fivehand_groundplane", texture="fivehand_groundplane",
                   texuniform="true", texrepeat="5 5", reflectance="0.2")
     world = ET.SubElement(root, "worldbody")
-    ET.SubElement(world, "light", pos=f"0 0 {_num(3 * hl)}", dir="0 0 -1", directional="true")
-    ET.SubElement(world, "light", pos=f"{_num(hl)} {_num(-hl)} {_num(2 * hl)}", dir="-0.4 0.4 -1")
-    ET.SubElement(world, "geom", name="floor", type="plane", size="0 0 0.05", pos=f"0 0 {_num(-hl)}",
+    ET.SubElement(world, "light", pos=f"0 0 {number_text(3 * hl)}", dir="0 0 -1", directional="true")
+    ET.SubElement(world, "light", pos=f"{number_text(hl)} {number_text(-hl)} {number_text(2 * hl)}", dir="-0.4 0.4 -1")
+    ET.SubElement(world, "geom", name="floor", type="plane", size="0 0 0.05", pos=f"0 0 {number_text(-hl)}",
                   material="fivehand_groundplane")
     ET.indent(root, space="  ")
     return to_text(root)
@@ -284,7 +284,7 @@ def to_text(root: ET.Element) -> str:
 def _defaults(root: ET.Element, options: MjcfOptions) -> None:
     default = ET.SubElement(root, "default")
     hand = ET.SubElement(default, "default", {"class": "fivehand"})
-    ET.SubElement(hand, "geom", friction=f"{_num(options.friction)} 0.005 0.0001")
+    ET.SubElement(hand, "geom", friction=f"{number_text(options.friction)} 0.005 0.0001")
     visual = ET.SubElement(hand, "default", {"class": "fivehand_visual"})
     ET.SubElement(visual, "geom", group=str(VISUAL_GROUP), contype="0", conaffinity="0", material="fivehand_skin")
     collision = ET.SubElement(hand, "default", {"class": "fivehand_collision"})
@@ -308,7 +308,7 @@ def _body(parent: ET.Element, link: str, joint: ET.Element | None, links, childr
         limit = joint.find("limit")
         ET.SubElement(body, "joint", name=name, axis=joint.find("axis").get("xyz"),
                       range=f"{limit.get('lower')} {limit.get('upper')}",
-                      damping=_num(gains.damping[name]), armature=_num(gains.armature[name]))
+                      damping=number_text(gains.damping[name]), armature=number_text(gains.armature[name]))
         order.append(name)
     for k, geom in enumerate(_primitives(links[link])):
         ET.SubElement(body, "geom", {"name": f"{link}_collision_{k}", "class": "fivehand_collision", **geom})
@@ -352,12 +352,12 @@ def _primitives(link: ET.Element) -> list[dict[str, str]]:
             boxes.append(geom)
         else:  # pragma: no cover - the template writes only these
             raise InvalidParameter("geometry", g.tag, "cylinder, sphere, box")
-    out = [{"type": "capsule", "size": _num(r), "fromto": _vec(np.r_[a, b])} for r, a, b in capsules]
+    out = [{"type": "capsule", "size": number_text(r), "fromto": _vec(np.r_[a, b])} for r, a, b in capsules]
     for r, c in spheres:
         at_end = any(abs(r - rc) < 1e-12 and min(np.linalg.norm(c - a), np.linalg.norm(c - b)) < 1e-12
                      for rc, a, b in capsules)
         if not at_end:
-            out.append({"type": "sphere", "size": _num(r), "pos": _vec(c)})
+            out.append({"type": "sphere", "size": number_text(r), "pos": _vec(c)})
     return out + boxes
 
 
@@ -387,11 +387,11 @@ def _rpy_quat(rpy) -> np.ndarray:
                      cy * sp * cr + sy * cp * sr, sy * cp * cr - cy * sp * sr])
 
 
-def _num(x: float) -> str:
+def number_text(x: float) -> str:
     """Shortest text that reads back as the same float."""
     x = float(x)
     return "0" if x == 0.0 else repr(x)
 
 
 def _vec(v) -> str:
-    return " ".join(_num(x) for x in v)
+    return " ".join(number_text(x) for x in v)

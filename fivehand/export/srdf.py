@@ -24,7 +24,7 @@ from ..hand.hand import Hand, load_hand
 from ..hand.names import FINGERS, JOINTS, ROOT_LINK, tip_frame
 from ..hand.parameters import HandParameters
 from ..hand.poses import POSE_NAMES, fitted_pose_angles
-from .mjcf import _num, to_text
+from .mjcf import number_text, to_text
 
 
 def build_srdf(params: HandParameters | None = None, hand: Hand | None = None) -> ET.Element:
@@ -46,7 +46,7 @@ def build_srdf(params: HandParameters | None = None, hand: Hand | None = None) -
         angles = fitted_pose_angles(hand, pose)
         state = ET.SubElement(root, "group_state", name=pose, group="hand")
         for j in JOINTS:
-            ET.SubElement(state, "joint", name=j, value=_num(angles.get(j, 0.0)))
+            ET.SubElement(state, "joint", name=j, value=number_text(angles.get(j, 0.0)))
     for pair in hand.disabled_pairs:
         root.append(ET.Comment(f" {pair.why} "))
         ET.SubElement(root, "disable_collisions", link1=pair.link1, link2=pair.link2, reason=pair.reason)

@@ -10,14 +10,21 @@ stated in each module's docstring:
 * not force closure → ε = 0; degenerate sets are not force closure (no exception).
 
 :mod:`.vectorised` analyses N grasps given as arrays at once (:func:`batch_force_closure`);
-the per-grasp functions and the QP builder share its vectorised construction.
+the per-grasp functions and the QP builder share its vectorised construction. :mod:`.force`
+builds and solves the grasp-force QP.
 """
 
 from .vectorised import BatchClosure, batch_force_closure, batch_wrenches
 from .contact import CONTACT_MODELS, Contact, make_contacts
 from .force_closure import ForceClosureResult, force_closure, force_closure_test
-from .force_qp import GraspForceQP, build_grasp_force_qp
-from .force_solve import GraspForceResult, GraspForceSolver, solve_batch, solve_grasp_force_qp
+from .force import (
+    GraspForceQP,
+    GraspForceResult,
+    GraspForceSolver,
+    build_grasp_force_qp,
+    solve_batch,
+    solve_grasp_force_qp,
+)
 from .friction import cone_edges, cone_faces, cone_margin, tangent_basis
 from .grasp_matrix import grasp_matrix
 from .quality import GraspQuality, epsilon_l1, epsilon_linf, grasp_quality, gws_volume

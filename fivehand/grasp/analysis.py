@@ -11,8 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .force_qp import build_grasp_force_qp
-from .force_solve import GraspForceResult, solve_grasp_force_qp
+from .force import GraspForceResult, build_grasp_force_qp, solve_grasp_force_qp
 from .spec import GraspSpec
 from .quality import closure_and_hull
 

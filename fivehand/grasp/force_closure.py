@@ -100,8 +100,10 @@ def column_scales(W: np.ndarray) -> np.ndarray:
 
 
 
-def _nnls(A: np.ndarray, b: np.ndarray, maxiter: int):
-    """(μ, ‖Aμ − b‖) of min ‖Aμ − b‖, μ >= 0; (None, nan) when it does not terminate."""
+def solve_nnls(A: np.ndarray, b: np.ndarray, maxiter: int):
+    """(μ, ‖Aμ − b‖) of min ‖Aμ − b‖ over μ >= 0 (Lawson–Hanson, at most ``maxiter``
+    iterations); (None, nan) when it does not terminate. The kernel of the force-closure test
+    and of the grasp-force solver's least-distance start."""
     if _nnls_kernel is not None:
         try:
             mu, res, info = _nnls_kernel(A, b, maxiter)
@@ -123,7 +125,7 @@ def nnls_certificate(W: np.ndarray) -> tuple[bool, float, float]:
     scale = float(np.sqrt(b @ b))
     if scale == 0.0:  # the plain sum already vanishes: λ = 1 is a certificate
         return True, 1.0 / n, 0.0
-    mu, res = _nnls(A, b, 50 * n)
+    mu, res = solve_nnls(A, b, 50 * n)
     if mu is None:  # pragma: no cover - Lawson–Hanson did not terminate
         return _lp_fallback(W)
     residual = float(res) / scale
@@ -192,7 +194,7 @@ def _nnls_stack(W: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if scale[j] == 0.0:  # the plain sum already vanishes: λ = 1 is a certificate
             fc[j], margin[j] = True, 1.0 / n
             continue
-        mu, res = _nnls(A[j], b[j], 50 * n)
+        mu, res = solve_nnls(A[j], b[j], 50 * n)
         if mu is None:  # pragma: no cover - Lawson–Hanson did not terminate
             fc[j], margin[j], residual[j] = _lp_fallback(W[j])
             continue

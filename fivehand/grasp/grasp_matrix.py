@@ -23,11 +23,6 @@ from .contact import Contact, ContactArrays, contact_arrays
 from .wrench import check_torque_length, moment_blocks, torque_reference
 
 
-def skew(r: np.ndarray) -> np.ndarray:
-    """The matrix [r]× with [r]× f = r × f, shape (3, 3)."""
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-
-
 def grasp_matrix_rows(arr: ContactArrays, center: np.ndarray, rho: float = 1.0) -> np.ndarray:
     """Gᵀ, shape (Σ n_vars_i, 3 | 6): row j maps force coordinate j to its wrench."""
     Gt = moment_blocks(arr.positions - center, rho)
@@ -39,9 +34,6 @@ def grasp_matrix_rows(arr: ContactArrays, center: np.ndarray, rho: float = 1.0) 
     keep = np.ones((m, d + 1), dtype=bool)
     keep[:, d] = arr.soft
     return np.concatenate([Gt, tors], axis=1)[keep]
-
-
-
 
 
 def grasp_matrix(contacts: Sequence[Contact], center=None, torque_length: float = 1.0) -> np.ndarray:

@@ -44,7 +44,8 @@ from .wrench import normalized_wrenches, user_convention, wrench_map
 MAX_MINKOWSKI_POINTS = 1_024
 
 
-def _hull(W: np.ndarray) -> ConvexHull | None:
+def wrench_hull(W: np.ndarray) -> ConvexHull | None:
+    """The convex hull (qhull) of the wrenches ``W`` (n, d); None when it is flat or degenerate."""
     try:
         return ConvexHull(W)
     except (QhullError, ValueError):
@@ -56,13 +57,15 @@ def hull_epsilon(W: np.ndarray, Minv: np.ndarray | None = None) -> float:
 
     With ``Minv`` (d, d) = M⁻¹, the distance is that in the image w' = M w of the hull.
     """
-    hull = _hull(W)
+    hull = wrench_hull(W)
     if hull is None:
         return 0.0
-    return _epsilon(hull, Minv)
+    return facet_epsilon(hull, Minv)
 
 
-def _epsilon(hull: ConvexHull, Minv: np.ndarray | None) -> float:
+def facet_epsilon(hull: ConvexHull, Minv: np.ndarray | None) -> float:
+    """The smallest distance from the origin to a facet of ``hull`` (in the image w' = M w
+    when ``Minv`` = M⁻¹ is given); 0 when the origin is outside."""
     offsets = -hull.equations[:, -1]  # qhull facet normals are unit
     if Minv is None:
         eps = float(np.min(offsets))
@@ -89,7 +92,7 @@ def epsilon_l1(wrenches) -> float:
 def gws_volume(wrenches) -> float:
     """Volume of the convex hull of ``wrenches`` (n, d); 0 when the hull is flat."""
     Ws, s = _column_scaled(wrenches)
-    hull = _hull(Ws) if Ws.shape[0] > Ws.shape[1] else None
+    hull = wrench_hull(Ws) if Ws.shape[0] > Ws.shape[1] else None
     return 0.0 if hull is None else float(hull.volume * np.prod(s))
 
 
@@ -110,7 +113,7 @@ def minkowski_sum(groups: Sequence[np.ndarray], max_points: int = MAX_MINKOWSKI_
     for g in groups[1:]:
         S = (S[:, None, :] + g[None, :, :]).reshape(-1, S.shape[1])
         if len(S) > 4 * S.shape[1] * 50:
-            hull = _hull(S)
+            hull = wrench_hull(S)
             if hull is not None:
                 S = S[hull.vertices]
     return S
@@ -179,10 +182,10 @@ def closure_and_hull(contacts: Sequence[Contact], friction_edges: int = DEFAULT_
     """(force-closure result, ε L1, volume) from one set of normalised wrenches and one hull."""
     W, _, Minv, det = _normalized(contacts, friction_edges, center, torque_length)
     fc = ForceClosureResult(*_closure(W))
-    hull = _hull(W) if W.shape[0] > W.shape[1] else None
+    hull = wrench_hull(W) if W.shape[0] > W.shape[1] else None
     if hull is None:
         return fc, 0.0, 0.0
-    eps = _epsilon(hull, Minv) if fc.is_force_closure else 0.0
+    eps = facet_epsilon(hull, Minv) if fc.is_force_closure else 0.0
     return fc, eps, float(hull.volume) * det
 
 

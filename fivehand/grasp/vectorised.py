@@ -40,7 +40,7 @@ from .._util.errors import InvalidParameter
 from .contact import MAX_CONTACTS, MAX_COORDINATE, MAX_MU
 from .force_closure import closure_stack
 from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges
-from .quality import _hull, _epsilon
+from .quality import wrench_hull, facet_epsilon
 from .wrench import (
     MAX_TORQUE_LENGTH,
     MIN_TORQUE_LENGTH,
@@ -239,8 +239,8 @@ def batch_force_closure(positions: Any, normals: Any, mu: Any = 0.5,
         if epsilon:
             for j in np.flatnonzero(fc[sl]):
                 i = lo + j
-                hull = _hull(W[j])
+                hull = wrench_hull(W[j])
                 if hull is not None:
                     Minv = np.linalg.inv(wrench_map(c_bar[j], size[j], c_user[i], rho_user[i]))
-                    eps[i] = _epsilon(hull, Minv)
+                    eps[i] = facet_epsilon(hull, Minv)
     return BatchClosure(fc, margin, rank, eps, D)

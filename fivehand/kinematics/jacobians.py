@@ -17,6 +17,7 @@ from typing import Iterable
 import numpy as np
 import pinocchio as pin
 
+from .._util.linalg import skew
 from .._util.validation import choice
 from .points import joint_anchor, link_points_at
 
@@ -72,9 +73,3 @@ def jacobian_from_data(model: pin.Model, data: pin.Data, points, kind: str = "li
         if rows == 6:
             block[3:] = Jj[3:]
     return J
-
-
-def skew(r: np.ndarray) -> np.ndarray:
-    """Cross-product matrix of ``r`` (3,): ``skew(r) @ w == cross(r, w)``, shape (3, 3)."""
-    x, y, z = r
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])

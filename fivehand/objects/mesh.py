@@ -122,6 +122,11 @@ class MeshObject(RigidObject):
         raise ObjectError(self.source, f"{what}; {hint}")
 
     @property
+    def mesh(self) -> trimesh.Trimesh:
+        """The checked (and repaired) surface as a trimesh, shared: treat as read-only."""
+        return self._mesh
+
+    @property
     def volume(self) -> float:
         """[m^3]"""
         return float(self._mesh.volume)

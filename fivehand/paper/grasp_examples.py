@@ -19,8 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..grasp.contact import Contact
-from ..grasp.force_qp import build_grasp_force_qp
-from ..grasp.force_solve import GraspForceResult, solve_grasp_force_qp
+from ..grasp.force import GraspForceResult, build_grasp_force_qp, solve_grasp_force_qp
 
 MU = 0.25
 WEIGHT = 0.98  # N

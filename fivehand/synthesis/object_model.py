@@ -187,7 +187,7 @@ def object_model(spec) -> ObjectModel:
     if isinstance(obj, (Sphere, Cylinder)):
         return ObjectModel(obj, obj.collision_geometry(), None, None)
     if isinstance(obj, MeshObject):
-        hull = obj._mesh.convex_hull
+        hull = obj.mesh.convex_hull
         v, f = np.array(hull.vertices, dtype=float), np.array(hull.faces, dtype=np.int64)
         frame = principal_frame(obj)
         if obj.is_convex:
@@ -207,7 +207,7 @@ def principal_frame(obj: MeshObject) -> np.ndarray:
     zero: a symmetric object) the axes follow the file's within the ambiguity, and grasps are
     the same only up to the object's symmetry.
     """
-    mesh = obj._mesh
+    mesh = obj.mesh
     com = np.asarray(mesh.center_mass, dtype=float)
     inertia = np.asarray(mesh.moment_inertia, dtype=float)
     _, E = np.linalg.eigh(0.5 * (inertia + inertia.T))

@@ -131,7 +131,7 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
     if n_jobs > MAX_JOBS:
         raise JobFileError(path, "", f"{n_jobs} jobs (objects x hands x mu x grasps), more than {MAX_JOBS}: "
                                      "split it into several job files")
-    objects = _objects(data["objects"], path)
+    objects = read_objects(data["objects"], path)
     hands = _hands([h.model_dump() for h in model.hands], path)
     mus = model.mu if isinstance(model.mu, list) else [model.mu]
     grasps = model.grasps if isinstance(model.grasps, list) else [model.grasps]
@@ -185,7 +185,7 @@ def _name(entry: Any, i: int) -> str:
     return f"{kind if isinstance(kind, str) else 'object'}{i}"
 
 
-def _objects(entries: list, path: Path) -> list[tuple[str, dict]]:
+def read_objects(entries: list, path: Path) -> list[tuple[str, dict]]:
     """``(name, object spec)`` of each entry: names unique, mesh paths absolute, each object built once."""
     from ...document.object import build_object
 

@@ -1,11 +1,11 @@
-"""Build the grasp-force QP as inspectable matrices (solving is in :mod:`.force_solve`).
+"""Build the grasp-force QP as inspectable matrices (solving is in :mod:`.solve`).
 
 Problem, in ProxSuite's form::
 
     minimise    ½ xᵀ H x + gᵀ x
     subject to  A x = b,      l <= C x <= u
 
-Variables x: the stacked contact forces of :mod:`.grasp_matrix` (per contact f_i
+Variables x: the stacked contact forces of :mod:`..grasp_matrix` (per contact f_i
 in the object frame [N], plus the torsion m_i [N·m] of a soft finger).
 
 * Objective ``"l2"`` (default): ½‖x‖². ``"normal"``: Σ_i f_n,i + ½ r‖x‖²
@@ -14,11 +14,11 @@ in the object frame [N], plus the torsion m_i [N·m] of a soft finger).
   torque reference c. A frictionless (``fpc``) contact adds t·f_i = 0 for its
   tangents. The rows of A hold the same equations written about the contacts'
   centroid c̄ with the torque rows divided by the grasp's size L
-  (:func:`.wrench.grasp_scale`): G_c̄,L x = −M w_ext with M the change of reference
-  (:func:`.wrench.wrench_map`). They have the same solutions, and their conditioning
+  (:func:`..wrench.grasp_scale`): G_c̄,L x = −M w_ext with M the change of reference
+  (:func:`..wrench.wrench_map`). They have the same solutions, and their conditioning
   does not depend on where c is or on the grasp's size; ``qp.G`` keeps the physical
   G about c for residuals in newtons.
-* Friction: the inscribed k-face pyramid of :func:`.friction.cone_faces`
+* Friction: the inscribed k-face pyramid of :func:`..friction.cone_faces`
   A_i f_i <= 0 (planar: the exact two-edge cone); a soft finger adds
   ±m_i − γ_i f_n,i <= 0.
 * Normal force: f_min <= n_i·f_i <= f_max (f_max = +inf when not given) [N].
@@ -27,12 +27,12 @@ in the object frame [N], plus the torsion m_i [N·m] of a soft finger).
 
 Construction: the contact frames, pyramid faces and grasp-matrix blocks of every
 contact come from the same array functions as the primitive wrenches
-(:mod:`.friction`, :mod:`.wrench`), and where each coefficient goes is computed once
+(:mod:`..friction`, :mod:`..wrench`), and where each coefficient goes is computed once
 per structure of the grasp (dimension, models, k) and reused. Spatial hard fingers without
 joint torques (the common case) take a shorter route to the same matrices: every
 grasp-dependent coefficient of A, G and C is linear in a few per-contact features
 (μn, t1, t2, n, (p − c̄)/L, p − c), so one product with a cached map and one indexed
-store fill them (about half the time of the general construction).
+store fill them (faster than the general construction).
 
 Limits: external wrench components and normal-force bounds within ±``MAX_FORCE``
 = 1e6 N (N·m): the solver's absolute tolerance (1e-10) is then still above the
@@ -48,16 +48,16 @@ from typing import Sequence
 
 import numpy as np
 
-from .._util.errors import InvalidParameter
-from .._util.validation import choice, number_in_range
-from .contact import Contact, as_vector, check_contacts, coordinates, gather_contacts
-from .friction import DEFAULT_EDGES, MAX_EDGES, MIN_EDGES, check_edges, contact_frames, pyramid_faces
-from .grasp_matrix import grasp_matrix_rows
-from .wrench import grasp_scale, moment_blocks
+from ..._util.errors import InvalidParameter
+from ..._util.validation import choice, number_in_range
+from ..contact import Contact, as_vector, check_contacts, coordinates, gather_contacts
+from ..friction import DEFAULT_EDGES, MAX_EDGES, MIN_EDGES, check_edges, contact_frames, pyramid_faces
+from ..grasp_matrix import grasp_matrix_rows
+from ..wrench import grasp_scale, moment_blocks
 
 OBJECTIVES: tuple[str, ...] = ("l2", "normal")
 #: Largest |component| of the external wrench [N, N·m] and of the normal-force bounds [N].
-from .._util.input_limits import MAX_CONTACTS, MAX_FORCE, MIN_TORQUE_LENGTH  # noqa: E402
+from ..._util.input_limits import MAX_CONTACTS, MAX_FORCE, MIN_TORQUE_LENGTH  # noqa: E402
 
 
 @dataclass(frozen=True)
