@@ -232,9 +232,9 @@ def test_document_fields_types_and_provenance(synthesis):
 def test_hand_fields_are_every_handparameters_field():
     from dataclasses import fields
 
-    from fivehand.document.hand import HandModel
+    from fivehand.document.hand import HandRecord
 
-    assert list(HandModel.model_fields) == [f.name for f in fields(HandParameters)]
+    assert list(HandRecord.model_fields) == [f.name for f in fields(HandParameters)]
 
 
 vec = st.lists(st.floats(-1, 1, allow_nan=False), min_size=3, max_size=3)

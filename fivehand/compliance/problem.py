@@ -401,7 +401,7 @@ def pinocchio_data(hand) -> pin.Data:
     if cache is None:
         cache = _LOCAL.data = weakref.WeakKeyDictionary()
     data = cache.get(hand)
-    if data is None:  # createData costs ~0.5 ms: keep one
+    if data is None:  # createData is costly: keep one
         data = cache[hand] = hand.model.createData()
     return data
 

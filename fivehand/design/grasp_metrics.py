@@ -171,7 +171,7 @@ GRASP_METRICS: dict[str, GraspMetric] = {
     "hold_rate": GraspMetric(
         "hold_rate", "", "max", "share of the grasps that hold the object in a MuJoCo simulation",
         "fivehand.sim.design_metric:hold_rate", reduce="mean",
-        source="issue 9, fivehand.sim (pip install fivehand[sim]): 1.0 when held along gravity"),
+        source="fivehand.sim (pip install fivehand[sim]): 1.0 when held along gravity"),
 }
 
 

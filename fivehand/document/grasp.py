@@ -60,7 +60,7 @@ from .._util.errors import InvalidParameter, UnknownName
 from ..hand.parameters import HandParameters
 from .._util.validation import choice, number_in_range
 from .configuration import angles_dict, angles_from, q_vector
-from .hand import HandModel, hand_dict, hand_parameters
+from .hand import HandRecord, hand_dict, hand_parameters
 from .object import ObjectSpec, build_object, object_spec
 from .plan import PlanModel, plan_dict, plan_from
 from .pose import PoseModel, pose_dict, pose_matrix
@@ -115,7 +115,7 @@ class ProvenanceModel(FileModel):
                                                       "object's mesh (fivehand.objects.mesh_check)")] = None
 
 
-class ContactModel(FileModel):
+class ContactRecord(FileModel):
     """One contact (wrist frame)."""
 
     link: Annotated[Name | None, Field(description="hand link touching the object")] = None
@@ -134,7 +134,7 @@ class GraspModel(FileModel):
     kind: Literal["precision", "power"] | None = None
     units: UnitsModel | None = None
     frame: Literal["wrist"] | None = None
-    hand: HandModel | None = None
+    hand: HandRecord | None = None
     q: Annotated[dict[Name, float] | Annotated[list[float], Field(max_length=64)] | None,
                  Field(description="{joint: angle [rad]}")] = None
     order: Annotated[list[Name] | None, Field(max_length=64, description="joint names of a list q")] = None
@@ -156,7 +156,7 @@ class GraspModel(FileModel):
     min_normal_force: NormalForce = 0.0
     max_normal_force: NormalForce | None = None
     objective: Literal["l2", "normal"] = "l2"
-    contacts: Annotated[list[ContactModel], Field(min_length=1, max_length=MAX_CONTACTS)]
+    contacts: Annotated[list[ContactRecord], Field(min_length=1, max_length=MAX_CONTACTS)]
     plan: PlanModel | None = None
     metrics: Annotated[dict[Name, bool | int | float], Field(max_length=256)] = {}
     provenance: ProvenanceModel | None = None

@@ -12,7 +12,7 @@ from ..hand.parameters import DENSITY_RANGE, HB_RANGE, HL_RANGE, RADIUS_SCALE_RA
 from .validate import FileModel, validate
 
 
-class HandModel(FileModel):
+class HandRecord(FileModel):
     """A hand's parameters (ranges as :class:`fivehand.HandParameters` checks them; hb/hl in [0.38, 0.58])."""
 
     hl: Annotated[float, Field(ge=HL_RANGE[0], le=HL_RANGE[1], description="hand length HL [m]")] = 0.19
@@ -25,7 +25,7 @@ class HandModel(FileModel):
 
 def hand_parameters(data: Any, prefix: str = "hand") -> HandParameters:
     """Validate a hand dict into :class:`~fivehand.HandParameters`, errors named ``prefix.field``."""
-    model = validate(HandModel, data, prefix)
+    model = validate(HandRecord, data, prefix)
     try:
         return HandParameters(**model.model_dump())
     except InvalidParameter as exc:

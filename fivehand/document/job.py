@@ -12,7 +12,7 @@ from typing import Annotated, Literal, Union
 from pydantic import Field, create_model, model_validator
 
 from .._util.input_limits import MAX_GRAVITY, MAX_JOBS, MAX_NAME_CHARS, MAX_TAU
-from .hand import HandModel
+from .hand import HandRecord
 from .object import SPEC_MODELS
 from .validate import FileModel, Mu
 
@@ -47,7 +47,7 @@ class JobFileModel(FileModel):
     """A job file (see :mod:`fivehand.synthesis.batch.jobfile`)."""
 
     objects: Annotated[list[NamedObjectSpec], Field(min_length=1, max_length=MAX_JOBS)]
-    hands: Annotated[list[HandModel], Field(min_length=1, max_length=MAX_JOBS)] = [HandModel()]
+    hands: Annotated[list[HandRecord], Field(min_length=1, max_length=MAX_JOBS)] = [HandRecord()]
     mu: Mu | Annotated[list[Mu], Field(min_length=1, max_length=MAX_JOBS)]
     grasps: GraspsWanted | Annotated[list[GraspsWanted], Field(min_length=1, max_length=MAX_JOBS)] = GraspsWanted()
     seed: Annotated[int, Field(ge=0, le=2**63 - 1)] = 0

@@ -1,8 +1,8 @@
 """One-call analysis of a grasp description: force closure, ε, volume and forces.
 
-This is what ``fivehand analyze`` prints; the fields are those of the issue's
-JSON output (``force_closure``, ``epsilon``, ``rank``, ``forces``,
-``normal_forces``, ``total_normal_force``, ``equilibrium_residual``, ``status``).
+This is what ``fivehand analyze`` prints, as JSON with the fields ``force_closure``,
+``epsilon``, ``rank``, ``forces``, ``normal_forces``, ``total_normal_force``,
+``equilibrium_residual`` and ``status``.
 """
 
 from __future__ import annotations

@@ -23,7 +23,7 @@ rejected as ``sim_not_held``. Forces and metrics are rounded to
 :func:`.score.grasp_score` (documented in :mod:`.score`), ties in order found.
 Each grasp also records ``stiffness_min`` [N/m] and ``sigma_min_G``
 (:func:`fivehand.compliance.document.compliance_columns`: default springs, every
-contact, about the object's COM, torques over its max radius; ~0.15-0.35 ms a grasp).
+contact, about the object's COM, torques over its max radius).
 
 Before any attempt the object's width is compared with the hand's pad gap
 (the largest gap between the thumb's pad and another fingertip pad over the

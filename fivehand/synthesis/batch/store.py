@@ -371,8 +371,8 @@ class ResultStore:
         """Rebuild ``results.csv`` and ``jobs.csv`` from the finished jobs, atomically.
 
         Each finished job's CSV lines are rendered once (:meth:`_table_lines`, again only when a new
-        metric adds a column); a rebuild joins them. Rendering every row again for every finished
-        job made a run's tables quadratic in its job count (200 jobs: 2.5 s of the parent's CPU)."""
+        metric adds a column); a rebuild joins them, so a run's tables cost linear time in its job
+        count."""
         done = [j.job_id for j in self.jobs if j.job_id in self.results]
         present = {k for job_id in done for g in self.results[job_id].grasps for k in g.metrics}
         present |= {k for columns in self.sims.values() for k in columns}
