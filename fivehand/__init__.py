@@ -29,6 +29,7 @@ from ._util.errors import (
     UnknownName,
 )
 from ._util.atomic import OutputError
+from . import hand
 from .hand import (
     FINGER_JOINTS,
     FINGERS,
@@ -83,6 +84,7 @@ __getattr__, __dir__ = attach(__name__, _LAZY)
 __version__ = "0.1.0"
 
 __all__ = [
+    *hand.__all__,
     "Contact",
     "Grasp",
     "GraspContact",
@@ -113,28 +115,10 @@ __all__ = [
     "SynthesisJob",
     "load_sweep",
     "run_design",
-    "FINGERS",
-    "FINGER_JOINTS",
-    "FingerDH",
     "FivehandError",
-    "HB_RANGE",
-    "HL_RANGE",
-    "Hand",
-    "HandParameters",
     "InvalidParameter",
-    "JOINTS",
     "MissingDependency",
     "ModelError",
-    "RATIO_RANGE",
     "RenderError",
     "UnknownName",
-    "dh_matrix",
-    "finger_dh",
-    "hand_dh",
-    "hand_from_urdf",
-    "load_hand",
-    "render_urdf",
-    "segment_lengths",
-    "tip_frame",
-    "urdf_string",
 ]

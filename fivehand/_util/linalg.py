@@ -4,7 +4,7 @@
   map that gives it for many vectors in one product;
 - :func:`full_row_rank_qr`: a Householder QR of Aᵀ (orthonormal bases of range(Aᵀ) and
   null(A), and R⁻¹) when A clearly has full row rank, the rank test chosen by the caller;
-- :func:`upper_mask`, :func:`eye`: cached read-only constant matrices.
+- :func:`upper_mask`, :func:`eye`: cached read-only constant matrices (:func:`cached_constant`).
 
 LAPACK is called through ``scipy.linalg.lapack``; R⁻¹ comes from ``dtrtri`` rather than
 ``dtrtrs``, which goes through OpenBLAS threads and can stall on a loaded machine.
@@ -84,17 +84,25 @@ def full_row_rank_qr(A: np.ndarray, rcond: float = QR_RCOND, pivot_ratio: float 
     return Q, Rinv
 
 
-@functools.lru_cache(maxsize=64)
+def cached_constant(make):
+    """Decorator: ``make(*args)`` computed once per argument (64 kept) and returned read-only, so
+    every caller shares one array."""
+    @functools.lru_cache(maxsize=64)
+    @functools.wraps(make)
+    def get(*args):
+        out = make(*args)
+        out.setflags(write=False)
+        return out
+    return get
+
+
+@cached_constant
 def upper_mask(m: int) -> np.ndarray:
     """The (m, m) matrix of ones on and above the diagonal, zeros below (read-only)."""
-    out = np.triu(np.ones((m, m)))
-    out.setflags(write=False)
-    return out
+    return np.triu(np.ones((m, m)))
 
 
-@functools.lru_cache(maxsize=64)
+@cached_constant
 def eye(n: int) -> np.ndarray:
     """The (n, n) identity (read-only)."""
-    out = np.eye(n)
-    out.setflags(write=False)
-    return out
+    return np.eye(n)

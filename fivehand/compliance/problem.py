@@ -42,7 +42,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._util.errors import InvalidParameter
-from .._util.linalg import SKEW_MAP
+from .._util.linalg import SKEW_MAP, cached_constant, eye
 from ._hand_tables import hand_table, link_supports, parent_joint
 from ._linalg import svd
 from .contacts import HandContact, as_hand_contacts, contact_arrays, vector3
@@ -289,18 +289,9 @@ def _hard_contact_compliance(normals: np.ndarray, ks: ContactStiffness) -> np.nd
     return Cs
 
 
-@functools.lru_cache(maxsize=16)
-def _identity(n: int) -> np.ndarray:
-    out = np.eye(n)
-    out.setflags(write=False)
-    return out
-
-
-@functools.lru_cache(maxsize=16)
+@cached_constant
 def _zeros(n: int) -> np.ndarray:
-    out = np.zeros(n)
-    out.setflags(write=False)
-    return out
+    return np.zeros(n)
 
 
 def _as_synergies(synergies: Any, nv: int) -> Synergies | None:
@@ -338,7 +329,7 @@ def assemble_problem(positions: np.ndarray, normals: np.ndarray, models: Sequenc
         Cs = _hard_contact_compliance(normals, ks)
     nv = J.shape[1]
     syn = _as_synergies(synergies, nv)
-    S = _identity(nv) if syn is None else syn.matrix  # read-only, shared
+    S = eye(nv) if syn is None else syn.matrix  # read-only, shared
     cz = _zeros(nv) if syn is None else 1.0 / syn.kz
     for a in (G, J, Cs, c, positions, normals):
         a.setflags(write=False)
