@@ -28,7 +28,7 @@ import numpy as np
 
 from fivehand import Grasp
 from fivehand.batch import load_job_file
-from fivehand.batch.runner import run_jobs
+from fivehand.synthesis.batch.runner import run_jobs
 from fivehand.sim import HoldProtocol, PhysicsSettings, build_scene, hold_test
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -11,27 +11,46 @@ Sub-packages: :mod:`fivehand.kinematics` (FK, Jacobians, IK, workspace),
 :mod:`fivehand.compliance` (grasp stiffness, quasi-static response, manipulability),
 :mod:`fivehand.objects` (objects to grasp, coal geometry),
 :mod:`fivehand.document` (file formats: the grasp document :class:`Grasp`),
-:mod:`fivehand.synthesis` and :mod:`fivehand.batch` (grasp synthesis),
+:mod:`fivehand.synthesis` and :mod:`fivehand.synthesis.batch` (grasp synthesis),
 :mod:`fivehand.design` (design studies over hand sizes),
 :mod:`fivehand.viewer` (meshcat), :mod:`fivehand.export` (MJCF, SRDF,
 meshes) and :mod:`fivehand.sim` (the MuJoCo hold test). Their main names are re-exported here and
 imported on first use.
 """
 
-from .dh import FingerDH, dh_matrix, finger_dh, hand_dh
-from .errors import FivehandError, InvalidParameter, ModelError, RenderError, UnknownName
-from .hand import Hand, hand_from_urdf, load_hand
-from .names import FINGER_JOINTS, FINGERS, JOINTS, tip_frame
-from .parameters import (
+from ._util.errors import (
+    FivehandError,
+    InvalidParameter,
+    MissingDependency,
+    ModelError,
+    NotWithinJointLimits,
+    ObjectError,
+    RenderError,
+    UnknownName,
+)
+from ._util.atomic import OutputError
+from . import hand
+from .hand import (
+    FINGER_JOINTS,
+    FINGERS,
     HB_RANGE,
     HL_RANGE,
+    JOINTS,
     RATIO_RANGE,
+    FingerDH,
+    Hand,
     HandParameters,
+    dh_matrix,
+    finger_dh,
+    hand_dh,
+    hand_from_urdf,
+    load_hand,
+    render_urdf,
     segment_lengths,
+    tip_frame,
+    urdf_string,
 )
-from .render import render_urdf, urdf_string
-from .errors import NotWithinJointLimits, ObjectError
-from ._lazy import attach
+from ._util.lazy import attach
 
 #: Names re-exported from sub-packages, imported on first use so that
 #: ``import fivehand`` (and every CLI call) stays light: scipy, proxsuite,
@@ -65,6 +84,7 @@ __getattr__, __dir__ = attach(__name__, _LAZY)
 __version__ = "0.1.0"
 
 __all__ = [
+    *hand.__all__,
     "Contact",
     "Grasp",
     "GraspContact",
@@ -73,6 +93,7 @@ __all__ = [
     "LinkPoint",
     "NotWithinJointLimits",
     "ObjectError",
+    "OutputError",
     "Scene",
     "TipKinematics",
     "analyze_compliance",
@@ -94,27 +115,10 @@ __all__ = [
     "SynthesisJob",
     "load_sweep",
     "run_design",
-    "FINGERS",
-    "FINGER_JOINTS",
-    "FingerDH",
     "FivehandError",
-    "HB_RANGE",
-    "HL_RANGE",
-    "Hand",
-    "HandParameters",
     "InvalidParameter",
-    "JOINTS",
+    "MissingDependency",
     "ModelError",
-    "RATIO_RANGE",
     "RenderError",
     "UnknownName",
-    "dh_matrix",
-    "finger_dh",
-    "hand_dh",
-    "hand_from_urdf",
-    "load_hand",
-    "render_urdf",
-    "segment_lengths",
-    "tip_frame",
-    "urdf_string",
 ]

@@ -27,7 +27,7 @@ from fivehand import Grasp, HandParameters
 from fivehand.cli import COMMANDS, build_parser, main
 from fivehand.document import DocumentError
 from fivehand.document.schema import SCHEMAS, json_schema
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 
 ROOT = Path(__file__).resolve().parents[1]
 BOX = {"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.15}
@@ -232,9 +232,9 @@ def test_document_fields_types_and_provenance(synthesis):
 def test_hand_fields_are_every_handparameters_field():
     from dataclasses import fields
 
-    from fivehand.document.hand import HandModel
+    from fivehand.document.hand import HandRecord
 
-    assert list(HandModel.model_fields) == [f.name for f in fields(HandParameters)]
+    assert list(HandRecord.model_fields) == [f.name for f in fields(HandParameters)]
 
 
 vec = st.lists(st.floats(-1, 1, allow_nan=False), min_size=3, max_size=3)
@@ -265,9 +265,9 @@ def test_a_frictionless_bare_document_analyses_and_prints(tmp_path, capsys):
 
 
 def test_file_reads_go_through_the_one_reading_function():
-    """Only fivehand/document/read.py parses JSON or YAML files (hand_data.py reads the package's own data;
+    """Only fivehand/document/read.py parses JSON or YAML files (hand/data.py reads the package's own data;
     object.py decodes its own cache key)."""
-    allowed = {"document/read.py", "hand_data.py", "document/object.py"}
+    allowed = {"document/read.py", "hand/data.py", "document/object.py"}
     for path in (ROOT / "fivehand").rglob("*.py"):
         rel = path.relative_to(ROOT / "fivehand").as_posix()
         text = path.read_text()

@@ -1,4 +1,4 @@
-"""The array path (fivehand.grasp.batch) against the per-grasp path and independent
+"""The array path (fivehand.grasp.vectorised) against the per-grasp path and independent
 references: scipy linprog for the verdict, ConvexHull on the wrenches written from the
 definition for ε, on random grasps and on degenerate ones (coplanar, duplicated, two
 contacts in 3-D, all at one point); and the vectorised QP builder against a QP written
@@ -11,10 +11,10 @@ import warnings
 import numpy as np
 import pytest
 
-from fivehand.errors import InvalidParameter
+from fivehand._util.errors import InvalidParameter
 from fivehand.grasp import Contact, build_grasp_force_qp, force_closure, grasp_quality, primitive_wrenches
-from fivehand.grasp import batch as B
-from fivehand.grasp.batch import BatchClosure, batch_force_closure, batch_wrenches
+from fivehand.grasp import vectorised as B
+from fivehand.grasp.vectorised import BatchClosure, batch_force_closure, batch_wrenches
 
 from grasp_problems import hull_epsilon, linprog_force_closure, reference_qp, reference_wrenches
 
@@ -242,7 +242,7 @@ def test_plain_spatial_builder_equals_the_definition_and_the_general_path(monkey
     """Hard fingers in 3-D without joint torques take the one-product builder: the same QP as the
     definition written contact by contact, and as the general construction, for either tangent
     rule (|n_z| > 0.9 or not), any torque reference, objective, normal-force bounds and k."""
-    import fivehand.grasp.force_qp as FQ
+    import fivehand.grasp.force.problem as FQ
 
     rng = np.random.default_rng(33)
     taken = 0

@@ -14,7 +14,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 import fivehand
-from fivehand.errors import ObjectError
+from fivehand._util.errors import ObjectError
 from fivehand.objects import MeshObject, make_object
 
 mujoco = pytest.importorskip("mujoco")
@@ -332,8 +332,8 @@ def test_a_mesh_the_hold_test_cannot_model_is_a_row_of_jobs_csv_with_the_reason_
     import pandas as pd
     import yaml
 
-    from fivehand.batch import load_job_file
-    from fivehand.batch.runner import run_jobs
+    from fivehand.synthesis.batch import load_job_file
+    from fivehand.synthesis.batch.runner import run_jobs
 
     _write(_box([0, 0, 0], [0.05, 0.04, 0.0003]), tmp_path / "foil.stl")
     _write(_box([0, 0, 0], [0.05, 0.04, 0.03]), tmp_path / "block.stl")
@@ -392,7 +392,7 @@ def test_the_hold_test_of_a_mesh_at_the_face_limit_costs_at_most_2_s_and_1_gb(tm
     import subprocess
     import sys
 
-    from fivehand.limits import MAX_MESH_FACES
+    from fivehand._util.input_limits import MAX_MESH_FACES
 
     mesh = _uv_blob((158, 159))
     assert MAX_MESH_FACES - 1000 < len(mesh.faces) <= MAX_MESH_FACES and not mesh.is_convex

@@ -8,8 +8,8 @@ import sys
 import pytest
 
 import fivehand
-from fivehand.atomic import OutputError
-from fivehand.batch.runner import run_jobs
+from fivehand._util.atomic import OutputError
+from fivehand.synthesis.batch.runner import run_jobs
 from fivehand.report import best_grasps, job_rows, write_report
 from fivehand.synthesis import SynthesisJob
 

@@ -29,9 +29,9 @@ import trimesh
 
 from fivehand import Grasp, GraspContact, HandParameters, load_hand
 from fivehand.cli import main
-from fivehand.actuators import joint_gains
+from fivehand.hand.actuators import joint_gains
 from fivehand.execution import ExecutionPlan
-from fivehand.errors import FivehandError, InvalidParameter, MissingDependency
+from fivehand._util.errors import FivehandError, InvalidParameter, MissingDependency
 from fivehand.export.mjcf import MjcfOptions, build_mjcf, joint_qpos_index, to_text
 from fivehand.objects import make_object
 from fivehand.sim import (AXES, DirectionHold, HoldProtocol, HoldResult, Thresholds, build_scene, hold_along_gravity,
@@ -393,7 +393,7 @@ def test_simulate_in_a_job_file_adds_the_hold_columns_and_keeps_old_job_ids(tmp_
 
     import yaml
 
-    from fivehand.batch import load_job_file
+    from fivehand.synthesis.batch import load_job_file
     from fivehand.synthesis import SynthesisJob
 
     spec = {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}

@@ -14,7 +14,7 @@ frame** at the grasp's configuration q:
   tangential stiffness and is refused.
 
 The same fields are what synthesis writes for each contact of a grasp
-(``fivehand.synthesis.job.GraspContact``), so its contacts are read as they are.
+(``fivehand.document.grasp.GraspContact``), so its contacts are read as they are.
 """
 
 from __future__ import annotations
@@ -25,8 +25,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ..errors import InvalidParameter
-from ..validation import choice
+from .._util.errors import InvalidParameter
+from .._util.validation import choice
 
 #: Contact models of compliance analysis: hard finger and soft finger.
 HAND_CONTACT_MODELS: tuple[str, ...] = ("pcwf", "sfc")

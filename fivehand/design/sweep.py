@@ -57,9 +57,9 @@ from typing import Any
 
 import numpy as np
 
-from ..batch.jobfile import JobFileError, _objects, read_spec, validate_file
-from ..errors import FivehandError, InvalidParameter
-from ..parameters import HB_RANGE, HandParameters
+from ..synthesis.batch.jobfile import JobFileError, read_objects, read_spec, validate_file
+from .._util.errors import FivehandError, InvalidParameter
+from ..hand.parameters import HB_RANGE, HandParameters
 from ..synthesis.job import SynthesisJob
 from .anthropometry import percentile_hand
 from .grasp_metrics import RESULT_METRICS, GraspMetric, grasp_metric
@@ -207,7 +207,7 @@ def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:
                                        f"(got {type(data).__name__})")
     model = validate_file(SweepFileModel, data, path, "sweep file", SweepFileError)
     try:
-        objects = tuple(_objects(list(data["objects"]), path))
+        objects = tuple(read_objects(list(data["objects"]), path))
     except JobFileError as exc:
         raise SweepFileError(path, exc.field, exc.reason, exc.hint) from None
     hands = _hands(model, path)
@@ -271,7 +271,7 @@ def _axis(value, path: Path, field: str, lo: float, hi: float) -> list[float]:
 
 
 def _hands(model, path: Path) -> tuple[DesignHand, ...]:
-    from ..parameters import HL_RANGE, RATIO_RANGE
+    from ..hand.parameters import HL_RANGE, RATIO_RANGE
 
     spec = model.hands
     if spec.grid is None and spec.percentiles is None and spec.explicit is None:

@@ -17,7 +17,7 @@ Construction (one for every path, vectorised): a force f of contact i maps to it
 wrench by the row product f @ Gᵢᵀ with Gᵢᵀ = [I, [p_i − c]×ᵀ / ρ] (:func:`moment_blocks`,
 the transposed grasp-matrix block), and the pyramid edges come from the contact
 frames of :mod:`.friction`; so the primitives of m contacts are one batched product
-(m, k, 3) @ (m, 3, 6), for one grasp or for N grasps at once (:mod:`~fivehand.grasp.batch`).
+(m, k, 3) @ (m, 3, 6), for one grasp or for N grasps at once (:mod:`~fivehand.grasp.vectorised`).
 
 Scale: the verdicts (force closure, rank) do not depend on c or ρ, so they are
 computed on the *normalised* wrenches of :func:`grasp_scale` (c = the contacts'
@@ -32,14 +32,14 @@ from typing import Sequence
 
 import numpy as np
 
-from ..validation import number_in_range
+from .._util.validation import number_in_range
 from .contact import Contact, ContactArrays, contact_arrays, coordinates
 from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges
 
 #: Accepted range of the torque length ρ [m]: the verdicts are independent of ρ
 #: throughout (they are computed on normalised wrenches); beyond it ε and the volume
 #: would be dominated by one block of the wrench.
-from ..limits import MAX_TORQUE_LENGTH, MIN_TORQUE_LENGTH  # noqa: E402
+from .._util.input_limits import MAX_TORQUE_LENGTH, MIN_TORQUE_LENGTH  # noqa: E402
 
 
 def torque_reference(contacts: Sequence[Contact], center=None) -> np.ndarray:

@@ -11,8 +11,8 @@ import coal
 import numpy as np
 import trimesh
 
-from ..errors import InvalidParameter, ObjectError
-from ..validation import positive_number
+from .._util.errors import InvalidParameter, ObjectError
+from .._util.validation import positive_number
 from .mesh_check import inspect_mesh, repair_mesh, repairable, union_of_bodies, weld
 from .base import RigidObject, SurfaceSamples, farthest_distance, sample_count
 from .polyhedron import coal_bvh, coal_convex
@@ -120,6 +120,11 @@ class MeshObject(RigidObject):
         else:
             hint = "fivehand's repair (trimesh.repair) does not close it: close it in a mesh editor"
         raise ObjectError(self.source, f"{what}; {hint}")
+
+    @property
+    def mesh(self) -> trimesh.Trimesh:
+        """The checked (and repaired) surface as a trimesh, shared: treat as read-only."""
+        return self._mesh
 
     @property
     def volume(self) -> float:

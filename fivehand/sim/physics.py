@@ -8,7 +8,7 @@ and gravity off, the load being a force on the object. Where fivehand's model
 differs the value is fivehand's, and the reason is given:
 
 * ``timestep`` 2 ms, the hand export's step (DexGraspBench: 4 ms): the servo
-  armature of :mod:`fivehand.actuators` is sized for it;
+  armature of :mod:`fivehand.hand.actuators` is sized for it;
 * ``condim`` 3, point contact with Coulomb friction: the contact model the
   synthesiser verifies (``pcwf``), so that the simulation adds no torsional
   friction the analysis did not count on (DexGraspBench: 4);
@@ -23,8 +23,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import InvalidParameter
-from ..validation import number_in_range
+from .._util.errors import InvalidParameter
+from .._util.validation import number_in_range
 
 #: Allowed integration step [s] (MuJoCo needs solref's time constant >= 2 steps).
 TIMESTEP_RANGE = (1e-4, 0.004)

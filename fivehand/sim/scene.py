@@ -7,7 +7,7 @@ an object into a compiled model:
   (:func:`fivehand.export.build_mjcf`): its collision geometry (capsules,
   spheres, palm boxes: the shapes the synthesiser checks), its contact
   excludes, one position servo per joint with the gains of
-  :mod:`fivehand.actuators` and ``forcerange`` +-``tau_max`` (the grasp's);
+  :mod:`fivehand.hand.actuators` and ``forcerange`` +-``tau_max`` (the grasp's);
   the wrist frame is the world frame;
 * **the object** as a free body at ``object_pose`` with the document's mass,
   its inertia and μ (:mod:`.object_body`);
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .engine import mujoco_module
 from .object_body import BODY, HOLD, add_object_body, contact_attributes
 from .physics import PhysicsSettings

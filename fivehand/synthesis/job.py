@@ -1,6 +1,6 @@
 """One unit of synthesis work and its result: the contract between the grasp
 synthesiser (:mod:`fivehand.synthesis.synthesize`) and the batch runner
-(:mod:`fivehand.batch`).
+(:mod:`fivehand.synthesis.batch`).
 
 A :class:`SynthesisJob` is plain data (picklable, JSON-able) so that it can be
 shipped to a worker process or a Dask worker; its :attr:`~SynthesisJob.job_id`
@@ -21,9 +21,9 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..document.grasp import Grasp
-from ..errors import InvalidParameter
-from ..parameters import HandParameters
-from ..validation import choice, number_in_range
+from .._util.errors import InvalidParameter
+from ..hand.parameters import HandParameters
+from .._util.validation import choice, number_in_range
 
 GRASP_KINDS: tuple[str, ...] = ("precision", "power", "any")
 

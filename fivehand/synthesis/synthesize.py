@@ -23,7 +23,7 @@ rejected as ``sim_not_held``. Forces and metrics are rounded to
 :func:`.score.grasp_score` (documented in :mod:`.score`), ties in order found.
 Each grasp also records ``stiffness_min`` [N/m] and ``sigma_min_G``
 (:func:`fivehand.compliance.document.compliance_columns`: default springs, every
-contact, about the object's COM, torques over its max radius; ~0.15-0.35 ms a grasp).
+contact, about the object's COM, torques over its max radius).
 
 Before any attempt the object's width is compared with the hand's pad gap
 (the largest gap between the thumb's pad and another fingertip pad over the
@@ -73,7 +73,7 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
     per core anyway (processes, not threads).
     """
     if not isinstance(job, SynthesisJob):
-        from ..errors import InvalidParameter
+        from .._util.errors import InvalidParameter
 
         raise InvalidParameter("job", job, "a fivehand.synthesis.SynthesisJob")
     with threadpool_limits(limits=1, user_api="blas"):
@@ -82,7 +82,7 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
 
 def warm_up(jobs) -> None:
     """Build the synthesis hand of every distinct hand of ``jobs`` (cached per process), so that
-    processes forked afterwards inherit them (:func:`fivehand.batch.run_jobs` calls it)."""
+    processes forked afterwards inherit them (:func:`fivehand.synthesis.batch.runner.run_jobs` calls it)."""
     for params in dict.fromkeys(job.hand for job in jobs):
         synthesis_hand(params)
 

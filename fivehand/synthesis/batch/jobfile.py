@@ -44,11 +44,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..document.read import DocumentError, read_value
-from ..errors import FivehandError, InvalidParameter
-from ..limits import MAX_JOBS
-from ..parameters import HandParameters
-from ..synthesis.job import SynthesisJob
+from ...document.read import DocumentError, read_value
+from ..._util.errors import FivehandError, InvalidParameter
+from ..._util.input_limits import MAX_JOBS
+from ...hand.parameters import HandParameters
+from ..job import SynthesisJob
 
 
 class JobFileError(DocumentError):
@@ -118,7 +118,7 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
     Raises:
         JobFileError: naming the field that is wrong.
     """
-    from ..document.job import JobFileModel
+    from ...document.job import JobFileModel
 
     path = Path(path).expanduser().absolute()
     if not isinstance(data, Mapping):
@@ -131,7 +131,7 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
     if n_jobs > MAX_JOBS:
         raise JobFileError(path, "", f"{n_jobs} jobs (objects x hands x mu x grasps), more than {MAX_JOBS}: "
                                      "split it into several job files")
-    objects = _objects(data["objects"], path)
+    objects = read_objects(data["objects"], path)
     hands = _hands([h.model_dump() for h in model.hands], path)
     mus = model.mu if isinstance(model.mu, list) else [model.mu]
     grasps = model.grasps if isinstance(model.grasps, list) else [model.grasps]
@@ -164,7 +164,7 @@ def validate_file(model, data: Mapping, path: Path, root: str, error: type[JobFi
     A field inside ``objects[i]`` is named by the object's name, e.g. ``objects[1] (block): mass=-1 ...``
     (job files and design sweep files share this).
     """
-    from ..document.validate import validate
+    from ...document.validate import validate
 
     try:
         return validate(model, data, root=root)
@@ -185,9 +185,9 @@ def _name(entry: Any, i: int) -> str:
     return f"{kind if isinstance(kind, str) else 'object'}{i}"
 
 
-def _objects(entries: list, path: Path) -> list[tuple[str, dict]]:
+def read_objects(entries: list, path: Path) -> list[tuple[str, dict]]:
     """``(name, object spec)`` of each entry: names unique, mesh paths absolute, each object built once."""
-    from ..document.object import build_object
+    from ...document.object import build_object
 
     out: list[tuple[str, dict]] = []
     seen: dict[str, int] = {}

@@ -11,12 +11,12 @@ Layout of ``DIR``::
                              columns :data:`SIM_COLUMNS`, when any grasp has them)
     jobs.csv                 one row per finished job: job fields, grasps found,
                              attempts, seconds and the reason when fewer were found
-    sim/<job_id>-<k>.json    ``fivehand simulate DIR`` (:mod:`fivehand.batch.simulate`): the hold test
+    sim/<job_id>-<k>.json    ``fivehand simulate DIR`` (:mod:`fivehand.synthesis.batch.simulate`): the hold test
                              of grasps/<job_id>-<k>.json, format "fivehand-sim/1": the grasp file, the
                              SHA-256 of its bytes and ``HoldResult.to_dict()``
     sim_summary.csv          ``fivehand simulate DIR``: hold rates per object and grasp kind
 
-Every file is written atomically (:mod:`fivehand.atomic`). A job counts as
+Every file is written atomically (:mod:`fivehand._util.atomic`). A job counts as
 finished once ``jobs/<job_id>.json`` exists and loads; its grasp files are
 written before it, and both tables are rebuilt from the finished jobs (in the
 manifest's order, so two runs of one job file give the same ``results.csv``
@@ -42,7 +42,7 @@ second run or ``--resume`` on a folder in use is refused, naming that process.
 A folder belongs to one job file: opening a folder that already holds results
 needs ``resume=True``, and with ``resume=True`` its manifest must list the
 same jobs (a folder holding another job file's results is refused with
-:class:`~fivehand.atomic.OutputError`, so results are never silently mixed).
+:class:`~fivehand.OutputError`, so results are never silently mixed).
 """
 
 from __future__ import annotations
@@ -59,12 +59,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from ..atomic import OutputError, write_text_atomic
-from ..document.grasp import Grasp
-from ..document.read import DocumentError, read_value
-from ..limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
-from ..sim.result import AXIS_LABELS
-from ..synthesis.job import SynthesisJob, SynthesisResult
+from ..._util.atomic import OutputError, write_text_atomic
+from ...document.grasp import Grasp
+from ...document.read import DocumentError, read_value
+from ..._util.input_limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
+from ...sim.result import AXIS_LABELS
+from ..job import SynthesisJob, SynthesisResult
 
 MANIFEST = "manifest.json"
 #: The lock file of a folder in use (holds the holder's process id).
@@ -371,8 +371,8 @@ class ResultStore:
         """Rebuild ``results.csv`` and ``jobs.csv`` from the finished jobs, atomically.
 
         Each finished job's CSV lines are rendered once (:meth:`_table_lines`, again only when a new
-        metric adds a column); a rebuild joins them. Rendering every row again for every finished
-        job made a run's tables quadratic in its job count (200 jobs: 2.5 s of the parent's CPU)."""
+        metric adds a column); a rebuild joins them, so a run's tables cost linear time in its job
+        count."""
         done = [j.job_id for j in self.jobs if j.job_id in self.results]
         present = {k for job_id in done for g in self.results[job_id].grasps for k in g.metrics}
         present |= {k for columns in self.sims.values() for k in columns}

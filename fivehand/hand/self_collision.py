@@ -44,7 +44,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Callable, Iterable, Mapping
 
-from .errors import InvalidParameter
+from .._util.errors import InvalidParameter
 from .names import FINGERS, ROOT_LINK
 
 #: Links that make up the palm: the wrist (carpal block), the carpal knuckles
@@ -184,7 +184,7 @@ def disabled_pairs(tree: KinematicTree, overlap_at_rest: Callable[[str, str], bo
         tree: The hand's link tree.
         overlap_at_rest: ``overlap_at_rest(a, b)`` for two links: whether their
             geometry overlaps at the neutral pose or they are rigidly joined
-            (:func:`fivehand.hand.rest_overlap`).
+            (:func:`fivehand.hand.hand.rest_overlap`).
     """
     dist = tree.distances()
     out = []

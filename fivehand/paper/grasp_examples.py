@@ -18,9 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .contact import Contact
-from .force_qp import build_grasp_force_qp
-from .force_solve import GraspForceResult, solve_grasp_force_qp
+from ..grasp.contact import Contact
+from ..grasp.force import GraspForceResult, build_grasp_force_qp, solve_grasp_force_qp
 
 MU = 0.25
 WEIGHT = 0.98  # N
@@ -252,7 +251,7 @@ def write_paper(out_dir) -> list[Path]:
     """Write report.md, fig6a_force_vs_angle.png and fig6b_force_vs_mu.png into ``out_dir``."""
     import io
 
-    from ..atomic import write_bytes_atomic, write_text_atomic
+    from .._util.atomic import write_bytes_atomic, write_text_atomic
 
     out_dir = Path(out_dir)
     paths = []
