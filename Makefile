@@ -11,8 +11,9 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 NB_STAMP := $(VENV)/.notebooks
 DOCS_STAMP := $(VENV)/.docs
+LINT_STAMP := $(VENV)/.lint
 
-.PHONY: demo test test-slow test-all bench clean lab notebooks docs
+.PHONY: demo test test-slow test-all bench clean lab notebooks docs lint
 
 # The editable install puts the repository root on sys.path (setuptools' compat mode), so the
 # package is found ahead of a same-named folder in the working directory (a clone named
@@ -63,6 +64,16 @@ $(DOCS_STAMP): $(STAMP) pyproject.toml
 docs: $(DOCS_STAMP)
 	rm -rf docs/_autosummary
 	$(PY) -m sphinx -W --keep-going -b html docs docs/_build/html
+
+$(LINT_STAMP): $(STAMP) pyproject.toml
+	$(PY) -m pip install $(EDITABLE) -e ".[test,lint]"
+	touch $(LINT_STAMP)
+
+# Style (ruff check, ruff format --check) and static types (mypy) of the package.
+lint: $(LINT_STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
 
 clean:
 	rm -rf $(VENV) out report build dist *.egg-info docs/_build docs/_autosummary

@@ -60,28 +60,28 @@ def syngrasp(G, J, Ks, Kq):
     Kz is made rigid by dropping its term; geometric terms zero)."""
     inv = np.linalg.inv
     nl, nq = J.shape
-    Kc = inv(inv(Ks) + J @ inv(Kq) @ J.T)                       # SGgraspStiffness
+    Kc = inv(inv(Ks) + J @ inv(Kq) @ J.T)  # SGgraspStiffness
     K = G @ Kc @ G.T
-    pinvGk = Ks @ G.T @ inv(G @ Ks @ G.T)                        # SGquasistaticMaps
+    pinvGk = Ks @ G.T @ inv(G @ Ks @ G.T)  # SGquasistaticMaps
     Pq = (np.eye(nl) - pinvGk @ G) @ Ks @ J
     Vq = inv(G @ Ks @ G.T) @ G @ Ks @ J
     Uq = J.T @ Pq
     X = inv(Uq + Kq) @ Kq
     V, P, Q, T = Vq @ X, Pq @ X, X, Uq @ X
-    Zrb = sla.null_space(P)                                      # SGrbMotions
+    Zrb = sla.null_space(P)  # SGrbMotions
     Urb = V @ Zrb
-    A = sla.null_space(G)                                        # SGgraspAnalysis
+    A = sla.null_space(G)  # SGgraspAnalysis
     B = sla.null_space(np.hstack([A, -Kc @ J, Kc @ G.T]))
     E = sla.orth(A @ B[: A.shape[1]])
     Vj, Nj = sla.null_space(J), sla.null_space(J.T)
-    kin = np.linalg.eigh(Urb.T @ Urb)                            # SGkinManipulability (Wu = Wz = I)
+    kin = np.linalg.eigh(Urb.T @ Urb)  # SGkinManipulability (Wu = Wz = I)
     Pw = -Kc @ G.T @ inv(K)
     F = J.T @ Pw
-    force = np.linalg.eigh(F.T @ F)                              # SGforceManipulability
-    s = np.sqrt(np.linalg.eigvalsh(G @ G.T))                     # SGminSVG, SGgraspIsotropyIndex
+    force = np.linalg.eigh(F.T @ F)  # SGforceManipulability
+    s = np.sqrt(np.linalg.eigvalsh(G @ G.T))  # SGminSVG, SGgraspIsotropyIndex
     HO = inv(G @ G.T) @ G @ J
-    vol = np.sqrt(np.linalg.det(HO @ HO.T))                      # SGmanipEllipsoidVolume
-    fingers = [np.linalg.svd(J[3 * i:3 * i + 3]) for i in range(nl // 3)]
+    vol = np.sqrt(np.linalg.det(HO @ HO.T))  # SGmanipEllipsoidVolume
+    fingers = [np.linalg.svd(J[3 * i : 3 * i + 3]) for i in range(nl // 3)]
     return K, np.linalg.eigh(K), E, Vj, Nj, kin, force, s[0], s[0] / s[-1], vol, fingers, T, Q
 
 
@@ -89,7 +89,7 @@ def interleaved(fns, problems, repeat=3):
     out = [[] for _ in fns]
     for k, prob in enumerate(problems):
         order = list(range(len(fns)))
-        order = order[k % len(order):] + order[: k % len(order)]
+        order = order[k % len(order) :] + order[: k % len(order)]
         for i in order:
             best = np.inf
             for _ in range(repeat):
@@ -108,9 +108,11 @@ def main() -> None:
     only = set(ap.parse_args().only.split(","))
     hand = fivehand.load_hand()
     problems = grasps(hand, N_PROBLEMS)
-    print(f"fivehand {fivehand.__version__}, numpy {np.__version__}; {N_PROBLEMS} grasps of 5 fingertips; "
-          f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; "
-          f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
+    print(
+        f"fivehand {fivehand.__version__}, numpy {np.__version__}; {N_PROBLEMS} grasps of 5 fingertips; "
+        f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; "
+        f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}"
+    )
     A = np.random.default_rng(0).normal(size=(15, 25))
     (t_svd,) = interleaved([lambda _: np.linalg.svd(A)], problems[:50])
     print(f"calibration: numpy's full SVD of a 15 x 25 matrix {t_svd:.1f} us (the load inflates every figure alike)")
@@ -119,14 +121,19 @@ def main() -> None:
         for q, contacts in problems:
             p = build_compliance_problem(hand, q, contacts, contact_model=model)
             built[id(contacts)] = (p.G, p.J, p.Ks, np.diag(p.kq))
-        t_full, t_build, t_peer = interleaved([
-            lambda pr: analyze_compliance(hand, pr[0], pr[1], contact_model=model).compute(),
-            lambda pr: build_compliance_problem(hand, pr[0], pr[1], contact_model=model),
-            lambda pr: syngrasp(*built[id(pr[1])]),
-        ], problems)
-        print(f"(a) full analysis, {model}: fivehand {t_full:.0f} us (of which building G, J, springs "
-              f"{t_build:.0f} us); SynGrasp transcribed {t_peer:.0f} us (G, J, springs given); "
-              f"ratio {t_peer / t_full:.2f}x, {t_peer / (t_full - t_build):.2f}x on the analysis alone")
+        t_full, t_build, t_peer = interleaved(
+            [
+                lambda pr: analyze_compliance(hand, pr[0], pr[1], contact_model=model).compute(),
+                lambda pr: build_compliance_problem(hand, pr[0], pr[1], contact_model=model),
+                lambda pr: syngrasp(*built[id(pr[1])]),
+            ],
+            problems,
+        )
+        print(
+            f"(a) full analysis, {model}: fivehand {t_full:.0f} us (of which building G, J, springs "
+            f"{t_build:.0f} us); SynGrasp transcribed {t_peer:.0f} us (G, J, springs given); "
+            f"ratio {t_peer / t_full:.2f}x, {t_peer / (t_full - t_build):.2f}x on the analysis alone"
+        )
     if "b" in only:
         part_b(hand, problems)
     if "c" in only:
@@ -163,9 +170,14 @@ def stages(hand, problems) -> None:
             if best is None or t[-1] - t[0] < best[-1] - best[0]:
                 best = t
         seq.append(np.diff(best))
-        fns = [lambda: build_compliance_problem(hand, q, contacts), lambda: grasp_stiffness(p),
-               lambda: quasistatic_maps(a.stiffness), lambda: grasp_subspaces(a.maps),
-               lambda: grasp_manipulability(a.maps, a.subspaces), lambda: grasp_indices(p)]
+        fns = [
+            lambda: build_compliance_problem(hand, q, contacts),
+            lambda: grasp_stiffness(p),
+            lambda: quasistatic_maps(a.stiffness),
+            lambda: grasp_subspaces(a.maps),
+            lambda: grasp_manipulability(a.maps, a.subspaces),
+            lambda: grasp_indices(p),
+        ]
         row = []
         for f in fns:
             b = np.inf
@@ -177,18 +189,23 @@ def stages(hand, problems) -> None:
         alone.append(row)
     s_med, a_med = np.median(seq, axis=0) * 1e6, np.median(alone, axis=0) * 1e6
     print("(e) stages of (a), hard fingers, median over grasps [us]: in sequence / alone in a loop")
-    for n, x, y in zip(names, s_med, a_med):
+    for n, x, y in zip(names, s_med, a_med, strict=False):
         print(f"      {n:15s} {x:6.1f} / {y:6.1f}")
     print(f"      {'total':15s} {s_med.sum():6.1f} / {a_med.sum():6.1f}")
 
 
 def part_b(hand, problems) -> None:
-    t_cols, t_stiff = interleaved([
-        lambda pr: analyze_compliance(hand, pr[0], pr[1]).columns(),
-        lambda pr: analyze_compliance(hand, pr[0], pr[1]).stiffness_min,
-    ], problems)
-    print(f"(b) per grasp, stiffness_min + sigma_min_G: {t_cols:.0f} us ({1e6 / t_cols:.0f} grasps/s); "
-          f"stiffness_min alone {t_stiff:.0f} us")
+    t_cols, t_stiff = interleaved(
+        [
+            lambda pr: analyze_compliance(hand, pr[0], pr[1]).columns(),
+            lambda pr: analyze_compliance(hand, pr[0], pr[1]).stiffness_min,
+        ],
+        problems,
+    )
+    print(
+        f"(b) per grasp, stiffness_min + sigma_min_G: {t_cols:.0f} us ({1e6 / t_cols:.0f} grasps/s); "
+        f"stiffness_min alone {t_stiff:.0f} us"
+    )
 
 
 def part_c(hand) -> None:
@@ -207,8 +224,10 @@ def part_c(hand) -> None:
         t_loop.append((time.perf_counter() - t) * BATCH / 500)
     agree = max(abs(b.stiffness_min[i] - loop[i]["stiffness_min"]) / loop[i]["stiffness_min"] for i in range(500))
     tb, tl = statistics.median(t_batch), statistics.median(t_loop)
-    print(f"(c) batch of {BATCH}: stiffness_batch {BATCH / tb:.0f} grasps/s ({tb / BATCH * 1e6:.1f} us each); "
-          f"one at a time {BATCH / tl:.0f} grasps/s; ratio {tl / tb:.1f}x; max relative difference {agree:.1e}")
+    print(
+        f"(c) batch of {BATCH}: stiffness_batch {BATCH / tb:.0f} grasps/s ({tb / BATCH * 1e6:.1f} us each); "
+        f"one at a time {BATCH / tl:.0f} grasps/s; ratio {tl / tb:.1f}x; max relative difference {agree:.1e}"
+    )
 
 
 def synthesis_share(hand) -> None:
@@ -222,8 +241,9 @@ def synthesis_share(hand) -> None:
     for kind in ("precision", "power"):
         for seed in range(3):
             t = time.perf_counter()
-            res = synthesize(SynthesisJob(HandParameters(), box, mu=0.8, kind=kind, n_grasps=3, seed=seed,
-                                          max_attempts=40))
+            res = synthesize(
+                SynthesisJob(HandParameters(), box, mu=0.8, kind=kind, n_grasps=3, seed=seed, max_attempts=40)
+            )
             seconds += time.perf_counter() - t
             found += list(res.grasps)
     for g in found[:1]:  # warm the hand's tables
@@ -239,8 +259,10 @@ def synthesis_share(hand) -> None:
     cols = statistics.median([x for v in per.values() for x in v])
     synth = seconds / len(found) * 1e3
     sizes = ", ".join(f"{m} contacts {statistics.median(v):.0f} us" for m, v in sorted(per.items()))
-    print(f"(d) synthesis: {len(found)} grasps in {seconds:.2f} s ({synth:.0f} ms per grasp found); their "
-          f"stiffness_min + sigma_min_G {cols:.0f} us median ({sizes}): {100 * cols / (synth * 1e3):.2f} % of it")
+    print(
+        f"(d) synthesis: {len(found)} grasps in {seconds:.2f} s ({synth:.0f} ms per grasp found); their "
+        f"stiffness_min + sigma_min_G {cols:.0f} us median ({sizes}): {100 * cols / (synth * 1e3):.2f} % of it"
+    )
 
 
 if __name__ == "__main__":

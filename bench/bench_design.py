@@ -41,11 +41,29 @@ def score(hand, jac: str) -> tuple[str, float]:
                 return problem.residuals(target, q, idx)
 
             if jac == "analytic":
-                sol = least_squares(lambda x: fun(x)[0], x0, jac=lambda x: fun(x)[1], bounds=(lo, hi), method="trf",
-                                    xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=100)
+                sol = least_squares(
+                    lambda x: fun(x)[0],
+                    x0,
+                    jac=lambda x: fun(x)[1],
+                    bounds=(lo, hi),
+                    method="trf",
+                    xtol=1e-10,
+                    ftol=1e-12,
+                    gtol=1e-10,
+                    max_nfev=100,
+                )
             else:
-                sol = least_squares(lambda x: fun(x)[0], x0, jac="2-point", bounds=(lo, hi), method="trf",
-                                    xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=100)
+                sol = least_squares(
+                    lambda x: fun(x)[0],
+                    x0,
+                    jac="2-point",
+                    bounds=(lo, hi),
+                    method="trf",
+                    xtol=1e-10,
+                    ftol=1e-12,
+                    gtol=1e-10,
+                    max_nfev=100,
+                )
             q[idx] = np.clip(sol.x, lo, hi)
             err, cone = problem.measure(target, q)
             if err <= op.REACH_TOL and cone <= np.cos(op.PAD_CONE) - np.cos(op.PAD_CONE + op.CONE_TOL):
@@ -56,8 +74,11 @@ def score(hand, jac: str) -> tuple[str, float]:
 
 
 def main() -> None:
-    hands = {"default": fivehand.load_hand(), "female-p5": fivehand.load_hand(hl=0.165, hb=0.072),
-             "male-p95": fivehand.load_hand(hl=0.21, hb=0.096)}
+    hands = {
+        "default": fivehand.load_hand(),
+        "female-p5": fivehand.load_hand(hl=0.165, hb=0.072),
+        "male-p95": fivehand.load_hand(hl=0.21, hb=0.096),
+    }
     print(f"Kapandji score, {REPEAT} interleaved repeats per hand, median wall time [s]")
     print(f"{'hand':<10} {'analytic':>9} {'2-point':>9} {'ratio':>6}  patterns")
     for name, hand in hands.items():

@@ -41,7 +41,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import psutil
-
 from bench_synthesis import ceiling  # the machine's ceiling, measured as the synthesis bench does
 
 from fivehand.synthesis.batch import load_job_file
@@ -164,9 +163,12 @@ def one_run(mode: str, where: str, jobs, sim_jobs, address: str | None) -> Run:
     run = Run(mode, where, wall, valid, held, load0, os.getloadavg()[0], cores, shares)
     rate = f"{held / wall:6.2f} held/s" if held is not None else " " * 14
     share = f"  simulation {100 * shares['simulation']:4.1f} %" if shares else ""
-    print(f"  {mode:<22} {where:<6} {wall:7.2f} s  {valid:3d} valid {valid / wall:6.2f}/s  "
-          f"{'-' if held is None else held:>3} held {rate}  load {load0:4.2f} -> {run.load1:4.2f}  "
-          f"cores {cores:4.2f}{share}", flush=True)
+    print(
+        f"  {mode:<22} {where:<6} {wall:7.2f} s  {valid:3d} valid {valid / wall:6.2f}/s  "
+        f"{'-' if held is None else held:>3} held {rate}  load {load0:4.2f} -> {run.load1:4.2f}  "
+        f"cores {cores:4.2f}{share}",
+        flush=True,
+    )
     return run
 
 
@@ -183,8 +185,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--jobs", default=str(ROOT / "bench" / "jobs" / "held.yaml"), help="job file")
     ap.add_argument("--rounds", type=int, default=3, help="runs of every configuration (medians of them)")
-    ap.add_argument("--only", default="synthesis,simulate,two-stage",
-                    help="comma-separated modes among synthesis, simulate, two-stage")
+    ap.add_argument(
+        "--only",
+        default="synthesis,simulate,two-stage",
+        help="comma-separated modes among synthesis, simulate, two-stage",
+    )
     ap.add_argument("--quick", action="store_true", help="one round, the first job of each object only")
     args = ap.parse_args()
     if args.quick:
@@ -200,13 +205,20 @@ def main() -> None:
     names = {"synthesis": "synthesis", "simulate": "simulate: true", "two-stage": "synthesize + simulate DIR"}
     modes = [names[m] for m in args.only.split(",")]
     warm_up(jobs.jobs)  # as run_jobs does for the default synthesiser: forked workers inherit the hand
-    print(f"{len(jobs)} jobs of {args.jobs}; {os.cpu_count()} CPUs; {args.rounds} rounds; "
-          f"load average {os.getloadavg()[0]:.2f}", flush=True)
+    print(
+        f"{len(jobs)} jobs of {args.jobs}; {os.cpu_count()} CPUs; {args.rounds} rounds; "
+        f"load average {os.getloadavg()[0]:.2f}",
+        flush=True,
+    )
     runs: list[Run] = []
     scratch = tempfile.TemporaryDirectory()
     os.environ[TIMES_ENV] = str(Path(scratch.name) / "times.txt")
-    with scratch, distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
+    with (
+        scratch,
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        ) as cluster,
+    ):
         address = cluster.scheduler_address
         for k in range(args.rounds):
             CEILINGS.append(ceiling())
@@ -219,10 +231,14 @@ def main() -> None:
 
 def summarise(runs: list[Run], modes: list[str], rounds: int) -> None:
     loads = [x for r in runs for x in (r.load0, r.load1)]
-    print(f"\nmedians of {rounds} rounds; load average {min(loads):.2f}-{max(loads):.2f}; machine ceiling "
-          f"{statistics.median(CEILINGS):.2f}x (a pure-CPU loop on 2 processes over 1, before each round)\n")
-    print("| path | where | valid | held | wall [s] | valid grasps/s | held grasps/s | cores obtained | "
-          "held per CPU-s | time in synthesis / simulation |")
+    print(
+        f"\nmedians of {rounds} rounds; load average {min(loads):.2f}-{max(loads):.2f}; machine ceiling "
+        f"{statistics.median(CEILINGS):.2f}x (a pure-CPU loop on 2 processes over 1, before each round)\n"
+    )
+    print(
+        "| path | where | valid | held | wall [s] | valid grasps/s | held grasps/s | cores obtained | "
+        "held per CPU-s | time in synthesis / simulation |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     walls = {}
     for mode in modes:
@@ -235,21 +251,31 @@ def summarise(runs: list[Run], modes: list[str], rounds: int) -> None:
             valid = statistics.median(r.valid for r in sel)
             held = None if sel[0].held is None else statistics.median(r.held for r in sel)
             cores = statistics.median(r.cores for r in sel)
-            shares = "–" if not sel[0].shares else \
-                f"{100 * statistics.median(r.shares['synthesis'] for r in sel):.0f} % / " \
+            shares = (
+                "–"
+                if not sel[0].shares
+                else f"{100 * statistics.median(r.shares['synthesis'] for r in sel):.0f} % / "
                 f"{100 * statistics.median(r.shares['simulation'] for r in sel):.0f} %"
-            print(f"| {mode} | {where} | {valid:g} | {'–' if held is None else f'{held:g}'} | {wall:.2f} | "
-                  f"{statistics.median(r.valid / r.wall for r in sel):.2f} | "
-                  f"{'–' if held is None else f'{statistics.median(r.held / r.wall for r in sel):.2f}'} | "
-                  f"{cores:.2f} | "
-                  f"{'–' if held is None else f'{statistics.median(r.held / (r.wall * r.cores) for r in sel):.2f}'} | "
-                  f"{shares} |")
+            )
+            print(
+                f"| {mode} | {where} | {valid:g} | {'–' if held is None else f'{held:g}'} | {wall:.2f} | "
+                f"{statistics.median(r.valid / r.wall for r in sel):.2f} | "
+                f"{'–' if held is None else f'{statistics.median(r.held / r.wall for r in sel):.2f}'} | "
+                f"{cores:.2f} | "
+                f"{'–' if held is None else f'{statistics.median(r.held / (r.wall * r.cores) for r in sel):.2f}'} | "
+                f"{shares} |"
+            )
     print()
     for mode in modes:
         if (mode, "1 process") in walls and (mode, "2 processes") in walls:
-            print(f"{mode}: speed-up 1 -> 2 processes {walls[(mode, '1 process')] / walls[(mode, '2 processes')]:.2f}x"
-                  + (f", 1 process -> Dask (2 workers) {walls[(mode, '1 process')] / walls[(mode, 'dask')]:.2f}x"
-                     if (mode, "dask") in walls else ""))
+            print(
+                f"{mode}: speed-up 1 -> 2 processes {walls[(mode, '1 process')] / walls[(mode, '2 processes')]:.2f}x"
+                + (
+                    f", 1 process -> Dask (2 workers) {walls[(mode, '1 process')] / walls[(mode, 'dask')]:.2f}x"
+                    if (mode, "dask") in walls
+                    else ""
+                )
+            )
 
 
 if __name__ == "__main__":

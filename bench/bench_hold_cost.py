@@ -28,8 +28,8 @@ import numpy as np
 
 from fivehand import Grasp
 from fivehand.batch import load_job_file
-from fivehand.synthesis.batch.runner import run_jobs
 from fivehand.sim import HoldProtocol, PhysicsSettings, build_scene, hold_test
+from fivehand.synthesis.batch.runner import run_jobs
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -64,25 +64,45 @@ def main(argv=None) -> int:
         b = hold_test(scene, early)
         t2 = time.process_time()
         mesh = g.object.get("type") == "mesh"
-        same = [x.held == y.held for x, y in zip(a.axes, b.axes)]
-        rows.append((mesh, t1 - t0, t2 - t1, sum(same), sum(x.held for x in a.axes),
-                     sum(y.seconds for y in b.axes) / sum(x.seconds for x in a.axes)))
-        disagreements += [(g.object.get("name", g.object.get("type")), g.kind, x.label, x.held, y.held)
-                          for x, y in zip(a.axes, b.axes) if x.held != y.held]
-    print(f"{len(grasps)} grasps of {args.jobs} (plan check {'on' if args.plan_check else 'off'}), "
-          f"preset {args.preset}, one process, CPU time per hold test")
+        same = [x.held == y.held for x, y in zip(a.axes, b.axes, strict=False)]
+        rows.append(
+            (
+                mesh,
+                t1 - t0,
+                t2 - t1,
+                sum(same),
+                sum(x.held for x in a.axes),
+                sum(y.seconds for y in b.axes) / sum(x.seconds for x in a.axes),
+            )
+        )
+        disagreements += [
+            (g.object.get("name", g.object.get("type")), g.kind, x.label, x.held, y.held)
+            for x, y in zip(a.axes, b.axes, strict=False)
+            if x.held != y.held
+        ]
+    print(
+        f"{len(grasps)} grasps of {args.jobs} (plan check {'on' if args.plan_check else 'off'}), "
+        f"preset {args.preset}, one process, CPU time per hold test"
+    )
     print(f"{'objects':<11} {'grasps':>6} {'full [ms]':>10} {'at rest [ms]':>13} {'ratio':>6} {'pulled':>7}")
-    for name, sel in (("primitives", [r for r in rows if not r[0]]), ("meshes", [r for r in rows if r[0]]),
-                      ("all", rows)):
+    for name, sel in (
+        ("primitives", [r for r in rows if not r[0]]),
+        ("meshes", [r for r in rows if r[0]]),
+        ("all", rows),
+    ):
         if not sel:
             continue
         full_ms, rest_ms = np.median([r[1] for r in sel]) * 1e3, np.median([r[2] for r in sel]) * 1e3
-        print(f"{name:<11} {len(sel):>6} {full_ms:>10.0f} {rest_ms:>13.0f} {full_ms / rest_ms:>5.1f}x "
-              f"{np.median([r[5] for r in sel]):>6.0%}")
+        print(
+            f"{name:<11} {len(sel):>6} {full_ms:>10.0f} {rest_ms:>13.0f} {full_ms / rest_ms:>5.1f}x "
+            f"{np.median([r[5] for r in sel]):>6.0%}"
+        )
     n = 6 * len(rows)
     agree = sum(r[3] for r in rows)
-    print(f"verdicts per direction: {agree} / {n} agree ({agree / max(n, 1):.1%}); "
-          f"held with the full pull: {sum(r[4] for r in rows)} / {n}")
+    print(
+        f"verdicts per direction: {agree} / {n} agree ({agree / max(n, 1):.1%}); "
+        f"held with the full pull: {sum(r[4] for r in rows)} / {n}"
+    )
     for obj, kind, label, x, y in disagreements:
         print(f"  differs: {obj} {kind} {label}: full {'held' if x else 'failed'}, at rest {'held' if y else 'failed'}")
     return 0

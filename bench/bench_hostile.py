@@ -53,8 +53,10 @@ def bench_polish(repeats: int = 7) -> None:
             t = _once(lambda: [solve_grasp_force_qp(q, repeatable=flag) for q in qps]) / len(qps)
             (with_p if flag else without).append(t)
     a, b = statistics.median(with_p), statistics.median(without)
-    print(f"force QP, {len(qps)} solved problems: with polish {a * 1e6:.0f} us, without {b * 1e6:.0f} us, "
-          f"ratio {a / b:.2f}")
+    print(
+        f"force QP, {len(qps)} solved problems: with polish {a * 1e6:.0f} us, without {b * 1e6:.0f} us, "
+        f"ratio {a / b:.2f}"
+    )
 
 
 def bench_widths() -> None:
@@ -67,7 +69,7 @@ def bench_widths() -> None:
         n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
         n /= np.linalg.norm(n, axis=1, keepdims=True)
         block = max(1, (1 << 22) // len(v))
-        return np.concatenate([np.ptp(v @ n[k:k + block].T, axis=0) for k in range(0, len(n), block)])
+        return np.concatenate([np.ptp(v @ n[k : k + block].T, axis=0) for k in range(0, len(n), block)])
 
     for sub, repeats in ((4, 5), (5, 3), (6, 1)):
         h = trimesh.creation.icosphere(subdivisions=sub, radius=0.03).convex_hull
@@ -83,12 +85,13 @@ def bench_widths() -> None:
 
 def bench_read(repeats: int = 200) -> None:
     from fivehand.document.read import read_value
-    from fivehand.synthesis.job import SynthesisJob
     from fivehand.hand.parameters import HandParameters
+    from fivehand.synthesis.job import SynthesisJob
     from fivehand.synthesis.synthesize import synthesize
 
-    job = SynthesisJob(HandParameters(), {"type": "sphere", "radius": 0.03, "mass": 0.1}, 0.5, n_grasps=1,
-                       max_attempts=40)
+    job = SynthesisJob(
+        HandParameters(), {"type": "sphere", "radius": 0.03, "mass": 0.1}, 0.5, n_grasps=1, max_attempts=40
+    )
     grasp = synthesize(job).grasps[0]
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "g.json"
@@ -99,8 +102,10 @@ def bench_read(repeats: int = 200) -> None:
             ours.append(_once(lambda: read_value(path)))
             peer.append(_once(lambda: json.loads(path.read_text())))
     a, b = statistics.median(ours), statistics.median(peer)
-    print(f"read a grasp document ({size} bytes): read_value {a * 1e6:.0f} us, "
-          f"json.loads {b * 1e6:.0f} us, ratio {a / b:.2f}")
+    print(
+        f"read a grasp document ({size} bytes): read_value {a * 1e6:.0f} us, "
+        f"json.loads {b * 1e6:.0f} us, ratio {a / b:.2f}"
+    )
 
 
 if __name__ == "__main__":

@@ -56,7 +56,9 @@ def bench_workspace(hand, rng):
     grid = WorkspaceSampling("grid", 8)
     tot = {"vec": 0.0, "grid": 0.0, "loop": 0.0}
     n_grid = 0
-    print(f"    {'finger':7s} {'vectorised':>12s} {'grid n=8':>12s} {'pin loop':>12s} {'ratio':>7s} {'max |diff| m':>13s}")
+    print(
+        f"    {'finger':7s} {'vectorised':>12s} {'grid n=8':>12s} {'pin loop':>12s} {'ratio':>7s} {'max |diff| m':>13s}"
+    )
     for f, c in chains.items():
         Q = Qs[f]
         t_vec = median_time(lambda: c.tip_positions(Q))
@@ -70,10 +72,14 @@ def bench_workspace(hand, rng):
         tot["loop"] += t_loop * N_PER_FINGER / N_LOOP
         n_grid += m
         r_vec, r_grid, r_loop = N_PER_FINGER / t_vec, m / t_grid, N_LOOP / t_loop
-        print(f"    {f:7s} {r_vec / 1e6:10.2f} M {r_grid / 1e6:10.2f} M {r_loop / 1e6:10.3f} M {r_vec / r_loop:6.0f}x {diff:13.1e}")
+        print(
+            f"    {f:7s} {r_vec / 1e6:10.2f} M {r_grid / 1e6:10.2f} M {r_loop / 1e6:10.3f} M {r_vec / r_loop:6.0f}x {diff:13.1e}"
+        )
     n = N_PER_FINGER * len(chains)
     vec, loop = n / tot["vec"], n / tot["loop"]
-    print(f"    {'hand':7s} {vec / 1e6:10.2f} M {n_grid / tot['grid'] / 1e6:10.2f} M {loop / 1e6:10.3f} M {vec / loop:6.0f}x")
+    print(
+        f"    {'hand':7s} {vec / 1e6:10.2f} M {n_grid / tot['grid'] / 1e6:10.2f} M {loop / 1e6:10.3f} M {vec / loop:6.0f}x"
+    )
     print(f"    target: >= 4 M/s and >= 20x the loop -> vectorised {vec / 1e6:.1f} M/s, {vec / loop:.0f}x")
 
 

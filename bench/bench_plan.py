@@ -52,13 +52,16 @@ def synthesize(job_file: Path, out: Path, plan_check: bool) -> dict:
     with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
         yaml.safe_dump(spec, f)
     t = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "fivehand", "synthesize", f.name, "--out", str(out), "--quiet"],
-                   check=True)
+    subprocess.run([sys.executable, "-m", "fivehand", "synthesize", f.name, "--out", str(out), "--quiet"], check=True)
     wall = time.perf_counter() - t
     os.unlink(f.name)
     rows = list(csv.DictReader((out / "jobs.csv").open()))
-    return {"wall": wall, "grasps": sum(int(r["n_found"]) for r in rows),
-            "attempts": sum(int(r["attempts"]) for r in rows), "jobs": len(rows)}
+    return {
+        "wall": wall,
+        "grasps": sum(int(r["n_found"]) for r in rows),
+        "attempts": sum(int(r["attempts"]) for r in rows),
+        "jobs": len(rows),
+    }
 
 
 def hold(path: str) -> dict:
@@ -70,9 +73,14 @@ def hold(path: str) -> dict:
     r = hold_test(build_scene(g))
     gn = float(np.linalg.norm(g.gravity))
     d = hold_test(build_scene(g, PhysicsSettings.dexgraspbench()), HoldProtocol.dexgraspbench(gn))
-    return {"kind": g.kind, "predicted": bool(g.metrics["plan_holds"]),
-            "n": sum(a.held for a in r.axes), "g": bool(r.held_gravity),
-            "dn": sum(a.held for a in d.axes), "dg": bool(d.held_gravity)}
+    return {
+        "kind": g.kind,
+        "predicted": bool(g.metrics["plan_holds"]),
+        "n": sum(a.held for a in r.axes),
+        "g": bool(r.held_gravity),
+        "dn": sum(a.held for a in d.axes),
+        "dg": bool(d.held_gravity),
+    }
 
 
 def rates(rs: list[dict], n: str = "n", g: str = "g") -> str:
@@ -80,8 +88,10 @@ def rates(rs: list[dict], n: str = "n", g: str = "g") -> str:
         return "-"
     prec = [r for r in rs if r["kind"] == "precision"]
     p = f"{100 * np.mean([r[g] for r in prec]):.0f} % of {len(prec)}" if prec else "-"
-    return (f"gravity {100 * np.mean([r[g] for r in rs]):.0f} %, all 6 {100 * np.mean([r[n] == 6 for r in rs]):.0f} %, "
-            f"precision along gravity {p}, directions {100 * np.mean([r[n] for r in rs]) / 6:.0f} %  (N = {len(rs)})")
+    return (
+        f"gravity {100 * np.mean([r[g] for r in rs]):.0f} %, all 6 {100 * np.mean([r[n] == 6 for r in rs]):.0f} %, "
+        f"precision along gravity {p}, directions {100 * np.mean([r[n] for r in rs]) / 6:.0f} %  (N = {len(rs)})"
+    )
 
 
 def main() -> None:
@@ -101,8 +111,10 @@ def main() -> None:
             runs[check] = s
         for check, s in runs.items():
             label = "synthesis (plan_check: true)" if check else "synthesis, every verified grasp (plan_check: false)"
-            print(f"{label}: {s['grasps']} grasps in {s['attempts']} attempts ({s['grasps'] / s['attempts']:.3f} "
-                  f"per attempt), {s['wall']:.1f} s wall ({s['grasps'] / s['wall']:.1f} valid grasps/s incl. start-up)")
+            print(
+                f"{label}: {s['grasps']} grasps in {s['attempts']} attempts ({s['grasps'] / s['attempts']:.3f} "
+                f"per attempt), {s['wall']:.1f} s wall ({s['grasps'] / s['wall']:.1f} valid grasps/s incl. start-up)"
+            )
             print(f"  fivehand protocol:  {rates(s['holds'])}")
             print(f"  DexGraspBench:      {rates(s['holds'], 'dn', 'dg')}")
         hs = runs[False]["holds"]

@@ -32,22 +32,27 @@ def main() -> None:
     for name, spec in OBJECTS.items():
         valid = tried = with_palm = palm_contacts = 0
         for seed in range(args.repeats):
-            r = synthesize(SynthesisJob(HandParameters(), spec, mu=0.6, kind="power", n_grasps=10, seed=seed,
-                                        max_attempts=100))
+            r = synthesize(
+                SynthesisJob(HandParameters(), spec, mu=0.6, kind="power", n_grasps=10, seed=seed, max_attempts=100)
+            )
             valid += len(r.grasps)
             tried += r.attempts
             for g in r.grasps:
                 n = sum(c.link in PALM_PAD_LINKS for c in g.contacts)
                 with_palm += n > 0
                 palm_contacts += n
-        print(f"{name:22s} {valid:6d} {tried:6d} {100 * valid / max(tried, 1):7.1f}% "
-              f"{with_palm:10d} {palm_contacts / max(valid, 1):11.2f}")
+        print(
+            f"{name:22s} {valid:6d} {tried:6d} {100 * valid / max(tried, 1):7.1f}% "
+            f"{with_palm:10d} {palm_contacts / max(valid, 1):11.2f}"
+        )
         total_valid += valid
         total_tried += tried
         total_palm += with_palm
         total_palm_contacts += palm_contacts
-    print(f"{'all':22s} {total_valid:6d} {total_tried:6d} {100 * total_valid / max(total_tried, 1):7.1f}% "
-          f"{total_palm:10d} {total_palm_contacts / max(total_valid, 1):11.2f}")
+    print(
+        f"{'all':22s} {total_valid:6d} {total_tried:6d} {100 * total_valid / max(total_tried, 1):7.1f}% "
+        f"{total_palm:10d} {total_palm_contacts / max(total_valid, 1):11.2f}"
+    )
     print(f"{time.perf_counter() - t:.1f} s")
 
 

@@ -74,8 +74,9 @@ def fetch(cache: Path) -> Path:
     cache.mkdir(parents=True, exist_ok=True)
     wheels = sorted(cache.glob("pybullet-*.whl"))
     if not wheels:
-        subprocess.run([sys.executable, "-m", "pip", "download", PYBULLET, "--no-deps", "-d", str(cache), "-q"],
-                       check=True)
+        subprocess.run(
+            [sys.executable, "-m", "pip", "download", PYBULLET, "--no-deps", "-d", str(cache), "-q"], check=True
+        )
         wheels = sorted(cache.glob("pybullet-*.whl"))
     return wheels[-1]
 
@@ -154,9 +155,18 @@ def synthesize(rows: list[dict], out: Path, workers: int, simulate: bool = False
 
     objects = [r["spec"] for r in rows if r["intake"] != "refused"]
     jobfile = out / ("real_objects_simulate.yaml" if simulate else "real_objects.yaml")
-    jobfile.write_text(yaml.safe_dump({"objects": objects, "mu": list(MU), "seed": 0, "simulate": simulate,
-                                       "grasps": [{"kind": k, "count": COUNT, "max_attempts": ATTEMPTS}
-                                                  for k in KINDS]}, sort_keys=False))
+    jobfile.write_text(
+        yaml.safe_dump(
+            {
+                "objects": objects,
+                "mu": list(MU),
+                "seed": 0,
+                "simulate": simulate,
+                "grasps": [{"kind": k, "count": COUNT, "max_attempts": ATTEMPTS} for k in KINDS],
+            },
+            sort_keys=False,
+        )
+    )
     folder = out / ("synthesis_simulate" if simulate else "synthesis")
     t0 = time.perf_counter()
     jobs = load_job_file(jobfile)
@@ -191,8 +201,12 @@ def hold_object(args) -> dict:
         return out
     t0 = time.perf_counter()
     model = sim_model(grasps[0].rigid_object)
-    out.update(model_s=time.perf_counter() - t0, method=model.method, pieces=len(model.pieces),
-               slivers=model.slivers_merged + model.slivers_dropped)
+    out.update(
+        model_s=time.perf_counter() - t0,
+        method=model.method,
+        pieces=len(model.pieces),
+        slivers=model.slivers_merged + model.slivers_dropped,
+    )
     out["base_mb"] = peak_mb()
     t0 = time.perf_counter()
     hold_test(grasps[0])  # once untimed: the process's one-time set-up (the hand's model, MuJoCo)
@@ -236,12 +250,16 @@ def main(argv=None) -> None:
     ap.add_argument("--out", help="results folder (default: a temporary one)")
     ap.add_argument("--cache", help="where the pybullet wheel and its meshes are kept")
     ap.add_argument("--workers", type=int, default=2, help="synthesis processes")
-    ap.add_argument("--hold-workers", type=int, default=1,
-                    help="hold-test processes (default 1: the cost is per test on one core)")
+    ap.add_argument(
+        "--hold-workers", type=int, default=1, help="hold-test processes (default 1: the cost is per test on one core)"
+    )
     ap.add_argument("--count", type=int, default=10, help="random_urdfs meshes sampled")
     ap.add_argument("--json", help="write the per-object records here")
-    ap.add_argument("--simulate", action="store_true",
-                    help="synthesise with simulate: true (the hold test as the last check) instead")
+    ap.add_argument(
+        "--simulate",
+        action="store_true",
+        help="synthesise with simulate: true (the hold test as the last check) instead",
+    )
     ap.add_argument("--no-recheck", action="store_true", help="skip the independent re-check (slow)")
     ap.add_argument("--table", help="print the table of a --json file written before, and run nothing")
     args = ap.parse_args(argv)
@@ -270,36 +288,47 @@ def main(argv=None) -> None:
         rec = by_object[name].setdefault("found", {k: [0, 0] for k in KINDS})
         rec[kind][0] += found > 0
         rec[kind][1] += 1
-        docs.setdefault(name, []).extend(str(folder / "grasps" / f"{result['job_id']}-{k}.json")
-                                         for k in range(1, found + 1))
+        docs.setdefault(name, []).extend(
+            str(folder / "grasps" / f"{result['job_id']}-{k}.json") for k in range(1, found + 1)
+        )
     model_cache = str(out / "sim_cache")
     names_with = [n for n in by_object if by_object[n]["intake"] != "refused"]
     # spawned, not forked: a fresh address space, whose peak (VmHWM) is its own
-    with ProcessPoolExecutor(max_workers=args.hold_workers, max_tasks_per_child=1,
-                             mp_context=multiprocessing.get_context("spawn")) as pool:
-        holds = dict(zip(names_with, pool.map(hold_object, [(docs.get(n, []), model_cache) for n in names_with])))
+    with ProcessPoolExecutor(
+        max_workers=args.hold_workers, max_tasks_per_child=1, mp_context=multiprocessing.get_context("spawn")
+    ) as pool:
+        holds = dict(
+            zip(names_with, pool.map(hold_object, [(docs.get(n, []), model_cache) for n in names_with]), strict=False)
+        )
     saved = folder / "recheck.json"  # the re-check is the slow part (trimesh on every hand point): kept
     if args.no_recheck:
         checks = {}
     elif saved.exists():
         checks = {k: tuple(v) for k, v in json.loads(saved.read_text()).items()}
     else:
-        checks = recheck_all(folder, {r["name"]: {k: v for k, v in r["spec"].items() if k != "name"}
-                                      for r in rows if r["intake"] != "refused"})
+        checks = recheck_all(
+            folder,
+            {r["name"]: {k: v for k, v in r["spec"].items() if k != "name"} for r in rows if r["intake"] != "refused"},
+        )
         saved.write_text(json.dumps(checks))
     for n, h in holds.items():
         by_object[n]["hold"] = h
         by_object[n]["recheck"] = checks.get(n, (0, 0))
     table(list(by_object.values()), run["seconds"])
     if args.json:
-        Path(args.json).write_text(json.dumps({"synthesis_seconds": run["seconds"], "objects": list(by_object.values())},
-                                              indent=1, default=str))
+        Path(args.json).write_text(
+            json.dumps(
+                {"synthesis_seconds": run["seconds"], "objects": list(by_object.values())}, indent=1, default=str
+            )
+        )
 
 
 def table(rows: list[dict], seconds: float) -> None:
     print(f"\nsynthesis: {seconds:.0f} s\n")
-    print("| object | faces | bodies | convex | intake | model (pieces, s) | precision jobs | power jobs | "
-          "re-check | held along gravity | axes held | hold test s (median, max) | process peak RSS MB |")
+    print(
+        "| object | faces | bodies | convex | intake | model (pieces, s) | precision jobs | power jobs | "
+        "re-check | held along gravity | axes held | hold test s (median, max) | process peak RSS MB |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     all_s, all_rss, all_model, all_first = [], [], [], []
     tot = {"jobs": 0, "jobs_ok": 0, "chk": 0, "chk_n": 0, "g": 0, "a": 0, "n": 0, "crash": 0}
@@ -320,10 +349,12 @@ def table(rows: list[dict], seconds: float) -> None:
         rss = max((t["rss_mb"] for t in h.get("tests", [])), default=0.0)
         intake = r["intake"] + (f" ({'; '.join(r['repairs'])})" if r.get("repairs") else "")
         model = f"{h.get('method', '-')} {h.get('pieces', '-')}, {h.get('model_s', 0):.1f}"
-        print(f"| {r['name']} | {r['faces']} | {r.get('bodies')} | {'yes' if r.get('convex') else 'no'} | {intake} | "
-              f"{model} | {f['precision'][0]}/{f['precision'][1]} | {f['power'][0]}/{f['power'][1]} | "
-              f"{chk[0]}/{chk[1]} | {g}/{len(tests)} | {a}/{6 * len(tests)} | {med:.2f}, {sec:.2f} | "
-              f"{rss:.0f}" + (f" {crashes} crashed" if crashes else "") + " |")
+        print(
+            f"| {r['name']} | {r['faces']} | {r.get('bodies')} | {'yes' if r.get('convex') else 'no'} | {intake} | "
+            f"{model} | {f['precision'][0]}/{f['precision'][1]} | {f['power'][0]}/{f['power'][1]} | "
+            f"{chk[0]}/{chk[1]} | {g}/{len(tests)} | {a}/{6 * len(tests)} | {med:.2f}, {sec:.2f} | "
+            f"{rss:.0f}" + (f" {crashes} crashed" if crashes else "") + " |"
+        )
         tot["jobs"] += f["precision"][1] + f["power"][1]
         tot["jobs_ok"] += f["precision"][0] + f["power"][0]
         tot["chk"] += chk[0]
@@ -340,15 +371,24 @@ def table(rows: list[dict], seconds: float) -> None:
         if "first_s" in h:
             all_first.append(h["first_s"])
     n = max(tot["n"], 1)
-    print(f"\njobs with >= 1 grasp: {tot['jobs_ok']}/{tot['jobs']}; re-check: {tot['chk']}/{tot['chk_n']} grasps pass "
-          f"every row; held along gravity {tot['g']}/{tot['n']} ({100 * tot['g'] / n:.0f} %), axes "
-          f"{tot['a']}/{6 * tot['n']} ({100 * tot['a'] / (6 * n):.0f} %); hold tests crashed: {tot['crash']}")
+    print(
+        f"\njobs with >= 1 grasp: {tot['jobs_ok']}/{tot['jobs']}; re-check: {tot['chk']}/{tot['chk_n']} grasps pass "
+        f"every row; held along gravity {tot['g']}/{tot['n']} ({100 * tot['g'] / n:.0f} %), axes "
+        f"{tot['a']}/{6 * tot['n']} ({100 * tot['a'] / (6 * n):.0f} %); hold tests crashed: {tot['crash']}"
+    )
     if all_s:
-        print(f"hold test: median {np.median(all_s):.2f} s, max {max(all_s):.2f} s over {len(all_s)} tests; "
-              f"peak RSS of the process (Python, fivehand, MuJoCo, the model's build, every test): median "
-              f"{np.median(all_rss):.0f} MB, max {max(all_rss):.0f} MB; model built once per mesh: median {np.median(all_model):.1f} s, "
-              f"max {max(all_model):.1f} s" + (f"; a process's first test (its one-time set-up): median "
-                                         f"{np.median(all_first):.2f} s, max {max(all_first):.2f} s" if all_first else ""))
+        print(
+            f"hold test: median {np.median(all_s):.2f} s, max {max(all_s):.2f} s over {len(all_s)} tests; "
+            f"peak RSS of the process (Python, fivehand, MuJoCo, the model's build, every test): median "
+            f"{np.median(all_rss):.0f} MB, max {max(all_rss):.0f} MB; model built once per mesh: median {np.median(all_model):.1f} s, "
+            f"max {max(all_model):.1f} s"
+            + (
+                f"; a process's first test (its one-time set-up): median "
+                f"{np.median(all_first):.2f} s, max {max(all_first):.2f} s"
+                if all_first
+                else ""
+            )
+        )
 
 
 if __name__ == "__main__":

@@ -38,9 +38,9 @@ from pathlib import Path
 import numpy as np
 
 from fivehand import Grasp
+from fivehand.sim import build_scene, hold_test
 from fivehand.synthesis.batch import load_job_file
 from fivehand.synthesis.batch.runner import run_jobs
-from fivehand.sim import build_scene, hold_test
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Largest angle between a document normal and MuJoCo's at a loaded contact.
@@ -80,8 +80,13 @@ def mujoco_normal_angles(scene) -> list[float]:
             out.append(180.0)
             continue
         closest = min(dist for dist, _ in near)
-        out.append(min(math.degrees(math.acos(np.clip(n @ contact.normal, -1.0, 1.0)))
-                       for dist, n in near if dist <= closest + 1e-3))
+        out.append(
+            min(
+                math.degrees(math.acos(np.clip(n @ contact.normal, -1.0, 1.0)))
+                for dist, n in near
+                if dist <= closest + 1e-3
+            )
+        )
     return out
 
 
@@ -111,17 +116,22 @@ def main() -> None:
     job_list = load_job_file(args.jobs)
     if args.worst_axis:
         jobs = tuple(replace(j, worst_axis=True) for j in job_list.jobs)
-        job_list = replace(job_list, jobs=jobs, names={new.job_id: job_list.names[old.job_id]
-                                                       for old, new in zip(job_list.jobs, jobs)})
+        job_list = replace(
+            job_list,
+            jobs=jobs,
+            names={new.job_id: job_list.names[old.job_id] for old, new in zip(job_list.jobs, jobs, strict=False)},
+        )
     if args.simulate:
         job_list = job_list.with_simulate()
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="bench_sim_"))
     t = time.perf_counter()
-    summary = run_jobs(job_list, out, workers=args.workers, resume=out.exists() and any(out.iterdir()),
-                       progress=False)
+    summary = run_jobs(job_list, out, workers=args.workers, resume=out.exists() and any(out.iterdir()), progress=False)
     synth = time.perf_counter() - t
-    print(f"{len(job_list)} jobs, {summary.grasps} grasps in {out} ({summary.done} synthesised in {synth:.1f} s on "
-          f"{args.workers} processes; load average {os.getloadavg()[0]:.2f})", flush=True)
+    print(
+        f"{len(job_list)} jobs, {summary.grasps} grasps in {out} ({summary.done} synthesised in {synth:.1f} s on "
+        f"{args.workers} processes; load average {os.getloadavg()[0]:.2f})",
+        flush=True,
+    )
 
     rows = list(csv.DictReader(open(out / "results.csv", newline="")))
     stats: dict = collections.defaultdict(lambda: collections.Counter())
@@ -146,15 +156,25 @@ def main() -> None:
             s["normals_ok_grasps"] += good_normals == len(angles)
             s["gravity_ok_normals"] += bool(result.held_gravity) and good_normals == len(angles)
         if not result.held_gravity:
-            failures.append((r["object"], r["kind"], r["grasp_file"], good_normals == len(angles),
-                             max(angles, default=0.0), result.gravity.translation if result.gravity else math.nan))
+            failures.append(
+                (
+                    r["object"],
+                    r["kind"],
+                    r["grasp_file"],
+                    good_normals == len(angles),
+                    max(angles, default=0.0),
+                    result.gravity.translation if result.gravity else math.nan,
+                )
+            )
     sim = time.perf_counter() - t
     print(f"hold tests: {len(rows)} grasps in {sim:.1f} s ({sim / max(len(rows), 1):.2f} s per grasp, 1 process)\n")
 
     objects = list(dict.fromkeys(r["object"] for r in rows)) + ["all"]
     kinds = ("precision", "power", "all")
-    print(f"| object | kind | grasps | gravity | 6 dir | all 6 | normals ≤ {NORMAL_ANGLE:.0f}° | "
-          "gravity, grasps with all normals right |")
+    print(
+        f"| object | kind | grasps | gravity | 6 dir | all 6 | normals ≤ {NORMAL_ANGLE:.0f}° | "
+        "gravity, grasps with all normals right |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for obj in objects:
         for kind in kinds:
@@ -163,18 +183,22 @@ def main() -> None:
                 continue
             n = s["n"]
             right = s["normals_ok_grasps"]
-            print(f"| {obj} | {kind} | {n} | {s['gravity'] / n:.0%} | {s['dirs'] / (6 * n):.0%} | "
-                  f"{s['all6'] / n:.0%} | "
-                  f"{s['normals'] / max(s['loaded'], 1):.0%} ({s['normals']}/{s['loaded']}) | "
-                  f"{s['gravity_ok_normals'] / max(right, 1):.0%} of {right} |")
+            print(
+                f"| {obj} | {kind} | {n} | {s['gravity'] / n:.0%} | {s['dirs'] / (6 * n):.0%} | "
+                f"{s['all6'] / n:.0%} | "
+                f"{s['normals'] / max(s['loaded'], 1):.0%} ({s['normals']}/{s['loaded']}) | "
+                f"{s['gravity_ok_normals'] / max(right, 1):.0%} of {right} |"
+            )
     print("\ngrip ratio (normal force the grasp needs / normal force of its squeeze f*) against the hold:")
     print("| grip ratio | grasps | held along gravity | directions held |\n|---|---|---|---|")
     for lo, hi in GRIP_BINS:
         sel = [g for g in grips if lo < g[0] <= hi]
         if sel:
             held = sum(g[1] for g in sel)
-            print(f"| {lo:g}–{hi:g} | {len(sel)} | {held} ({held / len(sel):.0%}) | "
-                  f"{sum(g[2] for g in sel) / (6 * len(sel)):.0%} |")
+            print(
+                f"| {lo:g}–{hi:g} | {len(sel)} | {held} ({held / len(sel):.0%}) | "
+                f"{sum(g[2] for g in sel) / (6 * len(sel)):.0%} |"
+            )
     if failures:
         print("\nnot held along gravity: (object, kind, file, all normals right, worst normal [deg], moved [mm])")
         for f in failures:

@@ -49,8 +49,12 @@ KINDS = ("precision", "power")
 
 
 def jobs(repeats: int) -> list[SynthesisJob]:
-    return [SynthesisJob(HandParameters(), spec, mu=0.6, kind=kind, n_grasps=10, seed=seed, max_attempts=100)
-            for seed in range(repeats) for spec in OBJECTS.values() for kind in KINDS]
+    return [
+        SynthesisJob(HandParameters(), spec, mu=0.6, kind=kind, n_grasps=10, seed=seed, max_attempts=100)
+        for seed in range(repeats)
+        for spec in OBJECTS.values()
+        for kind in KINDS
+    ]
 
 
 def warm(_=None) -> None:
@@ -73,10 +77,20 @@ def measured(label: str, fn) -> dict:
     load0, cpu0, t0 = os.getloadavg()[0], cpu_seconds(), time.perf_counter()
     valid = fn()
     wall = time.perf_counter() - t0
-    row = {"label": label, "wall": wall, "valid": valid, "rate": valid / wall, "load0": load0,
-           "load1": os.getloadavg()[0], "cores": (cpu_seconds() - cpu0) / wall}
-    print(f"  {label:<22} {wall:7.2f} s  {valid:4d} valid  {row['rate']:6.1f} grasps/s  "
-          f"load {load0:4.2f} -> {row['load1']:4.2f}  cores obtained {row['cores']:4.2f}", flush=True)
+    row = {
+        "label": label,
+        "wall": wall,
+        "valid": valid,
+        "rate": valid / wall,
+        "load0": load0,
+        "load1": os.getloadavg()[0],
+        "cores": (cpu_seconds() - cpu0) / wall,
+    }
+    print(
+        f"  {label:<22} {wall:7.2f} s  {valid:4d} valid  {row['rate']:6.1f} grasps/s  "
+        f"load {load0:4.2f} -> {row['load1']:4.2f}  cores obtained {row['cores']:4.2f}",
+        flush=True,
+    )
     return row
 
 
@@ -123,10 +137,12 @@ def summary(name: str, ones: list[dict], twos: list[dict], ceilings: list[float]
     r1, r2 = statistics.median(r["rate"] for r in ones), statistics.median(r["rate"] for r in twos)
     loads = [r[k] for r in ones + twos for k in ("load0", "load1")]
     c2 = statistics.median(r["cores"] for r in twos)
-    print(f"{name}: 1 process {r1:.1f} grasps/s, 2 processes {r2:.1f} grasps/s (medians of {len(ones)}); "
-          f"speed-up {t1 / t2:.2f}x; load average {min(loads):.2f}-{max(loads):.2f}; "
-          f"2-process runs obtained {c2:.2f} cores; machine ceiling {statistics.median(ceilings):.2f}x "
-          f"(pure-CPU loop, medians of {len(ceilings)})")
+    print(
+        f"{name}: 1 process {r1:.1f} grasps/s, 2 processes {r2:.1f} grasps/s (medians of {len(ones)}); "
+        f"speed-up {t1 / t2:.2f}x; load average {min(loads):.2f}-{max(loads):.2f}; "
+        f"2-process runs obtained {c2:.2f} cores; machine ceiling {statistics.median(ceilings):.2f}x "
+        f"(pure-CPU loop, medians of {len(ceilings)})"
+    )
 
 
 def main() -> None:
@@ -143,8 +159,10 @@ def main() -> None:
     else:
         todo = jobs(args.repeats)
     autogroup = "/proc/sys/kernel/sched_autogroup_enabled"
-    print(f"{len(todo)} jobs; {os.cpu_count()} CPUs; autogroup scheduling "
-          f"{open(autogroup).read().strip() if os.path.exists(autogroup) else 'n/a'}")
+    print(
+        f"{len(todo)} jobs; {os.cpu_count()} CPUs; autogroup scheduling "
+        f"{open(autogroup).read().strip() if os.path.exists(autogroup) else 'n/a'}"
+    )
 
     if args.path in ("kernel", "both"):
         t = time.perf_counter()

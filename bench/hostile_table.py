@@ -49,9 +49,11 @@ sys.path.insert(0, str(ROOT / "tests"))
 TIMEOUT = 60.0
 RSS_LIMIT_MB = 1024.0
 MAX_LINE = 300
-PRELUDE = (f"import sys; sys.path.insert(0, {str(ROOT / 'tests')!r}); import batch_fakes, "
-           "fivehand.synthesis.synthesize; sys.modules['fivehand.synthesis.synthesize'].synthesize = "
-           "batch_fakes.fake_synthesize; from fivehand.cli import main; sys.exit(main(sys.argv[1:]))")
+PRELUDE = (
+    f"import sys; sys.path.insert(0, {str(ROOT / 'tests')!r}); import batch_fakes, "
+    "fivehand.synthesis.synthesize; sys.modules['fivehand.synthesis.synthesize'].synthesize = "
+    "batch_fakes.fake_synthesize; from fivehand.cli import main; sys.exit(main(sys.argv[1:]))"
+)
 
 
 # -- running ------------------------------------------------------------------------------------------------------
@@ -62,8 +64,9 @@ def run(argv: list[str], *, prelude: str | None = None, env=None, preexec=None, 
     cmd = [sys.executable, "-c", prelude, *argv] if prelude else [sys.executable, "-m", "fivehand", *argv]
     t0 = time.perf_counter()
     with tempfile.TemporaryFile("w+") as fo, tempfile.TemporaryFile("w+") as fe:
-        p = subprocess.Popen(cmd, stdout=fo, stderr=fe, stdin=subprocess.DEVNULL, env=env, preexec_fn=preexec,
-                             start_new_session=True)
+        p = subprocess.Popen(
+            cmd, stdout=fo, stderr=fe, stdin=subprocess.DEVNULL, env=env, preexec_fn=preexec, start_new_session=True
+        )
         while True:
             pid, status, usage = os.wait4(p.pid, os.WNOHANG)
             if pid:
@@ -72,13 +75,23 @@ def run(argv: list[str], *, prelude: str | None = None, env=None, preexec=None, 
                 os.killpg(p.pid, signal.SIGKILL)
                 _, status, usage = os.wait4(p.pid, 0)
                 fo.seek(0), fe.seek(0)
-                return {"rc": None, "out": fo.read()[-2000:], "err": fe.read()[-2000:], "s": timeout,
-                        "rss": usage.ru_maxrss / 1024}
+                return {
+                    "rc": None,
+                    "out": fo.read()[-2000:],
+                    "err": fe.read()[-2000:],
+                    "s": timeout,
+                    "rss": usage.ru_maxrss / 1024,
+                }
             time.sleep(0.01)
         p.returncode = os.waitstatus_to_exitcode(status)
         fo.seek(0), fe.seek(0)
-        return {"rc": p.returncode, "out": fo.read(), "err": fe.read(), "s": time.perf_counter() - t0,
-                "rss": usage.ru_maxrss / 1024}
+        return {
+            "rc": p.returncode,
+            "out": fo.read(),
+            "err": fe.read(),
+            "s": time.perf_counter() - t0,
+            "rss": usage.ru_maxrss / 1024,
+        }
 
 
 def verdict(r: dict, ok=None) -> str:
@@ -101,7 +114,7 @@ def verdict(r: dict, ok=None) -> str:
 # -- generated documents (in a worker process) --------------------------------------------------------------------
 
 
-WORKER = r'''
+WORKER = r"""
 import json, resource, sys, time, traceback
 sys.path.insert(0, sys.argv[1])
 resource.setrlimit(resource.RLIMIT_DATA, (3 << 30, resource.RLIM_INFINITY))
@@ -127,12 +140,17 @@ for line in sys.stdin:
             rec["ok"] = False
             rec["err"] = "check failed: " + str(exc)[:300]
     print(json.dumps(rec), flush=True)
-'''
+"""
 
 
 def run_worker(jobs: list[dict]) -> list[dict]:
-    p = subprocess.Popen([sys.executable, "-c", WORKER, str(ROOT / "tests")], stdin=subprocess.PIPE,
-                         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    p = subprocess.Popen(
+        [sys.executable, "-c", WORKER, str(ROOT / "tests")],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
     out = []
     for job in jobs:
         p.stdin.write(json.dumps(job) + "\n")
@@ -140,8 +158,13 @@ def run_worker(jobs: list[dict]) -> list[dict]:
         line = p.stdout.readline()
         if not line:  # the worker died (a crash the worker could not report)
             out.append({"rc": -9, "err": "Traceback: worker died", "s": 0.0, "rss": 0.0})
-            p = subprocess.Popen([sys.executable, "-c", WORKER, str(ROOT / "tests")], stdin=subprocess.PIPE,
-                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+            p = subprocess.Popen(
+                [sys.executable, "-c", WORKER, str(ROOT / "tests")],
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.DEVNULL,
+                text=True,
+            )
             continue
         out.append(json.loads(line))
     p.stdin.close()
@@ -154,26 +177,63 @@ def run_worker(jobs: list[dict]) -> list[dict]:
 
 def generated_grasps(n: int, seed: int, valid_only: bool) -> list[dict]:
     """Mutations of the example grasps (the tests' hypothesis strategy, drawn with a seeded RNG)."""
-    from hypothesis import strategies as st  # noqa: F401  (the strategy module needs it)
-
     import test_hostile_inputs as T
+    from hypothesis import strategies as st  # noqa: F401  (the strategy module needs it)
 
     rng = random.Random(seed)
     docs = []
     base = [b for b in T.BASES]
-    hostile = [0, 1, 3, 8, 64, 65, 1000, 10**9, 10**20, 2**63, -1, 0.5, 1e-300, 1e300, 5e-324, float("nan"),
-               float("inf"), "pcwf", "sfc", "fpc", "", "\x1b[2J\nTraceback", True, None, [], [0.0] * 7, {"a": [1]},
-               int("9" * 450), [[[[1]]]]]
+    hostile = [
+        0,
+        1,
+        3,
+        8,
+        64,
+        65,
+        1000,
+        10**9,
+        10**20,
+        2**63,
+        -1,
+        0.5,
+        1e-300,
+        1e300,
+        5e-324,
+        float("nan"),
+        float("inf"),
+        "pcwf",
+        "sfc",
+        "fpc",
+        "",
+        "\x1b[2J\nTraceback",
+        True,
+        None,
+        [],
+        [0.0] * 7,
+        {"a": [1]},
+        int("9" * 450),
+        [[[[1]]]],
+    ]
     for _ in range(n):
         doc = copy.deepcopy(rng.choice(base))
         if valid_only:
             m = rng.randint(2, 12)
-            doc = {"mu": round(rng.uniform(0.1, 1.5), 3), "contact_model": rng.choice(["fpc", "pcwf", "sfc"]),
-                   "friction_edges": rng.randint(3, 16), "center": [0.0, 0.0, 0.0],
-                   "external_wrench": [rng.uniform(-2, 2) for _ in range(6)],
-                   "contacts": [{"position": [rng.uniform(-0.05, 0.05) for _ in range(3)],
-                                 "normal": [rng.uniform(-1, 1) for _ in range(3)]} for _ in range(m)],
-                   "min_normal_force": rng.choice([0.0, 0.1]), "max_normal_force": rng.choice([None, 50.0])}
+            doc = {
+                "mu": round(rng.uniform(0.1, 1.5), 3),
+                "contact_model": rng.choice(["fpc", "pcwf", "sfc"]),
+                "friction_edges": rng.randint(3, 16),
+                "center": [0.0, 0.0, 0.0],
+                "external_wrench": [rng.uniform(-2, 2) for _ in range(6)],
+                "contacts": [
+                    {
+                        "position": [rng.uniform(-0.05, 0.05) for _ in range(3)],
+                        "normal": [rng.uniform(-1, 1) for _ in range(3)],
+                    }
+                    for _ in range(m)
+                ],
+                "min_normal_force": rng.choice([0.0, 0.1]),
+                "max_normal_force": rng.choice([None, 50.0]),
+            }
             if doc["contact_model"] == "sfc":
                 doc["gamma"] = 0.01
         else:
@@ -190,7 +250,7 @@ def generated_grasps(n: int, seed: int, valid_only: bool) -> list[dict]:
                     doc["contacts"] = [copy.deepcopy(doc["contacts"][i % len(doc["contacts"])]) for i in range(k)]
                 else:
                     s = rng.choice([1e-300, 1e-12, 1e3, 1e9, 1e300])
-                    for c in (doc["contacts"] if isinstance(doc.get("contacts"), list) else []):
+                    for c in doc["contacts"] if isinstance(doc.get("contacts"), list) else []:
                         if isinstance(c, dict) and isinstance(c.get("position"), list):
                             c["position"] = [x * s if isinstance(x, (int, float)) else x for x in c["position"]]
         docs.append(doc)
@@ -227,11 +287,21 @@ def hand_written_grasps(tmp: Path) -> list[list[str]]:
     dup.write_text(json.dumps({**tripod, "contacts": tripod["contacts"][:1] * 10_000}))
     cases = [["analyze", str(p)] for p in sorted(CORPUS.glob("*.json"))]
     cases += [["analyze", str(p), "--json"] for p in sorted(CORPUS.glob("*.json"))]
-    for target in ("/dev/zero", "/dev/urandom", str(fifo), str(tmp), str(big), str(long), str(dup),
-                   str(tmp / "missing.json")):
+    for target in (
+        "/dev/zero",
+        "/dev/urandom",
+        str(fifo),
+        str(tmp),
+        str(big),
+        str(long),
+        str(dup),
+        str(tmp / "missing.json"),
+    ):
         cases += [["analyze", target], ["analyze", target, "--json"]]
-    cases += [["view", "--q", "/dev/zero", "--html", str(tmp / "v.html")],
-              ["view", "--grasp", str(fifo), "--html", str(tmp / "v.html")]]
+    cases += [
+        ["view", "--q", "/dev/zero", "--html", str(tmp / "v.html")],
+        ["view", "--grasp", str(fifo), "--html", str(tmp / "v.html")],
+    ]
     return cases
 
 
@@ -248,8 +318,10 @@ def hand_written_jobs(tmp: Path) -> list[list[str]]:
         cases.append(["synthesize", target, "--out", str(tmp / "o_dev")])
     for mesh in ("zero.stl", "fine.stl", "ok81920.stl", "../nope.stl"):
         job = tmp / f"job_{mesh.replace('/', '_')}.yaml"
-        job.write_text(f"objects:\n  - {{type: mesh, path: {mesh}, mass: 0.1}}\nmu: 0.5\n"
-                       "grasps: {kind: precision, count: 1, max_attempts: 3}\n")
+        job.write_text(
+            f"objects:\n  - {{type: mesh, path: {mesh}, mass: 0.1}}\nmu: 0.5\n"
+            "grasps: {kind: precision, count: 1, max_attempts: 3}\n"
+        )
         cases.append(["synthesize", str(job), "--out", str(tmp / f"o_{job.stem}"), "--quiet", "--workers", "1"])
     return cases
 
@@ -279,9 +351,12 @@ def output_targets(tmp: Path) -> list[tuple[list[str], callable]]:
         pass
 
     def intact(r):
-        return (d / "keep.txt").read_text() == "keep" and os.path.islink(d / "link.urdf") and \
-            stat.S_ISFIFO(os.lstat(d / "pipe.urdf").st_mode) and \
-            (device is None or stat.S_ISCHR(os.lstat(device).st_mode))
+        return (
+            (d / "keep.txt").read_text() == "keep"
+            and os.path.islink(d / "link.urdf")
+            and stat.S_ISFIFO(os.lstat(d / "pipe.urdf").st_mode)
+            and (device is None or stat.S_ISCHR(os.lstat(device).st_mode))
+        )
 
     grasp = str(ROOT / "examples/grasps/box_tripod.json")
     cases = []
@@ -300,8 +375,10 @@ def output_targets(tmp: Path) -> list[tuple[list[str], callable]]:
 def fake_job(tmp: Path, name: str, delay_ms: int, n_mu: int) -> Path:
     path = tmp / name
     mus = ", ".join(f"{0.1 * (i + 1):.2f}" for i in range(n_mu))
-    path.write_text(f"objects:\n  - {{name: ball, type: sphere, radius: 0.03, mass: 0.1}}\nmu: [{mus}]\n"
-                    f"grasps: {{kind: precision, count: 1, max_attempts: {delay_ms}}}\n")
+    path.write_text(
+        f"objects:\n  - {{name: ball, type: sphere, radius: 0.03, mass: 0.1}}\nmu: [{mus}]\n"
+        f"grasps: {{kind: precision, count: 1, max_attempts: {delay_ms}}}\n"
+    )
     return path
 
 
@@ -311,9 +388,24 @@ def kill_and_resume(tmp: Path, trials: int) -> tuple[int, int, int]:
     for t in range(trials):
         job, out = fake_job(tmp, f"kill{t}.yaml", 150, 8), tmp / f"kill{t}"
         for attempt in range(2):
-            p = subprocess.Popen([sys.executable, "-c", PRELUDE, "synthesize", str(job), "--out", str(out),
-                                  "--workers", "2", "--quiet", *(["--resume"] if attempt else [])],
-                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            p = subprocess.Popen(
+                [
+                    sys.executable,
+                    "-c",
+                    PRELUDE,
+                    "synthesize",
+                    str(job),
+                    "--out",
+                    str(out),
+                    "--workers",
+                    "2",
+                    "--quiet",
+                    *(["--resume"] if attempt else []),
+                ],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                start_new_session=True,
+            )
             deadline = time.monotonic() + 60
             while len(list((out / "jobs").glob("*.json"))) < 2 + 2 * attempt and time.monotonic() < deadline:
                 time.sleep(0.01)
@@ -321,8 +413,12 @@ def kill_and_resume(tmp: Path, trials: int) -> tuple[int, int, int]:
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
             kills += 1
-        done = subprocess.run([sys.executable, "-c", PRELUDE, "synthesize", str(job), "--out", str(out), "--resume",
-                               "--quiet"], capture_output=True, text=True, timeout=120)
+        done = subprocess.run(
+            [sys.executable, "-c", PRELUDE, "synthesize", str(job), "--out", str(out), "--resume", "--quiet"],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
         files = sorted(p.stem for p in (out / "jobs").glob("*.json"))
         rows = (out / "results.csv").read_text().count("\n") - 1 if (out / "results.csv").exists() else -1
         if done.returncode != 0 or len(files) != 8 or rows != 8:
@@ -336,12 +432,32 @@ def concurrent(tmp: Path, trials: int) -> tuple[int, int, int]:
     for t in range(trials):
         job, out = fake_job(tmp, f"conc{t}.yaml", 200, 6), tmp / f"conc{t}"
         second = ["--resume"] if t % 2 else []
-        a = subprocess.Popen([sys.executable, "-c", PRELUDE, "synthesize", str(job), "--out", str(out), "--workers",
-                              "1", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        a = subprocess.Popen(
+            [sys.executable, "-c", PRELUDE, "synthesize", str(job), "--out", str(out), "--workers", "1", "--quiet"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         if t % 2:
             time.sleep(3.0)  # the run has started: resume into it
-        b = subprocess.Popen([sys.executable, "-c", PRELUDE, "synthesize", str(job), "--out", str(out), "--workers",
-                              "1", "--quiet", *second], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        b = subprocess.Popen(
+            [
+                sys.executable,
+                "-c",
+                PRELUDE,
+                "synthesize",
+                str(job),
+                "--out",
+                str(out),
+                "--workers",
+                "1",
+                "--quiet",
+                *second,
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         (oa, ea), (ob, eb) = a.communicate(timeout=300), b.communicate(timeout=300)
         ran = 0
         for o in (oa, ob):
@@ -351,7 +467,8 @@ def concurrent(tmp: Path, trials: int) -> tuple[int, int, int]:
         if ran > 6:
             dup += 1
         elif sorted([a.returncode, b.returncode]) in ([0, 2], [0, 0]) and all(
-                len(e.splitlines()) <= 1 for e in (ea, eb)):
+            len(e.splitlines()) <= 1 for e in (ea, eb)
+        ):
             clean += 1
     return trials, clean, dup
 
@@ -361,22 +478,30 @@ def disks(tmp: Path) -> list[dict]:
     out = []
     small = tmp / "small"
     small.mkdir()
-    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(small)],
-                             capture_output=True).returncode == 0
+    mounted = (
+        subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(small)], capture_output=True).returncode
+        == 0
+    )
     try:
         if mounted:
             (small / "fill").write_bytes(b"\0" * (60 << 10))
             out.append(("urdf -o on a full disk", run(["urdf", "-o", str(small / "h.urdf")])))
             job = fake_job(tmp, "disk.yaml", 1, 2)
-            out.append(("synthesize --out on a full disk",
-                        run(["synthesize", str(job), "--out", str(small / "o")], prelude=PRELUDE)))
+            out.append(
+                (
+                    "synthesize --out on a full disk",
+                    run(["synthesize", str(job), "--out", str(small / "o")], prelude=PRELUDE),
+                )
+            )
             out.append(("schema -o on a full disk", run(["schema", "grasp", "-o", str(small / "s.json")])))
             subprocess.run(["mount", "-o", "remount,ro", str(small)], check=False)
             out.append(("urdf -o on a read-only folder", run(["urdf", "-o", str(small / "h2.urdf")])))
         else:
+
             def fsize():
                 signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
                 resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+
             out.append(("urdf -o over RLIMIT_FSIZE", run(["urdf", "-o", str(tmp / "h.urdf")], preexec=fsize)))
     finally:
         if mounted:
@@ -394,8 +519,11 @@ def disks(tmp: Path) -> list[dict]:
 
 def summarise(name: str, verdicts: list[str]) -> dict:
     c = collections.Counter(verdicts)
-    return {"area": name, "tried": len(verdicts), **{k: c.get(k, 0) for k in
-            ("clean", "traceback", "hang", "memory", "wrong", "unclear")}}
+    return {
+        "area": name,
+        "tried": len(verdicts),
+        **{k: c.get(k, 0) for k in ("clean", "traceback", "hang", "memory", "wrong", "unclear")},
+    }
 
 
 def main(argv=None) -> int:
@@ -407,22 +535,33 @@ def main(argv=None) -> int:
     rows, bad = [], []
     tmp = Path(tempfile.mkdtemp(prefix="hostile-"))
     try:
-        for name, mode, valid, seed in (("analyze --json, generated", ["--json"], False, 1),
-                                        ("analyze table, fuzzed valid grasps", [], True, 2),
-                                        ("analyze --json, fuzzed valid grasps", ["--json"], True, 3),
-                                        ("analyze table, generated", [], False, 4)):
+        for name, mode, valid, seed in (
+            ("analyze --json, generated", ["--json"], False, 1),
+            ("analyze table, fuzzed valid grasps", [], True, 2),
+            ("analyze --json, fuzzed valid grasps", ["--json"], True, 3),
+            ("analyze table, generated", [], False, 4),
+        ):
             verdicts, _ = area_generated(tmp, n_gen, seed, mode, valid)
             rows.append(summarise(name, verdicts))
-        for name, cases in (("analyze / view, hand-written", hand_written_grasps(tmp)),
-                            ("synthesize job files", hand_written_jobs(tmp)),
-                            ("bad HL/HB values, viewer", bad_hand_values())):
+        for name, cases in (
+            ("analyze / view, hand-written", hand_written_grasps(tmp)),
+            ("synthesize job files", hand_written_jobs(tmp)),
+            ("bad HL/HB values, viewer", bad_hand_values()),
+        ):
             vs = []
             for argv in cases:
                 r = run(argv)
                 vs.append(verdict(r))
                 if vs[-1] != "clean":
-                    bad.append({"area": name, "argv": argv, "verdict": vs[-1], **{k: r[k] for k in ("rc", "s", "rss")},
-                                "err": r["err"][-600:]})
+                    bad.append(
+                        {
+                            "area": name,
+                            "argv": argv,
+                            "verdict": vs[-1],
+                            **{k: r[k] for k in ("rc", "s", "rss")},
+                            "err": r["err"][-600:],
+                        }
+                    )
             rows.append(summarise(name, vs))
         vs = []
         for argv, ok in output_targets(tmp):
@@ -440,11 +579,32 @@ def main(argv=None) -> int:
                 bad.append({"area": "disks", "case": name, "verdict": vs[-1], "err": r["err"][-600:]})
         rows.append(summarise("read-only or full disk, out dir is a file", vs))
         t, kills, lost = kill_and_resume(tmp, max(2, trials // 2))
-        rows.append({"area": f"SIGKILL + --resume ({kills} kills)", "tried": t, "clean": t - lost, "traceback": 0,
-                     "hang": 0, "memory": 0, "wrong": lost, "unclear": 0})
+        rows.append(
+            {
+                "area": f"SIGKILL + --resume ({kills} kills)",
+                "tried": t,
+                "clean": t - lost,
+                "traceback": 0,
+                "hang": 0,
+                "memory": 0,
+                "wrong": lost,
+                "unclear": 0,
+            }
+        )
         t, clean, dup = concurrent(tmp, trials)
-        rows.append({"area": "concurrent runs into one folder", "tried": t, "clean": clean, "traceback": 0, "hang": 0,
-                     "memory": 0, "wrong": 0, "unclear": t - clean - dup, "duplicate job runs": dup})
+        rows.append(
+            {
+                "area": "concurrent runs into one folder",
+                "tried": t,
+                "clean": clean,
+                "traceback": 0,
+                "hang": 0,
+                "memory": 0,
+                "wrong": 0,
+                "unclear": t - clean - dup,
+                "duplicate job runs": dup,
+            }
+        )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     cols = ("tried", "clean", "traceback", "hang", "memory", "wrong", "unclear")
@@ -453,8 +613,11 @@ def main(argv=None) -> int:
     for r in rows:
         print(f"| {r['area']} | " + " | ".join(str(r[c]) for c in cols) + f" | {r.get('duplicate job runs', '')} |")
     total = {c: sum(r[c] for r in rows) for c in cols}
-    print("| **total** | " + " | ".join(str(total[c]) for c in cols)
-          + f" | {sum(r.get('duplicate job runs', 0) for r in rows)} |")
+    print(
+        "| **total** | "
+        + " | ".join(str(total[c]) for c in cols)
+        + f" | {sum(r.get('duplicate job runs', 0) for r in rows)} |"
+    )
     for b in bad[:40]:
         print(json.dumps(b)[:700], file=sys.stderr)
     if args.json:

@@ -99,6 +99,7 @@ ROWS = (
 
 # -- geometry in closed form ------------------------------------------------------------------
 
+
 def unit(v):
     v = np.asarray(v, dtype=float)
     return v / np.linalg.norm(v)
@@ -150,6 +151,7 @@ def min_along_segment(f, a, b) -> float:
 
 
 # -- objects ------------------------------------------------------------------------------------
+
 
 class Obj:
     """An object in its own frame: sdf, projection on the surface, normal cone, COM, surface samples."""
@@ -342,6 +344,7 @@ def nearest_in_cone(v, G):
 
 # -- the hand, by yourdfpy ------------------------------------------------------------------------
 
+
 @dataclass
 class LinkShape:
     link: str
@@ -397,8 +400,9 @@ def hand_model(params: dict) -> HandModel:
     from fivehand.hand.render import render_urdf
 
     hp = fivehand.HandParameters(**params)
-    robot = yourdfpy.URDF.load(io.StringIO(render_urdf(hp)), build_scene_graph=True, load_meshes=False,
-                               build_collision_scene_graph=False)
+    robot = yourdfpy.URDF.load(
+        io.StringIO(render_urdf(hp)), build_scene_graph=True, load_meshes=False, build_collision_scene_graph=False
+    )
     lower = {j: robot.joint_map[j].limit.lower for j in robot.actuated_joint_names}
     upper = {j: robot.joint_map[j].limit.upper for j in robot.actuated_joint_names}
     cm = fivehand.load_hand(hp).collision_model
@@ -480,26 +484,38 @@ def point_to_shape(p, s: LinkShape) -> float:
 
 # -- force closure by an LP ---------------------------------------------------------------------
 
+
 def pyramid(n, mu):
     e = np.array([1.0, 0.0, 0.0]) if abs(n[2]) > 0.9 else np.array([0.0, 0.0, 1.0])
     t1 = unit(np.cross(n, e))
     t2 = np.cross(n, t1)
-    return [n + mu * (math.cos(2 * math.pi * j / EDGES) * t1 + math.sin(2 * math.pi * j / EDGES) * t2)
-            for j in range(EDGES)]
+    return [
+        n + mu * (math.cos(2 * math.pi * j / EDGES) * t1 + math.sin(2 * math.pi * j / EDGES) * t2) for j in range(EDGES)
+    ]
 
 
 def force_closure(points, normals, mu, com, rho) -> bool:
-    W = np.array([np.r_[f, np.cross(p - com, f) / rho] for p, n in zip(points, normals) for f in pyramid(n, mu)])
+    W = np.array(
+        [np.r_[f, np.cross(p - com, f) / rho] for p, n in zip(points, normals, strict=False) for f in pyramid(n, mu)]
+    )
     if np.linalg.matrix_rank(W.T, tol=1e-9 * np.abs(W).max()) < 6:
         return False
     m = len(W)
     A_eq = np.vstack([np.c_[W.T, np.zeros(6)], np.r_[np.ones(m), 0.0]])
-    r = linprog(np.r_[np.zeros(m), -1.0], A_ub=np.c_[-np.eye(m), np.ones(m)], b_ub=np.zeros(m), A_eq=A_eq,
-                b_eq=np.r_[np.zeros(6), 1.0], bounds=[(None, None)] * (m + 1), method="highs")
+    r = linprog(
+        np.r_[np.zeros(m), -1.0],
+        A_ub=np.c_[-np.eye(m), np.ones(m)],
+        b_ub=np.zeros(m),
+        A_eq=A_eq,
+        b_eq=np.r_[np.zeros(6), 1.0],
+        bounds=[(None, None)] * (m + 1),
+        method="highs",
+    )
     return bool(r.status == 0 and r.x[-1] > 1e-9)
 
 
 # -- one grasp ----------------------------------------------------------------------------------
+
 
 def recheck(hand: HandModel, obj: Obj, grasp: dict, q: dict, job: dict) -> dict:
     T = np.asarray(grasp["object_pose"], dtype=float)
@@ -525,8 +541,10 @@ def recheck(hand: HandModel, obj: Obj, grasp: dict, q: dict, job: dict) -> dict:
     by_link: dict[str, list] = {}
     for s in shapes:
         by_link.setdefault(s.link, []).append(s)
-    clash = min((shape_shape(a, b) for la, lb in hand.pairs for a in by_link.get(la, ()) for b in by_link.get(lb, ())),
-                default=np.inf)
+    clash = min(
+        (shape_shape(a, b) for la, lb in hand.pairs for a in by_link.get(la, ()) for b in by_link.get(lb, ())),
+        default=np.inf,
+    )
     out["penetration"], out["self_clearance"] = depth, clash
     out["collision"] = depth <= TOL + 1e-9 and clash >= -1e-9
     P = np.array([c["position"] for c in grasp["contacts"]])
@@ -536,10 +554,14 @@ def recheck(hand: HandModel, obj: Obj, grasp: dict, q: dict, job: dict) -> dict:
     resid_m = np.cross(P - com, F).sum(axis=0)
     fn = np.einsum("ij,ij->i", F, N)
     ft = np.linalg.norm(F - fn[:, None] * N, axis=1)
-    out["reported"] = bool(np.linalg.norm(resid_f) <= 1e-6 and np.linalg.norm(resid_m) <= 1e-6
-                           and np.all(fn >= -1e-9) and np.all(ft <= mu * fn + 1e-6))
+    out["reported"] = bool(
+        np.linalg.norm(resid_f) <= 1e-6
+        and np.linalg.norm(resid_m) <= 1e-6
+        and np.all(fn >= -1e-9)
+        and np.all(ft <= mu * fn + 1e-6)
+    )
     gaps, link_gaps, angles, true_angles, true_normals, force_angles = [], [], [], [], [], []
-    for c, p, n, f in zip(grasp["contacts"], P, N, F):
+    for c, p, n, f in zip(grasp["contacts"], P, N, F, strict=False):
         pl = R.T @ (p - t)
         gaps.append(abs(float(obj.sdf(pl)[0])))
         near = min(by_link[c["link"]], key=lambda s: point_to_shape(p, s))
@@ -582,6 +604,7 @@ def recheck(hand: HandModel, obj: Obj, grasp: dict, q: dict, job: dict) -> dict:
 
 
 # -- the results folder -------------------------------------------------------------------------
+
 
 def load_results(folder: Path):
     """(job dict, grasp dict, q {joint: angle}, rank, job id) of every grasp in a results folder.
@@ -627,8 +650,9 @@ def main(argv=None) -> None:
     if args.synthesize:
         if not args.out:
             ap.error("--synthesize needs --out")
-        subprocess.run([sys.executable, "-m", "fivehand", "synthesize", args.synthesize, "--out", args.out, "--quiet"],
-                       check=True)
+        subprocess.run(
+            [sys.executable, "-m", "fivehand", "synthesize", args.synthesize, "--out", args.out, "--quiet"], check=True
+        )
     if not (folder / "jobs").is_dir():
         ap.error(f"{folder} is not a results folder")
     names = names_of(folder)
@@ -641,8 +665,14 @@ def main(argv=None) -> None:
         if okey not in objs:
             objs[okey] = make_obj(job["object_spec"])
         r = recheck(hands[hkey], objs[okey], grasp, q, job)
-        r.update(job_id=job_id, rank=rank, kind=grasp["kind"], object=names.get(job_id, job["object_spec"]["type"]),
-                 mu=job["mu"], side=job["hand"].get("side", "right"))
+        r.update(
+            job_id=job_id,
+            rank=rank,
+            kind=grasp["kind"],
+            object=names.get(job_id, job["object_spec"]["type"]),
+            mu=job["mu"],
+            side=job["hand"].get("side", "right"),
+        )
         records.append(r)
         print(".", end="", flush=True, file=sys.stderr)
     print(file=sys.stderr)
@@ -653,37 +683,53 @@ def main(argv=None) -> None:
 
 def report(records) -> None:
     n = len(records)
-    print(f"\n{n} grasps ({sum(r['kind'] == 'precision' for r in records)} precision, "
-          f"{sum(r['kind'] == 'power' for r in records)} power)\n")
+    print(
+        f"\n{n} grasps ({sum(r['kind'] == 'precision' for r in records)} precision, "
+        f"{sum(r['kind'] == 'power' for r in records)} power)\n"
+    )
     print("| check | grasps passing |\n|---|---|")
     for key, label in ROWS:
         print(f"| {label} | {sum(bool(r[key]) for r in records)} / {n} |")
     for key, what in (("angles", "the real normal cone"), ("true_angles", "the true contact normal")):
-        angles = [a for r in records for a, ld in zip(r[key], r["loaded"]) if ld]
+        angles = [a for r in records for a, ld in zip(r[key], r["loaded"], strict=False) if ld]
         within = sum(a <= math.degrees(NORMAL_ANGLE) for a in angles)
-        print(f"\nloaded contacts (> {LOADED * 1e3:g} mN) within 15° of {what}: {within} / {len(angles)}"
-              f" ({100 * within / max(len(angles), 1):.1f} %)")
-        worst = max(((a, r["links"][k], r["object"], r["forces"][k]) for r in records
-                     for k, (a, ld) in enumerate(zip(r[key], r["loaded"])) if ld), default=None)
+        print(
+            f"\nloaded contacts (> {LOADED * 1e3:g} mN) within 15° of {what}: {within} / {len(angles)}"
+            f" ({100 * within / max(len(angles), 1):.1f} %)"
+        )
+        worst = max(
+            (
+                (a, r["links"][k], r["object"], r["forces"][k])
+                for r in records
+                for k, (a, ld) in enumerate(zip(r[key], r["loaded"], strict=False))
+                if ld
+            ),
+            default=None,
+        )
         if worst:
-            print(f"worst loaded contact: {worst[0]:.2f}° off, {worst[1]} on the {worst[2]}, "
-                  f"carrying {worst[3]:.2f} N")
+            print(f"worst loaded contact: {worst[0]:.2f}° off, {worst[1]} on the {worst[2]}, carrying {worst[3]:.2f} N")
     excess = [(e, r["links"][k], r["object"]) for r in records for k, e in enumerate(r["cone_excess"])]
     e = max(excess)
     print(f"largest force angle beyond atan(mu): {e[0]:.2f}° ({e[1]} on the {e[2]})")
-    print(f"largest penetration {max(r['penetration'] for r in records) * 1e3:.2f} mm; largest contact gap to the "
-          f"object {max(r['object_gap'] for r in records) * 1e3:.2f} mm, to the link "
-          f"{max(r['link_gap'] for r in records) * 1e3:.2f} mm")
-    print("\n| object | grasps | positions | normals in cone | true normals | closure | real cones |\n"
-          "|---|---|---|---|---|---|---|")
+    print(
+        f"largest penetration {max(r['penetration'] for r in records) * 1e3:.2f} mm; largest contact gap to the "
+        f"object {max(r['object_gap'] for r in records) * 1e3:.2f} mm, to the link "
+        f"{max(r['link_gap'] for r in records) * 1e3:.2f} mm"
+    )
+    print(
+        "\n| object | grasps | positions | normals in cone | true normals | closure | real cones |\n"
+        "|---|---|---|---|---|---|---|"
+    )
     for name in sorted({r["object"] for r in records}):
         sel = [r for r in records if r["object"] == name]
-        cells = " | ".join(str(sum(bool(r[k]) for r in sel)) for k in
-                           ("positions", "normals", "true_normals", "closure", "real_cones"))
+        cells = " | ".join(
+            str(sum(bool(r[k]) for r in sel)) for k in ("positions", "normals", "true_normals", "closure", "real_cones")
+        )
         print(f"| {name} | {len(sel)} | {cells} |")
 
 
 # -- the job set's meshes -----------------------------------------------------------------------
+
 
 def torus() -> trimesh.Trimesh:
     """Torus: major radius 3.5 cm, tube radius 1.2 cm (a 2.3 cm hole), 40 x 20 sections."""
@@ -693,8 +739,9 @@ def torus() -> trimesh.Trimesh:
 def cup() -> trimesh.Trimesh:
     """Open-top cup: outer radius 3 cm, 8 cm high, 4 mm wall, 5 mm bottom; a revolved profile."""
     R, H, w, b = 0.03, 0.08, 0.004, 0.005
-    return trimesh.creation.revolve(np.array([[0, 0], [R, 0], [R, H], [R - w, H], [R - w, b], [0, b]], float),
-                                    sections=48)
+    return trimesh.creation.revolve(
+        np.array([[0, 0], [R, 0], [R, H], [R - w, H], [R - w, b], [0, b]], float), sections=48
+    )
 
 
 def write_meshes(folder: Path) -> None:

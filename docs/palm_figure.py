@@ -53,9 +53,17 @@ def draw(ax, hand, q, axes, links=None, alpha_other=0.35):
         pts = surface_points(g.geometry, gdata.oMg[k])[:, axes] * 1e3
         hull = pts[ConvexHull(pts).vertices]
         pad = link in PALM and isinstance(g.geometry, coal.Box)
-        ax.add_patch(Polygon(hull, closed=True, facecolor="#d9a07a" if pad else "#b8c4d6",
-                             edgecolor="#6b3d1f" if pad else "#4a5a70", lw=0.8,
-                             alpha=0.85 if pad else alpha_other, zorder=2 if pad else 1))
+        ax.add_patch(
+            Polygon(
+                hull,
+                closed=True,
+                facecolor="#d9a07a" if pad else "#b8c4d6",
+                edgecolor="#6b3d1f" if pad else "#4a5a70",
+                lw=0.8,
+                alpha=0.85 if pad else alpha_other,
+                zorder=2 if pad else 1,
+            )
+        )
 
 
 def main() -> None:
@@ -68,8 +76,11 @@ def main() -> None:
     for f in ("index", "middle", "ring", "little"):
         mcp = data.oMi[hand.model.getJointId(f"{f}_mcp_abd")].translation * 1e3
         top.plot(*mcp[:2], "k+", ms=7, zorder=3)
-    top.set_title(f"right hand seen along -z (from the back), neutral pose (HL {hl * 1e3:.0f} mm, HB {hb * 1e3:.0f} mm)\n"
-                  "carpal block + one pad per metacarpal (brown), MCP centres (+)", fontsize=9)
+    top.set_title(
+        f"right hand seen along -z (from the back), neutral pose (HL {hl * 1e3:.0f} mm, HB {hb * 1e3:.0f} mm)\n"
+        "carpal block + one pad per metacarpal (brown), MCP centres (+)",
+        fontsize=9,
+    )
     top.set_xlabel("x [mm] (distal)")
     top.set_ylabel("y [mm] (radial)")
     top.set_aspect("equal")
@@ -77,8 +88,7 @@ def main() -> None:
     draw(side, hand, pose_q(hand, "fist"), [0, 2], links=("wrist", "index_"), alpha_other=0.6)
     side.axhline(-0.2 * hb * 1e3, color="#6b3d1f", ls="--", lw=0.8)
     side.text(22, -0.2 * hb * 1e3 + 1.5, "palmar face, 0.2 HB below the metacarpals", fontsize=8, color="#6b3d1f")
-    side.set_title("fist pose, index finger (side view):\nits pad rests on the index pad (gap 0.3 mm)",
-                   fontsize=9)
+    side.set_title("fist pose, index finger (side view):\nits pad rests on the index pad (gap 0.3 mm)", fontsize=9)
     side.set_xlabel("x [mm] (distal)")
     side.set_ylabel("z [mm] (dorsal)")
     side.set_aspect("equal")

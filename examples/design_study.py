@@ -20,10 +20,14 @@ from fivehand.design import expand_sweep, run_design
 def sweep_spec(seeds: int, attempts: int, grid: int) -> dict:
     """The study, as a sweep file would hold it (lengths in metres, masses in kg)."""
     return {
-        "hands": {"percentiles": {"sex": ["female"], "p": [5]},
-                  "explicit": [{"name": "large", "hl": 0.205, "hb": 0.095}]},
-        "objects": [{"name": "box", "type": "box", "size": [0.06, 0.04, 0.04], "mass": 0.1},
-                    {"name": "cylinder", "type": "cylinder", "radius": 0.03, "height": 0.12, "mass": 0.25}],
+        "hands": {
+            "percentiles": {"sex": ["female"], "p": [5]},
+            "explicit": [{"name": "large", "hl": 0.205, "hb": 0.095}],
+        },
+        "objects": [
+            {"name": "box", "type": "box", "size": [0.06, 0.04, 0.04], "mass": 0.1},
+            {"name": "cylinder", "type": "cylinder", "radius": 0.03, "height": 0.12, "mass": 0.25},
+        ],
         "mu": 0.5,
         "seeds": seeds,
         "grasps": {"kind": "any", "count": 2, "max_attempts": attempts},
@@ -45,10 +49,13 @@ def main(argv: list[str] | None = None) -> int:
 
     # expand_sweep anchors relative mesh paths at the given path: here, the working directory
     sweep = expand_sweep(sweep_spec(args.seeds, args.attempts, args.grid), Path.cwd() / "design_study.yaml")
-    print(f"{len(sweep.hands)} hands x {len(sweep.objects)} objects x {len(sweep.seeds)} seeds: "
-          f"{len(sweep.jobs)} synthesis runs")
-    summary = run_design(sweep, args.out, workers=args.workers, resume=args.resume, progress=False,
-                         figures=not args.no_figures)
+    print(
+        f"{len(sweep.hands)} hands x {len(sweep.objects)} objects x {len(sweep.seeds)} seeds: "
+        f"{len(sweep.jobs)} synthesis runs"
+    )
+    summary = run_design(
+        sweep, args.out, workers=args.workers, resume=args.resume, progress=False, figures=not args.no_figures
+    )
     if summary.failed:
         for task, error in summary.failed.items():
             print(f"failed: {task}: {error}")
@@ -57,10 +64,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"wrote {summary.out_dir}/ ({summary.done} tasks in {summary.seconds:.1f} s)")
     print("hand          HL [m]  HB [m]  mass [kg]  success rate  best epsilon  force / weight")
     for hand in sweep.hands:
-        cells = [table.hand_summary(m, hand)["mean"] for m in ("mass_kg", "success_rate", "best_epsilon",
-                                                                 "force_ratio")]
-        print(f"{hand.label:<12}  {hand.params.hl:6.3f}  {hand.params.hb:6.3f}  {cells[0]:9.3f}  "
-              f"{cells[1]:12.2f}  {cells[2]:12.3f}  {cells[3]:14.2f}")
+        cells = [
+            table.hand_summary(m, hand)["mean"] for m in ("mass_kg", "success_rate", "best_epsilon", "force_ratio")
+        ]
+        print(
+            f"{hand.label:<12}  {hand.params.hl:6.3f}  {hand.params.hb:6.3f}  {cells[0]:9.3f}  "
+            f"{cells[1]:12.2f}  {cells[2]:12.3f}  {cells[3]:14.2f}"
+        )
     return 0
 
 

@@ -26,8 +26,15 @@ BOX = {"type": "box", "size": [0.05, 0.03, 0.03], "mass": 0.1}
 
 
 def synthesize_box_grasp(attempts: int) -> fivehand.Grasp:
-    job = fivehand.SynthesisJob(fivehand.HandParameters(hl=0.19, hb=0.09), BOX, mu=0.8, kind="precision",
-                                n_grasps=1, seed=0, max_attempts=attempts)
+    job = fivehand.SynthesisJob(
+        fivehand.HandParameters(hl=0.19, hb=0.09),
+        BOX,
+        mu=0.8,
+        kind="precision",
+        n_grasps=1,
+        seed=0,
+        max_attempts=attempts,
+    )
     result = fivehand.synthesize(job)
     if not result.grasps:
         raise SystemExit(f"no grasp in {attempts} attempts ({result.reason}): give more --attempts")
@@ -48,15 +55,20 @@ def main(argv: list[str] | None = None) -> int:
         print(f"wrote {args.doc}")
     grasp = fivehand.Grasp.load(args.doc)
     hand = grasp.load_hand()
-    print(f"{args.doc}: {len(grasp.contacts)} contacts on links "
-          + ", ".join(c.link for c in grasp.contacts) + f", contact model {grasp.contact_model}, mu {grasp.mu}")
+    print(
+        f"{args.doc}: {len(grasp.contacts)} contacts on links "
+        + ", ".join(c.link for c in grasp.contacts)
+        + f", contact model {grasp.contact_model}, mu {grasp.mu}"
+    )
 
     a = analyze_document(grasp)
     d = a.as_dict()
     print(f"force closure {d['force_closure']}, epsilon {d['epsilon']:.3f}, force QP {d['status']}")
     if d["status"] == "solved":
-        print(f"least total normal force {d['total_normal_force']:.2f} N for a weight of "
-              f"{d['metrics']['weight']:.2f} N, per contact " + ", ".join(f"{f:.2f}" for f in d["normal_forces"]))
+        print(
+            f"least total normal force {d['total_normal_force']:.2f} N for a weight of "
+            f"{d['metrics']['weight']:.2f} N, per contact " + ", ".join(f"{f:.2f}" for f in d["normal_forces"])
+        )
     if a.max_torque is not None:
         print(f"largest joint torque {a.max_torque:.3f} N m of tau_max {grasp.tau_max} N m")
 

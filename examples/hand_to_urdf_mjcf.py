@@ -25,11 +25,15 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     hand = fivehand.load_hand(hl=args.hl, hb=args.hb, side=args.side)  # renders the xacro, builds Pinocchio models
-    print(f"{hand.model.name}: {hand.model.nq} joints, {hand.model.nframes} frames, "
-          f"{len(hand.collision_model.geometryObjects)} collision bodies")
+    print(
+        f"{hand.model.name}: {hand.model.nq} joints, {hand.model.nframes} frames, "
+        f"{len(hand.collision_model.geometryObjects)} collision bodies"
+    )
     tip = hand.tip_positions(hand.q_neutral())["middle"]
-    print(f"middle fingertip of the flat hand: {tip.round(4)} m (wrist frame; HL = {args.hl} m), "
-          f"mass {hand.total_mass:.3f} kg")
+    print(
+        f"middle fingertip of the flat hand: {tip.round(4)} m (wrist frame; HL = {args.hl} m), "
+        f"mass {hand.total_mass:.3f} kg"
+    )
 
     args.out.mkdir(parents=True, exist_ok=True)
     name = f"fivehand_{args.side}"
@@ -48,8 +52,10 @@ def main(argv: list[str] | None = None) -> int:
         print("MuJoCo is not installed (pip install fivehand[sim]): the MJCF was not loaded")
         return 0
     model = mujoco.MjModel.from_xml_path(str(scene))
-    print(f"MuJoCo loads the scene: {model.nq} joints, {model.nu} actuators, keyframes "
-          + ", ".join(model.key(i).name for i in range(model.nkey)))
+    print(
+        f"MuJoCo loads the scene: {model.nq} joints, {model.nu} actuators, keyframes "
+        + ", ".join(model.key(i).name for i in range(model.nkey))
+    )
     return 0
 
 

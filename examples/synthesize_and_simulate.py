@@ -28,15 +28,18 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     ball = {"type": "sphere", "radius": args.radius, "mass": args.mass}
-    job = fivehand.SynthesisJob(fivehand.HandParameters(), ball, mu=args.mu, kind="power", n_grasps=1,
-                                seed=args.seed, max_attempts=100)
+    job = fivehand.SynthesisJob(
+        fivehand.HandParameters(), ball, mu=args.mu, kind="power", n_grasps=1, seed=args.seed, max_attempts=100
+    )
     result = fivehand.synthesize(job)
     if not result.grasps:
         print(f"no grasp found: {result.reason}")
         return 1
     grasp = result.grasps[0]
-    print(f"synthesised a {grasp.kind} grasp in {result.attempts} attempts: {len(grasp.contacts)} contacts, "
-          f"epsilon {grasp.metrics['epsilon']:.3f}")
+    print(
+        f"synthesised a {grasp.kind} grasp in {result.attempts} attempts: {len(grasp.contacts)} contacts, "
+        f"epsilon {grasp.metrics['epsilon']:.3f}"
+    )
     args.out.mkdir(parents=True, exist_ok=True)
     doc = args.out / "ball_grasp.json"
     grasp.save(doc)
@@ -45,10 +48,14 @@ def main(argv: list[str] | None = None) -> int:
     hold = hold_test(grasp)
     print("pull  held  largest move [mm]  turn [deg]")
     for run in hold.axes:
-        print(f"{run.label:>4}  {'yes' if run.held else 'no ':<4}  {run.translation * 1e3:17.2f}  "
-              f"{run.rotation * 57.29578:10.1f}")
-    print(f"held along gravity: {hold.held_gravity}; held {hold.hold_count} of 6 pulls "
-          f"({hold.wall_seconds:.1f} s of wall time)")
+        print(
+            f"{run.label:>4}  {'yes' if run.held else 'no ':<4}  {run.translation * 1e3:17.2f}  "
+            f"{run.rotation * 57.29578:10.1f}"
+        )
+    print(
+        f"held along gravity: {hold.held_gravity}; held {hold.hold_count} of 6 pulls "
+        f"({hold.wall_seconds:.1f} s of wall time)"
+    )
     return 0
 
 

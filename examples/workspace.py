@@ -32,8 +32,10 @@ def main(argv: list[str] | None = None) -> int:
     for finger, volume in ws.finger_volumes_cm3.items():
         print(f"{finger:<8} {len(ws.clouds[finger]):>6}   {volume:10.1f}")
     print(f"whole hand        {ws.hand_volume_cm3:10.1f}")
-    print(f"envelope: a ball of {ws.envelope.diameter * 100:.1f} cm fits inside the whole-hand hull, "
-          f"centre {ws.envelope.centre.round(3)} m")
+    print(
+        f"envelope: a ball of {ws.envelope.diameter * 100:.1f} cm fits inside the whole-hand hull, "
+        f"centre {ws.envelope.centre.round(3)} m"
+    )
     for finger, d in ws.tip_distances.items():
         print(f"thumb tip to {finger} tip: {d.smallest * 100:.1f} to {d.largest * 100:.1f} cm")
 

@@ -18,6 +18,8 @@ meshes) and :mod:`fivehand.sim` (the MuJoCo hold test). Their main names are re-
 imported on first use.
 """
 
+from . import hand
+from ._util.atomic import OutputError
 from ._util.errors import (
     FivehandError,
     InvalidParameter,
@@ -28,8 +30,7 @@ from ._util.errors import (
     RenderError,
     UnknownName,
 )
-from ._util.atomic import OutputError
-from . import hand
+from ._util.lazy import attach
 from .hand import (
     FINGER_JOINTS,
     FINGERS,
@@ -50,20 +51,25 @@ from .hand import (
     tip_frame,
     urdf_string,
 )
-from ._util.lazy import attach
 
 #: Names re-exported from sub-packages, imported on first use so that
 #: ``import fivehand`` (and every CLI call) stays light: scipy, proxsuite,
 #: trimesh and meshcat load only when a feature needs them.
 _LAZY: dict[str, str] = {
     **dict.fromkeys(
-        ("Contact", "GraspForceResult", "build_grasp_force_qp", "force_closure", "grasp_matrix",
-         "grasp_quality", "solve_grasp_force_qp"),
+        (
+            "Contact",
+            "GraspForceResult",
+            "build_grasp_force_qp",
+            "force_closure",
+            "grasp_matrix",
+            "grasp_quality",
+            "solve_grasp_force_qp",
+        ),
         "grasp",
     ),
     **dict.fromkeys(
-        ("IKResult", "LinkPoint", "TipKinematics", "compute_workspace", "hand_jacobian",
-         "point_jacobian", "solve_ik"),
+        ("IKResult", "LinkPoint", "TipKinematics", "compute_workspace", "hand_jacobian", "point_jacobian", "solve_ik"),
         "kinematics",
     ),
     **dict.fromkeys(("Grasp", "GraspContact"), "document"),

@@ -17,7 +17,6 @@ import numpy as np
 from fivehand.document.grasp import Grasp, GraspContact
 from fivehand.synthesis.job import SynthesisJob, SynthesisResult
 
-
 #: With this environment variable naming a folder, the first job to start finishes at once and
 #: every other one waits until the file ``open`` appears in that folder (at most GATE_TIMEOUT s):
 #: a test can interrupt a run while jobs are certainly left, whatever the machine's load.
@@ -54,14 +53,34 @@ def fake_synthesize(job: SynthesisJob) -> SynthesisResult:
         )
         pose = np.eye(4)
         pose[:3, 3] = centre
-        metrics = {"score": job.mu / (k + 1), "epsilon": 0.1 * job.mu / (k + 1), "force_closure": 1,
-                   "total_normal_force": 2.0 + k, "equilibrium_residual": 1e-12, "max_gap": 1e-4,
-                   "max_penetration": 2e-4, "max_torque_ratio": 0.5, "n_contacts": 2, "fake_rank": k}
-        grasps.append(Grasp(contacts=contacts, hand=job.hand, q=np.zeros(25), object=job.object_spec, object_pose=pose,
-                            mu=job.mu, kind="precision", metrics=metrics))
+        metrics = {
+            "score": job.mu / (k + 1),
+            "epsilon": 0.1 * job.mu / (k + 1),
+            "force_closure": 1,
+            "total_normal_force": 2.0 + k,
+            "equilibrium_residual": 1e-12,
+            "max_gap": 1e-4,
+            "max_penetration": 2e-4,
+            "max_torque_ratio": 0.5,
+            "n_contacts": 2,
+            "fake_rank": k,
+        }
+        grasps.append(
+            Grasp(
+                contacts=contacts,
+                hand=job.hand,
+                q=np.zeros(25),
+                object=job.object_spec,
+                object_pose=pose,
+                mu=job.mu,
+                kind="precision",
+                metrics=metrics,
+            )
+        )
     reason = None if len(grasps) == job.n_grasps else "the fake makes at most 3 grasps"
-    return SynthesisResult(job, tuple(grasps), attempts=10 * (len(grasps) + 1), seconds=job.max_attempts / 1000,
-                           reason=reason)
+    return SynthesisResult(
+        job, tuple(grasps), attempts=10 * (len(grasps) + 1), seconds=job.max_attempts / 1000, reason=reason
+    )
 
 
 def wrong_result(job: SynthesisJob):
@@ -79,8 +98,10 @@ def fake_hold_test(task) -> dict:
     if task.grasp.mu == 0.2:
         raise RuntimeError("fake hold-test failure for mu = 0.2")
     n = round(10 * task.grasp.mu) % 7
-    runs = tuple(DirectionHold(label, AXES[label], 1.0, i < n, 0.001 if i < n else 0.05, 0.0, 0.0, 0.0, 2.0)
-                 for i, label in enumerate(AXES))
+    runs = tuple(
+        DirectionHold(label, AXES[label], 1.0, i < n, 0.001 if i < n else 0.05, 0.0, 0.0, 0.0, 2.0)
+        for i, label in enumerate(AXES)
+    )
     return HoldResult(runs, runs[5], wall_seconds=time.time()).to_dict()
 
 
@@ -88,9 +109,17 @@ def fake_counts(mu: float) -> dict:
     """The results.csv hold-test columns :func:`fake_hold_test` gives a grasp of this mu, worked out here."""
     n = round(10 * mu) % 7
     held = [int(i < n) for i in range(6)]
-    return {"sim_hold_gravity": held[5], "sim_hold_6": n,
-            **dict(zip(("sim_held_px", "sim_held_mx", "sim_held_py", "sim_held_my", "sim_held_pz", "sim_held_mz"),
-                       held))}
+    return {
+        "sim_hold_gravity": held[5],
+        "sim_hold_6": n,
+        **dict(
+            zip(
+                ("sim_held_px", "sim_held_mx", "sim_held_py", "sim_held_my", "sim_held_pz", "sim_held_mz"),
+                held,
+                strict=False,
+            )
+        ),
+    }
 
 
 def slow_fake_hold_test(task) -> dict:

@@ -20,8 +20,7 @@ from scipy.optimize import root
 from fivehand.hand.poses import pose_q
 
 # -- a planar two-finger pinch (bare matrices) --------------------------------------
-PINCH = dict(a=0.03, r=(0.05, 0.07), kq=(0.8, 1.5), kn=(3000.0, 4500.0), kt=(2000.0, 2500.0),
-             ktors=(0.01, 0.02))
+PINCH = dict(a=0.03, r=(0.05, 0.07), kq=(0.8, 1.5), kn=(3000.0, 4500.0), kt=(2000.0, 2500.0), ktors=(0.01, 0.02))
 
 
 def planar_pinch(soft: bool = False):
@@ -106,12 +105,13 @@ class NonlinearGrasp:
         d0 = self.model.createData()
         pin.forwardKinematics(self.model, d0, self.q0)
         self.fids = []
-        for i, (link, p) in enumerate(zip(links, P)):
+        for i, (link, p) in enumerate(zip(links, P, strict=False)):
             lf = self.model.getFrameId(link, pin.FrameType.BODY)
             parent = self.model.frames[lf].parentJoint
             placement = d0.oMi[parent].inverse() * pin.SE3(np.eye(3), np.asarray(p, dtype=float))
-            self.fids.append(self.model.addFrame(
-                pin.Frame(f"contact_{i}", parent, lf, placement, pin.FrameType.OP_FRAME)))
+            self.fids.append(
+                self.model.addFrame(pin.Frame(f"contact_{i}", parent, lf, placement, pin.FrameType.OP_FRAME))
+            )
         self.data = self.model.createData()
         self.P, self.N = np.asarray(P, dtype=float), np.asarray(N, dtype=float)
         self.kn, self.kt, self.ktors = map(np.asarray, (kn, kt, ktors))
@@ -152,7 +152,7 @@ class NonlinearGrasp:
         """Kq (q − q_ref) + Σ J_iᵀ [λ_i; m_i n_i]: zero at the hand's equilibrium."""
         lam, mom, _, No = self.contact_forces(q, u)
         g = self.kq * (q - q_ref)
-        for Ji, f, m, n in zip(self._jacobians(q), lam, mom, No):
+        for Ji, f, m, n in zip(self._jacobians(q), lam, mom, No, strict=False):
             g += Ji[:3].T @ f + Ji[3:].T @ (m * n)
         return g
 
@@ -165,8 +165,7 @@ class NonlinearGrasp:
     def hand_equilibrium(self, u, q_ref=None):
         """The joints' equilibrium q for the object held displaced by u (scipy root)."""
         q_ref = self.q0 if q_ref is None else q_ref
-        sol = root(lambda q: self.joint_residual(q, u, q_ref), self.q0, method="hybr",
-                   options={"xtol": 1e-15})
+        sol = root(lambda q: self.joint_residual(q, u, q_ref), self.q0, method="hybr", options={"xtol": 1e-15})
         assert np.linalg.norm(self.joint_residual(sol.x, u, q_ref)) < 1e-12, sol.message
         return sol.x
 
@@ -178,7 +177,6 @@ class NonlinearGrasp:
             q, u = x[:n], x[n:]
             return np.concatenate([self.joint_residual(q, u, q_ref), self.wrench(q, u) + w_ext])
 
-        sol = root(residual, np.concatenate([self.q0, np.zeros(6)]), method="hybr",
-                   options={"xtol": 1e-15})
+        sol = root(residual, np.concatenate([self.q0, np.zeros(6)]), method="hybr", options={"xtol": 1e-15})
         assert np.linalg.norm(residual(sol.x)) < 1e-11, sol.message
         return sol.x[:n], sol.x[n:]

@@ -23,15 +23,34 @@ def peak_value(hl: float, ratio: float) -> float:
 
 def _result(job: SynthesisJob, epsilon: float) -> SynthesisResult:
     centre, r = np.array([0.12, 0.0, -0.05]), 0.03
-    contacts = tuple(GraspContact(link, centre + r * np.array([0.0, s, 0.0]), np.array([0.0, -s, 0.0]),
-                                  np.array([0.0, -s, 1.0])) for link, s in (("thumb_tip", 1.0), ("index_tip", -1.0)))
+    contacts = tuple(
+        GraspContact(link, centre + r * np.array([0.0, s, 0.0]), np.array([0.0, -s, 0.0]), np.array([0.0, -s, 1.0]))
+        for link, s in (("thumb_tip", 1.0), ("index_tip", -1.0))
+    )
     pose = np.eye(4)
     pose[:3, 3] = centre
-    metrics = {"score": epsilon, "epsilon": epsilon, "force_closure": 1, "total_normal_force": 2.0,
-               "equilibrium_residual": 0.0, "max_gap": 0.0, "max_penetration": 0.0, "max_torque_ratio": 0.5,
-               "n_contacts": 2, "weight": 1.0}
-    grasp = Grasp(contacts=contacts, hand=job.hand, q=np.zeros(25), object=job.object_spec, object_pose=pose,
-                  mu=job.mu, kind="precision", metrics=metrics)
+    metrics = {
+        "score": epsilon,
+        "epsilon": epsilon,
+        "force_closure": 1,
+        "total_normal_force": 2.0,
+        "equilibrium_residual": 0.0,
+        "max_gap": 0.0,
+        "max_penetration": 0.0,
+        "max_torque_ratio": 0.5,
+        "n_contacts": 2,
+        "weight": 1.0,
+    }
+    grasp = Grasp(
+        contacts=contacts,
+        hand=job.hand,
+        q=np.zeros(25),
+        object=job.object_spec,
+        object_pose=pose,
+        mu=job.mu,
+        kind="precision",
+        metrics=metrics,
+    )
     return SynthesisResult(job, (grasp,), attempts=4, seconds=0.0, reason=None)
 
 

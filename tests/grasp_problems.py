@@ -31,7 +31,7 @@ def random_grasp(rng: np.random.Generator) -> list[Contact]:
     P *= 0.05 * rng.uniform(0.6, 1.4, size=(m, 1))
     normals = -P / np.linalg.norm(P, axis=1)[:, None] + 0.4 * rng.normal(size=(m, 3))
     mus = rng.uniform(0.1, 1.0, size=m)
-    return [Contact(p, n, mu) for p, n, mu in zip(P, normals, mus)]
+    return [Contact(p, n, mu) for p, n, mu in zip(P, normals, mus, strict=False)]
 
 
 def spatial_edges(n, mu, k):
@@ -65,8 +65,7 @@ def linprog_force_closure(W, tol=1e-9) -> tuple[bool, float]:
     A_eq = np.vstack([np.c_[W.T, np.zeros(d)], np.r_[np.ones(n), 0.0]])
     b_eq = np.r_[np.zeros(d), 1.0]
     A_ub = np.c_[-np.eye(n), np.ones(n)]
-    r = linprog(c, A_ub=A_ub, b_ub=np.zeros(n), A_eq=A_eq, b_eq=b_eq,
-                bounds=[(None, None)] * (n + 1), method="highs")
+    r = linprog(c, A_ub=A_ub, b_ub=np.zeros(n), A_eq=A_eq, b_eq=b_eq, bounds=[(None, None)] * (n + 1), method="highs")
     t = float(r.x[-1])
     return t > tol, t
 
@@ -122,8 +121,8 @@ def reference_qp(contacts, w, c, k=8, f_min=0.0, f_max=np.inf):
         for a in range(p.size):
             f = np.zeros(p.size)
             f[a] = 1.0
-            G[:p.size, off[i] + a] = f
-            G[p.size:, off[i] + a] = (p[0] * f[1] - p[1] * f[0]) if planar else np.cross(p, f)
+            G[: p.size, off[i] + a] = f
+            G[p.size :, off[i] + a] = (p[0] * f[1] - p[1] * f[0]) if planar else np.cross(p, f)
         if ct.model == "sfc":
             G[3:, off[i] + 3] = nn
         row = np.zeros(n)

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fivehand.cli import main
 from fivehand._util.input_limits import MAX_HINT_CHARS, MAX_MESSAGE_CHARS
+from fivehand.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "tests" / "data" / "hostile"
@@ -33,8 +33,11 @@ CORPUS = ROOT / "tests" / "data" / "hostile"
 def run_cli(argv: list[str]) -> tuple[int, str, str, list]:
     """``fivehand ARGV`` in this process: (exit code, stdout, stderr, warnings raised)."""
     out, err = io.StringIO(), io.StringIO()
-    with warnings.catch_warnings(record=True) as caught, contextlib.redirect_stdout(out), \
-            contextlib.redirect_stderr(err):
+    with (
+        warnings.catch_warnings(record=True) as caught,
+        contextlib.redirect_stdout(out),
+        contextlib.redirect_stderr(err),
+    ):
         warnings.simplefilter("always")
         try:
             rc = main(argv)
@@ -63,8 +66,9 @@ def run_process(argv: list[str], timeout: float = 120.0, env: dict | None = None
     from ``os.wait4``'s rusage)."""
     t0 = time.perf_counter()
     with tempfile.TemporaryFile("w+") as fo, tempfile.TemporaryFile("w+") as fe:
-        p = subprocess.Popen([sys.executable, "-m", "fivehand", *argv], stdout=fo, stderr=fe,
-                             stdin=subprocess.DEVNULL, env=env, cwd=cwd)
+        p = subprocess.Popen(
+            [sys.executable, "-m", "fivehand", *argv], stdout=fo, stderr=fe, stdin=subprocess.DEVNULL, env=env, cwd=cwd
+        )
         deadline = t0 + timeout
         while True:
             pid, status, usage = os.wait4(p.pid, os.WNOHANG)

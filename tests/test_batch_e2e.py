@@ -11,17 +11,19 @@ import pandas as pd
 import pytest
 import yaml
 
-from fivehand.synthesis.batch import load_job_file
+from fivehand import Grasp
 from fivehand.cli import main
 from fivehand.synthesis import synthesize
+from fivehand.synthesis.batch import load_job_file
 from fivehand.synthesis.job import SynthesisResult
-from fivehand import Grasp
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "jobs" / "primitives.yaml"
 JOBS = {
-    "objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
-                {"name": "block", "type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.15},
-                {"name": "crate", "type": "box", "size": [0.3, 0.3, 0.3], "mass": 0.5}],  # wider than the pad gap
+    "objects": [
+        {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
+        {"name": "block", "type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.15},
+        {"name": "crate", "type": "box", "size": [0.3, 0.3, 0.3], "mass": 0.5},
+    ],  # wider than the pad gap
     "mu": [0.5, 1.0],
     "grasps": {"kind": "any", "count": 2, "max_attempts": 60},
 }
@@ -60,12 +62,14 @@ def assert_same_results(a: dict[str, dict], b: dict[str, dict]) -> None:
         ra, rb = a[job_id], b[job_id]
         assert (ra["job"], ra["attempts"], ra["reason"]) == (rb["job"], rb["attempts"], rb["reason"])
         assert len(ra["grasps"]) == len(rb["grasps"])
-        for ga, gb in zip(ra["grasps"], rb["grasps"]):
+        for ga, gb in zip(ra["grasps"], rb["grasps"], strict=False):
             assert (ga["kind"], ga["q"], ga["object_pose"]) == (gb["kind"], gb["q"], gb["object_pose"])
-            assert [(c["link"], c["position"], c["normal"]) for c in ga["contacts"]] == \
-                   [(c["link"], c["position"], c["normal"]) for c in gb["contacts"]]
-            np.testing.assert_allclose([c["force"] for c in ga["contacts"]], [c["force"] for c in gb["contacts"]],
-                                       rtol=QP_RTOL, atol=QP_ATOL)
+            assert [(c["link"], c["position"], c["normal"]) for c in ga["contacts"]] == [
+                (c["link"], c["position"], c["normal"]) for c in gb["contacts"]
+            ]
+            np.testing.assert_allclose(
+                [c["force"] for c in ga["contacts"]], [c["force"] for c in gb["contacts"]], rtol=QP_RTOL, atol=QP_ATOL
+            )
             assert ga["metrics"].keys() == gb["metrics"].keys()
             for name, value in ga["metrics"].items():
                 assert value == pytest.approx(gb["metrics"][name], rel=QP_RTOL, abs=QP_ATOL), name
@@ -87,7 +91,7 @@ def test_local_run_writes_results_pandas_opens_and_the_viewer_replays(local_run,
             continue
         assert len(result.grasps) >= 1, f"no grasp of {jobs.names[job.job_id]}: {result.reason}"
         assert list(rows["rank"]) == list(range(1, len(result.grasps) + 1))
-        for (_, row), grasp in zip(rows.iterrows(), result.grasps):
+        for (_, row), grasp in zip(rows.iterrows(), result.grasps, strict=False):
             assert row["force_closure"] == 1 and row["max_gap"] <= 1e-3 and row["max_penetration"] <= 1e-3
             assert row["score"] == grasp.metrics["score"] and row["epsilon"] == grasp.metrics["epsilon"]
             replay = Grasp.load(out / row["grasp_file"])
@@ -106,12 +110,14 @@ def test_local_run_writes_results_pandas_opens_and_the_viewer_replays(local_run,
 def test_dask_cluster_on_localhost_gives_the_local_results(local_run):
     import distributed  # in the test extra: a missing install fails here rather than skipping
     import psutil  # a dependency of distributed
+
     path, local = local_run
     out = local.parent / "dask"
     me = psutil.Process()
     before = {p.pid for p in me.children(recursive=True)}
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
         address = cluster.scheduler_address
         assert address.startswith("tcp://127.0.0.1:")
         assert len(cluster.scheduler_info["workers"]) == 2
@@ -128,8 +134,11 @@ def test_dask_cluster_on_localhost_gives_the_local_results(local_run):
     assert grasp_files and sorted(p.name for p in (out / "grasps").glob("*.json")) == grasp_files
     # No scheduler, nanny or worker left; multiprocessing's resource tracker (one per parent
     # process, started by the cluster's spawned workers) stays until pytest exits.
-    left = [p for p in me.children(recursive=True) if p.pid not in before
-            and "multiprocessing.resource_tracker" not in " ".join(p.cmdline())]
+    left = [
+        p
+        for p in me.children(recursive=True)
+        if p.pid not in before and "multiprocessing.resource_tracker" not in " ".join(p.cmdline())
+    ]
     _, alive = psutil.wait_procs(left, timeout=10)
     assert not alive, f"leaked processes: {[p.cmdline() for p in alive]}"
 

@@ -21,27 +21,33 @@ import yaml
 from batch_fakes import GATE_ENV, fake_synthesize, wrong_result
 from processes import group_gone
 
+from fivehand import Grasp
 from fivehand._util.atomic import OutputError
 from fivehand.synthesis.batch import expand_jobs, load_job_file
 from fivehand.synthesis.batch import runner as runner_mod
 from fivehand.synthesis.batch.runner import MissingDependency, SchedulerError, run_jobs
 from fivehand.synthesis.job import SynthesisResult
-from fivehand import Grasp
 
 TESTS = Path(__file__).parent
 #: Run the CLI with the fake synthesiser in place of the real one.
 #: (fivehand.synthesis re-exports the function under the module's name, hence sys.modules.)
-PRELUDE = (f"import sys; sys.path.insert(0, {str(TESTS)!r}); import batch_fakes, fivehand.synthesis.synthesize; "
-           "sys.modules['fivehand.synthesis.synthesize'].synthesize = batch_fakes.fake_synthesize; "
-           "from fivehand.cli import main; sys.exit(main(sys.argv[1:]))")
+PRELUDE = (
+    f"import sys; sys.path.insert(0, {str(TESTS)!r}); import batch_fakes, fivehand.synthesis.synthesize; "
+    "sys.modules['fivehand.synthesis.synthesize'].synthesize = batch_fakes.fake_synthesize; "
+    "from fivehand.cli import main; sys.exit(main(sys.argv[1:]))"
+)
 
 
 def job_data(n_mu=2, delay_ms=1, counts=(2, 5)):
     """Spheres x n_mu values of mu x grasp counts; the fake sleeps delay_ms per job."""
-    return {"objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
-                        {"name": "big", "type": "sphere", "radius": 0.04, "mass": 0.2}],
-            "mu": [round(0.1 * (i + 1), 2) for i in range(n_mu)],
-            "grasps": [{"kind": "precision", "count": c, "max_attempts": delay_ms} for c in counts]}
+    return {
+        "objects": [
+            {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
+            {"name": "big", "type": "sphere", "radius": 0.04, "mass": 0.2},
+        ],
+        "mu": [round(0.1 * (i + 1), 2) for i in range(n_mu)],
+        "grasps": [{"kind": "precision", "count": c, "max_attempts": delay_ms} for c in counts],
+    }
 
 
 def snapshot(out: Path) -> dict[str, bytes]:
@@ -79,8 +85,9 @@ def test_run_writes_job_files_grasp_files_and_tables(tmp_path, right_hand, capsy
     assert list(table["mu"].unique()) == [0.1, 0.2]
     per_job = pd.read_csv(out / "jobs.csv")
     assert len(per_job) == 8 and set(per_job["n_found"]) == {2, 3}
-    assert (per_job["reason"].fillna("") == np.where(per_job["n_grasps"] == 5, "the fake makes at most 3 grasps",
-                                                     "")).all()
+    assert (
+        per_job["reason"].fillna("") == np.where(per_job["n_grasps"] == 5, "the fake makes at most 3 grasps", "")
+    ).all()
     assert "synthesis: 8 of 8 jobs in " in capsys.readouterr().err  # a log gets one plain line
     assert not list(out.rglob("*.tmp"))
 
@@ -136,15 +143,19 @@ def test_failed_jobs_are_reported_and_the_others_kept(tmp_path):
     assert {p.stem for p in (out / "jobs").glob("*.json")} == {j.job_id for j in jobs.jobs} - failed
     assert len(pd.read_csv(out / "results.csv")) == 4
     summary = run_jobs(jobs, out, synthesize_fn=wrong_result, workers=1, resume=True, progress=False)
-    assert set(summary.failed) == failed and "not the SynthesisResult of this job" in next(iter(summary.failed.values()))
+    assert set(summary.failed) == failed and "not the SynthesisResult of this job" in next(
+        iter(summary.failed.values())
+    )
 
 
 def test_bad_arguments_and_missing_dask_write_nothing(tmp_path, monkeypatch):
     jobs = expand_jobs(job_data(), tmp_path / "jobs.yaml")
     out = tmp_path / "out"
-    for kwargs, message in (({"workers": 0}, "workers=0 is invalid"),
-                            ({"workers": 2, "scheduler": "tcp://127.0.0.1:1"}, "only without a scheduler"),
-                            ({"scheduler": "localhost"}, "scheduler='localhost' is invalid")):
+    for kwargs, message in (
+        ({"workers": 0}, "workers=0 is invalid"),
+        ({"workers": 2, "scheduler": "tcp://127.0.0.1:1"}, "only without a scheduler"),
+        ({"scheduler": "localhost"}, "scheduler='localhost' is invalid"),
+    ):
         with pytest.raises(ValueError, match=message):
             run_jobs(jobs, out, synthesize_fn=fake_synthesize, **kwargs)
     with pytest.raises(ValueError, match="at least one job"):
@@ -176,9 +187,13 @@ def _start(tmp_path, *extra):
     out = tmp_path / "out"
     gate = tmp_path / "gate"
     gate.mkdir()
-    proc = subprocess.Popen([sys.executable, "-c", PRELUDE, "synthesize", str(path), "--out", str(out),
-                             "--workers", "2", *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            start_new_session=True, env={**os.environ, GATE_ENV: str(gate)})
+    proc = subprocess.Popen(
+        [sys.executable, "-c", PRELUDE, "synthesize", str(path), "--out", str(out), "--workers", "2", *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+        env={**os.environ, GATE_ENV: str(gate)},
+    )
     deadline = time.monotonic() + 60
     while not list((out / "jobs").glob("*.json")):
         assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
@@ -188,8 +203,13 @@ def _start(tmp_path, *extra):
 
 def _resume_and_check(path, out, finished_before):
     env = {k: v for k, v in os.environ.items() if k != GATE_ENV}  # no gate: every job runs
-    done = subprocess.run([sys.executable, "-c", PRELUDE, "synthesize", str(path), "--out", str(out), "--resume"],
-                          capture_output=True, text=True, timeout=120, env=env)
+    done = subprocess.run(
+        [sys.executable, "-c", PRELUDE, "synthesize", str(path), "--out", str(out), "--resume"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
     assert done.returncode == 0, done.stderr
     assert f"{len(finished_before)} finished before" in done.stderr
     jobs = load_job_file(path)

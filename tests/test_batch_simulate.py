@@ -27,26 +27,33 @@ from processes import group_gone
 
 from fivehand import Grasp
 from fivehand._util.atomic import OutputError
+from fivehand._util.input_limits import MAX_DOCUMENT_BYTES, MAX_MU
+from fivehand.cli import main
 from fivehand.synthesis.batch import expand_jobs
 from fivehand.synthesis.batch.runner import run_jobs
 from fivehand.synthesis.batch.simulate import SUMMARY_COLUMNS, run_simulations
 from fivehand.synthesis.batch.store import SIM_COLUMNS, FolderInUse, ResultStore
-from fivehand.cli import main
-from fivehand._util.input_limits import MAX_DOCUMENT_BYTES, MAX_MU
 
 TESTS = Path(__file__).parent
 #: Run the CLI with the slow stand-in hold test in place of the real one.
-PRELUDE = (f"import sys; sys.path.insert(0, {str(TESTS)!r}); import batch_fakes, fivehand.synthesis.batch.simulate as s; "
-           "s.simulate_task = batch_fakes.slow_fake_hold_test; "
-           "from fivehand.cli import main; sys.exit(main(sys.argv[1:]))")
+PRELUDE = (
+    f"import sys; sys.path.insert(0, {str(TESTS)!r}); import batch_fakes, fivehand.synthesis.batch.simulate as s; "
+    "s.simulate_task = batch_fakes.slow_fake_hold_test; "
+    "from fivehand.cli import main; sys.exit(main(sys.argv[1:]))"
+)
 MUS = (0.1, 0.3, 0.5)
 
 
 def fake_folder(root: Path, mus=MUS) -> Path:
     """A results folder of the stand-in synthesiser: 2 spheres x mus x 2 grasps (open hand, q = 0)."""
-    data = {"objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
-                        {"name": "big", "type": "sphere", "radius": 0.04, "mass": 0.2}],
-            "mu": list(mus), "grasps": {"kind": "precision", "count": 2, "max_attempts": 1}}
+    data = {
+        "objects": [
+            {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
+            {"name": "big", "type": "sphere", "radius": 0.04, "mass": 0.2},
+        ],
+        "mu": list(mus),
+        "grasps": {"kind": "precision", "count": 2, "max_attempts": 1},
+    }
     out = root / "fake"
     run_jobs(expand_jobs(data, root / "jobs.yaml"), out, synthesize_fn=fake_synthesize, workers=1, progress=False)
     return out
@@ -63,11 +70,16 @@ def sim_files(out: Path) -> dict[str, bytes]:
 
 # -- mechanics, with the stand-in hold test --------------------------------------------------------------------
 
+
 def test_a_killed_run_resumes_losing_and_repeating_nothing(tmp_path):
     out = fake_folder(tmp_path)  # 12 grasps of 0.25 s on 2 workers
     synthesis_rows = rows(out)
-    proc = subprocess.Popen([sys.executable, "-c", PRELUDE, "simulate", str(out), "--workers", "2"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", PRELUDE, "simulate", str(out), "--workers", "2"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 60
         while not list((out / "sim").glob("*.json")):
@@ -85,11 +97,16 @@ def test_a_killed_run_resumes_losing_and_repeating_nothing(tmp_path):
     assert 1 <= len(before) < 12
     for data in before.values():
         assert json.loads(data)["format"] == "fivehand-sim/1"  # every written result is whole
-    again = subprocess.run([sys.executable, "-c", PRELUDE, "simulate", str(out)], capture_output=True, text=True,
-                           timeout=120)
+    again = subprocess.run(
+        [sys.executable, "-c", PRELUDE, "simulate", str(out)], capture_output=True, text=True, timeout=120
+    )
     assert again.returncode == 2 and "--resume" in again.stderr  # the tested grasps are not silently redone
-    done = subprocess.run([sys.executable, "-c", PRELUDE, "simulate", str(out), "--resume", "--workers", "2"],
-                          capture_output=True, text=True, timeout=120)
+    done = subprocess.run(
+        [sys.executable, "-c", PRELUDE, "simulate", str(out), "--resume", "--workers", "2"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr
     assert f"12 grasps ({12 - len(before)} tested, {len(before)} tested before)" in done.stdout
     after = sim_files(out)
@@ -97,7 +114,7 @@ def test_a_killed_run_resumes_losing_and_repeating_nothing(tmp_path):
     assert all(after[name] == data for name, data in before.items())  # none tested twice (wall time differs)
     table = rows(out)
     assert len(table) == 12 and len({(r["job_id"], r["rank"]) for r in table}) == 12
-    for row, old in zip(table, synthesis_rows):
+    for row, old in zip(table, synthesis_rows, strict=False):
         assert {k: row[k] for k in old} == old  # the synthesis columns unchanged
         assert {c: int(row[c]) for c in SIM_COLUMNS} == fake_counts(float(row["mu"]))
     assert not list(out.rglob(".*.tmp"))
@@ -105,8 +122,12 @@ def test_a_killed_run_resumes_losing_and_repeating_nothing(tmp_path):
 
 def test_ctrl_c_stops_the_workers_keeps_the_results_and_exits_130(tmp_path):
     out = fake_folder(tmp_path)
-    proc = subprocess.Popen([sys.executable, "-c", PRELUDE, "simulate", str(out), "--workers", "2"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", PRELUDE, "simulate", str(out), "--workers", "2"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 60
         while not list((out / "sim").glob("*.json")):
@@ -154,8 +175,14 @@ def test_the_hold_rates_per_object_and_kind_are_the_counts_of_the_verdicts(tmp_p
         reader = csv.DictReader(fh)
         assert tuple(reader.fieldnames) == SUMMARY_COLUMNS
         got = {(r["object"], r["kind"]): r for r in reader}
-    assert list(got) == [("ball", "precision"), ("big", "precision"), ("ball", "all"), ("big", "all"),
-                         ("all", "precision"), ("all", "all")]
+    assert list(got) == [
+        ("ball", "precision"),
+        ("big", "precision"),
+        ("ball", "all"),
+        ("big", "all"),
+        ("all", "precision"),
+        ("all", "all"),
+    ]
     n = [round(10 * mu) % 7 for mu in MUS]  # 1, 3, 5 directions held; -z (gravity) in none of them
     for obj in ("ball", "big", "all"):
         r = got[(obj, "all")]
@@ -169,6 +196,7 @@ def test_the_hold_rates_per_object_and_kind_are_the_counts_of_the_verdicts(tmp_p
 
 # -- bad input -------------------------------------------------------------------------------------------------
 
+
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)  # paths as a user types them (a message longer than 300 characters is cut)
     empty = Path("empty")
@@ -179,8 +207,10 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, mo
     assert list(empty.iterdir()) == []
     (empty / "manifest.json").write_text('{"format": "fivehand-design/1"}')
     assert main(["simulate", str(empty)]) == 2
-    assert "'empty' is a design study, not a fivehand synthesize results folder (its synthesis runs are in " \
-           "'empty/synthesis')" in capsys.readouterr().err
+    assert (
+        "'empty' is a design study, not a fivehand synthesize results folder (its synthesis runs are in "
+        "'empty/synthesis')" in capsys.readouterr().err
+    )
     assert [p.name for p in empty.iterdir()] == ["manifest.json"]
 
     out = fake_folder(Path("."))
@@ -191,9 +221,12 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, mo
     for key in ("hand", "q", "object", "object_pose"):
         del bare[key]
     too_slippery = {**json.loads(good), "mu": MAX_MU * 2}
-    for text, says in ((json.dumps(bare), "hand='<missing>' is invalid"), ("{", "not valid JSON"),
-                       (json.dumps(too_slippery), f"mu={MAX_MU * 2!r} is invalid"),
-                       (None, "file too large")):  # the limits of every document apply
+    for text, says in (
+        (json.dumps(bare), "hand='<missing>' is invalid"),
+        ("{", "not valid JSON"),
+        (json.dumps(too_slippery), f"mu={MAX_MU * 2!r} is invalid"),
+        (None, "file too large"),
+    ):  # the limits of every document apply
         if text is None:
             bad.write_text("")
             os.truncate(bad, MAX_DOCUMENT_BYTES + 1)  # sparse: nothing is written to disk
@@ -206,14 +239,17 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, mo
     bad.write_text(good)
 
     grasp = out / "grasps" / bad.name
-    for argv, says in ((["simulate", str(out), "--json"], "--json=True is invalid: allowed only with a grasp document"),
-                       (["simulate", str(out), "--html", "x.html"], "--html='x.html' is invalid"),
-                       (["simulate", str(grasp), "--workers", "2"], "--workers='2' is invalid: allowed only with a "
-                                                                     "results folder"),
-                       (["simulate", str(grasp), "--resume"], "--resume=True is invalid"),
-                       (["simulate", str(out), "--workers", "0"], "--workers='0' is invalid: allowed an integer >= 1"),
-                       (["simulate", str(out), "--workers", "2", "--scheduler", "tcp://127.0.0.1:9"],
-                        "workers=2 is invalid: allowed only without a scheduler")):
+    for argv, says in (
+        (["simulate", str(out), "--json"], "--json=True is invalid: allowed only with a grasp document"),
+        (["simulate", str(out), "--html", "x.html"], "--html='x.html' is invalid"),
+        (["simulate", str(grasp), "--workers", "2"], "--workers='2' is invalid: allowed only with a results folder"),
+        (["simulate", str(grasp), "--resume"], "--resume=True is invalid"),
+        (["simulate", str(out), "--workers", "0"], "--workers='0' is invalid: allowed an integer >= 1"),
+        (
+            ["simulate", str(out), "--workers", "2", "--scheduler", "tcp://127.0.0.1:9"],
+            "workers=2 is invalid: allowed only without a scheduler",
+        ),
+    ):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert says in err and err.count("\n") == 1, err
@@ -235,9 +271,14 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, mo
 
 # -- the real hold test ----------------------------------------------------------------------------------------
 
-JOBS = {"objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
-                    {"name": "block", "type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.15}],
-        "mu": 0.8, "grasps": {"kind": "any", "count": 1, "max_attempts": 20}}
+JOBS = {
+    "objects": [
+        {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
+        {"name": "block", "type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.15},
+    ],
+    "mu": 0.8,
+    "grasps": {"kind": "any", "count": 1, "max_attempts": 20},
+}
 
 
 @pytest.fixture(scope="module")
@@ -266,21 +307,22 @@ def test_the_columns_are_the_hold_tests_of_the_grasp_files_and_identical_on_1_an
     assert (one / "results.csv").read_bytes() == (two / "results.csv").read_bytes()
     assert (one / "sim_summary.csv").read_bytes() == (two / "sim_summary.csv").read_bytes()
     before, table = rows(synthesised), rows(one)
-    assert [list(r)[:-len(SIM_COLUMNS)] for r in table] == [list(r) for r in before]
-    assert list(table[0])[-len(SIM_COLUMNS):] == list(SIM_COLUMNS)
-    for row, old in zip(table, before):
+    assert [list(r)[: -len(SIM_COLUMNS)] for r in table] == [list(r) for r in before]
+    assert list(table[0])[-len(SIM_COLUMNS) :] == list(SIM_COLUMNS)
+    for row, old in zip(table, before, strict=False):
         assert {k: row[k] for k in old} == old
         here = hold_test(Grasp.load(one / row["grasp_file"]))  # in this process, from the grasp file
         assert int(row["sim_hold_gravity"]) == here.held_gravity and int(row["sim_hold_6"]) == here.hold_count
-        for label, run in zip(AXES, here.axes):
+        for label, run in zip(AXES, here.axes, strict=False):
             assert int(row[f"sim_held_{'p' if label[0] == '+' else 'm'}{label[1]}"]) == run.held
         record = json.loads((one / "sim" / f"{row['job_id']}-{row['rank']}.json").read_text())
         assert record["grasp_file"] == row["grasp_file"]
         assert record["result"]["hold_count"] == here.hold_count
         # distances agree to the last digits only from one process to another (seen: 1.5e-19 m of
         # 3.3e-4 m, a worker against this process); results.csv holds verdicts, never distances
-        assert [r["translation"] for r in record["result"]["axes"]] == \
-            pytest.approx([r.translation for r in here.axes], rel=1e-9, abs=1e-12)
+        assert [r["translation"] for r in record["result"]["axes"]] == pytest.approx(
+            [r.translation for r in here.axes], rel=1e-9, abs=1e-12
+        )
     held = sum(int(r["sim_hold_gravity"]) for r in table)
     line = next(line.split() for line in printed.splitlines() if line.split()[:2] == ["all", "all"])
     assert line[2:4] == ["2/2", f"{100 * held / 2:.0f}"]
@@ -296,8 +338,9 @@ def test_a_dask_local_cluster_gives_the_same_table(synthesised):
 
     ref, out = copy(synthesised, "ref"), copy(synthesised, "dask")
     assert main(["simulate", str(ref), "--workers", "1", "--quiet"]) == 0
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
         assert main(["simulate", str(out), "--scheduler", cluster.scheduler_address, "--quiet"]) == 0
     assert (out / "results.csv").read_bytes() == (ref / "results.csv").read_bytes()
     assert (out / "sim_summary.csv").read_bytes() == (ref / "sim_summary.csv").read_bytes()

@@ -6,17 +6,18 @@ from __future__ import annotations
 import pytest
 
 import fivehand
-from fivehand.synthesis.batch.jobfile import JobFileError, expand_jobs
-from fivehand.design.grasp_metrics import success_rate
 from fivehand._util.errors import InvalidParameter
+from fivehand.design.grasp_metrics import success_rate
+from fivehand.synthesis.batch.jobfile import JobFileError, expand_jobs
 
 BALL = {"type": "sphere", "radius": 0.03, "mass": 0.1}
 
 
 def _run(**kw):
     # the numbers are those of the verified grasps: without the execution plan's check
-    job = fivehand.SynthesisJob(fivehand.HandParameters(), BALL, mu=0.8, kind="power", seed=0, max_attempts=200,
-                                plan_check=False, **kw)
+    job = fivehand.SynthesisJob(
+        fivehand.HandParameters(), BALL, mu=0.8, kind="power", seed=0, max_attempts=200, plan_check=False, **kw
+    )
     return fivehand.synthesize(job)
 
 
@@ -37,8 +38,9 @@ def test_best_of_returns_the_best_count_of_the_larger_search(runs):
     assert len(best.grasps) == 2 and best.n_verified == 10
     assert best.grasps[0].metrics["epsilon"] == pytest.approx(0.568, abs=5e-4)
     # the same candidates (attempt k draws from default_rng([seed, k])): the first two of the ten, by score
-    assert [(g.provenance["attempt"], g.metrics) for g in best.grasps] == \
-        [(g.provenance["attempt"], g.metrics) for g in ten.grasps[:2]]
+    assert [(g.provenance["attempt"], g.metrics) for g in best.grasps] == [
+        (g.provenance["attempt"], g.metrics) for g in ten.grasps[:2]
+    ]
     assert best.reason is None
 
 
@@ -63,6 +65,8 @@ def test_best_of_below_count_is_refused():
 
 
 def test_job_files_pass_best_of_to_the_jobs():
-    jobs = expand_jobs({"objects": [BALL], "mu": 0.5, "grasps": [{"count": 2, "best_of": 20, "max_attempts": 40},
-                                                                 {"count": 2}]}, "jobs.yaml").jobs
+    jobs = expand_jobs(
+        {"objects": [BALL], "mu": 0.5, "grasps": [{"count": 2, "best_of": 20, "max_attempts": 40}, {"count": 2}]},
+        "jobs.yaml",
+    ).jobs
     assert [j.best_of for j in jobs] == [20, None]

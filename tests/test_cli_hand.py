@@ -8,10 +8,9 @@ import sys
 import pinocchio as pin
 import pytest
 import yourdfpy
+from reference import TABLES
 
 from fivehand.cli import main
-
-from reference import TABLES
 
 
 def run_cli(*argv):

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import pytest
 
-from fivehand.cli import build_parser, plain_text
 from fivehand._util.progress import ProgressBar
+from fivehand.cli import build_parser, plain_text
 
 ROOT = Path(__file__).resolve().parents[1]
 FLAG = re.compile(r"(?<![\w-])(--?[A-Za-z][\w-]*)")
@@ -60,8 +60,9 @@ def parsers() -> dict[str, argparse.ArgumentParser]:
 
 def flags_of(parser: argparse.ArgumentParser) -> list[tuple[str, ...]]:
     """The option strings of each optional argument but ``-h/--help``."""
-    return [tuple(a.option_strings) for a in parser._actions
-            if a.option_strings and not isinstance(a, argparse._HelpAction)]
+    return [
+        tuple(a.option_strings) for a in parser._actions if a.option_strings and not isinstance(a, argparse._HelpAction)
+    ]
 
 
 def test_the_synopsis_parser_reads_flags_variables_and_continuations():
@@ -95,13 +96,19 @@ def test_every_help_text_is_plain():
     assert "fivehand.synthesis.batch.jobfile" in parsers()["synthesize"].format_help()  # the role's target stays
 
 
-@pytest.mark.parametrize("rst, plain", [
-    ("see :mod:`fivehand.synthesis.batch.jobfile` and ``--out DIR``", "see fivehand.synthesis.batch.jobfile and --out DIR"),
-    (":class:`~fivehand.viewer.Scene` draws", "Scene draws"),
-    (":py:func:`load_hand <fivehand.hand.load_hand>`", "load_hand"),
-    ("**bold** and a block::\n\n    x", "bold and a block:\n\n    x"),
-    ("a plain sentence: 1 < 2", "a plain sentence: 1 < 2"),
-])
+@pytest.mark.parametrize(
+    "rst, plain",
+    [
+        (
+            "see :mod:`fivehand.synthesis.batch.jobfile` and ``--out DIR``",
+            "see fivehand.synthesis.batch.jobfile and --out DIR",
+        ),
+        (":class:`~fivehand.viewer.Scene` draws", "Scene draws"),
+        (":py:func:`load_hand <fivehand.hand.load_hand>`", "load_hand"),
+        ("**bold** and a block::\n\n    x", "bold and a block:\n\n    x"),
+        ("a plain sentence: 1 < 2", "a plain sentence: 1 < 2"),
+    ],
+)
 def test_plain_text_removes_the_markup(rst, plain):
     assert plain_text(rst) == plain
 
@@ -121,8 +128,9 @@ def test_a_closed_pipe_ends_quietly(argv):
     read, write = os.pipe()
     os.close(read)
     try:
-        proc = subprocess.run([sys.executable, "-m", "fivehand", *argv], stdout=write, stderr=subprocess.PIPE,
-                              timeout=120)
+        proc = subprocess.run(
+            [sys.executable, "-m", "fivehand", *argv], stdout=write, stderr=subprocess.PIPE, timeout=120
+        )
     finally:
         os.close(write)
     err = proc.stderr.decode()
@@ -131,9 +139,14 @@ def test_a_closed_pipe_ends_quietly(argv):
 
 
 def test_head_of_a_long_output_ends_quietly():
-    proc = subprocess.run(f"{shlex.quote(sys.executable)} -m fivehand urdf | head -c 100 >/dev/null; "
-                          "echo ${PIPESTATUS[0]}", shell=True, executable="/bin/bash", capture_output=True,
-                          text=True, timeout=120)
+    proc = subprocess.run(
+        f"{shlex.quote(sys.executable)} -m fivehand urdf | head -c 100 >/dev/null; echo ${{PIPESTATUS[0]}}",
+        shell=True,
+        executable="/bin/bash",
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.stdout.strip() in ("0", "141") and "Traceback" not in proc.stderr, proc
 
 
@@ -163,12 +176,15 @@ def test_progress_on_a_terminal_redraws_in_place():
 
 def test_the_batch_runner_writes_plain_lines_into_a_log(tmp_path, capsys):
     from batch_fakes import fake_synthesize  # noqa: F401  (a picklable stand-in synthesiser)
-    from fivehand import HandParameters
-    from fivehand.synthesis.batch.runner import run_jobs
-    from fivehand.synthesis import SynthesisJob
 
-    jobs = [SynthesisJob(HandParameters(), {"type": "sphere", "radius": r, "mass": 0.1}, mu=0.5, n_grasps=1)
-            for r in (0.02, 0.03)]
+    from fivehand import HandParameters
+    from fivehand.synthesis import SynthesisJob
+    from fivehand.synthesis.batch.runner import run_jobs
+
+    jobs = [
+        SynthesisJob(HandParameters(), {"type": "sphere", "radius": r, "mass": 0.1}, mu=0.5, n_grasps=1)
+        for r in (0.02, 0.03)
+    ]
     run_jobs(jobs, tmp_path / "out", synthesize_fn=fake_synthesize, workers=1)
     err = capsys.readouterr().err
     assert "\r" not in err and re.fullmatch(r"synthesis: 2 of 2 jobs in [\d.]+ s\n", err), repr(err)

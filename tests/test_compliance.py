@@ -17,27 +17,6 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import scipy.linalg as sla
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
-import fivehand
-from fivehand.compliance import (
-    ContactStiffness,
-    PadModel,
-    SingularGrasp,
-    Synergies,
-    analyze_compliance,
-    build_compliance_problem,
-    contact_jacobians,
-    as_hand_contacts,
-    problem_from_jacobians,
-    stiffness_batch,
-    synergies_from,
-)
-from fivehand.compliance.analysis import ComplianceAnalysis
-from fivehand._util.errors import InvalidParameter, UnknownName
-from fivehand.kinematics import hand_jacobian, point_positions
-
 from compliance_problems import (
     HAND_LINKS,
     PINCH,
@@ -46,7 +25,27 @@ from compliance_problems import (
     pinch_closed_form,
     planar_pinch,
 )
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from reference import TABLES
+
+import fivehand
+from fivehand._util.errors import InvalidParameter, UnknownName
+from fivehand.compliance import (
+    ContactStiffness,
+    PadModel,
+    SingularGrasp,
+    Synergies,
+    analyze_compliance,
+    as_hand_contacts,
+    build_compliance_problem,
+    contact_jacobians,
+    problem_from_jacobians,
+    stiffness_batch,
+    synergies_from,
+)
+from fivehand.compliance.analysis import ComplianceAnalysis
+from fivehand.kinematics import hand_jacobian, point_positions
 
 
 @pytest.fixture(scope="module")
@@ -57,8 +56,9 @@ def hand():
 def pinch_analysis(soft=False, **kw):
     P, N, J_lin, J_ang = planar_pinch()
     ks = ContactStiffness(PINCH["kn"], PINCH["kt"], PINCH["ktors"])
-    problem = problem_from_jacobians(P, N, J_lin, J_ang, contact_model="sfc" if soft else "pcwf",
-                                     ks=ks, kq=PINCH["kq"], center=[0, 0, 0], **kw)
+    problem = problem_from_jacobians(
+        P, N, J_lin, J_ang, contact_model="sfc" if soft else "pcwf", ks=ks, kq=PINCH["kq"], center=[0, 0, 0], **kw
+    )
     return ComplianceAnalysis(problem)
 
 
@@ -74,8 +74,7 @@ def test_one_finger_with_a_linear_spring_is_pad_and_finger_in_series():
     # one prismatic finger along n with spring kj [N/m], pad kn, kt: along n 1/(1/kn + 1/kj)
     n = np.array([1.0, 2.0, 2.0]) / 3.0
     kn, kt, kj = 4000.0, 2500.0, 1500.0
-    problem = problem_from_jacobians([[0.01, 0.02, 0.0]], [n], n[:, None], ks=ContactStiffness(kn, kt, 1.0),
-                                     kq=kj)
+    problem = problem_from_jacobians([[0.01, 0.02, 0.0]], [n], n[:, None], ks=ContactStiffness(kn, kt, 1.0), kq=kj)
     a = ComplianceAnalysis(problem)
     series = 1.0 / (1.0 / kn + 1.0 / kj)
     expected = series * np.outer(n, n) + kt * (np.eye(3) - np.outer(n, n))
@@ -104,7 +103,7 @@ def test_planar_pinch_stiffness_is_springs_in_series_and_parallel(soft):
     if not soft:  # the hard pinch spins freely about its contact line
         free = a.stiffness.free_motions
         assert free.shape == (6, 1)
-        np.testing.assert_allclose(np.abs(free[:, 0]), [0, 0, 0, a.problem.length ** -1, 0, 0], atol=1e-12)
+        np.testing.assert_allclose(np.abs(free[:, 0]), [0, 0, 0, a.problem.length**-1, 0, 0], atol=1e-12)
         with pytest.raises(SingularGrasp, match="free along 1 twist"):
             a.respond(wrench=[0, 0, 0, 0.01, 0, 0])
         with pytest.raises(SingularGrasp):
@@ -181,12 +180,15 @@ def test_default_pads_are_the_urdf_collision_radii(hand):
 
     robot = yourdfpy.URDF.load(io.StringIO(hand.urdf), load_meshes=False, build_scene_graph=False)
     for link in ("index_tip", "thumb_distal", "little_proximal"):
-        radius = max(c.geometry.sphere.radius if c.geometry.sphere is not None else c.geometry.cylinder.radius
-                     for c in robot.link_map[link].collisions)
+        radius = max(
+            c.geometry.sphere.radius if c.geometry.sphere is not None else c.geometry.cylinder.radius
+            for c in robot.link_map[link].collisions
+        )
         expected = PadModel().stiffness(radius)
         p = build_compliance_problem(hand, hand.q_neutral(), [(link, [0.1, 0, 0], [0, 0, 1])])
-        assert (p.stiffness.normal[0], p.stiffness.tangential[0], p.stiffness.torsional[0]) == \
-            pytest.approx(expected, rel=1e-12)
+        assert (p.stiffness.normal[0], p.stiffness.tangential[0], p.stiffness.torsional[0]) == pytest.approx(
+            expected, rel=1e-12
+        )
     p = build_compliance_problem(hand, hand.q_neutral(), [("wrist", [0.05, 0, -0.02], [0, 0, -1])])
     assert p.stiffness.normal[0] == pytest.approx(PadModel().stiffness(PadModel().flat_radius)[0])
 
@@ -206,29 +208,34 @@ def test_contact_jacobians_are_finite_differences_of_forward_kinematics(hand):
     q = rng.uniform(hand.lower, hand.upper)
     links = ["index_tip", "thumb_distal", "ring_middle", "wrist", "little_proximal"]
     offsets = rng.normal(0, 0.01, (5, 3))
-    P = point_positions(hand, q, list(zip(links, offsets)))
-    contacts = as_hand_contacts([(l, p, [0, 0, 1]) for l, p in zip(links, P)])
+    P = point_positions(hand, q, list(zip(links, offsets, strict=False)))
+    contacts = as_hand_contacts([(l, p, [0, 0, 1]) for l, p in zip(links, P, strict=False)])
     J_lin, J_ang = contact_jacobians(hand, q, contacts)
     h = 1e-6
     fd = np.zeros_like(J_lin)
     for j in range(hand.nq):
         dq = np.zeros(hand.nq)
         dq[j] = h
-        fd[:, j] = ((point_positions(hand, q + dq, list(zip(links, offsets)))
-                     - point_positions(hand, q - dq, list(zip(links, offsets)))) / (2 * h)).ravel()
+        fd[:, j] = (
+            (
+                point_positions(hand, q + dq, list(zip(links, offsets, strict=False)))
+                - point_positions(hand, q - dq, list(zip(links, offsets, strict=False)))
+            )
+            / (2 * h)
+        ).ravel()
     np.testing.assert_allclose(J_lin, fd, atol=1e-9)
-    ref = hand_jacobian(hand, q, list(zip(links, P)), "spatial", point_frame="wrist").reshape(5, 6, -1)
+    ref = hand_jacobian(hand, q, list(zip(links, P, strict=False)), "spatial", point_frame="wrist").reshape(5, 6, -1)
     np.testing.assert_allclose(J_ang.reshape(5, 3, -1), ref[:, 3:], atol=1e-15)
 
 
 # -- finite differences of the nonlinear equilibrium ----------------------------------------
 def nonlinear_model(hand, soft):
     q, links, P, N = hand_grasp(hand)
-    problem = build_compliance_problem(hand, q, list(zip(links, P, N)),
-                                       contact_model="sfc" if soft else "pcwf")
+    problem = build_compliance_problem(
+        hand, q, list(zip(links, P, N, strict=False)), contact_model="sfc" if soft else "pcwf"
+    )
     ks, kq = problem.stiffness, problem.kq
-    model = NonlinearGrasp(hand, q, links, P, N, ks.normal, ks.tangential, ks.torsional, kq, soft,
-                           problem.center)
+    model = NonlinearGrasp(hand, q, links, P, N, ks.normal, ks.tangential, ks.torsional, kq, soft, problem.center)
     return ComplianceAnalysis(problem), model
 
 
@@ -273,13 +280,17 @@ def test_quasistatic_maps_are_the_derivative_of_the_nonlinear_equilibrium(hand):
         lam = [model.contact_forces(qq, uu) for qq, uu in sols]
         dlam = np.hstack([(lam[0][0] - lam[1][0]) / 2, ((lam[0][1] - lam[1][1]) / 2)[:, None]]).ravel()
         resp = a.respond(reference=ref, wrench=w)
-        errors = (scaled_error(du, resp.object_motion, a.problem.length),
-                  np.linalg.norm(dq - resp.joint_motion) / np.linalg.norm(resp.joint_motion),
-                  np.linalg.norm(dlam - resp.contact_forces) / np.linalg.norm(resp.contact_forces))
+        errors = (
+            scaled_error(du, resp.object_motion, a.problem.length),
+            np.linalg.norm(dq - resp.joint_motion) / np.linalg.norm(resp.joint_motion),
+            np.linalg.norm(dlam - resp.contact_forces) / np.linalg.norm(resp.contact_forces),
+        )
         assert max(errors) < 1e-6, errors
         assert resp.check()
-        print(f"maps vs finite differences ({'reference' if ref.any() else 'wrench'}): "
-              f"relative errors Δu {errors[0]:.1e}, Δq {errors[1]:.1e}, Δλ {errors[2]:.1e}")
+        print(
+            f"maps vs finite differences ({'reference' if ref.any() else 'wrench'}): "
+            f"relative errors Δu {errors[0]:.1e}, Δq {errors[1]:.1e}, Δλ {errors[2]:.1e}"
+        )
 
 
 # -- SynGrasp's formulas ----------------------------------------------------------------------
@@ -305,15 +316,18 @@ def test_quasistatic_maps_agree_with_syngrasp(hand, use_synergies):
     if use_synergies:
         Sm = np.linalg.qr(rng.normal(size=(hand.nq, 3)))[0]
         syn = Synergies(Sm, kz=[5.0, 2.0, 1.0])
-    a = analyze_compliance(hand, q, list(zip(links, P, N)), contact_model="sfc", synergies=syn)
+    a = analyze_compliance(hand, q, list(zip(links, P, N, strict=False)), contact_model="sfc", synergies=syn)
     p = a.problem
     S = p.S if use_synergies else np.eye(hand.nq)
     Kz = np.diag(syn.kz) if use_synergies else np.eye(hand.nq) * 1e18  # SynGrasp needs a finite Kz
     ref = syngrasp_maps(p.G, p.J, p.Ks, np.diag(p.kq), S, Kz)
-    for name, ours in (("V", a.maps.object_motion[0]), ("P", a.maps.contact_forces[0]),
-                       ("Q", a.maps.joint_motion[0]), ("T", a.maps.joint_torques[0])):
-        np.testing.assert_allclose(ours, ref[name], rtol=1e-6, atol=1e-9 * np.abs(ref[name]).max(),
-                                   err_msg=name)
+    for name, ours in (
+        ("V", a.maps.object_motion[0]),
+        ("P", a.maps.contact_forces[0]),
+        ("Q", a.maps.joint_motion[0]),
+        ("T", a.maps.joint_torques[0]),
+    ):
+        np.testing.assert_allclose(ours, ref[name], rtol=1e-6, atol=1e-9 * np.abs(ref[name]).max(), err_msg=name)
     # SGgraspStiffness
     Kq_inv = np.diag(1 / p.kq) + (S @ np.linalg.inv(Kz) @ S.T if use_synergies else 0)
     K = p.G @ np.linalg.inv(np.linalg.inv(p.Ks) + p.J @ Kq_inv @ p.J.T) @ p.G.T
@@ -321,11 +335,14 @@ def test_quasistatic_maps_agree_with_syngrasp(hand, use_synergies):
 
 
 # -- identities -----------------------------------------------------------------------------
-@pytest.mark.parametrize("links", [HAND_LINKS, tuple(f"{f}_tip" for f in fivehand.FINGERS)],
-                         ids=["with palm (J rank deficient)", "five tips (J full row rank)"])
+@pytest.mark.parametrize(
+    "links",
+    [HAND_LINKS, tuple(f"{f}_tip" for f in fivehand.FINGERS)],
+    ids=["with palm (J rank deficient)", "five tips (J full row rank)"],
+)
 def test_subspaces_against_scipy_null_spaces_and_syngrasp_construction(hand, links):
     q, links, P, N = hand_grasp(hand, links)
-    a = analyze_compliance(hand, q, list(zip(links, P, N)))
+    a = analyze_compliance(hand, q, list(zip(links, P, N, strict=False)))
     p, sub = a.problem, a.subspaces
     full_row_rank = np.linalg.matrix_rank(p.J) == p.nc
     assert full_row_rank == ("wrist" not in links)  # both ways of computing E and ker(P_r)
@@ -352,7 +369,6 @@ def test_qr_of_a_full_row_rank_jacobian_gives_the_svd_subspaces(hand, monkeypatc
     with a dependent row is left to the SVD."""
     import fivehand.compliance.subspaces as SUB
     from fivehand._util.linalg import full_row_rank_qr
-
     from fivehand.hand.poses import pose_q
 
     rng = np.random.default_rng(4)
@@ -369,9 +385,11 @@ def test_qr_of_a_full_row_rank_jacobian_gives_the_svd_subspaces(hand, monkeypatc
             ref = analyze_compliance(hand, q, contacts).subspaces
         sub = a.subspaces
         assert sub.check() and ref.check()
-        for ours, theirs in ((sub.internal_motions, ref.internal_motions),
-                             (sub.rigid_body_motions.reference, ref.rigid_body_motions.reference),
-                             (sub.internal_motions, sla.null_space(a.problem.J))):
+        for ours, theirs in (
+            (sub.internal_motions, ref.internal_motions),
+            (sub.rigid_body_motions.reference, ref.rigid_body_motions.reference),
+            (sub.internal_motions, sla.null_space(a.problem.J)),
+        ):
             assert ours.shape == theirs.shape and np.max(sla.subspace_angles(ours, theirs)) < 1e-9
         assert sub.structural_forces.shape == ref.structural_forces.shape == (a.problem.nc, 0)
     J = a.problem.J.copy()
@@ -381,7 +399,7 @@ def test_qr_of_a_full_row_rank_jacobian_gives_the_svd_subspaces(hand, monkeypatc
 
 def test_rigid_body_motions_change_no_contact_force(hand):
     q, links, P, N = hand_grasp(hand, links=("thumb_tip", "index_tip", "middle_tip"))
-    a = analyze_compliance(hand, q, list(zip(links, P, N)), contact_model="sfc")
+    a = analyze_compliance(hand, q, list(zip(links, P, N, strict=False)), contact_model="sfc")
     rb = a.subspaces.rigid_body_motions
     scale = np.linalg.norm(a.maps.contact_forces[0], 2)
     moving = [k for k in range(rb.count) if np.linalg.norm(rb.object_motion[:, k]) > 1e-6]
@@ -418,21 +436,28 @@ def test_stiffness_is_symmetric_psd_and_moves_by_the_adjoint(seed, m, soft):
     hand = default_hand()
     rng = np.random.default_rng(seed)
     q = rng.uniform(hand.lower, hand.upper)
-    links = list(rng.choice(["thumb_tip", "index_tip", "middle_distal", "ring_tip", "little_middle",
-                             "thumb_proximal", "wrist"], m, replace=False))
+    links = list(
+        rng.choice(
+            ["thumb_tip", "index_tip", "middle_distal", "ring_tip", "little_middle", "thumb_proximal", "wrist"],
+            m,
+            replace=False,
+        )
+    )
     P = point_positions(hand, q, [(l, rng.normal(0, 0.005, 3)) for l in links])
     N = rng.normal(size=(m, 3))
     ks = ContactStiffness(rng.uniform(500, 8000, m), rng.uniform(500, 8000, m), rng.uniform(1e-3, 0.1, m))
     kq = rng.uniform(0.2, 20.0, hand.nq)
     model = "sfc" if soft else "pcwf"
     c = P.mean(axis=0) + rng.normal(0, 0.01, 3)
-    a = analyze_compliance(hand, q, list(zip(links, P, N)), contact_model=model, ks=ks, kq=kq, center=c)
+    a = analyze_compliance(hand, q, list(zip(links, P, N, strict=False)), contact_model=model, ks=ks, kq=kq, center=c)
     K = a.stiffness.matrix
     np.testing.assert_array_equal(K, K.T)
     assert np.linalg.eigvalsh(K).min() >= -1e-9 * np.abs(K).max()
     assert a.stiffness.check()
     d = rng.normal(0, 0.02, 3)
-    b = analyze_compliance(hand, q, list(zip(links, P, N)), contact_model=model, ks=ks, kq=kq, center=c + d)
+    b = analyze_compliance(
+        hand, q, list(zip(links, P, N, strict=False)), contact_model=model, ks=ks, kq=kq, center=c + d
+    )
     T = adjoint(d)
     Tinv = np.linalg.inv(T)
     np.testing.assert_allclose(b.stiffness.matrix, Tinv.T @ K @ Tinv, rtol=1e-9, atol=1e-9 * np.abs(K).max())
@@ -449,11 +474,18 @@ def test_a_synthesised_grasp_is_read_as_it_is(hand):
     from fivehand import Grasp, GraspContact, HandParameters
 
     q, links, P, N = hand_grasp(hand)
-    grasp = Grasp(tuple(GraspContact(l, p, n, np.zeros(3)) for l, p, n in zip(links, P, N)),
-                  hand=HandParameters(), q=q, mu=0.5, kind="power")
+    grasp = Grasp(
+        tuple(GraspContact(l, p, n, np.zeros(3)) for l, p, n in zip(links, P, N, strict=False)),
+        hand=HandParameters(),
+        q=q,
+        mu=0.5,
+        kind="power",
+    )
     a = analyze_compliance(hand, grasp.q, grasp.contacts)
-    b = analyze_compliance(hand, q, [{"link": l, "position": list(p), "normal": list(n)} for l, p, n in zip(links, P, N)])
-    c = analyze_compliance(hand, q, list(zip(links, P, N)))
+    b = analyze_compliance(
+        hand, q, [{"link": l, "position": list(p), "normal": list(n)} for l, p, n in zip(links, P, N, strict=False)]
+    )
+    c = analyze_compliance(hand, q, list(zip(links, P, N, strict=False)))
     np.testing.assert_array_equal(a.stiffness.matrix, c.stiffness.matrix)
     np.testing.assert_array_equal(b.stiffness.matrix, c.stiffness.matrix)
     assert a.columns() == {"stiffness_min": c.stiffness_min, "sigma_min_G": c.sigma_min_G}
@@ -463,7 +495,7 @@ def test_whole_analysis_checks_itself_and_summarises_as_json(hand):
     import json
 
     q, links, P, N = hand_grasp(hand)
-    a = analyze_compliance(hand, q, list(zip(links, P, N)), contact_model="sfc").compute()
+    a = analyze_compliance(hand, q, list(zip(links, P, N, strict=False)), contact_model="sfc").compute()
     assert a.check()
     s = json.loads(json.dumps(a.summary()))
     assert s["stiffness_min"] == pytest.approx(np.linalg.eigvalsh(a.stiffness.matrix[:3, :3]).min())
@@ -526,8 +558,9 @@ def test_a_palm_contact_is_the_flat_pad_alone_and_the_structure_carries_it(hand)
     n = np.array([0.0, 0.0, -1.0])
     a = analyze_compliance(hand, hand.q_neutral(), [("wrist", [0.04, 0.0, -0.014], n)]).compute()
     kn, kt, _ = PadModel().stiffness(PadModel().flat_radius)
-    np.testing.assert_allclose(a.stiffness.matrix[:3, :3], kn * np.outer(n, n) + kt * (np.eye(3) - np.outer(n, n)),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        a.stiffness.matrix[:3, :3], kn * np.outer(n, n) + kt * (np.eye(3) - np.outer(n, n)), rtol=1e-12
+    )
     assert a.subspaces.structural_forces.shape == (3, 3)  # no joint feels it
     assert a.subspaces.controllable_internal_forces.shape == (3, 0)
     assert np.isinf(a.manipulability.force.semi_axes).sum() == 3  # the structure resists the forces
@@ -555,7 +588,7 @@ def test_eigengrasps_recover_the_subspace_the_configurations_vary_in(hand):
 
 def test_synergy_compliance_adds_to_the_joints_and_rigid_synergies_only_restrict(hand):
     q, links, P, N = hand_grasp(hand)
-    contacts = list(zip(links, P, N))
+    contacts = list(zip(links, P, N, strict=False))
     S = synergies_from(np.random.default_rng(2).normal(hand.q_neutral() + 0.3, 0.1, (30, hand.nq)), n=3)
     base = analyze_compliance(hand, q, contacts)
     rigid = analyze_compliance(hand, q, contacts, synergies=S)
@@ -574,14 +607,15 @@ def test_batch_equals_one_grasp_at_a_time(hand):
     Ps, Ns = [], []
     for q in Q:
         _, _, P, N = hand_grasp(hand)
-        P = point_positions(hand, q, [(l, o) for l, o in zip(links, rng.normal(0, 0.003, (5, 3)))])
+        P = point_positions(hand, q, [(l, o) for l, o in zip(links, rng.normal(0, 0.003, (5, 3)), strict=False)])
         Ps.append(P)
         Ns.append(P.mean(axis=0) - P)
     for model in ("pcwf", "sfc"):
         b = stiffness_batch(hand, Q, links, Ps, Ns, contact_model=model, torque_length=0.05)
         for i in range(len(Q)):
-            a = analyze_compliance(hand, Q[i], list(zip(links, Ps[i], Ns[i])), contact_model=model,
-                                   torque_length=0.05)
+            a = analyze_compliance(
+                hand, Q[i], list(zip(links, Ps[i], Ns[i], strict=False)), contact_model=model, torque_length=0.05
+            )
             np.testing.assert_allclose(b.K[i], a.stiffness.matrix, rtol=1e-9, atol=1e-12 * np.abs(b.K[i]).max())
             assert b.stiffness_min[i] == pytest.approx(a.stiffness_min, rel=1e-9)
             assert b.sigma_min_G[i] == pytest.approx(a.sigma_min_G, rel=1e-9)

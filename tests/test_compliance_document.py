@@ -74,6 +74,7 @@ def parallel_springs(grasp, kn, kt, which=None):
 
 # -- fivehand stiffness ---------------------------------------------------------------------------------------
 
+
 def test_a_rigid_hand_is_its_contact_springs_in_parallel_and_unloaded_contacts_count(docs, capsys):
     grasp = Grasp.load(docs["power"])
     unloaded = [i for i, c in enumerate(grasp.contacts) if c.loaded is False]
@@ -102,7 +103,9 @@ def test_the_wrench_response_balances_the_load(docs, capsys):
     u = np.linalg.solve(K, w)  # the closed form: K u = w
     r = d["response"]
     np.testing.assert_allclose(r["translation"] + r["rotation"], u, rtol=1e-9, atol=1e-12)
-    for contact, f in zip(grasp.contacts, r["contact_forces"]):  # each spring pushes back on its displacement
+    for contact, f in zip(
+        grasp.contacts, r["contact_forces"], strict=False
+    ):  # each spring pushes back on its displacement
         A = np.hstack([np.eye(3), -skew(contact.position - c)])
         np.testing.assert_allclose(f, -spring_block(contact.normal, 4000.0, 2500.0) @ A @ u, atol=1e-12)
     # the compliant hand (default springs): the contact force changes balance the load, and do positive work
@@ -123,7 +126,7 @@ def test_pad_flags_scale_the_springs_as_hertz_says(docs, capsys):
     base = run_json(capsys, docs["precision"])["contacts"]
     stiff = run_json(capsys, docs["precision"], "--pad-modulus", "8e6")["contacts"]
     loaded = run_json(capsys, docs["precision"], "--pad-preload", "8")["contacts"]
-    for b, s, p in zip(base, stiff, loaded):
+    for b, s, p in zip(base, stiff, loaded, strict=False):
         assert s["k_n"] / b["k_n"] == pytest.approx(8 ** (2 / 3), rel=1e-12)  # 2 E* a, a ∝ E*^(-1/3)
         assert s["k_t"] / b["k_t"] == pytest.approx(8 ** (2 / 3), rel=1e-12)
         assert s["k_theta"] / b["k_theta"] == pytest.approx(1.0, rel=1e-12)  # G a³ ∝ E · 1/E
@@ -135,9 +138,17 @@ def test_spring_flags_set_the_contacts_and_joints_they_name(docs, capsys):
     grasp = Grasp.load(docs["power"])
     base = run_json(capsys, docs["power"])
     last_link = grasp.contacts[-1].link
-    d = run_json(capsys, docs["power"], "--ks", "1=8000", "--ks", f"{last_link}=,1500", "--kq",
-                 "0.5,thumb_ip_flex=inf,index_dip_flex=2")
-    for i, (b, c) in enumerate(zip(base["contacts"], d["contacts"])):
+    d = run_json(
+        capsys,
+        docs["power"],
+        "--ks",
+        "1=8000",
+        "--ks",
+        f"{last_link}=,1500",
+        "--kq",
+        "0.5,thumb_ip_flex=inf,index_dip_flex=2",
+    )
+    for i, (b, c) in enumerate(zip(base["contacts"], d["contacts"], strict=False)):
         on_link = grasp.contacts[i].link == last_link
         assert c["k_n"] == (8000.0 if i == 1 else b["k_n"])
         assert c["k_t"] == (1500.0 if on_link else b["k_t"])
@@ -151,9 +162,17 @@ def test_the_table_names_the_numbers(docs, capsys):
     assert main(["stiffness", str(docs["precision"]), "--wrench", "0,0,-1,0,0,0"]) == 0
     text = capsys.readouterr().out
     d = run_json(capsys, docs["precision"], "--wrench", "0,0,-1,0,0,0")
-    for needle in ("stiffness_min", "principal translational stiffness", "sigma_min_G", "isotropy_G",
-                   "internal forces", "object translation", "force change", f"{d['stiffness_min']:.6g} N/m",
-                   f"{d['sigma_min_G']:.6g}"):
+    for needle in (
+        "stiffness_min",
+        "principal translational stiffness",
+        "sigma_min_G",
+        "isotropy_G",
+        "internal forces",
+        "object translation",
+        "force change",
+        f"{d['stiffness_min']:.6g} N/m",
+        f"{d['sigma_min_G']:.6g}",
+    ):
         assert needle in text, needle
     for t in d["principal_translational"]:
         assert f"{t['stiffness']:.6g}" in text
@@ -176,8 +195,9 @@ def test_the_page_draws_the_closed_form_compliance_ellipsoid(docs, capsys, tmp_p
     marker = show_grasp_compliance(scene, grasp, a, magnification=20.0)
     T = np.array(umsgpack.unpackb(node(scene, "compliance/ellipsoid").transform)["matrix"]).reshape(4, 4).T
     Ct = np.linalg.inv(parallel_springs(grasp, 4000.0, 2500.0))[:3, :3]  # translational compliance [m/N]
-    np.testing.assert_allclose(np.sort(np.linalg.svd(T[:3, :3], compute_uv=False)),
-                               20.0 * np.linalg.eigvalsh(Ct), rtol=1e-9)
+    np.testing.assert_allclose(
+        np.sort(np.linalg.svd(T[:3, :3], compute_uv=False)), 20.0 * np.linalg.eigvalsh(Ct), rtol=1e-9
+    )
     np.testing.assert_allclose(T[:3, 3], grasp.pose[:3, 3], atol=1e-15)
     assert node(scene, "object") is not None and node(scene, "hand") is not None
     assert marker.magnification == 20.0
@@ -221,24 +241,27 @@ def test_a_singular_grasp_is_analysed_and_a_load_along_its_free_twist_is_refused
     assert main(["stiffness", str(path), "--contact-model", "sfc", "--wrench", m]) == 0  # torsion holds it
 
 
-@pytest.mark.parametrize("argv, needle", [
-    (["examples/grasps/box_tripod.json"], "hand"),
-    (["{doc}", "--wrench", "1,2"], "--wrench"),
-    (["{doc}", "--wrench", "0,0,nan,0,0,0"], "--wrench"),
-    (["{doc}", "--wrench", "1e308,1e308,0,0,0,0"], "overflow"),  # finite, but its response is not
-    (["{doc}", "--kq", "stiff"], "--kq"),
-    (["{doc}", "--kq", "index_knuckle=1"], "index_knuckle"),
-    (["{doc}", "--kq", "-1"], "--kq"),
-    (["{doc}", "--ks", "99=1000"], "contact index"),
-    (["{doc}", "--ks", "pinky=1000"], "links are"),
-    (["{doc}", "--ks", "1,2,3,4"], "--ks"),
-    (["{doc}", "--ks", "0"], "--ks"),
-    (["{doc}", "--pad-modulus", "0"], "--pad-modulus"),
-    (["{doc}", "--pad-modulus", "1e20"], "modulus"),
-    (["{doc}", "--contact-model", "fpc"], "--contact-model"),
-    (["{fpc}"], "frictionless"),
-    (["{doc}", "--html", "/nonexistent-dir/x.html"], "x.html"),
-])
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["examples/grasps/box_tripod.json"], "hand"),
+        (["{doc}", "--wrench", "1,2"], "--wrench"),
+        (["{doc}", "--wrench", "0,0,nan,0,0,0"], "--wrench"),
+        (["{doc}", "--wrench", "1e308,1e308,0,0,0,0"], "overflow"),  # finite, but its response is not
+        (["{doc}", "--kq", "stiff"], "--kq"),
+        (["{doc}", "--kq", "index_knuckle=1"], "index_knuckle"),
+        (["{doc}", "--kq", "-1"], "--kq"),
+        (["{doc}", "--ks", "99=1000"], "contact index"),
+        (["{doc}", "--ks", "pinky=1000"], "links are"),
+        (["{doc}", "--ks", "1,2,3,4"], "--ks"),
+        (["{doc}", "--ks", "0"], "--ks"),
+        (["{doc}", "--pad-modulus", "0"], "--pad-modulus"),
+        (["{doc}", "--pad-modulus", "1e20"], "modulus"),
+        (["{doc}", "--contact-model", "fpc"], "--contact-model"),
+        (["{fpc}"], "frictionless"),
+        (["{doc}", "--html", "/nonexistent-dir/x.html"], "x.html"),
+    ],
+)
 def test_bad_input_is_one_line_and_exit_2(docs, capsys, tmp_path, argv, needle):
     data = json.loads(docs["precision"].read_text())
     data["contact_model"] = "fpc"
@@ -252,6 +275,7 @@ def test_bad_input_is_one_line_and_exit_2(docs, capsys, tmp_path, argv, needle):
 
 # -- synthesis: the documents' metrics and results.csv ----------------------------------------------------------
 
+
 def urdf_radii(hand):
     """{link: largest sphere or cylinder radius of its collisions}, read by yourdfpy (None: none)."""
     import yourdfpy
@@ -259,8 +283,11 @@ def urdf_radii(hand):
     robot = yourdfpy.URDF.load(io.StringIO(hand.urdf), load_meshes=False, build_scene_graph=False)
     out = {}
     for name, link in robot.link_map.items():
-        radii = [g.geometry.sphere.radius if g.geometry.sphere is not None else g.geometry.cylinder.radius
-                 for g in link.collisions if g.geometry.sphere is not None or g.geometry.cylinder is not None]
+        radii = [
+            g.geometry.sphere.radius if g.geometry.sphere is not None else g.geometry.cylinder.radius
+            for g in link.collisions
+            if g.geometry.sphere is not None or g.geometry.cylinder is not None
+        ]
         out[name] = max(radii) if radii else None
     return out
 
@@ -286,7 +313,7 @@ def test_synthesis_records_syngrasp_stiffness_and_sigma_min_g(docs):
         Cs = np.zeros((3 * len(P), 3 * len(P)))
         for i, contact in enumerate(grasp.contacts):
             kn, kt = hertz(radii[contact.link] or 0.02)
-            Cs[3 * i:3 * i + 3, 3 * i:3 * i + 3] = np.linalg.inv(spring_block(contact.normal, kn, kt))
+            Cs[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = np.linalg.inv(spring_block(contact.normal, kn, kt))
         kp = joint_gains(hand.params).kp
         kq = np.array([kp[j] for j in sorted(hand.q_index, key=hand.q_index.get)])
         G = np.vstack([np.tile(np.eye(3), len(P)), np.hstack([skew(p - c) for p in P])])
@@ -298,12 +325,14 @@ def test_synthesis_records_syngrasp_stiffness_and_sigma_min_g(docs):
 
 
 def test_results_csv_has_the_columns_and_the_report_a_stiffness_section(tmp_path):
-    from fivehand.synthesis.batch.runner import run_jobs
     from fivehand.report import stiffness_rows, write_report
+    from fivehand.synthesis.batch.runner import run_jobs
 
     out = tmp_path / "out"
-    jobs = [SynthesisJob(HandParameters(), BOX, mu=0.8, kind=kind, n_grasps=2, seed=1, max_attempts=40)
-            for kind in ("precision", "power")]
+    jobs = [
+        SynthesisJob(HandParameters(), BOX, mu=0.8, kind=kind, n_grasps=2, seed=1, max_attempts=40)
+        for kind in ("precision", "power")
+    ]
     run_jobs(jobs, out, workers=1, progress=False)
     with open(out / "results.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
@@ -318,8 +347,8 @@ def test_results_csv_has_the_columns_and_the_report_a_stiffness_section(tmp_path
         assert r["analysis"]["stiffness_min"] == pytest.approx(float(r["stiffness_min"]), rel=1e-12)
         assert r["analysis"]["translational_stiffness"][0] == r["analysis"]["stiffness_min"]
     page = write_report(tmp_path / "rep", figures=False, synthesis=out).read_text()
-    section = page[page.index("<h2>Grasp stiffness</h2>"):]
-    table = section[:section.index("</table>")]
+    section = page[page.index("<h2>Grasp stiffness</h2>") :]
+    table = section[: section.index("</table>")]
     assert table.count("<tr") == 1 + len(best)
     for r in best:
         assert f"<td>{r['analysis']['translational_stiffness'][0]:.0f}</td>" in table
@@ -329,8 +358,8 @@ def test_results_csv_has_the_columns_and_the_report_a_stiffness_section(tmp_path
 
 
 def test_a_run_without_grasps_has_a_stiffness_section_that_says_so(tmp_path):
-    from fivehand.synthesis.batch.runner import run_jobs
     from fivehand.report import write_report
+    from fivehand.synthesis.batch.runner import run_jobs
 
     crate = {"type": "box", "size": [0.3, 0.3, 0.3], "mass": 0.5}  # wider than the hand's pad gap
     run_jobs([SynthesisJob(HandParameters(), crate, mu=0.8)], tmp_path / "out", workers=1, progress=False)

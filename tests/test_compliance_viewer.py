@@ -5,15 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import umsgpack
+from compliance_problems import PINCH, pinch_closed_form, planar_pinch
 from meshcat.servers.tree import find_node
 
+from fivehand._util.errors import InvalidParameter
 from fivehand.compliance import ContactStiffness, SingularGrasp, problem_from_jacobians
 from fivehand.compliance.analysis import ComplianceAnalysis
-from fivehand._util.errors import InvalidParameter
 from fivehand.viewer import Scene
 from fivehand.viewer.ellipsoids import compliance_ellipsoid, show_compliance
-
-from compliance_problems import PINCH, pinch_closed_form, planar_pinch
 
 
 def node(scene, path):
@@ -31,8 +30,11 @@ def geometry(scene, path):
 def pinch(center=(0.0, 0.0, 0.0), soft=True):
     P, N, J_lin, J_ang = planar_pinch()
     ks = ContactStiffness(PINCH["kn"], PINCH["kt"], PINCH["ktors"])
-    return ComplianceAnalysis(problem_from_jacobians(P, N, J_lin, J_ang, contact_model="sfc" if soft else "pcwf",
-                                                     ks=ks, kq=PINCH["kq"], center=center))
+    return ComplianceAnalysis(
+        problem_from_jacobians(
+            P, N, J_lin, J_ang, contact_model="sfc" if soft else "pcwf", ks=ks, kq=PINCH["kq"], center=center
+        )
+    )
 
 
 def test_ellipsoid_axes_are_the_compliance_eigenvectors_times_its_eigenvalues():

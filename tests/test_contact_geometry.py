@@ -37,8 +37,9 @@ POINT_TOL, NORMAL_TOL = 1e-5, 1e-3
 
 
 def capsule(r=R_FINGER, h=HALF_LENGTH) -> ContactShape:
-    return ContactShape("index_middle", "index", coal.Capsule(r, 2 * h), 0, pin.SE3.Identity(), "capsule", r, h,
-                        np.zeros(3))
+    return ContactShape(
+        "index_middle", "index", coal.Capsule(r, 2 * h), 0, pin.SE3.Identity(), "capsule", r, h, np.zeros(3)
+    )
 
 
 def sphere(r=R_FINGER) -> ContactShape:
@@ -114,29 +115,87 @@ EX, EY, EZ = np.eye(3)
 def test_box_face_edge_corner(motion, gap):
     r = R_FINGER
     # face x = a: a sphere over it, and a capsule lying on it along y (its nearest point slides along y)
-    check(sphere(), frame(EZ, [A + r + gap, 0.01, -0.02]), BOX, point=[A, 0.01, -0.02], normal=-EX, distance=gap,
-          cone=[EX], motion=motion)
-    check(capsule(), frame(EY, [A + r + gap, 0.0, 0.01]), BOX, point=[A, 0.0, 0.01], normal=-EX, distance=gap,
-          cone=[EX], motion=motion, point_free=EY)
+    check(
+        sphere(),
+        frame(EZ, [A + r + gap, 0.01, -0.02]),
+        BOX,
+        point=[A, 0.01, -0.02],
+        normal=-EX,
+        distance=gap,
+        cone=[EX],
+        motion=motion,
+    )
+    check(
+        capsule(),
+        frame(EY, [A + r + gap, 0.0, 0.01]),
+        BOX,
+        point=[A, 0.0, 0.01],
+        normal=-EX,
+        distance=gap,
+        cone=[EX],
+        motion=motion,
+        point_free=EY,
+    )
     # edge x = a, y = b: a sphere off it along (u, v), the nearest point is the edge point
     u, v = 3.0, 1.0
     w = unit([u, v, 0.0])
-    check(sphere(), frame(EZ, [A, B, 0.015] + (r + gap) * w), BOX, point=[A, B, 0.015], normal=-w, distance=gap,
-          cone=[EX, EY], motion=motion)
+    check(
+        sphere(),
+        frame(EZ, [A, B, 0.015] + (r + gap) * w),
+        BOX,
+        point=[A, B, 0.015],
+        normal=-w,
+        distance=gap,
+        cone=[EX, EY],
+        motion=motion,
+    )
     # a capsule across that edge, its axis along (1, -1, 0): unique nearest point on the edge
     w = unit([1.0, 1.0, 0.0])
-    check(capsule(), frame([1.0, -1.0, 0.0], [A, B, -0.01] + (r + gap) * w), BOX, point=[A, B, -0.01], normal=-w,
-          distance=gap, cone=[EX, EY], motion=motion)
+    check(
+        capsule(),
+        frame([1.0, -1.0, 0.0], [A, B, -0.01] + (r + gap) * w),
+        BOX,
+        point=[A, B, -0.01],
+        normal=-w,
+        distance=gap,
+        cone=[EX, EY],
+        motion=motion,
+    )
     # a capsule along the edge (parallel to z): nearest points slide along z
     w = unit([1.0, 2.0, 0.0])
-    check(capsule(), frame(EZ, [A, B, 0.0] + (r + gap) * w), BOX, point=[A, B, 0.0], normal=-w, distance=gap,
-          cone=[EX, EY], motion=motion, point_free=EZ)
+    check(
+        capsule(),
+        frame(EZ, [A, B, 0.0] + (r + gap) * w),
+        BOX,
+        point=[A, B, 0.0],
+        normal=-w,
+        distance=gap,
+        cone=[EX, EY],
+        motion=motion,
+        point_free=EZ,
+    )
     # corner (a, b, c): a sphere off it along (1, 2, 3), a capsule end-on along the same line
     w = unit([1.0, 2.0, 3.0])
-    check(sphere(), frame(EZ, [A, B, C] + (r + gap) * w), BOX, point=[A, B, C], normal=-w, distance=gap,
-          cone=[EX, EY, EZ], motion=motion)
-    check(capsule(), frame(w, [A, B, C] + (r + gap + HALF_LENGTH) * w), BOX, point=[A, B, C], normal=-w,
-          distance=gap, cone=[EX, EY, EZ], motion=motion)
+    check(
+        sphere(),
+        frame(EZ, [A, B, C] + (r + gap) * w),
+        BOX,
+        point=[A, B, C],
+        normal=-w,
+        distance=gap,
+        cone=[EX, EY, EZ],
+        motion=motion,
+    )
+    check(
+        capsule(),
+        frame(w, [A, B, C] + (r + gap + HALF_LENGTH) * w),
+        BOX,
+        point=[A, B, C],
+        normal=-w,
+        distance=gap,
+        cone=[EX, EY, EZ],
+        motion=motion,
+    )
 
 
 CYL = Cylinder(0.025, 0.08, mass=0.1)
@@ -150,28 +209,78 @@ def test_cylinder_side_cap_rim(motion, gap):
     th = 0.7
     radial = np.array([math.cos(th), math.sin(th), 0.0])
     # side: a sphere, and a capsule parallel to the axis (nearest points slide along z)
-    check(sphere(), frame(EZ, (RC + r + gap) * radial + [0, 0, 0.01]), CYL, point=RC * radial + [0, 0, 0.01],
-          normal=-radial, distance=gap, cone=[radial], motion=motion)
-    check(capsule(), frame(EZ, (RC + r + gap) * radial), CYL, point=RC * radial, normal=-radial, distance=gap,
-          cone=[radial], motion=motion, point_free=EZ)
+    check(
+        sphere(),
+        frame(EZ, (RC + r + gap) * radial + [0, 0, 0.01]),
+        CYL,
+        point=RC * radial + [0, 0, 0.01],
+        normal=-radial,
+        distance=gap,
+        cone=[radial],
+        motion=motion,
+    )
+    check(
+        capsule(),
+        frame(EZ, (RC + r + gap) * radial),
+        CYL,
+        point=RC * radial,
+        normal=-radial,
+        distance=gap,
+        cone=[radial],
+        motion=motion,
+        point_free=EZ,
+    )
     # cap: a sphere over it, a capsule lying on it
     p = 0.6 * RC * radial + [0, 0, HC]
     check(sphere(), frame(EZ, p + [0, 0, r + gap]), CYL, point=p, normal=-EZ, distance=gap, cone=[EZ], motion=motion)
-    check(capsule(r, 0.004), frame(EX, [0.0, 0.005, HC + r + gap]), CYL, point=[0.0, 0.005, HC], normal=-EZ,
-          distance=gap, cone=[EZ], motion=motion, point_free=EX)
+    check(
+        capsule(r, 0.004),
+        frame(EX, [0.0, 0.005, HC + r + gap]),
+        CYL,
+        point=[0.0, 0.005, HC],
+        normal=-EZ,
+        distance=gap,
+        cone=[EZ],
+        motion=motion,
+        point_free=EX,
+    )
     # rim: a sphere off the rim along (u radial + w z); a capsule along the rim's tangent
     w = unit(2.0 * radial + EZ)
     rim = RC * radial + [0, 0, HC]
-    check(sphere(), frame(EZ, rim + (r + gap) * w), CYL, point=rim, normal=-w, distance=gap, cone=[radial, EZ],
-          motion=motion)
+    check(
+        sphere(),
+        frame(EZ, rim + (r + gap) * w),
+        CYL,
+        point=rim,
+        normal=-w,
+        distance=gap,
+        cone=[radial, EZ],
+        motion=motion,
+    )
     tangent = np.cross(EZ, radial)
-    check(capsule(), frame(tangent, rim + (r + gap) * w), CYL, point=rim, normal=-w, distance=gap,
-          cone=[radial, EZ], motion=motion)
+    check(
+        capsule(),
+        frame(tangent, rim + (r + gap) * w),
+        CYL,
+        point=rim,
+        normal=-w,
+        distance=gap,
+        cone=[radial, EZ],
+        motion=motion,
+    )
     # bottom rim, off it along (radial - z)
     w = unit(radial - EZ)
     rim = RC * radial - [0, 0, HC]
-    check(sphere(), frame(EZ, rim + (r + gap) * w), CYL, point=rim, normal=-w, distance=gap, cone=[radial, -EZ],
-          motion=motion)
+    check(
+        sphere(),
+        frame(EZ, rim + (r + gap) * w),
+        CYL,
+        point=rim,
+        normal=-w,
+        distance=gap,
+        cone=[radial, -EZ],
+        motion=motion,
+    )
 
 
 PYR = Pyramid(0.05, 0.05, mass=0.1)
@@ -188,31 +297,59 @@ def test_pyramid_apex_and_edges(motion, gap):
     r = R_FINGER
     sides = [N_PX, N_PY, N_MX, N_MY]
     # apex: straight above it, and off it along a positive combination of the side normals
-    check(sphere(), frame(EZ, APEX + [0, 0, r + gap]), PYR, point=APEX, normal=-EZ, distance=gap, cone=sides,
-          motion=motion)
+    check(
+        sphere(),
+        frame(EZ, APEX + [0, 0, r + gap]),
+        PYR,
+        point=APEX,
+        normal=-EZ,
+        distance=gap,
+        cone=sides,
+        motion=motion,
+    )
     w = unit(1.0 * N_PX + 0.5 * N_PY + 0.2 * N_MX + 0.3 * N_MY)
-    check(sphere(), frame(EZ, APEX + (r + gap) * w), PYR, point=APEX, normal=-w, distance=gap, cone=sides,
-          motion=motion)
-    check(capsule(), frame(w, APEX + (r + gap + HALF_LENGTH) * w), PYR, point=APEX, normal=-w, distance=gap,
-          cone=sides, motion=motion)
+    check(
+        sphere(), frame(EZ, APEX + (r + gap) * w), PYR, point=APEX, normal=-w, distance=gap, cone=sides, motion=motion
+    )
+    check(
+        capsule(),
+        frame(w, APEX + (r + gap + HALF_LENGTH) * w),
+        PYR,
+        point=APEX,
+        normal=-w,
+        distance=gap,
+        cone=sides,
+        motion=motion,
+    )
     # side edge from the base corner (s, s, 0) to the apex, 40 % of the way up
     e = 0.6 * np.array([S, S, 0.0]) + 0.4 * APEX
     w = unit(N_PX + 2.0 * N_PY)  # both normals are perpendicular to the edge
-    check(sphere(), frame(EZ, e + (r + gap) * w), PYR, point=e, normal=-w, distance=gap, cone=[N_PX, N_PY],
-          motion=motion)
+    check(
+        sphere(), frame(EZ, e + (r + gap) * w), PYR, point=e, normal=-w, distance=gap, cone=[N_PX, N_PY], motion=motion
+    )
     # a capsule across that edge: axis perpendicular to the edge and to w
     axis = np.cross(unit(APEX - [S, S, 0.0]), w)
-    check(capsule(), frame(axis, e + (r + gap) * w), PYR, point=e, normal=-w, distance=gap, cone=[N_PX, N_PY],
-          motion=motion)
+    check(
+        capsule(),
+        frame(axis, e + (r + gap) * w),
+        PYR,
+        point=e,
+        normal=-w,
+        distance=gap,
+        cone=[N_PX, N_PY],
+        motion=motion,
+    )
     # base edge y = s, z = 0 (between the base and the +y face): off it along (-z + the face normal)
     e = np.array([0.01, S, 0.0])
     w = unit(N_PY - EZ)
-    check(sphere(), frame(EZ, e + (r + gap) * w), PYR, point=e, normal=-w, distance=gap, cone=[N_PY, -EZ],
-          motion=motion)
+    check(
+        sphere(), frame(EZ, e + (r + gap) * w), PYR, point=e, normal=-w, distance=gap, cone=[N_PY, -EZ], motion=motion
+    )
     # a side face: the pad on the +x face at its centroid
     c = (np.array([S, S, 0.0]) + np.array([S, -S, 0.0]) + APEX) / 3
-    check(sphere(), frame(EZ, c + (r + gap) * N_PX), PYR, point=c, normal=-N_PX, distance=gap, cone=[N_PX],
-          motion=motion)
+    check(
+        sphere(), frame(EZ, c + (r + gap) * N_PX), PYR, point=c, normal=-N_PX, distance=gap, cone=[N_PX], motion=motion
+    )
 
 
 PRISM = TriangularPrism.from_sides((0.04, 0.05, 0.045), 0.07, mass=0.1)
@@ -240,20 +377,53 @@ def test_prism_edges(motion, gap):
         before, after = N[(i - 1) % 3], N[i]  # the faces meeting at vertex i
         w = unit(after + 0.5 * before)
         # a sphere off the longitudinal edge, and a capsule along it (sliding along z)
-        check(sphere(), frame(EZ, v + (r + gap) * w), PRISM, point=v, normal=-w, distance=gap, cone=[before, after],
-              motion=motion)
-        check(capsule(r, 0.01), frame(EZ, v + (r + gap) * w), PRISM, point=v, normal=-w, distance=gap,
-              cone=[before, after], motion=motion, point_free=EZ)
+        check(
+            sphere(),
+            frame(EZ, v + (r + gap) * w),
+            PRISM,
+            point=v,
+            normal=-w,
+            distance=gap,
+            cone=[before, after],
+            motion=motion,
+        )
+        check(
+            capsule(r, 0.01),
+            frame(EZ, v + (r + gap) * w),
+            PRISM,
+            point=v,
+            normal=-w,
+            distance=gap,
+            cone=[before, after],
+            motion=motion,
+            point_free=EZ,
+        )
         # the cap edge z = L/2 on side face i, at its midpoint: off it along (face normal + z)
         m = np.r_[(t[i] + t[(i + 1) % 3]) / 2, half]
         w = unit(N[i] + 0.7 * EZ)
-        check(sphere(), frame(EZ, m + (r + gap) * w), PRISM, point=m, normal=-w, distance=gap, cone=[N[i], EZ],
-              motion=motion)
+        check(
+            sphere(),
+            frame(EZ, m + (r + gap) * w),
+            PRISM,
+            point=m,
+            normal=-w,
+            distance=gap,
+            cone=[N[i], EZ],
+            motion=motion,
+        )
         # and the corner (vertex i on the top cap)
         corner = np.r_[t[i], half]
         w = unit(after + before + EZ)
-        check(sphere(), frame(EZ, corner + (r + gap) * w), PRISM, point=corner, normal=-w, distance=gap,
-              cone=[before, after, EZ], motion=motion)
+        check(
+            sphere(),
+            frame(EZ, corner + (r + gap) * w),
+            PRISM,
+            point=corner,
+            normal=-w,
+            distance=gap,
+            cone=[before, after, EZ],
+            motion=motion,
+        )
 
 
 @pytest.mark.parametrize("motion", MOTIONS)
@@ -282,6 +452,7 @@ def test_palm_box_is_rounded_by_its_documented_radius(motion):
 
 
 # -- synthesised grasps: every contact normal in the primitive's normal cone ----------------------
+
 
 def normal_cone(obj, p, tol=1e-6):
     """Outward normals (k, 3) spanning the normal cone of ``obj`` at its surface point ``p``
@@ -323,8 +494,9 @@ def test_synthesised_contacts_push_inside_the_normal_cone(obj):
     mu = 0.5
     found = []
     for grasp_kind in ("precision", "power"):
-        job = SynthesisJob(HandParameters(), dict(spec, mass=0.1), mu=mu, kind=grasp_kind, n_grasps=2, seed=4,
-                           max_attempts=60)
+        job = SynthesisJob(
+            HandParameters(), dict(spec, mass=0.1), mu=mu, kind=grasp_kind, n_grasps=2, seed=4, max_attempts=60
+        )
         found += list(synthesize(job).grasps)
     assert any(g.kind == "power" for g in found)
     for g in found:
@@ -357,8 +529,16 @@ def test_palm_face_pushes_on_a_vertex_near_its_border(motion):
     To[:3, :3] = R
     To[:3, 3] = corner - R @ np.array([0.02, 0.02, 0.02])
     # the palm at identity, the cube at To: express the palm's pose in the cube's frame
-    check(palm(h), np.linalg.inv(To), cube, point=[0.02, 0.02, 0.02], normal=R.T @ -EZ, distance=4e-4,
-          cone=[EX, EY, EZ], motion=motion)
+    check(
+        palm(h),
+        np.linalg.inv(To),
+        cube,
+        point=[0.02, 0.02, 0.02],
+        normal=R.T @ -EZ,
+        distance=4e-4,
+        cone=[EX, EY, EZ],
+        motion=motion,
+    )
     # a face of the cube tilted 20 deg about y, touching the palm's edge x = +h0, z = -h2 at 0.3 mm
     Ry = pin.utils.rotate("y", math.radians(-20.0))
     n_face = Ry @ EZ  # the cube's +z face normal in the palm frame: up, leaning away from the palm (-x)
@@ -369,8 +549,17 @@ def test_palm_face_pushes_on_a_vertex_near_its_border(motion):
     To = np.eye(4)
     To[:3, :3] = Ry
     To[:3, 3] = on_face - Ry @ np.array([0.0, 0.0, 0.02])  # the face point is (0, 0, 0.02) in the cube
-    check(palm(h), np.linalg.inv(To), cube, point=[0.0, 0.0, 0.02], normal=-EZ, distance=3e-4, cone=[EZ],
-          motion=motion, point_free=Ry.T @ EY)  # a line contact along the edge
+    check(
+        palm(h),
+        np.linalg.inv(To),
+        cube,
+        point=[0.0, 0.0, 0.02],
+        normal=-EZ,
+        distance=3e-4,
+        cone=[EZ],
+        motion=motion,
+        point_free=Ry.T @ EY,
+    )  # a line contact along the edge
 
 
 # -- an invariant over random pads: the nearest point of a box, the normal in its cone -----------

@@ -37,15 +37,15 @@ def test_volumes_grow_as_hl_cubed_and_lengths_as_hl_at_fixed_ratio(similar):
     a, b = similar
     k = 0.20 / 0.16
     for f, v in a.hull_cm3.items():
-        assert b.hull_cm3[f] == pytest.approx(k ** 3 * v, rel=1e-9), f
-    assert b.hull_hand_cm3 == pytest.approx(k ** 3 * a.hull_hand_cm3, rel=1e-9)
+        assert b.hull_cm3[f] == pytest.approx(k**3 * v, rel=1e-9), f
+    assert b.hull_hand_cm3 == pytest.approx(k**3 * a.hull_hand_cm3, rel=1e-9)
     for f, v in a.opposition_cm3.items():
-        assert v > 0 and b.opposition_cm3[f] == pytest.approx(k ** 3 * v, rel=1e-6), f
+        assert v > 0 and b.opposition_cm3[f] == pytest.approx(k**3 * v, rel=1e-6), f
     assert b.envelope_m == pytest.approx(k * a.envelope_m, rel=1e-6)
     assert b.tip_span_m == pytest.approx(k * a.tip_span_m, rel=1e-9)
     assert b.pad_gap_m == pytest.approx(k * a.pad_gap_m, rel=1e-9)
     # the links scale in every direction (the tips carry a fixed nominal 1e-6 kg)
-    assert b.mass_kg == pytest.approx(k ** 3 * a.mass_kg, rel=1e-4)
+    assert b.mass_kg == pytest.approx(k**3 * a.mass_kg, rel=1e-4)
     assert (a.kapandji_score, a.kapandji_pattern) == (b.kapandji_score, b.kapandji_pattern)
 
 
@@ -65,8 +65,14 @@ def test_kinematic_metrics_round_trip_and_check_themselves(similar):
 
 @pytest.fixture(scope="module")
 def result():
-    job = SynthesisJob(HandParameters(), {"type": "box", "size": [0.10, 0.05, 0.03], "mass": 0.1}, mu=0.5,
-                       n_grasps=3, max_attempts=40, seed=0)
+    job = SynthesisJob(
+        HandParameters(),
+        {"type": "box", "size": [0.10, 0.05, 0.03], "mass": 0.1},
+        mu=0.5,
+        n_grasps=3,
+        max_attempts=40,
+        seed=0,
+    )
     r = synthesize(job)
     assert len(r.grasps) >= 2, r.reason
     return r
@@ -82,15 +88,15 @@ def _virtual_work_torques(grasp) -> np.ndarray:
         return [data.oMf[model.getFrameId(c.link)] for c in grasp.contacts]
 
     base = points(grasp.q)
-    local = [M.actInv(c.position) for M, c in zip(base, grasp.contacts)]
+    local = [M.actInv(c.position) for M, c in zip(base, grasp.contacts, strict=False)]
     tau = np.zeros(model.nv)
     h = 1e-7
     for j in range(model.nv):
         dq = np.zeros(model.nq)
         dq[j] = h
-        plus = [M.act(p) for M, p in zip(points(grasp.q + dq), local)]
-        minus = [M.act(p) for M, p in zip(points(grasp.q - dq), local)]
-        tau[j] = sum(c.force @ (a - b) / (2 * h) for c, a, b in zip(grasp.contacts, plus, minus))
+        plus = [M.act(p) for M, p in zip(points(grasp.q + dq), local, strict=False)]
+        minus = [M.act(p) for M, p in zip(points(grasp.q - dq), local, strict=False)]
+        tau[j] = sum(c.force @ (a - b) / (2 * h) for c, a, b in zip(grasp.contacts, plus, minus, strict=False))
     return tau
 
 
@@ -109,8 +115,9 @@ def test_run_metrics_mean_what_they_say(result):
 
 
 def test_a_run_without_grasps_has_zero_quality_and_no_force(right_hand):
-    job = SynthesisJob(HandParameters(), {"type": "box", "size": [0.3, 0.3, 0.3], "mass": 0.5}, mu=0.5,
-                       n_grasps=1, max_attempts=5)
+    job = SynthesisJob(
+        HandParameters(), {"type": "box", "size": [0.3, 0.3, 0.3], "mass": 0.5}, mu=0.5, n_grasps=1, max_attempts=5
+    )
     r = synthesize(job)
     assert r.grasps == () and r.attempts == 0
     v = run_values(r)
@@ -150,8 +157,11 @@ def _skyline(points: dict, directions) -> set:
 
 
 @settings(max_examples=60)
-@given(st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=1, max_size=12),
-       st.sampled_from(["max", "min"]), st.sampled_from(["max", "min"]))
+@given(
+    st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=1, max_size=12),
+    st.sampled_from(["max", "min"]),
+    st.sampled_from(["max", "min"]),
+)
 def test_pareto_front_is_the_skyline(pts, dx, dy):
     points = {f"h{i}": (float(x), float(y)) for i, (x, y) in enumerate(pts)}
     assert set(pareto_front(points, (dx, dy))) == _skyline(points, (dx, dy))
@@ -175,8 +185,9 @@ def test_percentile_hands_are_the_documented_ansur_numbers_and_valid_hands():
         h.parameters()
     # each length grows with the percentile, and men's hands are larger at each percentile
     for sex in ("female", "male"):
-        assert [percentile_hand(sex, p).hl for p in (5, 50, 95)] == sorted(percentile_hand(sex, p).hl
-                                                                          for p in (5, 50, 95))
+        assert [percentile_hand(sex, p).hl for p in (5, 50, 95)] == sorted(
+            percentile_hand(sex, p).hl for p in (5, 50, 95)
+        )
     assert all(percentile_hand("male", p).hb > percentile_hand("female", p).hb for p in (5, 50, 95))
     with pytest.raises(fivehand.InvalidParameter, match="percentile=25"):
         percentile_hand("male", 25)

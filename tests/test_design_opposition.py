@@ -16,25 +16,35 @@ from scipy.optimize import minimize
 from scipy.spatial import ConvexHull, Delaunay
 
 import fivehand
-from fivehand.design.opposition import (CONE_TOL, PAD_CONE, REACH_TOL, hull_intersection_volume, kapandji_score,
-                                        kapandji_targets, opposition_volumes)
+from fivehand.design.opposition import (
+    CONE_TOL,
+    PAD_CONE,
+    REACH_TOL,
+    hull_intersection_volume,
+    kapandji_score,
+    kapandji_targets,
+    opposition_volumes,
+)
 from fivehand.kinematics.sampling import WorkspaceSampling
 from fivehand.kinematics.workspace import compute_workspace
 
 
 def box_hull(lo, hi) -> ConvexHull:
-    return ConvexHull(np.array(list(itertools.product(*zip(lo, hi))), dtype=float))
+    return ConvexHull(np.array(list(itertools.product(*zip(lo, hi, strict=False))), dtype=float))
 
 
 # -- hull intersections ---------------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("lo_b, hi_b, expected", [
-    ((0.5, 0.25, 0.0), (1.5, 1.25, 1.0), 0.5 * 0.75 * 1.0),   # overlapping boxes
-    ((0.2, 0.2, 0.2), (0.6, 0.7, 0.9), 0.4 * 0.5 * 0.7),      # nested: the smaller box
-    ((2.0, 0.0, 0.0), (3.0, 1.0, 1.0), 0.0),                  # apart
-    ((1.0, 0.0, 0.0), (2.0, 1.0, 1.0), 0.0),                  # touching along a face: no volume
-])
+@pytest.mark.parametrize(
+    "lo_b, hi_b, expected",
+    [
+        ((0.5, 0.25, 0.0), (1.5, 1.25, 1.0), 0.5 * 0.75 * 1.0),  # overlapping boxes
+        ((0.2, 0.2, 0.2), (0.6, 0.7, 0.9), 0.4 * 0.5 * 0.7),  # nested: the smaller box
+        ((2.0, 0.0, 0.0), (3.0, 1.0, 1.0), 0.0),  # apart
+        ((1.0, 0.0, 0.0), (2.0, 1.0, 1.0), 0.0),  # touching along a face: no volume
+    ],
+)
 def test_box_intersections_have_their_closed_form_volume(lo_b, hi_b, expected):
     a = box_hull((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
     b = box_hull(lo_b, hi_b)
@@ -47,7 +57,7 @@ def test_tetrahedron_cut_by_a_box_has_its_closed_form_volume():
     corner x + y + z > 1 of it, a tetrahedron of leg 0.5 -> 1/8 - (0.5)^3/6."""
     tet = ConvexHull(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float))
     box = box_hull((0.0, 0.0, 0.0), (0.5, 0.5, 0.5))
-    assert hull_intersection_volume(tet, box) == pytest.approx(0.125 - 0.5 ** 3 / 6, rel=1e-12)
+    assert hull_intersection_volume(tet, box) == pytest.approx(0.125 - 0.5**3 / 6, rel=1e-12)
 
 
 @pytest.fixture(scope="module")
@@ -147,7 +157,7 @@ def assert_certified(hand, result):
     pad touches the target's link (|distance| <= REACH_TOL) with its pulp within the pad cone."""
     r_t = _pad_radius(hand, "thumb")
     cone = np.cos(PAD_CONE + CONE_TOL) - 1e-9
-    for t, q in zip(result.targets, result.configurations):
+    for t, q in zip(result.targets, result.configurations, strict=False):
         if q is None:
             continue
         assert np.all(q >= hand.lower - 1e-12) and np.all(q <= hand.upper + 1e-12), t.name
@@ -235,15 +245,25 @@ def oracle_reaches(hand, target, starts=3) -> bool:
         q[idx] = x
         return q
 
-    cons = [{"type": "eq", "fun": lambda x: hand.tip_positions(q_of(x))["thumb"] - need},
-            {"type": "ineq", "fun": lambda x: -n @ _pulp(hand, q_of(x)) - np.cos(PAD_CONE)}]
+    cons = [
+        {"type": "eq", "fun": lambda x: hand.tip_positions(q_of(x))["thumb"] - need},
+        {"type": "ineq", "fun": lambda x: -n @ _pulp(hand, q_of(x)) - np.cos(PAD_CONE)},
+    ]
     rng = np.random.default_rng(11)
     for _ in range(starts):
-        sol = minimize(lambda x: 0.0, rng.uniform(lo, hi), method="SLSQP", bounds=list(zip(lo, hi)),
-                       constraints=cons, options={"maxiter": 100, "ftol": 1e-12})
+        sol = minimize(
+            lambda x: 0.0,
+            rng.uniform(lo, hi),
+            method="SLSQP",
+            bounds=list(zip(lo, hi, strict=False)),
+            constraints=cons,
+            options={"maxiter": 100, "ftol": 1e-12},
+        )
         q = q_of(np.clip(sol.x, lo, hi))
-        if np.linalg.norm(hand.tip_positions(q)["thumb"] - need) < 0.2e-3 and \
-                -n @ _pulp(hand, q) >= np.cos(PAD_CONE) - 1e-6:
+        if (
+            np.linalg.norm(hand.tip_positions(q)["thumb"] - need) < 0.2e-3
+            and -n @ _pulp(hand, q) >= np.cos(PAD_CONE) - 1e-6
+        ):
             return True
     return False
 
@@ -258,12 +278,12 @@ def test_hands_built_to_fail_fail_and_those_the_oracle_reaches_pass(scale, fails
     result = kapandji_score(hand)
     proven = [proven_unreachable(hand, t) for t in result.targets]
     assert any(proven) == fails
-    for t, reached, out in zip(result.targets, result.reached, proven):
+    for t, reached, out in zip(result.targets, result.reached, proven, strict=False):
         if out:
             assert not reached, f"{t.name} is beyond the thumb's reach but counted as reached"
-    oracle = [oracle_reaches(hand, t) if not out else False for t, out in zip(result.targets, proven)]
+    oracle = [oracle_reaches(hand, t) if not out else False for t, out in zip(result.targets, proven, strict=False)]
     assert any(oracle) == passes
-    for t, reached, known in zip(result.targets, result.reached, oracle):
+    for t, reached, known in zip(result.targets, result.reached, oracle, strict=False):
         if known:
             assert reached, f"SLSQP reaches {t.name}, the score does not"
     assert_certified(hand, result)
@@ -273,7 +293,9 @@ def test_a_shorter_thumb_scores_lower(default_result):
     _, full = default_result
     short = kapandji_score(built_hand(0.6, lock=()))
     assert short.score < full.score
-    assert all(a or not b for a, b in zip(full.reached, short.reached))  # what the short one reaches, the full one does
+    assert all(
+        a or not b for a, b in zip(full.reached, short.reached, strict=False)
+    )  # what the short one reaches, the full one does
 
 
 def test_similar_hands_have_the_same_pattern_and_errors_in_the_ratio_of_their_lengths():

@@ -13,13 +13,13 @@ import sys
 import time
 from pathlib import Path
 
+import design_fakes
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
-
-import design_fakes
 from processes import group_gone
+
 from fivehand.cli import main
 from fivehand.design import load_sweep
 from fivehand.design.grasp_metrics import RESULT_METRICS, GraspMetric, run_values
@@ -62,8 +62,13 @@ def numeric_equal(a: pd.DataFrame, b: pd.DataFrame) -> None:
         if pd.api.types.is_numeric_dtype(a[name]) and pd.api.types.is_numeric_dtype(b[name]):
             np.testing.assert_allclose(a[name], b[name], rtol=RTOL, atol=ATOL, err_msg=name)
         else:
-            assert a[name].astype(object).where(a[name].notna(), "").astype(str).equals(
-                b[name].astype(object).where(b[name].notna(), "").astype(str)), name
+            assert (
+                a[name]
+                .astype(object)
+                .where(a[name].notna(), "")
+                .astype(str)
+                .equals(b[name].astype(object).where(b[name].notna(), "").astype(str))
+            ), name
 
 
 def test_rows_equal_single_synthesize_runs_with_the_same_seed(run):
@@ -132,8 +137,19 @@ def _finished(out: Path) -> dict[str, bytes]:
 def test_a_killed_sweep_loses_no_finished_hand_and_resumes_to_the_same_rows(run, tmp_path):
     path, clean = run
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "fivehand", "design", str(path), "--out", str(out), "--workers", "2", "--quiet",
-           "--no-figures"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "fivehand",
+        "design",
+        str(path),
+        "--out",
+        str(out),
+        "--workers",
+        "2",
+        "--quiet",
+        "--no-figures",
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     try:
         deadline = time.monotonic() + 120
@@ -166,10 +182,24 @@ def test_a_dask_cluster_gives_the_local_rows(run, tmp_path):
     path, clean = run
     male = write(tmp_path / "male.yaml", {**SWEEP, "hands": {"percentiles": {"sex": ["male"], "p": [50]}}})
     out = tmp_path / "dask"
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
-        assert main(["design", str(male), "--out", str(out), "--scheduler", cluster.scheduler_address,
-                     "--no-figures", "--quiet"]) == 0
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        assert (
+            main(
+                [
+                    "design",
+                    str(male),
+                    "--out",
+                    str(out),
+                    "--scheduler",
+                    cluster.scheduler_address,
+                    "--no-figures",
+                    "--quiet",
+                ]
+            )
+            == 0
+        )
     local = pd.read_csv(clean / "seeds.csv")
     numeric_equal(pd.read_csv(out / "seeds.csv"), local[local.label == "male-p50"].reset_index(drop=True))
 
@@ -179,8 +209,16 @@ def test_a_per_grasp_metric_runs_in_the_workers_and_fills_its_column(tmp_path, m
 
     metric = GraspMetric("contacts", "", "max", "contacts of each grasp", "design_fakes:contact_count", reduce="mean")
     monkeypatch.setitem(grasp_metrics.GRASP_METRICS, "contacts", metric)
-    path = write(tmp_path / "hook.yaml", {**SWEEP, "hands": {"explicit": [{"hl": 0.19, "hb": 0.09}]}, "seeds": [4],
-                                          "kinematics": {"grid": 2}, "grasp_metrics": ["contacts"]})
+    path = write(
+        tmp_path / "hook.yaml",
+        {
+            **SWEEP,
+            "hands": {"explicit": [{"hl": 0.19, "hb": 0.09}]},
+            "seeds": [4],
+            "kinematics": {"grid": 2},
+            "grasp_metrics": ["contacts"],
+        },
+    )
     out = tmp_path / "out"
     assert main(["design", str(path), "--out", str(out), "--workers", "1", "--no-figures", "--quiet"]) == 0
     grasps = pd.read_csv(out / "synthesis" / "results.csv")
@@ -189,22 +227,32 @@ def test_a_per_grasp_metric_runs_in_the_workers_and_fills_its_column(tmp_path, m
     assert seeds["contacts"].iloc[0] == pytest.approx(grasps["n_contacts"].mean())
     assert "contacts_mean" in pd.read_csv(out / "design.csv").columns
     # a hook whose code has not landed (as hold_rate until issue 9) says so, before any work
-    monkeypatch.setitem(grasp_metrics.GRASP_METRICS, "future",
-                        GraspMetric("future", "", "max", "not yet", None, source="issue 99, fivehand.future"))
+    monkeypatch.setitem(
+        grasp_metrics.GRASP_METRICS,
+        "future",
+        GraspMetric("future", "", "max", "not yet", None, source="issue 99, fivehand.future"),
+    )
     waiting = write(tmp_path / "wait.yaml", {**SWEEP, "grasp_metrics": ["future"]})
     assert main(["design", str(waiting), "--out", str(tmp_path / "w"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "grasp_metrics[0]" in err and "not available yet (issue 99" in err and not (tmp_path / "w").exists()
     # a hook that names a module that does not import
-    monkeypatch.setitem(grasp_metrics.GRASP_METRICS, "future",
-                        GraspMetric("future", "", "max", "not yet", "fivehand.nowhere:fn", source="issue 99"))
+    monkeypatch.setitem(
+        grasp_metrics.GRASP_METRICS,
+        "future",
+        GraspMetric("future", "", "max", "not yet", "fivehand.nowhere:fn", source="issue 99"),
+    )
     assert main(["design", str(waiting), "--out", str(tmp_path / "w"), "--quiet"]) == 2
     assert "needs fivehand.nowhere:fn (issue 99), which cannot be imported" in capsys.readouterr().err
 
 
 def _optimizer_sweep(tmp_path, rounds=1):
-    return load_sweep(write(tmp_path / "opt.yaml", {
-        **SWEEP, "optimize": {"hl": [0.17, 0.21], "ratio": [0.42, 0.48], "rounds": rounds, "points": 3}}))
+    return load_sweep(
+        write(
+            tmp_path / "opt.yaml",
+            {**SWEEP, "optimize": {"hl": [0.17, 0.21], "ratio": [0.42, 0.48], "rounds": rounds, "points": 3}},
+        )
+    )
 
 
 def test_the_optimiser_finds_a_known_optimum_beyond_the_noise(tmp_path):
@@ -212,8 +260,9 @@ def test_the_optimiser_finds_a_known_optimum_beyond_the_noise(tmp_path):
     it is the best design; it beats the 50th-percentile man (0.193, 0.456) by exactly the difference of the
     formula, with no noise."""
     sweep = _optimizer_sweep(tmp_path)
-    r = optimize_design(sweep, "best_epsilon", tmp_path / "out", workers=2, progress=False,
-                        synthesize_fn=design_fakes.peaked)
+    r = optimize_design(
+        sweep, "best_epsilon", tmp_path / "out", workers=2, progress=False, synthesize_fn=design_fakes.peaked
+    )
     assert (r.best.hl, r.best.ratio) == design_fakes.PEAK
     ref = design_fakes.peak_value(0.193, 0.088 / 0.193)
     assert r.comparison.difference == pytest.approx(design_fakes.peak_value(*design_fakes.PEAK) - ref, rel=1e-9)
@@ -231,10 +280,11 @@ def test_the_optimiser_says_when_the_difference_is_within_the_noise(tmp_path):
 
     sweep = _optimizer_sweep(tmp_path)
     sweep = replace(sweep, optimize=replace(sweep.optimize, rounds=0))
-    r = optimize_design(sweep, "best_epsilon", tmp_path / "out", workers=2, progress=False,
-                        synthesize_fn=design_fakes.noisy)
+    r = optimize_design(
+        sweep, "best_epsilon", tmp_path / "out", workers=2, progress=False, synthesize_fn=design_fakes.noisy
+    )
     c = r.comparison
-    d = [b - a for a, b in zip(c.reference, c.best)]
+    d = [b - a for a, b in zip(c.reference, c.best, strict=False)]
     from scipy import stats
 
     half = stats.t.ppf(0.975, 2) * np.std(d, ddof=1) / np.sqrt(3)
@@ -253,8 +303,10 @@ def test_the_report_has_a_design_section(run, tmp_path, capsys):
         star = " ★" if hand["label"] in summary["pareto"]["front"] else ""
         assert f"<td>{hand['label']}{star}</td>" in page
     for name in ("pareto.png", "heatmap-success_rate.png"):
-        assert f"src='design/{name}'" in page and (report / "design" / name).read_bytes() == \
-            (out / "figures" / name).read_bytes()
+        assert (
+            f"src='design/{name}'" in page
+            and (report / "design" / name).read_bytes() == (out / "figures" / name).read_bytes()
+        )
     assert main(["report", "--out", str(tmp_path / "bad"), "--no-figures", "--design", str(tmp_path)]) == 2
     assert "is not a finished fivehand design folder" in capsys.readouterr().err
     assert not (tmp_path / "bad").exists()

@@ -31,8 +31,9 @@ def test_example_sweep_expands_hand_major_with_three_seeds():
     sweep = load_sweep(EXAMPLE)
     labels = [h.label for h in sweep.hands]
     assert labels == [f"{s}-p{p}" for s in ("female", "male") for p in (5, 50, 95)]
-    assert [(round(h.params.hl * 1000), round(h.params.hb * 1000)) for h in sweep.hands] == \
-        [PERCENTILES[s][p] for s in ("female", "male") for p in (5, 50, 95)]
+    assert [(round(h.params.hl * 1000), round(h.params.hb * 1000)) for h in sweep.hands] == [
+        PERCENTILES[s][p] for s in ("female", "male") for p in (5, 50, 95)
+    ]
     assert len(sweep.seeds) >= 3
     n = len(sweep.objects) * len(sweep.mus) * len(sweep.seeds)
     assert len(sweep.jobs) == len(sweep.hands) * n
@@ -42,13 +43,24 @@ def test_example_sweep_expands_hand_major_with_three_seeds():
 
 
 def test_grid_and_explicit_hands_in_each_proportions(tmp_path):
-    sweep = load_sweep(write(tmp_path, {**BASE, "hands": {
-        "grid": {"hl": {"start": 0.16, "stop": 0.20, "num": 3}, "ratio": [0.42, 0.48]},
-        "explicit": [{"name": "big", "hl": 0.23, "hb": 0.105}]}, "proportions": ["paper", "buchholz"]}))
+    sweep = load_sweep(
+        write(
+            tmp_path,
+            {
+                **BASE,
+                "hands": {
+                    "grid": {"hl": {"start": 0.16, "stop": 0.20, "num": 3}, "ratio": [0.42, 0.48]},
+                    "explicit": [{"name": "big", "hl": 0.23, "hb": 0.105}],
+                },
+                "proportions": ["paper", "buchholz"],
+            },
+        )
+    )
     assert len(sweep.hands) == (3 * 2 + 1) * 2
     grid = [h for h in sweep.hands if h.source == "grid" and h.params.proportions == "paper"]
-    np.testing.assert_allclose([(h.params.hl, h.ratio) for h in grid],
-                               [(hl, r) for hl in (0.16, 0.18, 0.20) for r in (0.42, 0.48)], atol=1e-6)
+    np.testing.assert_allclose(
+        [(h.params.hl, h.ratio) for h in grid], [(hl, r) for hl in (0.16, 0.18, 0.20) for r in (0.42, 0.48)], atol=1e-6
+    )
     assert {h.label for h in sweep.hands if h.source == "explicit"} == {"big/paper", "big/buchholz"}
     assert len({h.hand_id for h in sweep.hands}) == len(sweep.hands)
 
@@ -64,25 +76,37 @@ def test_a_mesh_path_is_taken_from_the_sweep_files_folder(tmp_path):
         load_sweep(write(tmp_path, data))
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"hands": {"grid": {"hl": [0.19], "ratio": [0.62]}}},
-     r"hands\.grid\.ratio\[0\]=0\.62 is invalid: allowed \[0\.38, 0\.58\]"),
-    ({"hands": {"grid": {"hl": {"start": 0.1, "stop": 0.6, "num": 3}, "ratio": [0.45]}}},
-     r"hands\.grid\.hl: the range 0\.1 \.\. 0\.6 leaves"),
-    ({"hands": {}}, r"hands: give at least one of grid, percentiles, explicit"),
-    ({"hands": {"percentiles": {"p": [25]}}},
-     r"hands\.percentiles\.p\[0\]=25 is invalid: allowed one of 5 \| 50 \| 95"),
-    ({"hands": {"percentiles": {}, "explicit": [{"hl": 0.193, "hb": 0.088}]}}, r"is the same hand as 'male-p50'"),
-    ({"objects": [{"name": "b", "type": "box", "size": [0.1, 0.1, 0.1], "mass": -1}]}, r"objects\[0\] \(b\): mass=-1"),
-    ({"mu": [0.5, 0.5]}, r"mu: \[0\.5, 0\.5\] repeats a value"),
-    ({"seeds": 0}, r"seeds"),
-    ({"pareto": ["mass_kg", "speed"]}, r"pareto\[1\]: 'speed' is not a metric of this sweep"),
-    ({"optimize": {"hl": [0.2, 0.18]}}, r"optimize\.hl: \[0\.2, 0\.18\] is not a range"),
-    ({"optimize": {"points": 4}}, r"optimize\.points: 4 is even"),
-    ({"optimize": {"reference": "male-p60"}}, r"optimize\.reference: 'male-p60' is not a percentile hand"),
-    ({"grasp_metrics": ["speed"]}, r"grasp_metrics\[0\].*allowed one of hold_rate"),
-    ({"colour": "red"}, r"colour='red' is invalid: allowed one of the keys hands, proportions"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (
+            {"hands": {"grid": {"hl": [0.19], "ratio": [0.62]}}},
+            r"hands\.grid\.ratio\[0\]=0\.62 is invalid: allowed \[0\.38, 0\.58\]",
+        ),
+        (
+            {"hands": {"grid": {"hl": {"start": 0.1, "stop": 0.6, "num": 3}, "ratio": [0.45]}}},
+            r"hands\.grid\.hl: the range 0\.1 \.\. 0\.6 leaves",
+        ),
+        ({"hands": {}}, r"hands: give at least one of grid, percentiles, explicit"),
+        (
+            {"hands": {"percentiles": {"p": [25]}}},
+            r"hands\.percentiles\.p\[0\]=25 is invalid: allowed one of 5 \| 50 \| 95",
+        ),
+        ({"hands": {"percentiles": {}, "explicit": [{"hl": 0.193, "hb": 0.088}]}}, r"is the same hand as 'male-p50'"),
+        (
+            {"objects": [{"name": "b", "type": "box", "size": [0.1, 0.1, 0.1], "mass": -1}]},
+            r"objects\[0\] \(b\): mass=-1",
+        ),
+        ({"mu": [0.5, 0.5]}, r"mu: \[0\.5, 0\.5\] repeats a value"),
+        ({"seeds": 0}, r"seeds"),
+        ({"pareto": ["mass_kg", "speed"]}, r"pareto\[1\]: 'speed' is not a metric of this sweep"),
+        ({"optimize": {"hl": [0.2, 0.18]}}, r"optimize\.hl: \[0\.2, 0\.18\] is not a range"),
+        ({"optimize": {"points": 4}}, r"optimize\.points: 4 is even"),
+        ({"optimize": {"reference": "male-p60"}}, r"optimize\.reference: 'male-p60' is not a percentile hand"),
+        ({"grasp_metrics": ["speed"]}, r"grasp_metrics\[0\].*allowed one of hold_rate"),
+        ({"colour": "red"}, r"colour='red' is invalid: allowed one of the keys hands, proportions"),
+    ],
+)
 def test_bad_fields_are_named_on_one_line(tmp_path, change, message):
     with pytest.raises(SweepFileError, match=message) as info:
         load_sweep(write(tmp_path, {**BASE, **change}))
@@ -102,8 +126,12 @@ def test_the_json_schema_accepts_the_example_and_refuses_what_the_reader_refuses
     jsonschema.Draft202012Validator.check_schema(schema)
     validator = jsonschema.Draft202012Validator(schema)
     validator.validate(yaml.safe_load(EXAMPLE.read_text()))
-    for bad in ({**BASE, "colour": 1}, {**BASE, "hands": {"grid": {"hl": [0.19], "ratio": [0.7]}}},
-                {**BASE, "seeds": 0}, {k: v for k, v in BASE.items() if k != "objects"}):
+    for bad in (
+        {**BASE, "colour": 1},
+        {**BASE, "hands": {"grid": {"hl": [0.19], "ratio": [0.7]}}},
+        {**BASE, "seeds": 0},
+        {k: v for k, v in BASE.items() if k != "objects"},
+    ):
         assert not validator.is_valid(bad), bad
         with pytest.raises(SweepFileError):
             load_sweep(write(tmp_path, bad))

@@ -24,10 +24,10 @@ from meshcat.servers.tree import find_node
 
 import fivehand
 from fivehand import Grasp, HandParameters
+from fivehand._util.errors import InvalidParameter
 from fivehand.cli import COMMANDS, build_parser, main
 from fivehand.document import DocumentError
 from fivehand.document.schema import SCHEMAS, json_schema
-from fivehand._util.errors import InvalidParameter
 
 ROOT = Path(__file__).resolve().parents[1]
 BOX = {"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.15}
@@ -39,10 +39,19 @@ def synthesis(tmp_path_factory):
     """A results folder written by ``fivehand synthesize`` (a box and a crate too wide for the hand)."""
     root = tmp_path_factory.mktemp("doc")
     jobs = root / "jobs.yaml"
-    jobs.write_text(yaml.safe_dump({"objects": [{"name": "block", **BOX},
-                                                {"name": "crate", "type": "box", "size": [0.3, 0.3, 0.3], "mass": 1}],
-                                    "hands": [HAND], "mu": 0.8, "grasps": {"kind": "any", "count": 2,
-                                                                            "max_attempts": 60}}))
+    jobs.write_text(
+        yaml.safe_dump(
+            {
+                "objects": [
+                    {"name": "block", **BOX},
+                    {"name": "crate", "type": "box", "size": [0.3, 0.3, 0.3], "mass": 1},
+                ],
+                "hands": [HAND],
+                "mu": 0.8,
+                "grasps": {"kind": "any", "count": 2, "max_attempts": 60},
+            }
+        )
+    )
     assert main(["synthesize", str(jobs), "--out", str(root / "out"), "--workers", "1", "--quiet"]) == 0
     docs = sorted((root / "out" / "grasps").glob("*.json"))
     assert docs, "the box job found no grasp"
@@ -56,9 +65,17 @@ def test_synthesize_analyze_view_on_the_same_files(synthesis, tmp_path, capsys):
         assert main(["analyze", str(doc), "--json"]) == 0
         d = json.loads(capsys.readouterr().out)
         written = json.loads(doc.read_text())["metrics"]
-        assert set(d["metrics"]) == {"force_closure", "epsilon", "n_contacts", "total_normal_force",
-                                     "equilibrium_residual", "max_torque_ratio", "weight",
-                                     "stiffness_min", "sigma_min_G"}
+        assert set(d["metrics"]) == {
+            "force_closure",
+            "epsilon",
+            "n_contacts",
+            "total_normal_force",
+            "equilibrium_residual",
+            "max_torque_ratio",
+            "weight",
+            "stiffness_min",
+            "sigma_min_G",
+        }
         for name, value in d["metrics"].items():
             assert type(value) is type(written[name]), name
             assert value == pytest.approx(written[name], abs=1e-9), name
@@ -87,7 +104,7 @@ def test_joint_torques_are_the_virtual_work_of_the_contact_forces(synthesis, cap
 
     def work(q):
         pin.framesForwardKinematics(model, data, q)
-        return sum(f @ data.oMf[fid].act(r) for f, (fid, r) in zip(forces, local))
+        return sum(f @ data.oMf[fid].act(r) for f, (fid, r) in zip(forces, local, strict=False))
 
     h = 1e-6
     for joint, tau in d["joint_torques"].items():
@@ -99,6 +116,7 @@ def test_joint_torques_are_the_virtual_work_of_the_contact_forces(synthesis, cap
 
 
 # -- the view: the document's hand touches the object ------------------------------------------------------
+
 
 def _shape_samples(scene, name: str, n: int, rng) -> np.ndarray | None:
     """Points on the surface of a drawn hand geometry (wrist frame), from meshcat's own scene tree."""
@@ -147,8 +165,11 @@ def test_the_view_draws_the_document_hand_with_its_contact_links_on_the_object(s
         np.testing.assert_allclose(half, 0.5 * np.array(BOX["size"]))
         hand = fivehand.load_hand(HandParameters(**HAND))
         for contact in grasp.contacts:
-            names = [g.name for g in hand.collision_model.geometryObjects
-                     if hand.model.frames[g.parentFrame].name == contact.link]
+            names = [
+                g.name
+                for g in hand.collision_model.geometryObjects
+                if hand.model.frames[g.parentFrame].name == contact.link
+            ]
             samples = [s for s in (_shape_samples(scene, name, 4000, rng) for name in names) if s is not None]
             assert samples, contact.link
             d = _box_signed_distance(np.vstack(samples), T_obj, half)
@@ -158,6 +179,7 @@ def test_the_view_draws_the_document_hand_with_its_contact_links_on_the_object(s
 
 
 # -- schemas --------------------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("name", SCHEMAS)
 def test_fivehand_schema_prints_a_valid_json_schema(name, capsys):
@@ -185,17 +207,20 @@ def test_every_example_and_every_written_file_is_valid_against_its_schema(synthe
         obj.validate(entry["job"]["object_spec"])
 
 
-@pytest.mark.parametrize("mutate", [
-    lambda d: d.update(spare=1),
-    lambda d: d.update(mu="high"),
-    lambda d: d["contacts"][0].update(normal=[1, 0, 0, 0]),
-    lambda d: d.update(friction_edges=2),
-    lambda d: d["object"].update(density=1000.0),  # mass and density
-    lambda d: d["object"].update(type="cone"),
-    lambda d: d["object_pose"].update(quaternion_xyzw=[0, 0, 1]),
-    lambda d: d["metrics"].update(force_closure=[1]),
-    lambda d: d.update(q=[0.0] * 25),  # a list needs its order (the reader says so; the schema only allows it)
-])
+@pytest.mark.parametrize(
+    "mutate",
+    [
+        lambda d: d.update(spare=1),
+        lambda d: d.update(mu="high"),
+        lambda d: d["contacts"][0].update(normal=[1, 0, 0, 0]),
+        lambda d: d.update(friction_edges=2),
+        lambda d: d["object"].update(density=1000.0),  # mass and density
+        lambda d: d["object"].update(type="cone"),
+        lambda d: d["object_pose"].update(quaternion_xyzw=[0, 0, 1]),
+        lambda d: d["metrics"].update(force_closure=[1]),
+        lambda d: d.update(q=[0.0] * 25),  # a list needs its order (the reader says so; the schema only allows it)
+    ],
+)
 def test_the_schema_and_the_reader_refuse_the_same_documents(synthesis, mutate):
     data = json.loads(synthesis[1][0].read_text())
     mutate(data)
@@ -208,12 +233,19 @@ def test_the_schema_and_the_reader_refuse_the_same_documents(synthesis, mutate):
 
 # -- the document ------------------------------------------------------------------------------------------------
 
+
 def test_document_fields_types_and_provenance(synthesis):
     out, docs = synthesis
     data = json.loads(docs[0].read_text())
     assert data["format"] == "fivehand-grasp/2" and data["frame"] == "wrist"
-    assert data["units"] == {"length": "m", "angle": "rad", "mass": "kg", "force": "N", "torque": "N m",
-                             "acceleration": "m/s^2"}
+    assert data["units"] == {
+        "length": "m",
+        "angle": "rad",
+        "mass": "kg",
+        "force": "N",
+        "torque": "N m",
+        "acceleration": "m/s^2",
+    }
     assert data["hand"] == {**{"proportions": "paper", "radius_scale": 1.0, "density": 1100.0}, **HAND}
     assert list(data["q"]) == list(fivehand.JOINTS)
     assert data["object"] == BOX and data["mass"] == BOX["mass"]
@@ -241,13 +273,15 @@ vec = st.lists(st.floats(-1, 1, allow_nan=False), min_size=3, max_size=3)
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.lists(st.tuples(vec, vec.filter(lambda n: np.linalg.norm(n) > 1e-3), vec), min_size=1, max_size=6),
-       st.floats(0, 2))
+@given(
+    st.lists(st.tuples(vec, vec.filter(lambda n: np.linalg.norm(n) > 1e-3), vec), min_size=1, max_size=6),
+    st.floats(0, 2),
+)
 def test_bare_documents_round_trip(contacts, mu):
     g = Grasp(contacts=tuple(fivehand.GraspContact(None, p, n, f) for p, n, f in contacts), mu=mu)
     back = Grasp.from_dict(json.loads(g.to_json()))
     assert back.to_dict() == g.to_dict()
-    for c, (p, n, f) in zip(back.contacts, contacts):
+    for c, (p, n, f) in zip(back.contacts, contacts, strict=False):
         np.testing.assert_allclose(c.normal, np.array(n) / np.linalg.norm(n), atol=1e-15)
         assert c.loaded == (np.linalg.norm(f) > 1e-9)
 
@@ -277,24 +311,58 @@ def test_file_reads_go_through_the_one_reading_function():
 
 # -- migration of fivehand-batch/1 folders ------------------------------------------------------------------
 
+
 def _old_folder(root: Path, job_file: Path) -> Path:
     """A results folder as fivehand 0.1 wrote it: manifest fivehand-batch/1, grasp files in the viewer format."""
-    job = {"hand": {"hl": 0.19, "hb": 0.09, "side": "right", "proportions": "paper", "radius_scale": 1.0,
-                    "density": 1100.0}, "object_spec": {"type": "sphere", "radius": 0.03, "mass": 0.1}, "mu": 0.5,
-           "kind": "any", "n_grasps": 1, "seed": 0, "gravity": [0.0, 0.0, -9.81], "worst_axis": False,
-           "tau_max": 1.0, "max_attempts": 20}
+    job = {
+        "hand": {
+            "hl": 0.19,
+            "hb": 0.09,
+            "side": "right",
+            "proportions": "paper",
+            "radius_scale": 1.0,
+            "density": 1100.0,
+        },
+        "object_spec": {"type": "sphere", "radius": 0.03, "mass": 0.1},
+        "mu": 0.5,
+        "kind": "any",
+        "n_grasps": 1,
+        "seed": 0,
+        "gravity": [0.0, 0.0, -9.81],
+        "worst_axis": False,
+        "tau_max": 1.0,
+        "max_attempts": 20,
+    }
     (root / "jobs").mkdir(parents=True)
     (root / "grasps").mkdir()
-    (root / "manifest.json").write_text(json.dumps({"format": "fivehand-batch/1", "job_file": str(job_file),
-                                                    "jobs": [{"job_id": "0123456789abcdef", "object": "ball",
-                                                              "job": job}]}))
-    grasp = {"kind": "precision", "q": [0.0] * 25, "object_pose": np.eye(4).tolist(), "metrics": {"force_closure": 1.0},
-             "contacts": [{"link": "index_tip", "position": [0.1, 0, 0], "normal": [0, 0, 1], "force": [0, 0, 1]}]}
-    (root / "jobs" / "0123456789abcdef.json").write_text(json.dumps(
-        {"job_id": "0123456789abcdef", "job": job, "grasps": [grasp], "attempts": 3, "seconds": 0.1, "reason": None}))
-    view = {"q": {j: 0.0 for j in fivehand.JOINTS}, "contacts_frame": "wrist", "mu": 0.5,
-            "object": {"type": "sphere", "radius": 0.03, "pose": {"position": [0.1, 0, 0], "quaternion": [0, 0, 0, 1]}},
-            "contacts": grasp["contacts"]}
+    (root / "manifest.json").write_text(
+        json.dumps(
+            {
+                "format": "fivehand-batch/1",
+                "job_file": str(job_file),
+                "jobs": [{"job_id": "0123456789abcdef", "object": "ball", "job": job}],
+            }
+        )
+    )
+    grasp = {
+        "kind": "precision",
+        "q": [0.0] * 25,
+        "object_pose": np.eye(4).tolist(),
+        "metrics": {"force_closure": 1.0},
+        "contacts": [{"link": "index_tip", "position": [0.1, 0, 0], "normal": [0, 0, 1], "force": [0, 0, 1]}],
+    }
+    (root / "jobs" / "0123456789abcdef.json").write_text(
+        json.dumps(
+            {"job_id": "0123456789abcdef", "job": job, "grasps": [grasp], "attempts": 3, "seconds": 0.1, "reason": None}
+        )
+    )
+    view = {
+        "q": {j: 0.0 for j in fivehand.JOINTS},
+        "contacts_frame": "wrist",
+        "mu": 0.5,
+        "object": {"type": "sphere", "radius": 0.03, "pose": {"position": [0.1, 0, 0], "quaternion": [0, 0, 0, 1]}},
+        "contacts": grasp["contacts"],
+    }
     (root / "grasps" / "0123456789abcdef-1.json").write_text(json.dumps(view))
     (root / "results.csv").write_text("job_id,rank\n0123456789abcdef,1\n")
     (root / "jobs.csv").write_text("job_id\n0123456789abcdef\n")
@@ -303,20 +371,25 @@ def _old_folder(root: Path, job_file: Path) -> Path:
 
 def test_an_old_results_folder_is_refused_with_how_to_rerun_it(tmp_path, capsys):
     job_file = tmp_path / "jobs.yaml"
-    job_file.write_text(yaml.safe_dump({"objects": [{"name": "ball", "type": "sphere", "radius": 0.03,
-                                                     "mass": 0.1}], "mu": 0.5}))
+    job_file.write_text(
+        yaml.safe_dump({"objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}], "mu": 0.5})
+    )
     old = _old_folder(tmp_path / "old", job_file)
     rerun = f"fivehand synthesize {job_file} --out NEWDIR"
-    for argv in (["synthesize", str(job_file), "--out", str(old), "--resume", "--quiet"],
-                 ["synthesize", str(job_file), "--out", str(old), "--quiet"],
-                 ["report", "--out", str(tmp_path / "rep"), "--no-figures", "--synthesis", str(old)]):
+    for argv in (
+        ["synthesize", str(job_file), "--out", str(old), "--resume", "--quiet"],
+        ["synthesize", str(job_file), "--out", str(old), "--quiet"],
+        ["report", "--out", str(tmp_path / "rep"), "--no-figures", "--synthesis", str(old)],
+    ):
         assert main(argv) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and "fivehand-batch/1" in err and rerun in err, err
     assert not (tmp_path / "rep").exists()
     assert json.loads((old / "manifest.json").read_text())["format"] == "fivehand-batch/1"  # left untouched
-    for argv in (["view", "--grasp", str(old / "grasps" / "0123456789abcdef-1.json"), "--html", str(tmp_path / "v")],
-                 ["analyze", str(old / "grasps" / "0123456789abcdef-1.json")]):
+    for argv in (
+        ["view", "--grasp", str(old / "grasps" / "0123456789abcdef-1.json"), "--html", str(tmp_path / "v")],
+        ["analyze", str(old / "grasps" / "0123456789abcdef-1.json")],
+    ):
         assert main(argv) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and "older fivehand" in err and "fivehand synthesize JOBFILE" in err, err

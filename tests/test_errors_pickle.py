@@ -36,8 +36,11 @@ def _error_classes() -> list[type]:
 
 def _instance(cls: type) -> FivehandError:
     """An instance built with plain arguments: strings, else numbers, for every required parameter."""
-    params = [p for p in inspect.signature(cls.__init__).parameters.values()
-              if p.name != "self" and p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    params = [
+        p
+        for p in inspect.signature(cls.__init__).parameters.values()
+        if p.name != "self" and p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
+    ]
     for fill in ("why", 0.25):
         try:
             return cls(*[fill] * len(params))
@@ -55,8 +58,15 @@ ERRORS = _error_classes()
 
 def test_the_package_defines_the_errors_this_test_walks():
     names = {c.__name__ for c in ERRORS}
-    assert {"InvalidParameter", "UnknownName", "NotWithinJointLimits", "DocumentError", "JobFileError",
-            "OutputError", "MissingDependency"} <= names
+    assert {
+        "InvalidParameter",
+        "UnknownName",
+        "NotWithinJointLimits",
+        "DocumentError",
+        "JobFileError",
+        "OutputError",
+        "MissingDependency",
+    } <= names
 
 
 @pytest.mark.parametrize("cls", ERRORS, ids=lambda c: c.__qualname__)

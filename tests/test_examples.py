@@ -15,8 +15,9 @@ EXAMPLES = ROOT / "examples"
 
 
 def run(script: str, *args: str, cwd: Path, timeout: float = 300) -> str:
-    proc = subprocess.run([sys.executable, str(EXAMPLES / script), *args], cwd=cwd, capture_output=True,
-                          text=True, timeout=timeout)
+    proc = subprocess.run(
+        [sys.executable, str(EXAMPLES / script), *args], cwd=cwd, capture_output=True, text=True, timeout=timeout
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Traceback" not in proc.stderr, proc.stderr
     return proc.stdout
@@ -24,14 +25,18 @@ def run(script: str, *args: str, cwd: Path, timeout: float = 300) -> str:
 
 def test_every_example_script_has_a_test():
     scripts = {p.name for p in EXAMPLES.glob("*.py")}
-    tested = {"hand_to_urdf_mjcf.py", "workspace.py", "grasp_analyze_stiffness.py", "synthesize_and_simulate.py",
-              "design_study.py"}
+    tested = {
+        "hand_to_urdf_mjcf.py",
+        "workspace.py",
+        "grasp_analyze_stiffness.py",
+        "synthesize_and_simulate.py",
+        "design_study.py",
+    }
     assert scripts == tested
 
 
 def test_hand_to_urdf_and_mjcf(tmp_path):
-    out = run("hand_to_urdf_mjcf.py", "--hl", "0.173", "--hb", "0.079", "--side", "left", "--out", "hand",
-              cwd=tmp_path)
+    out = run("hand_to_urdf_mjcf.py", "--hl", "0.173", "--hb", "0.079", "--side", "left", "--out", "hand", cwd=tmp_path)
     import fivehand
 
     urdf = (tmp_path / "hand" / "fivehand_left.urdf").read_text()
@@ -43,7 +48,9 @@ def test_hand_to_urdf_and_mjcf(tmp_path):
 def test_workspace(tmp_path):
     out = run("workspace.py", "--grid", "3", "--out", "ws", cwd=tmp_path)
     rows = [line.split() for line in out.splitlines()]
-    volumes = {r[0]: float(r[2]) for r in rows if len(r) == 3 and r[0] in ("thumb", "index", "middle", "ring", "little")}
+    volumes = {
+        r[0]: float(r[2]) for r in rows if len(r) == 3 and r[0] in ("thumb", "index", "middle", "ring", "little")
+    }
     assert len(volumes) == 5 and all(v > 0 for v in volumes.values()), out
     assert "envelope: a ball of" in out
     assert (tmp_path / "ws" / "fig2_workspace.png").stat().st_size > 10_000
@@ -70,8 +77,21 @@ def test_synthesize_then_simulate(tmp_path):
 
 @pytest.mark.slow
 def test_design_study(tmp_path):
-    out = run("design_study.py", "--seeds", "1", "--attempts", "20", "--grid", "3", "--workers", "1",
-              "--no-figures", "--out", "study", cwd=tmp_path)
+    out = run(
+        "design_study.py",
+        "--seeds",
+        "1",
+        "--attempts",
+        "20",
+        "--grid",
+        "3",
+        "--workers",
+        "1",
+        "--no-figures",
+        "--out",
+        "study",
+        cwd=tmp_path,
+    )
     assert (tmp_path / "study" / "design.csv").is_file() and (tmp_path / "study" / "seeds.csv").is_file()
     header, *rows = out.splitlines()[-3:]
     assert header.startswith("hand") and [r.split()[0] for r in rows] == ["female-p5", "large"], out

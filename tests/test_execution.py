@@ -27,10 +27,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from fivehand import Grasp, GraspContact, HandParameters, load_hand
+from fivehand._util.errors import InvalidParameter
 from fivehand.cli import main
 from fivehand.document import DocumentError
-from fivehand._util.errors import InvalidParameter
-from fivehand.execution import ExecutionPlan, ServoContactModel, contact_forces, plan_grasp, predict_hold, load_cases
+from fivehand.execution import ServoContactModel, contact_forces, load_cases, plan_grasp, predict_hold
 from fivehand.sim import PhysicsSettings, build_scene
 
 HAND = HandParameters()
@@ -50,8 +50,10 @@ def pinch_box_grasp(mu: float = 1.0) -> Grasp:
     data = hand.model.createData()
     pin.framesForwardKinematics(hand.model, data, q)
     a, b = (data.oMf[hand.model.getFrameId(f"{f}_tip")].translation for f in ("thumb", "index"))
-    ra, rb = (hand.collision_model.geometryObjects[hand.collision_model.getGeometryId(f"{f}_tip_0")].geometry.radius
-              for f in ("thumb", "index"))
+    ra, rb = (
+        hand.collision_model.geometryObjects[hand.collision_model.getGeometryId(f"{f}_tip_0")].geometry.radius
+        for f in ("thumb", "index")
+    )
     u = (b - a) / np.linalg.norm(b - a)
     half = 0.5 * (np.linalg.norm(b - a) - ra - rb) - GAP
     centre = a + (ra + GAP + half) * u
@@ -63,11 +65,21 @@ def pinch_box_grasp(mu: float = 1.0) -> Grasp:
     T[:3, :3], T[:3, 3] = R, centre
     grip = 2 * MASS * np.linalg.norm(G) / mu
     h = -MASS * G / 2
-    contacts = (GraspContact("thumb_tip", centre - half * u, u, grip * u + h),
-                GraspContact("index_tip", centre + half * u, -u, -grip * u + h))
-    return Grasp(contacts=contacts, hand=HAND, q=q, object={"type": "box", "size": [2 * half, 0.003, 0.003],
-                                                            "mass": MASS},
-                 object_pose=T, gravity=G, mu=mu, tau_max=1.0, kind="precision")
+    contacts = (
+        GraspContact("thumb_tip", centre - half * u, u, grip * u + h),
+        GraspContact("index_tip", centre + half * u, -u, -grip * u + h),
+    )
+    return Grasp(
+        contacts=contacts,
+        hand=HAND,
+        q=q,
+        object={"type": "box", "size": [2 * half, 0.003, 0.003], "mass": MASS},
+        object_pose=T,
+        gravity=G,
+        mu=mu,
+        tau_max=1.0,
+        kind="precision",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -129,7 +141,7 @@ def test_a_box_pinch_squeeze_gives_the_planned_forces_in_mujoco(pinch):
     # the grip: each pad's normal force is the planned one within 10 %. (How the weight's tangential
     # part splits between the pads is not compared: MuJoCo touches each pad at two geoms, the tip
     # sphere and the distal capsule's end, where the plan has one point.)
-    for c, f in zip(g.contacts, fstar):
+    for c, f in zip(g.contacts, fstar, strict=False):
         finger = c.link.split("_")[0]
         assert sim[finger] @ c.normal == pytest.approx(f @ c.normal, rel=0.1), finger
 
@@ -143,9 +155,16 @@ def test_the_servo_model_of_a_pinch_is_two_springs_in_series():
     J = np.zeros((6, 2))
     J[0, 0] = r1  # contact 1 moves along +x with joint 1
     J[3, 1] = -r2  # contact 2 along -x with joint 2
-    model = ServoContactModel(("a", "b"), np.array([[-0.01, 0, 0], [0.01, 0, 0]]),
-                              np.array([[1.0, 0, 0], [-1.0, 0, 0]]), np.array([1.0, 1.0]), np.zeros(3), J,
-                              np.array([kp1, kp2]), (kn, kn))
+    model = ServoContactModel(
+        ("a", "b"),
+        np.array([[-0.01, 0, 0], [0.01, 0, 0]]),
+        np.array([[1.0, 0, 0], [-1.0, 0, 0]]),
+        np.array([1.0, 1.0]),
+        np.zeros(3),
+        J,
+        np.array([kp1, kp2]),
+        (kn, kn),
+    )
     k1 = 1 / (1 / kn + r1**2 / kp1)
     k2 = 1 / (1 / kn + r2**2 / kp2)
     dq = np.array([0.02, 0.0])
@@ -171,9 +190,16 @@ def test_a_squeeze_set_too_weak_is_refused_and_drops_in_mujoco(pinch):
     from fivehand.kinematics import hand_jacobian
 
     J = hand_jacobian(hand, g.q, [(c.link, c.position) for c in g.contacts], point_frame="wrist")
-    model = ServoContactModel(tuple(c.link for c in g.contacts), np.array([c.position for c in g.contacts]),
-                              np.array([c.normal for c in g.contacts]), np.array([g.mu, g.mu]), g.analysis_center(),
-                              J, joint_gains(hand.params).kp_vector(hand.q_index), plan.contact_stiffness)
+    model = ServoContactModel(
+        tuple(c.link for c in g.contacts),
+        np.array([c.position for c in g.contacts]),
+        np.array([c.normal for c in g.contacts]),
+        np.array([g.mu, g.mu]),
+        g.analysis_center(),
+        J,
+        joint_gains(hand.params).kp_vector(hand.q_index),
+        plan.contact_stiffness,
+    )
     loads = load_cases(g.mass, g.gravity)
     strong = predict_hold(model, plan.squeeze - plan.grasp, loads, g.tau_max)
     weak_prediction = predict_hold(model, weak.squeeze - weak.grasp, loads, g.tau_max)
@@ -187,6 +213,7 @@ def test_a_squeeze_set_too_weak_is_refused_and_drops_in_mujoco(pinch):
 
 
 # -- the plan in the document ------------------------------------------------------------------------------------
+
 
 def test_a_planned_document_round_trips_bit_for_bit(pinch, tmp_path):
     g, planned = pinch
@@ -218,15 +245,18 @@ def test_a_version_1_document_is_read_and_planned_when_executed(pinch, tmp_path)
     assert Grasp.load(out).plan is not None and json.loads(out.read_text())["format"] == "fivehand-grasp/2"
 
 
-@pytest.mark.parametrize("mutate, field", [
-    (lambda p: p["kp"].pop("index_mcp_flex"), "plan.kp"),
-    (lambda p: p["grasp"].__setitem__("index_mcp_flex", p["grasp"]["index_mcp_flex"] + 0.01), "plan.grasp"),
-    (lambda p: p["forces"].pop(), "plan.forces"),
-    (lambda p: p["kp"].__setitem__("index_mcp_flex", -1.0), "plan.kp"),
-    (lambda p: p["squeeze"].__setitem__("index_mcp_flex", 9.0), "plan.squeeze.index_mcp_flex"),
-    (lambda p: p.__setitem__("tau_max", 0.5), "plan.tau_max"),
-    (lambda p: p.__setitem__("extra", 1), "plan.extra"),
-])
+@pytest.mark.parametrize(
+    "mutate, field",
+    [
+        (lambda p: p["kp"].pop("index_mcp_flex"), "plan.kp"),
+        (lambda p: p["grasp"].__setitem__("index_mcp_flex", p["grasp"]["index_mcp_flex"] + 0.01), "plan.grasp"),
+        (lambda p: p["forces"].pop(), "plan.forces"),
+        (lambda p: p["kp"].__setitem__("index_mcp_flex", -1.0), "plan.kp"),
+        (lambda p: p["squeeze"].__setitem__("index_mcp_flex", 9.0), "plan.squeeze.index_mcp_flex"),
+        (lambda p: p.__setitem__("tau_max", 0.5), "plan.tau_max"),
+        (lambda p: p.__setitem__("extra", 1), "plan.extra"),
+    ],
+)
 def test_a_stale_or_broken_plan_is_refused_naming_the_field(pinch, tmp_path, mutate, field):
     g, planned = pinch
     d = replace(g, plan=planned.plan).to_dict()
@@ -245,6 +275,7 @@ def test_a_bare_contact_document_has_no_plan():
 
 # -- synthesis -------------------------------------------------------------------------------------------------------
 
+
 def test_synthesis_rejects_grasps_whose_plan_does_not_hold(monkeypatch):
     """A check nothing passes (a friction margin of 1: no tangential force at all) rejects every
     verified grasp as plan_not_held; with plan_check False the same grasps come back, each with its
@@ -253,8 +284,9 @@ def test_synthesis_rejects_grasps_whose_plan_does_not_hold(monkeypatch):
     from fivehand.synthesis import SynthesisJob, synthesize
 
     monkeypatch.setattr(prediction, "REQUIRED_MARGIN", 1.0)
-    job = SynthesisJob(HAND, {"type": "sphere", "radius": 0.03, "mass": 0.1}, mu=0.8, kind="precision",
-                       n_grasps=2, max_attempts=40)
+    job = SynthesisJob(
+        HAND, {"type": "sphere", "radius": 0.03, "mass": 0.1}, mu=0.8, kind="precision", n_grasps=2, max_attempts=40
+    )
     refused = synthesize(job)
     assert refused.grasps == () and "plan_not_held" in refused.reason
     kept = synthesize(replace(job, plan_check=False))
@@ -267,8 +299,11 @@ def test_synthesis_rejects_grasps_whose_plan_does_not_hold(monkeypatch):
 
 
 def test_synthesised_documents_carry_a_plan_that_holds(tmp_path):
-    job = {"objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}], "mu": 1.0,
-           "grasps": {"kind": "precision", "count": 1, "max_attempts": 40}}
+    job = {
+        "objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}],
+        "mu": 1.0,
+        "grasps": {"kind": "precision", "count": 1, "max_attempts": 40},
+    }
     path = tmp_path / "jobs.yaml"
     path.write_text(yaml.safe_dump(job))
     assert main(["synthesize", str(path), "--out", str(tmp_path / "o"), "--workers", "1", "--quiet"]) == 0
@@ -280,8 +315,10 @@ def test_synthesised_documents_carry_a_plan_that_holds(tmp_path):
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.floats(0.01, 0.05), min_size=3, max_size=3),
-       st.tuples(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), st.floats(-0.1, 0.1)))
+@given(
+    st.lists(st.floats(0.01, 0.05), min_size=3, max_size=3),
+    st.tuples(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), st.floats(-0.1, 0.1)),
+)
 def test_forces_balance_the_load_and_respect_the_contacts_whenever_held(dq, load):
     """A three-finger grasp of random servo offsets and loads: when the model says held, the forces
     balance the load (G lambda + w = 0), no contact pulls, and every sticking contact is inside its
@@ -291,9 +328,10 @@ def test_forces_balance_the_load_and_respect_the_contacts_whenever_held(dq, load
     normals = -points / 0.03
     J = np.zeros((9, 3))
     for k in range(3):  # finger k's joint moves its contact along its normal, 5 cm lever
-        J[3 * k:3 * k + 3, k] = 0.05 * normals[k]
-    model = ServoContactModel(("a", "b", "c"), points, normals, np.full(3, 0.5), np.zeros(3), J,
-                              np.array([1.0, 2.0, 1.5]), (1e5, 1e4))
+        J[3 * k : 3 * k + 3, k] = 0.05 * normals[k]
+    model = ServoContactModel(
+        ("a", "b", "c"), points, normals, np.full(3, 0.5), np.zeros(3), J, np.array([1.0, 2.0, 1.5]), (1e5, 1e4)
+    )
     w = np.r_[load, np.zeros(3)]
     cf = contact_forces(model, np.array(dq), w)
     assume(cf.held)  # about a third of these draws: the others leave the object free

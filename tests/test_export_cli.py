@@ -15,18 +15,49 @@ from fivehand.hand.poses import pose_q
 def test_mjcf_cli_writes_the_hand_and_its_scene(tmp_path):
     mujoco = pytest.importorskip("mujoco")
     out = tmp_path / "left.xml"
-    assert main(["mjcf", "--hl", "0.17", "--hb", "0.08", "--side", "left", "--tau-max", "0.5",
-                 "--coupling", "dip_pip", "--coupling-ratio", "0.7", "-o", str(out), "--scene"]) == 0
-    assert out.read_text() == fivehand.mjcf_string(hl=0.17, hb=0.08, side="left", tau_max=0.5, coupling="dip_pip",
-                                                   coupling_ratio=0.7)
+    assert (
+        main(
+            [
+                "mjcf",
+                "--hl",
+                "0.17",
+                "--hb",
+                "0.08",
+                "--side",
+                "left",
+                "--tau-max",
+                "0.5",
+                "--coupling",
+                "dip_pip",
+                "--coupling-ratio",
+                "0.7",
+                "-o",
+                str(out),
+                "--scene",
+            ]
+        )
+        == 0
+    )
+    assert out.read_text() == fivehand.mjcf_string(
+        hl=0.17, hb=0.08, side="left", tau_max=0.5, coupling="dip_pip", coupling_ratio=0.7
+    )
     model = mujoco.MjModel.from_xml_path(str(tmp_path / "scene_left.xml"))
     assert (model.nq, model.nu, model.neq) == (25, 21, 4)
     assert model.geom("floor").pos[2] == pytest.approx(-0.17)
 
 
-@pytest.mark.parametrize("argv", [["mjcf", "--scene"], ["mjcf", "--coupling", "tendon"], ["mjcf", "--tau-max", "-1"],
-                                  ["mjcf", "--coupling-ratio", "2"], ["mesh", "-o", "x.ply"],
-                                  ["mesh", "-o", "x.stl", "--pose", "wave"], ["mesh", "-o", "x.stl", "--format", "fbx"]])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["mjcf", "--scene"],
+        ["mjcf", "--coupling", "tendon"],
+        ["mjcf", "--tau-max", "-1"],
+        ["mjcf", "--coupling-ratio", "2"],
+        ["mesh", "-o", "x.ply"],
+        ["mesh", "-o", "x.stl", "--pose", "wave"],
+        ["mesh", "-o", "x.stl", "--format", "fbx"],
+    ],
+)
 def test_bad_export_arguments_exit_2_and_write_nothing(argv, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert main(argv) == 2

@@ -12,8 +12,8 @@ import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from fivehand.paper import grasp_examples as paper
 from fivehand.kinematics import WorkspaceSampling, compute_workspace
+from fivehand.paper import grasp_examples as paper
 from fivehand.paper.workspace_figures import figure_hull, figure_workspace
 
 #: Pixels a text may overhang the canvas (anti-aliasing).
@@ -41,8 +41,11 @@ def outside(fig: Figure) -> list[str]:
     w, h = fig.bbox.width, fig.bbox.height
     texts = drawn_texts(fig)
     assert len(texts) >= 5  # titles, labels and ticks were seen
-    return [f"{s!r} at {tuple(round(v, 1) for v in box)} in {w:.0f}x{h:.0f}" for s, box in texts
-            if box[0] < -SLACK or box[1] < -SLACK or box[2] > w + SLACK or box[3] > h + SLACK]
+    return [
+        f"{s!r} at {tuple(round(v, 1) for v in box)} in {w:.0f}x{h:.0f}"
+        for s, box in texts
+        if box[0] < -SLACK or box[1] < -SLACK or box[2] > w + SLACK or box[3] > h + SLACK
+    ]
 
 
 def test_the_spy_sees_a_clipped_title():

@@ -6,11 +6,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yourdfpy
+from conftest import random_q
 
 import fivehand
 from fivehand.hand.names import FINGERS, JOINTS
-
-from conftest import random_q
 
 
 def load_yourdfpy(urdf_text):
@@ -41,8 +40,11 @@ def test_pinocchio_yourdfpy_and_dh_tips_agree(side, rng):
 
 def test_dh_batched_equals_single(right_hand, rng):
     dh = fivehand.finger_dh(right_hand.params, "ring")
-    Q = rng.uniform(right_hand.lower[list(right_hand.finger_q_indices("ring"))],
-                    right_hand.upper[list(right_hand.finger_q_indices("ring"))], size=(20, 6))
+    Q = rng.uniform(
+        right_hand.lower[list(right_hand.finger_q_indices("ring"))],
+        right_hand.upper[list(right_hand.finger_q_indices("ring"))],
+        size=(20, 6),
+    )
     batched = dh.tip_positions(Q)
     single = np.array([dh.tip_transform(q)[:3, 3] for q in Q])
     np.testing.assert_allclose(batched, single, atol=1e-15)

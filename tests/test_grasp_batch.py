@@ -10,13 +10,12 @@ import warnings
 
 import numpy as np
 import pytest
+from grasp_problems import hull_epsilon, linprog_force_closure, reference_qp, reference_wrenches
 
 from fivehand._util.errors import InvalidParameter
 from fivehand.grasp import Contact, build_grasp_force_qp, force_closure, grasp_quality, primitive_wrenches
 from fivehand.grasp import vectorised as B
 from fivehand.grasp.vectorised import BatchClosure, batch_force_closure, batch_wrenches
-
-from grasp_problems import hull_epsilon, linprog_force_closure, reference_qp, reference_wrenches
 
 
 def _random_arrays(rng, N, m, zero_mu=0.0):
@@ -30,7 +29,7 @@ def _random_arrays(rng, N, m, zero_mu=0.0):
 
 
 def _contacts(P, Nn, mu):
-    return [Contact(p, n, u) for p, n, u in zip(P, Nn, mu)]
+    return [Contact(p, n, u) for p, n, u in zip(P, Nn, mu, strict=False)]
 
 
 def _agree_with_references(P, Nn, mu, res, margin_too=True):
@@ -151,12 +150,16 @@ def test_empty_batch_and_read_only_result():
         res.force_closure[0] = True
 
 
-@pytest.mark.parametrize("k", [2, 65, 2 ** 63, 3.0, True, "8"])
+@pytest.mark.parametrize("k", [2, 65, 2**63, 3.0, True, "8"])
 def test_friction_edges_outside_the_range_is_refused_everywhere(k):
     P, Nn, mu = _random_arrays(np.random.default_rng(2), 2, 4)
     cs = _contacts(P[0], Nn[0], mu[0])
-    for call in (lambda: batch_force_closure(P, Nn, mu, k), lambda: force_closure(cs, k),
-                 lambda: primitive_wrenches(cs, k), lambda: build_grasp_force_qp(cs, friction_edges=k)):
+    for call in (
+        lambda: batch_force_closure(P, Nn, mu, k),
+        lambda: force_closure(cs, k),
+        lambda: primitive_wrenches(cs, k),
+        lambda: build_grasp_force_qp(cs, friction_edges=k),
+    ):
         with pytest.raises(InvalidParameter, match=r"friction_edges.*\[3, 64\]"):
             call()
 
@@ -197,7 +200,7 @@ def test_huge_normals_are_directions_without_numpy_warnings():
         c = Contact([0.01, 0.0, 0.0], [1e200, 1e200, 0.0])
     np.testing.assert_array_equal(a.force_closure, b.force_closure)
     np.testing.assert_allclose(a.epsilon_l1, b.epsilon_l1, rtol=1e-12)
-    np.testing.assert_allclose(c.normal, [2 ** -0.5, 2 ** -0.5, 0.0], rtol=1e-15)
+    np.testing.assert_allclose(c.normal, [2**-0.5, 2**-0.5, 0.0], rtol=1e-15)
 
 
 def test_batch_closure_validates_itself():
@@ -209,6 +212,7 @@ def test_batch_closure_validates_itself():
 
 # --- the vectorised QP builder against the QP written contact by contact -------------------
 
+
 @pytest.mark.parametrize("planar", [False, True])
 def test_qp_builder_equals_the_definition_for_mixed_models(planar):
     rng = np.random.default_rng(21 + planar)
@@ -216,8 +220,16 @@ def test_qp_builder_equals_the_definition_for_mixed_models(planar):
     models = ["fpc", "pcwf"] if planar else ["fpc", "pcwf", "sfc"]
     for it in range(40):
         m = int(rng.integers(1, 6))
-        cs = [Contact(rng.normal(size=d) * 0.05, rng.normal(size=d), float(rng.uniform(0.0, 1.0)),
-                      str(rng.choice(models)), float(rng.uniform(0.0, 0.01))) for _ in range(m)]
+        cs = [
+            Contact(
+                rng.normal(size=d) * 0.05,
+                rng.normal(size=d),
+                float(rng.uniform(0.0, 1.0)),
+                str(rng.choice(models)),
+                float(rng.uniform(0.0, 0.01)),
+            )
+            for _ in range(m)
+        ]
         k = int(rng.integers(3, 10))
         c = rng.normal(size=d) * 0.02
         w = rng.normal(size=3 if planar else 6)
@@ -234,7 +246,7 @@ def test_qp_builder_equals_the_definition_for_mixed_models(planar):
         x = np.linalg.lstsq(ref_A, ref_b, rcond=None)[0]
         if np.abs(ref_A @ x - ref_b).max() < 1e-12:
             assert np.abs(qp.A @ x - qp.b).max() < 1e-9
-            N = np.linalg.svd(ref_A)[2][np.linalg.matrix_rank(ref_A):]  # null space of the reference
+            N = np.linalg.svd(ref_A)[2][np.linalg.matrix_rank(ref_A) :]  # null space of the reference
             assert np.abs(qp.A @ N.T).max() < 1e-9 if N.size else True
 
 
@@ -259,10 +271,20 @@ def test_plain_spatial_builder_equals_the_definition_and_the_general_path(monkey
         objective = ("l2", "normal")[(it // 2) % 2]
         kw = dict(friction_edges=k, center=c, objective=objective, **bounds)
         qp = build_grasp_force_qp(cs, w, **kw)
-        taken += FQ._build_plain(cs, w, k, c, objective, 1e-6, bounds.get("min_normal_force", 0.0),
-                                 bounds.get("max_normal_force")) is not None
-        G, T, C, l, u = reference_qp(cs, w, np.zeros(3) if c is None else c, k,
-                                     bounds.get("min_normal_force", 0.0), bounds.get("max_normal_force", np.inf))
+        taken += (
+            FQ._build_plain(
+                cs, w, k, c, objective, 1e-6, bounds.get("min_normal_force", 0.0), bounds.get("max_normal_force")
+            )
+            is not None
+        )
+        G, T, C, l, u = reference_qp(
+            cs,
+            w,
+            np.zeros(3) if c is None else c,
+            k,
+            bounds.get("min_normal_force", 0.0),
+            bounds.get("max_normal_force", np.inf),
+        )
         np.testing.assert_allclose(qp.G, G, atol=1e-15)
         np.testing.assert_allclose(qp.C, C, atol=1e-15)
         np.testing.assert_array_equal(qp.l, l)
@@ -271,7 +293,7 @@ def test_plain_spatial_builder_equals_the_definition_and_the_general_path(monkey
         assert np.linalg.matrix_rank(qp.A) == np.linalg.matrix_rank(G)
         if np.abs(G @ x + w).max() < 1e-12:
             assert np.abs(qp.A @ x - qp.b).max() < 1e-9
-            Zr = np.linalg.svd(G)[2][np.linalg.matrix_rank(G):]
+            Zr = np.linalg.svd(G)[2][np.linalg.matrix_rank(G) :]
             assert np.abs(qp.A @ Zr.T).max() < 1e-9 if Zr.size else True
         with monkeypatch.context() as mp:  # the general construction, on the same input
             mp.setattr(FQ, "_build_plain", lambda *a: None)
@@ -280,6 +302,10 @@ def test_plain_spatial_builder_equals_the_definition_and_the_general_path(monkey
             np.testing.assert_allclose(getattr(qp, name), getattr(ref, name), rtol=0, atol=1e-15, err_msg=name)
         np.testing.assert_array_equal(qp.l, ref.l)
         np.testing.assert_array_equal(qp.u, ref.u)
-        assert (qp.length, qp.blocks, qp.slices, qp.force_scale) == (ref.length, ref.blocks, ref.slices,
-                                                                      ref.force_scale)
+        assert (qp.length, qp.blocks, qp.slices, qp.force_scale) == (
+            ref.length,
+            ref.blocks,
+            ref.slices,
+            ref.force_scale,
+        )
     assert taken == 60

@@ -57,6 +57,7 @@ def _mutations():
             for k in path[:-1]:
                 obj = obj[k]
             obj[path[-1]] = value
+
         return f
 
     return [

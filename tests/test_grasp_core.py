@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from grasp_problems import reference_wrenches, tetrahedron
 
 from fivehand._util.errors import FivehandError, InvalidParameter
 from fivehand.grasp import (
@@ -26,10 +27,8 @@ from fivehand.grasp import (
     tangent_basis,
 )
 
-from grasp_problems import reference_wrenches, tetrahedron
-
-
 # --- the worked numbers of docs/conventions.md -------------------------------------------
+
 
 @pytest.mark.parametrize("rho, expected", [(1.0, 0.018258), (0.05, 0.343027)])
 def test_tetrahedron_epsilon(rho, expected):
@@ -52,12 +51,11 @@ def test_unit_normalised_edges_shrink_epsilon_by_sqrt_1_plus_mu2(rho):
 def test_wrenches_match_definition():
     cs = tetrahedron(0.4)
     c = np.array([0.01, -0.02, 0.005])
-    np.testing.assert_allclose(
-        primitive_wrenches(cs, 6, c, 0.07), reference_wrenches(cs, 6, c, 0.07), atol=1e-15
-    )
+    np.testing.assert_allclose(primitive_wrenches(cs, 6, c, 0.07), reference_wrenches(cs, 6, c, 0.07), atol=1e-15)
 
 
 # --- friction pyramid ----------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("n", [[0, 0, 1], [0.3, -0.2, 0.93], [1, 0, 0], [0.6, 0.8, 0]])
 def test_tangent_basis_is_right_handed_orthonormal(n):
@@ -90,6 +88,7 @@ def test_planar_cone_is_exact():
 
 
 # --- textbook cases ------------------------------------------------------------------------
+
 
 def test_three_frictionless_contacts_in_3d_never_force_closure(rng):
     for _ in range(50):
@@ -174,11 +173,12 @@ def test_grasp_matrix_maps_forces_to_wrench():
     f = np.random.default_rng(3).normal(size=12)
     G = grasp_matrix(cs, center=[0.01, 0, 0])
     F = f.reshape(4, 3)
-    expected = np.r_[F.sum(0), sum(np.cross(ct.position - [0.01, 0, 0], fi) for ct, fi in zip(cs, F))]
+    expected = np.r_[F.sum(0), sum(np.cross(ct.position - [0.01, 0, 0], fi) for ct, fi in zip(cs, F, strict=False))]
     np.testing.assert_allclose(G @ f, expected, atol=1e-15)
 
 
 # --- validation at the boundary -----------------------------------------------------------
+
 
 @pytest.mark.parametrize(
     "kwargs, field",

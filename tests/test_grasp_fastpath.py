@@ -6,14 +6,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from grasp_problems import quadprog_solve, random_grasp
 
 from fivehand._util.errors import InvalidParameter
-from fivehand.grasp import build_grasp_force_qp, solve_batch, solve_grasp_force_qp
-from fivehand.grasp import GraspForceSolver
+from fivehand.grasp import GraspForceSolver, build_grasp_force_qp, solve_batch, solve_grasp_force_qp
 from fivehand.grasp.force import starts as FS
 from fivehand.grasp.force.reduce import _null_space_qr, _null_space_svd, reduce_equalities
-
-from grasp_problems import quadprog_solve, random_grasp
 
 
 def _problems(seed, count):
@@ -22,8 +20,7 @@ def _problems(seed, count):
     for i in range(count):
         cs = random_grasp(rng)
         w = np.r_[rng.normal(scale=2.0, size=3), rng.normal(scale=0.05, size=3)]
-        out.append(build_grasp_force_qp(cs, w, objective=("l2", "normal")[i % 2],
-                                        min_normal_force=0.1 * (i % 3)))
+        out.append(build_grasp_force_qp(cs, w, objective=("l2", "normal")[i % 2], min_normal_force=0.1 * (i % 3)))
     return out
 
 
@@ -76,7 +73,7 @@ def test_warm_start_gives_the_cold_answer_in_fewer_iterations(monkeypatch):
     for q in qps[1:]:
         prev = solve_grasp_force_qp(q, warm_start=prev)
         warm.append(prev)
-    for q, c, w in zip(qps[1:], cold[1:], warm):
+    for q, c, w in zip(qps[1:], cold[1:], warm, strict=False):
         ref = quadprog_solve(q)
         assert w.solved and w.check()
         assert w.objective == pytest.approx(ref[1], rel=1e-6, abs=1e-9)
@@ -103,7 +100,7 @@ def test_batch_equals_one_at_a_time(threads):
     many = solve_batch(qps, threads)
     assert [r.status for r in many] == [r.status for r in one]
     assert {"solved", "infeasible"} <= {r.status for r in one}
-    for a, b in zip(one, many):
+    for a, b in zip(one, many, strict=False):
         if a.solved:
             assert b.objective == pytest.approx(a.objective, rel=1e-9, abs=1e-12)
             assert b.check()
@@ -222,8 +219,11 @@ def test_projected_start_declines_a_nearly_singular_equality_block():
     used (its Cholesky pivots would lose the digits) and the elimination path decides, as quadprog."""
     from fivehand.grasp import Contact
 
-    cs = [Contact([0.0, 0.0, 0.0], [0, 1, 0.2], 0.8), Contact([0.05, 1e-5, 0.0], [0, -1, 0.2], 0.8),
-          Contact([-0.05, 0.0, 1e-5], [0, -1, 0.3], 0.8)]  # the torque about x is barely reachable
+    cs = [
+        Contact([0.0, 0.0, 0.0], [0, 1, 0.2], 0.8),
+        Contact([0.05, 1e-5, 0.0], [0, -1, 0.2], 0.8),
+        Contact([-0.05, 0.0, 1e-5], [0, -1, 0.3], 0.8),
+    ]  # the torque about x is barely reachable
     qp = build_grasp_force_qp(cs, np.r_[0.0, 0.0, -1.0, 0.0, 0.0, 0.0])
     piv = np.linalg.cholesky(qp.A @ qp.A.T).diagonal()
     assert piv.min() < FS.PROJECTED_PIVOT_RATIO * piv.max()

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from grasp_problems import hull_epsilon, linprog_force_closure, quadprog_solve, random_grasp, reference_wrenches
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
@@ -17,8 +18,6 @@ from fivehand.grasp import (
     primitive_wrenches,
     solve_grasp_force_qp,
 )
-
-from grasp_problems import hull_epsilon, linprog_force_closure, quadprog_solve, random_grasp, reference_wrenches
 
 N_GRASPS = 220
 
@@ -72,7 +71,9 @@ def test_qp_optimum_matches_quadprog_and_constraints_hold(grasps):
         assert np.all(Cx <= qp.u + 1e-8) and np.all(Cx >= qp.l - 1e-8)
         assert res.equilibrium_residual <= 1e-8 and res.cone_margin >= -1e-8
         assert res.check()
-        np.testing.assert_allclose(res.normal_forces, [f @ c.normal for f, c in zip(res.forces, cs)], atol=1e-12)
+        np.testing.assert_allclose(
+            res.normal_forces, [f @ c.normal for f, c in zip(res.forces, cs, strict=False)], atol=1e-12
+        )
     assert statuses.count("solved") >= 80 and statuses.count("infeasible") >= 10
 
 

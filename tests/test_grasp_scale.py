@@ -16,6 +16,8 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog
 
 from fivehand._util.errors import InvalidParameter
+from fivehand.document.analyze import analysis_spec
+from fivehand.document.grasp import Grasp
 from fivehand.grasp import (
     Contact,
     build_grasp_force_qp,
@@ -28,12 +30,10 @@ from fivehand.grasp import (
     primitive_wrenches,
     solve_grasp_force_qp,
 )
+from fivehand.grasp.analysis import analyze_grasp
 from fivehand.grasp.force import proxqp as PQ
 from fivehand.grasp.force import solve as SV
 from fivehand.grasp.force import starts as ST
-from fivehand.grasp.analysis import analyze_grasp
-from fivehand.document.analyze import analysis_spec
-from fivehand.document.grasp import Grasp
 
 
 def parse_grasp(data):
@@ -58,14 +58,15 @@ def _copy(cs, s, t):
 
 
 @settings(max_examples=40, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), log_s=st.floats(-9.0, 1.5),
-       t=st.lists(st.floats(-5.0, 5.0), min_size=3, max_size=3))
+@given(
+    seed=st.integers(0, 2**32 - 1), log_s=st.floats(-9.0, 1.5), t=st.lists(st.floats(-5.0, 5.0), min_size=3, max_size=3)
+)
 def test_scaled_and_translated_copies_keep_the_lp_verdict(seed, log_s, t):
     """A copy scaled by s (1e-9 to 30 times a 5 cm grasp) and moved by t (within ±10 m) has
     the verdict and rank that linprog gives the original at its nominal scale."""
     rng = np.random.default_rng(seed)
     cs = random_grasp(rng)
-    s, t = 10.0 ** log_s, np.asarray(t)
+    s, t = 10.0**log_s, np.asarray(t)
     moved = _copy(cs, s, t)
     lp, t_star = linprog_force_closure(reference_wrenches(cs, 8))
     a, b = force_closure(cs), force_closure(moved)
@@ -83,15 +84,18 @@ def test_scaled_and_translated_copies_keep_the_lp_verdict(seed, log_s, t):
 
 
 @settings(max_examples=25, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), log_rho=st.floats(-12.0, 9.0),
-       c=st.lists(st.floats(-10.0, 10.0), min_size=3, max_size=3))
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    log_rho=st.floats(-12.0, 9.0),
+    c=st.lists(st.floats(-10.0, 10.0), min_size=3, max_size=3),
+)
 def test_torque_length_and_reference_do_not_change_the_verdict(seed, log_rho, c):
     """ρ anywhere in [1e-12, 1e9] m and a torque reference anywhere within ±10 m: the
     verdict stays the LP's of the nominal wrenches; the wrench-array test agrees too."""
     rng = np.random.default_rng(seed)
     cs = random_grasp(rng)
     lp, _ = linprog_force_closure(reference_wrenches(cs, 8))
-    rho, c = 10.0 ** log_rho, np.asarray(c)
+    rho, c = 10.0**log_rho, np.asarray(c)
     assert force_closure(cs, 8, c, rho).is_force_closure == lp
     q = grasp_quality(cs, 8, c, rho)
     assert q.force_closure == lp and q.rank == force_closure(cs).rank
@@ -117,15 +121,16 @@ def test_epsilon_under_the_mapping_equals_a_direct_hull():
 
 
 @settings(max_examples=20, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), log_s=st.floats(-4.0, 1.5),
-       t=st.lists(st.floats(-7.0, 7.0), min_size=3, max_size=3))
+@given(
+    seed=st.integers(0, 2**32 - 1), log_s=st.floats(-4.0, 1.5), t=st.lists(st.floats(-7.0, 7.0), min_size=3, max_size=3)
+)
 def test_qp_forces_do_not_depend_on_scale_or_placement(seed, log_s, t):
     """The same grasp scaled by s and moved by t, holding the same load expressed about the
     moved reference point (torques scale with s), needs the same forces: same status,
     forces within 1e-6 of each other and of quadprog on the nominal problem."""
     rng = np.random.default_rng(seed)
     cs = random_grasp(rng)
-    s, t = 10.0 ** log_s, np.asarray(t)
+    s, t = 10.0**log_s, np.asarray(t)
     w = np.r_[0.0, 0.0, -2.0, 0.01, -0.02, 0.0]
     nominal = build_grasp_force_qp(cs, w)
     moved = build_grasp_force_qp(_copy(cs, s, t), np.r_[w[:3], s * w[3:]], center=t)
@@ -157,12 +162,15 @@ def test_far_reference_within_limits_is_solved_and_beyond_is_refused():
             force_closure(cs, center=center)
 
 
-@pytest.mark.parametrize("kwargs, field, allowed", [
-    (dict(position=[10.5, 0, 0], normal=[1, 0, 0]), "position", "±10 m"),
-    (dict(position=[0, 0, 0], normal=[1, 0, 0], mu=10.5), "mu", "[0, 10]"),
-    (dict(position=[0, 0, 0], normal=[1, 0, 0], model="sfc", gamma=11.0), "gamma", "[0, 10]"),
-    (dict(position=[0, 0, 0], normal=[0, 0, 0]), "normal", "non-zero"),
-])
+@pytest.mark.parametrize(
+    "kwargs, field, allowed",
+    [
+        (dict(position=[10.5, 0, 0], normal=[1, 0, 0]), "position", "±10 m"),
+        (dict(position=[0, 0, 0], normal=[1, 0, 0], mu=10.5), "mu", "[0, 10]"),
+        (dict(position=[0, 0, 0], normal=[1, 0, 0], model="sfc", gamma=11.0), "gamma", "[0, 10]"),
+        (dict(position=[0, 0, 0], normal=[0, 0, 0]), "normal", "non-zero"),
+    ],
+)
 def test_contact_limits_name_the_field_and_range(kwargs, field, allowed):
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no numpy warning on the way to the refusal
@@ -203,7 +211,7 @@ def test_grasp_file_with_huge_normal_names_the_field_without_warnings():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         spec = parse_grasp(data)  # a direction: normalised without overflow
-    np.testing.assert_allclose(spec.contacts[0].normal, [2 ** -0.5, 2 ** -0.5, 0.0])
+    np.testing.assert_allclose(spec.contacts[0].normal, [2**-0.5, 2**-0.5, 0.0])
     data["contacts"][0]["normal"] = [0.0, 0.0, 0.0]
     with pytest.raises(InvalidParameter) as info:
         parse_grasp(data)
@@ -212,16 +220,22 @@ def test_grasp_file_with_huge_normal_names_the_field_without_warnings():
 
 # --- budgets of the QP ----------------------------------------------------------------------
 
+
 def _lp_feasible_within(spec, cap):
     """From the definitions (grasp_problems.reference_qp): some x, |x_i| <= cap, with
     G x = −w, frictionless tangents 0, inside the cones and the normal-force bounds."""
     w = np.zeros(3) if spec.external_wrench is None else spec.external_wrench
-    G, T, C, l, u = reference_qp(list(spec.contacts), w, spec.center, spec.friction_edges,
-                                 spec.min_normal_force)
+    G, T, C, l, u = reference_qp(list(spec.contacts), w, spec.center, spec.friction_edges, spec.min_normal_force)
     fu, fl = np.isfinite(u), np.isfinite(l)
-    r = linprog(np.zeros(G.shape[1]), A_ub=np.vstack([C[fu], -C[fl]]), b_ub=np.r_[u[fu], -l[fl]],
-                A_eq=np.vstack([G, T]), b_eq=np.r_[-w, np.zeros(len(T))],
-                bounds=[(-cap, cap)] * G.shape[1], method="highs")
+    r = linprog(
+        np.zeros(G.shape[1]),
+        A_ub=np.vstack([C[fu], -C[fl]]),
+        b_ub=np.r_[u[fu], -l[fl]],
+        A_eq=np.vstack([G, T]),
+        b_eq=np.r_[-w, np.zeros(len(T))],
+        bounds=[(-cap, cap)] * G.shape[1],
+        method="highs",
+    )
     return r.status == 0
 
 
@@ -266,10 +280,13 @@ def test_large_grasp_goes_to_the_sparse_path_and_matches_quadprog():
     assert res.duals.shape == (qp.C.shape[0],)
 
 
-@pytest.mark.parametrize("key, value, field", [
-    ("position", [1e200, 0.0, 0.0], "contacts[1].position[0]"),
-    ("mu", 11.0, "contacts[1].mu"),
-])
+@pytest.mark.parametrize(
+    "key, value, field",
+    [
+        ("position", [1e200, 0.0, 0.0], "contacts[1].position[0]"),
+        ("mu", 11.0, "contacts[1].mu"),
+    ],
+)
 def test_grasp_file_values_beyond_the_limits_name_the_contact_field(key, value, field):
     data = json.loads((Path(__file__).resolve().parents[1] / "examples" / "grasps" / "box_tripod.json").read_text())
     data["contacts"][1][key] = value

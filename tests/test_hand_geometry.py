@@ -5,12 +5,11 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import random_q
+from reference import BASE_POINTS, BUCHHOLZ_PROXIMAL, DOF, HAND_SIZES, JOINTS, LIMITS_DEG, MCP_CENTRES, TABLES
 
 import fivehand
 from fivehand.hand.names import FINGER_SEGMENTS
-
-from conftest import random_q
-from reference import BASE_POINTS, BUCHHOLZ_PROXIMAL, DOF, HAND_SIZES, JOINTS, LIMITS_DEG, MCP_CENTRES, TABLES
 
 
 def chain_points(hand, data, finger):
@@ -85,7 +84,7 @@ def test_joint_names_in_chain_order(right_hand):
         ids = [m.getJointId(n) for n in names]
         assert all(i < m.njoints for i in ids), finger
         assert m.parents[ids[0]] == 0  # first joint of each chain hangs off the wrist
-        for parent, child in zip(ids, ids[1:]):
+        for parent, child in zip(ids, ids[1:], strict=False):
             assert m.parents[child] == parent, (finger, m.names[child])
         assert [m.names[i] for i in right_hand.finger_joint_ids[finger]] == names
     assert sorted(m.names[1:]) == sorted(n for names in JOINTS.values() for n in names)

@@ -24,13 +24,12 @@ OPPOSED = ("index", "middle", "ring", "little")
 
 def farthest(a: np.ndarray, b: np.ndarray, chunk: int = 500) -> float:
     """max ||a_i - b_j|| over every pair, (N, 3) and (M, 3) [m], in chunks."""
-    return max(float(np.sqrt(((a[i:i + chunk, None] - b[None]) ** 2).sum(-1)).max()) for i in range(0, len(a), chunk))
+    return max(float(np.sqrt(((a[i : i + chunk, None] - b[None]) ** 2).sum(-1)).max()) for i in range(0, len(a), chunk))
 
 
 def pad_radii(urdf: str) -> dict[str, float]:
     links = {link.get("name"): link for link in ET.fromstring(urdf).iter("link")}
-    return {f: float(links[f"{f}_tip"].find("collision/geometry/sphere").get("radius"))
-            for f in ("thumb", *OPPOSED)}
+    return {f: float(links[f"{f}_tip"].find("collision/geometry/sphere").get("radius")) for f in ("thumb", *OPPOSED)}
 
 
 def test_pad_gap_is_the_largest_gap_between_pad_surfaces(right_hand):
@@ -61,8 +60,9 @@ def test_the_two_measures_differ_and_outputs_name_them(right_hand, tmp_path, cap
     sh = synthesis_hand(right_hand.params)
     assert ws.tip_span.largest == pytest.approx(0.258, abs=5e-4)  # docs/hand-model.md
     assert sh.pad_gap == pytest.approx(0.217, abs=5e-4)
-    res = synthesize(SynthesisJob(right_hand.params, {"type": "box", "size": [0.3, 0.3, 0.3], "mass": 0.5},
-                                  mu=0.5, n_grasps=1))
+    res = synthesize(
+        SynthesisJob(right_hand.params, {"type": "box", "size": [0.3, 0.3, 0.3], "mass": 0.5}, mu=0.5, n_grasps=1)
+    )
     assert res.grasps == () and "pad gap" in res.reason and "21.7 cm" in res.reason
     assert "aperture" not in res.reason
     assert main(["workspace", "--grid", "2", "--out", str(tmp_path)]) == 0

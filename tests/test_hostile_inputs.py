@@ -22,13 +22,13 @@ from pathlib import Path
 
 import pytest
 import yaml
+from hostile_check import CORPUS, ROOT, assert_refusal, check_analysis, run_cli, run_process
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from fivehand._util.input_limits import MAX_CONTACTS, MAX_DOCUMENT_BYTES, MAX_MESH_FACES, MAX_MESSAGE_CHARS, MAX_MU
 from fivehand.synthesis.batch import load_job_file
 from fivehand.synthesis.batch.jobfile import JobFileError
-from fivehand._util.input_limits import MAX_CONTACTS, MAX_DOCUMENT_BYTES, MAX_MESH_FACES, MAX_MESSAGE_CHARS, MAX_MU
-from hostile_check import CORPUS, ROOT, assert_refusal, check_analysis, run_cli, run_process
 
 EXAMPLES = ROOT / "examples" / "grasps"
 #: Corpus files that must give a result (the rest of the corpus must be refused). The planar
@@ -98,15 +98,17 @@ def test_the_reported_cases_give_the_reported_fixes(tmp_path):
     """The issue's own reproductions, each with the line that now replaces its failure."""
     rc, out, err, _ = run_cli(["analyze", str(CORPUS / "fpc_table_crash.json")])
     assert rc == 0 and "smallest cone margin n/a" in out  # was: TypeError in the table
-    for name, field in (("grasp_refuse_friction_edges_2pow63.json", "friction_edges="),  # was: wrong and confident
-                        ("grasp_refuse_mu_401_digits.json", "mu=<an integer of 401 digits>"),  # OverflowError
-                        ("grasp_refuse_mu_5000_digits.json", "mu=<an integer of 5000 digits>"),  # ValueError
-                        ("grasp_refuse_sphere_radius_1e300.json", "object.radius=1e+300"),  # OverflowError
-                        ("grasp_refuse_sphere_radius_1e-300.json", "object.radius=1e-300"),  # ZeroDivisionError
-                        ("grasp_refuse_deep_nesting.json", "nested deeper than 32"),  # RecursionError
-                        ("grasp_refuse_positions_1e306.json", "contacts[0].position[0]="),  # RuntimeWarnings
-                        ("grasp_refuse_key_newline.json", "contacts\\nTraceback"),  # 2 lines, a fake traceback
-                        ("grasp_refuse_mesh_nul_path.json", "object.path='part\\x00.stl'")):  # ValueError
+    for name, field in (
+        ("grasp_refuse_friction_edges_2pow63.json", "friction_edges="),  # was: wrong and confident
+        ("grasp_refuse_mu_401_digits.json", "mu=<an integer of 401 digits>"),  # OverflowError
+        ("grasp_refuse_mu_5000_digits.json", "mu=<an integer of 5000 digits>"),  # ValueError
+        ("grasp_refuse_sphere_radius_1e300.json", "object.radius=1e+300"),  # OverflowError
+        ("grasp_refuse_sphere_radius_1e-300.json", "object.radius=1e-300"),  # ZeroDivisionError
+        ("grasp_refuse_deep_nesting.json", "nested deeper than 32"),  # RecursionError
+        ("grasp_refuse_positions_1e306.json", "contacts[0].position[0]="),  # RuntimeWarnings
+        ("grasp_refuse_key_newline.json", "contacts\\nTraceback"),  # 2 lines, a fake traceback
+        ("grasp_refuse_mesh_nul_path.json", "object.path='part\\x00.stl'"),
+    ):  # ValueError
         rc, out, err, _ = run_cli(["analyze", str(CORPUS / name)])
         assert field in assert_refusal(rc, out, err, "analyze"), name
     for name in ("yaml_alias_bomb_seed.yaml", "yaml_alias_bomb_mu.yaml"):  # 2 GB hang; a 312 MB line
@@ -182,9 +184,12 @@ def test_mesh_files_are_regular_files_within_the_limits(tmp_path):
     os.mkfifo(tmp_path / "pipe.stl")
     trimesh.creation.icosphere(subdivisions=7, radius=0.03).export(tmp_path / "fine.stl")  # 16 MB, 327,680 faces
     trimesh.creation.box(extents=[50.0, 40.0, 60.0]).export(tmp_path / "mm.stl")
-    for mesh, words in (("zero.stl", "a character device"), ("pipe.stl", "a FIFO"),
-                        ("fine.stl", f"327680 triangles, more than {MAX_MESH_FACES}"),
-                        ("mm.stl", "set scale to the metres per file unit")):
+    for mesh, words in (
+        ("zero.stl", "a character device"),
+        ("pipe.stl", "a FIFO"),
+        ("fine.stl", f"327680 triangles, more than {MAX_MESH_FACES}"),
+        ("mm.stl", "set scale to the metres per file unit"),
+    ):
         job = _job(tmp_path, {"type": "mesh", "path": mesh, "mass": 0.1})
         with pytest.raises(JobFileError) as info:
             load_job_file(job)
@@ -216,28 +221,61 @@ def test_mesh_paths_outside_the_job_folder_are_read_as_documented(tmp_path):
 def _bases() -> list[dict]:
     tripod = json.loads((EXAMPLES / "box_tripod.json").read_text())
     rectangle = json.loads((EXAMPLES / "paper_rectangle.json").read_text())
-    sphere = {**copy.deepcopy(tripod), "object": {"type": "sphere", "radius": 0.03, "mass": 0.2},
-              "external_wrench": None, "center": None}
-    hand = {"hand": {"hl": 0.19, "hb": 0.09}, "q": {"index_pip_flex": 0.3}, "tau_max": 1.0, "mu": 0.8,
-            "contacts": [{"link": "index_tip", "position": [0.15, 0.01, -0.02], "normal": [0.0, 0.0, 1.0]},
-                         {"link": "thumb_tip", "position": [0.12, 0.05, -0.05], "normal": [0.0, 0.0, -1.0]}],
-            "external_wrench": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}
+    sphere = {
+        **copy.deepcopy(tripod),
+        "object": {"type": "sphere", "radius": 0.03, "mass": 0.2},
+        "external_wrench": None,
+        "center": None,
+    }
+    hand = {
+        "hand": {"hl": 0.19, "hb": 0.09},
+        "q": {"index_pip_flex": 0.3},
+        "tau_max": 1.0,
+        "mu": 0.8,
+        "contacts": [
+            {"link": "index_tip", "position": [0.15, 0.01, -0.02], "normal": [0.0, 0.0, 1.0]},
+            {"link": "thumb_tip", "position": [0.12, 0.05, -0.05], "normal": [0.0, 0.0, -1.0]},
+        ],
+        "external_wrench": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    }
     return [tripod, rectangle, sphere, hand]
 
 
 BASES = _bases()
-KEYS = sorted({k for b in BASES for k in b} | {"format", "units", "frame", "object_pose", "mass", "gravity",
-                                               "gamma", "objective", "metrics", "provenance", "kind", "order"})
+KEYS = sorted(
+    {k for b in BASES for k in b}
+    | {
+        "format",
+        "units",
+        "frame",
+        "object_pose",
+        "mass",
+        "gravity",
+        "gamma",
+        "objective",
+        "metrics",
+        "provenance",
+        "kind",
+        "order",
+    }
+)
 CONTACT_KEYS = ("position", "normal", "force", "loaded", "mu", "gamma", "link")
 
 _text = st.text(alphabet=st.characters(codec="utf-8", exclude_categories=("Cs",)), max_size=30)
 _floats = st.floats(allow_nan=True, allow_infinity=True)
 _hostile = st.one_of(
-    _floats, st.integers(-(10**30), 10**30), st.integers(0, 600).map(lambda n: int("9" * max(1, n))),
+    _floats,
+    st.integers(-(10**30), 10**30),
+    st.integers(0, 600).map(lambda n: int("9" * max(1, n))),
     st.sampled_from([0, 1, 2, 3, 8, 64, 65, 2**63, -1, 0.5, 1e-300, 1e300, 5e-324, "pcwf", "sfc", "fpc", True]),
-    _text, st.booleans(), st.none(), st.lists(_floats, max_size=7), st.lists(st.integers(-5, 5), max_size=4),
-    st.recursive(st.integers(0, 3), lambda s: st.lists(s, max_size=3) | st.dictionaries(_text, s, max_size=2),
-                 max_leaves=8),
+    _text,
+    st.booleans(),
+    st.none(),
+    st.lists(_floats, max_size=7),
+    st.lists(st.integers(-5, 5), max_size=4),
+    st.recursive(
+        st.integers(0, 3), lambda s: st.lists(s, max_size=3) | st.dictionaries(_text, s, max_size=2), max_leaves=8
+    ),
 )
 
 
@@ -265,8 +303,13 @@ def grasp_documents(draw) -> dict:
     return doc
 
 
-@settings(max_examples=150, deadline=None, derandomize=True, database=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(
+    max_examples=150,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 @given(grasp_documents())
 def test_fuzzed_grasp_documents_are_refused_in_one_line_or_analysed_correctly(doc):
     with tempfile.TemporaryDirectory() as tmp:
@@ -276,8 +319,11 @@ def test_fuzzed_grasp_documents_are_refused_in_one_line_or_analysed_correctly(do
 
 
 _job_keys = ("objects", "hands", "mu", "grasps", "seed", "gravity", "worst_axis", "tau_max")
-BASE_JOB = {"objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}], "mu": 0.5,
-            "grasps": {"kind": "precision", "count": 1, "max_attempts": 1}}
+BASE_JOB = {
+    "objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}],
+    "mu": 0.5,
+    "grasps": {"kind": "precision", "count": 1, "max_attempts": 1},
+}
 
 
 @st.composite
@@ -287,10 +333,15 @@ def job_files(draw) -> dict:
         what = draw(st.sampled_from(["key", "object", "hand", "grasps"]))
         if what == "key":
             job[draw(st.sampled_from(_job_keys) | _text)] = draw(_hostile)
-        elif what == "object" and isinstance(job.get("objects"), list) and job["objects"] \
-                and isinstance(job["objects"][0], dict):
-            job["objects"][0][draw(st.sampled_from(["type", "radius", "mass", "density", "name", "size", "path"]))] = \
+        elif (
+            what == "object"
+            and isinstance(job.get("objects"), list)
+            and job["objects"]
+            and isinstance(job["objects"][0], dict)
+        ):
+            job["objects"][0][draw(st.sampled_from(["type", "radius", "mass", "density", "name", "size", "path"]))] = (
                 draw(_hostile)
+            )
         elif what == "hand":
             job["hands"] = [{draw(st.sampled_from(["hl", "hb", "side", "density", "radius_scale"])): draw(_hostile)}]
         elif what == "grasps":
@@ -298,8 +349,13 @@ def job_files(draw) -> dict:
     return job
 
 
-@settings(max_examples=80, deadline=None, derandomize=True, database=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(
+    max_examples=80,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 @given(job_files(), st.booleans())
 def test_fuzzed_job_files_are_refused_in_one_line_or_valid(job, as_json):
     with tempfile.TemporaryDirectory() as tmp:

@@ -38,7 +38,7 @@ def test_contact_points_on_any_link_recovered(left_hand, rng):
         points = [LinkPoint(link, rng.uniform(-0.01, 0.01, 3)) for link in links]
         X = point_positions(left_hand, q_true, points)
         q0 = np.clip(q_true + rng.normal(0.0, 0.4, 25), left_hand.lower, left_hand.upper)
-        result = solve_ik(left_hand, [IKTarget(p, x) for p, x in zip(points, X)], q0=q0)
+        result = solve_ik(left_hand, [IKTarget(p, x) for p, x in zip(points, X, strict=False)], q0=q0)
         assert result.converged
         assert np.max(np.linalg.norm(point_positions(left_hand, result.q, points) - X, axis=1)) <= TOL
 

@@ -14,14 +14,17 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_wheel_installs_and_renders(tmp_path):
     wheels, target = tmp_path / "wheels", tmp_path / "site"
     subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-         "-w", str(wheels), str(ROOT)],
-        check=True, capture_output=True, timeout=300,
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(wheels), str(ROOT)],
+        check=True,
+        capture_output=True,
+        timeout=300,
     )
     (wheel,) = wheels.glob("fivehand-*.whl")
     subprocess.run(
         [sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
-        check=True, capture_output=True, timeout=300,
+        check=True,
+        capture_output=True,
+        timeout=300,
     )
     assert (target / "fivehand" / "urdf" / "fivehand.urdf.xacro").is_file()
     assert (target / "fivehand" / "urdf" / "hand_data.yaml").is_file()
@@ -36,8 +39,12 @@ def test_wheel_installs_and_renders(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(target), "FIVEHAND_CACHE_DIR": str(tmp_path / "cache")}
     # Run from an empty folder so the source tree cannot be imported by accident.
     out = subprocess.run(
-        [sys.executable, "-c", code, str(target)], cwd=tmp_path, env=env,
-        capture_output=True, text=True, timeout=120,
+        [sys.executable, "-c", code, str(target)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "25"

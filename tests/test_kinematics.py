@@ -129,7 +129,7 @@ def test_points_given_in_the_wrist_frame(right_hand, rng):
     q = random_q(right_hand, rng)
     points = _random_points(right_hand, rng, 4)
     X = point_positions(right_hand, q, points)
-    in_wrist = [(p.link, x) for p, x in zip(points, X)]
+    in_wrist = [(p.link, x) for p, x in zip(points, X, strict=False)]
     np.testing.assert_allclose(
         hand_jacobian(right_hand, q, in_wrist, point_frame="wrist"), hand_jacobian(right_hand, q, points), atol=1e-14
     )

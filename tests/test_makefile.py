@@ -15,8 +15,14 @@ pytestmark = pytest.mark.skipif(shutil.which("make") is None, reason="needs make
 
 def _dry(target: str) -> str:
     """The commands ``make TARGET`` would run, the install stamps taken as up to date."""
-    out = subprocess.run(["make", "--no-print-directory", "-n", "-o", ".venv/.installed", "-o", ".venv/.notebooks",
-                          target], cwd=ROOT, capture_output=True, text=True, timeout=60, check=True)
+    out = subprocess.run(
+        ["make", "--no-print-directory", "-n", "-o", ".venv/.installed", "-o", ".venv/.notebooks", target],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=True,
+    )
     return out.stdout
 
 

@@ -41,8 +41,14 @@ def torus_mesh() -> trimesh.Trimesh:
 
 def cup_mesh() -> trimesh.Trimesh:
     """The open-top cup: a revolved profile (outer wall, rim, inner wall, inner bottom)."""
-    profile = [[0.0, 0.0], [CUP_R, 0.0], [CUP_R, CUP_H], [CUP_R - CUP_WALL, CUP_H], [CUP_R - CUP_WALL, CUP_BOTTOM],
-               [0.0, CUP_BOTTOM]]
+    profile = [
+        [0.0, 0.0],
+        [CUP_R, 0.0],
+        [CUP_R, CUP_H],
+        [CUP_R - CUP_WALL, CUP_H],
+        [CUP_R - CUP_WALL, CUP_BOTTOM],
+        [0.0, CUP_BOTTOM],
+    ]
     return trimesh.creation.revolve(np.array(profile), sections=48)
 
 
@@ -88,8 +94,9 @@ def sphere_shape(r) -> ContactShape:
 
 
 def capsule_shape(r, h) -> ContactShape:
-    return ContactShape("index_middle", "index", coal.Capsule(r, 2 * h), 0, pin.SE3.Identity(), "capsule", r, h,
-                        np.zeros(3))
+    return ContactShape(
+        "index_middle", "index", coal.Capsule(r, 2 * h), 0, pin.SE3.Identity(), "capsule", r, h, np.zeros(3)
+    )
 
 
 def probe_points(name, m, n, rng):
@@ -111,7 +118,7 @@ def test_pseudonormal_side_equals_trimesh_containment(mesh):
     nearest, dist, tri = closest(m, P)
     keep = dist > 1e-6  # on the surface the side is 0
     pn = PseudoNormals.of_mesh(m.vertices, m.faces)
-    side = np.array([pn.side(x, c, int(t)) for x, c, t in zip(P[keep], nearest[keep], tri[keep])])
+    side = np.array([pn.side(x, c, int(t)) for x, c, t in zip(P[keep], nearest[keep], tri[keep], strict=False)])
     inside = m.contains(P[keep])
     assert np.array_equal(side < 0, inside)
     assert inside.any() and (~inside).any()
@@ -132,7 +139,7 @@ def test_sphere_distances_equal_trimesh(mesh):
     q = rng.standard_normal(4)
     M = pin.SE3(pin.Quaternion(q / np.linalg.norm(q)).matrix(), rng.uniform(-0.1, 0.1, 3)).homogeneous
     shape = sphere_shape(r)
-    for x, s, c in zip(P, sd, nearest):
+    for x, s, c in zip(P, sd, nearest, strict=False):
         T = np.eye(4)
         T[:3, 3] = x
         d = distance_to_object(shape, coal_transform(M @ T), om, coal_transform(M))
@@ -337,9 +344,10 @@ def test_mesh_synthesis_is_deterministic(grasps):
     again = synthesize(SynthesisJob(HAND, spec, mu=MU, kind="power", n_grasps=2, seed=3, max_attempts=60))
     power = [g for g in found if g.kind == "power"]
     assert len(again.grasps) == len(power) >= 1
-    for a, b in zip(again.grasps, power):
+    for a, b in zip(again.grasps, power, strict=False):
         assert a.kind == b.kind and np.array_equal(a.q, b.q) and np.array_equal(a.object_pose, b.object_pose)
-        assert [(c.link, c.position.tolist(), c.normal.tolist()) for c in a.contacts] == \
-               [(c.link, c.position.tolist(), c.normal.tolist()) for c in b.contacts]
+        assert [(c.link, c.position.tolist(), c.normal.tolist()) for c in a.contacts] == [
+            (c.link, c.position.tolist(), c.normal.tolist()) for c in b.contacts
+        ]
         np.testing.assert_allclose([c.force for c in a.contacts], [c.force for c in b.contacts], atol=1e-9)
         assert a.metrics == pytest.approx(b.metrics, rel=1e-9, abs=1e-9)

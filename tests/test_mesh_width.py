@@ -35,9 +35,14 @@ def test_widths_equal_the_definition_on_random_hulls(seed):
     np.testing.assert_allclose(face_widths(v, f), brute(v, f), rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("mesh", [trimesh.creation.icosphere(subdivisions=4, radius=0.03),
-                                  trimesh.creation.cylinder(radius=0.02, height=0.002, sections=600),
-                                  trimesh.creation.capsule(height=0.1, radius=0.01, count=[64, 64])])
+@pytest.mark.parametrize(
+    "mesh",
+    [
+        trimesh.creation.icosphere(subdivisions=4, radius=0.03),
+        trimesh.creation.cylinder(radius=0.02, height=0.002, sections=600),
+        trimesh.creation.capsule(height=0.1, radius=0.01, count=[64, 64]),
+    ],
+)
 def test_widths_of_trimesh_shapes(mesh):
     h = mesh.convex_hull
     v, f = np.asarray(h.vertices), np.asarray(h.faces)

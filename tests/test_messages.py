@@ -6,11 +6,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hostile_check import assert_refusal, run_cli
 
 import fivehand
-from fivehand.synthesis.batch.jobfile import JobFileError, expand_jobs
 from fivehand._util.errors import InvalidParameter, one_line
-from hostile_check import assert_refusal, run_cli
+from fivehand.synthesis.batch.jobfile import JobFileError, expand_jobs
 
 ROOT = Path(__file__).resolve().parents[1]
 BALL = {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}
@@ -66,15 +66,17 @@ def test_the_advice_of_an_error_re_raised_for_a_file_is_never_cut(tmp_path):
     old.write_text('{"q": [0.1], "contacts_frame": "wrist", "contacts": []}')
     rc, out, err, _ = run_cli(["analyze", str(old)])
     line = assert_refusal(rc, out, err, "analyze")
-    assert line.endswith("(this is a grasp file of an older fivehand (results format fivehand-batch/1): re-run "
-                         "`fivehand synthesize JOBFILE --out NEWDIR` to get grasp documents, or write q by joint "
-                         "name, the object as in job files and object_pose as {position, quaternion_xyzw})"), line
+    assert line.endswith(
+        "(this is a grasp file of an older fivehand (results format fivehand-batch/1): re-run "
+        "`fivehand synthesize JOBFILE --out NEWDIR` to get grasp documents, or write q by joint "
+        "name, the object as in job files and object_pose as {position, quaternion_xyzw})"
+    ), line
 
 
 def test_only_the_echoed_part_is_shortened():
     hint = "do this and then that " * 6
     exc = InvalidParameter("x" * 400, "y" * 1000, "a short value", hint.strip())
     line = one_line(f"fivehand cmd: error: {exc}", exc.hint)
-    head, tail = line[: -len(exc.hint) - 3], line[-len(exc.hint) - 3:]
+    head, tail = line[: -len(exc.hint) - 3], line[-len(exc.hint) - 3 :]
     assert tail == f" ({hint.strip()})"
     assert len(head) <= 300 and "..." in head

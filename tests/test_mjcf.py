@@ -13,14 +13,13 @@ import yourdfpy
 
 mujoco = pytest.importorskip("mujoco")
 
-import fivehand  # noqa: E402
-from fivehand.export.mjcf import MjcfOptions, actuator_index, build_mjcf, joint_qpos_index, mjcf_string, \
-    scene_string  # noqa: E402
-from fivehand.hand.names import FINGERS, JOINTS  # noqa: E402
-from fivehand.hand.poses import POSE_NAMES, pose_q  # noqa: E402
-
 from conftest import random_q  # noqa: E402
 from reference import HAND_SIZES  # noqa: E402
+
+import fivehand  # noqa: E402
+from fivehand.export.mjcf import MjcfOptions, actuator_index, build_mjcf, joint_qpos_index, mjcf_string, scene_string  # noqa: E402
+from fivehand.hand.names import FINGERS, JOINTS  # noqa: E402
+from fivehand.hand.poses import POSE_NAMES, pose_q  # noqa: E402
 
 KEYS = ("open", "fist", "pinch", "power")
 
@@ -50,8 +49,10 @@ def urdf_links(urdf: str) -> dict:
 
 
 def contact_body_pairs(model, data) -> set:
-    return {frozenset((model.body(model.geom_bodyid[c.geom1]).name, model.body(model.geom_bodyid[c.geom2]).name))
-            for c in data.contact[:data.ncon]}
+    return {
+        frozenset((model.body(model.geom_bodyid[c.geom1]).name, model.body(model.geom_bodyid[c.geom2]).name))
+        for c in data.contact[: data.ncon]
+    }
 
 
 def set_q(model, data, hand, q):
@@ -73,7 +74,7 @@ def test_compiles_with_menagerie_structure(side_model):
     for g in range(model.ngeom):  # visuals never collide, collision geoms do
         visual = model.geom_group[g] == 2
         assert (model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0) == visual
-    types = {mujoco.mjtGeom(t).name for t, grp in zip(model.geom_type, model.geom_group) if grp == 3}
+    types = {mujoco.mjtGeom(t).name for t, grp in zip(model.geom_type, model.geom_group, strict=False) if grp == 3}
     assert types == {"mjGEOM_CAPSULE", "mjGEOM_SPHERE", "mjGEOM_BOX"}
     assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     assert model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
@@ -132,8 +133,9 @@ def test_keyframes_are_the_named_poses_on_the_default_hand(side_model):
         np.testing.assert_allclose(model.key_ctrl[k], expected, atol=1e-15)
 
 
-@pytest.mark.parametrize("coupling,size", [(None, {}), ("dip_pip", {}),
-                                           (None, {"hl": 0.5, "hb": 0.25, "density": 3000.0})])
+@pytest.mark.parametrize(
+    "coupling,size", [(None, {}), ("dip_pip", {}), (None, {"hl": 0.5, "hb": 0.25, "density": 3000.0})]
+)
 def test_two_seconds_under_gravity_hold_every_keyframe_within_a_degree(coupling, size):
     """The gains scale with the hand's weight: a 2.6x larger, 2.7x denser hand (150 x the
     gravity torques) holds as well, given the torque (tau_max scaled the same way)."""
@@ -179,8 +181,10 @@ def test_excludes_filter_exactly_the_pairs_pinocchio_does_not_check(rng):
     hand = fivehand.load_hand()
     model, data = compiled(mjcf_string())
     excludes = {frozenset((p.link1, p.link2)) for p in hand.disabled_pairs}
-    assert {frozenset((model.body(b1).name, model.body(b2).name))
-            for b1, b2 in zip(model.exclude_signature >> 16, model.exclude_signature & 0xFFFF)} == excludes
+    assert {
+        frozenset((model.body(b1).name, model.body(b2).name))
+        for b1, b2 in zip(model.exclude_signature >> 16, model.exclude_signature & 0xFFFF, strict=False)
+    } == excludes
     cm = hand.collision_model
     links = [g.name.rsplit("_", 1)[0] for g in cm.geometryObjects]
     pdata, gdata = hand.model.createData(), pin.GeometryData(cm)
@@ -191,7 +195,7 @@ def test_excludes_filter_exactly_the_pairs_pinocchio_does_not_check(rng):
         mj = contact_body_pairs(model, data)
         pin.computeDistances(hand.model, pdata, cm, gdata, q)
         overlapping, touching = set(), set()
-        for cp, r in zip(cm.collisionPairs, gdata.distanceResults):
+        for cp, r in zip(cm.collisionPairs, gdata.distanceResults, strict=False):
             pair = frozenset((links[cp.first], links[cp.second]))
             if r.min_distance < -1e-6:
                 overlapping.add(pair)
@@ -199,9 +203,16 @@ def test_excludes_filter_exactly_the_pairs_pinocchio_does_not_check(rng):
                 touching.add(pair)
         # The MJCF's distal capsule ends in the cap that the URDF gives the {f}_tip sphere (the
         # same points): a contact there may be reported for the distal body instead of the tip.
-        touching |= {frozenset((x.replace("_tip", "_distal"), y)) for pair in touching for x, y in
-                     (tuple(pair), tuple(pair)[::-1]) if x.endswith("_tip")}
-        assert overlapping <= mj <= touching, (sorted(map(sorted, overlapping - mj)), sorted(map(sorted, mj - touching)))
+        touching |= {
+            frozenset((x.replace("_tip", "_distal"), y))
+            for pair in touching
+            for x, y in (tuple(pair), tuple(pair)[::-1])
+            if x.endswith("_tip")
+        }
+        assert overlapping <= mj <= touching, (
+            sorted(map(sorted, overlapping - mj)),
+            sorted(map(sorted, mj - touching)),
+        )
         assert not mj & excludes
         seen_contacts += len(mj)
     assert seen_contacts > 25  # random configurations do collide
@@ -225,8 +236,9 @@ def test_dip_pip_coupling_is_an_equality_with_its_ratio():
     assert data.qpos[qi["index_dip_flex"]] == pytest.approx(ratio * data.qpos[qi["index_pip_flex"]], abs=2e-3)
 
 
-@pytest.mark.parametrize("kwargs", [{"coupling": "dip"}, {"coupling_ratio": 0.9}, {"tau_max": 0},
-                                    {"timestep": 0.5}, {"friction": -1}])
+@pytest.mark.parametrize(
+    "kwargs", [{"coupling": "dip"}, {"coupling_ratio": 0.9}, {"tau_max": 0}, {"timestep": 0.5}, {"friction": -1}]
+)
 def test_bad_options_are_refused(kwargs):
     with pytest.raises(fivehand.InvalidParameter):
         MjcfOptions(**kwargs)
@@ -253,9 +265,13 @@ def test_lower_level_tree_takes_a_free_object_and_keeps_the_index_maps():
     ET.SubElement(body, "freejoint")
     ET.SubElement(body, "geom", type="sphere", size="0.02", mass="0.05")
     root.find("option").set("timestep", "0.001")
-    model = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode").replace(
-        "<keyframe>", "<keyframe_>").replace("</keyframe>", "</keyframe_>").replace(
-        "<keyframe_>", "<!--").replace("</keyframe_>", "-->"))
+    model = mujoco.MjModel.from_xml_string(
+        ET.tostring(root, encoding="unicode")
+        .replace("<keyframe>", "<keyframe_>")
+        .replace("</keyframe>", "</keyframe_>")
+        .replace("<keyframe_>", "<!--")
+        .replace("</keyframe_>", "-->")
+    )
     assert model.nq == 32 and model.opt.timestep == 0.001
     assert joint_qpos_index(model) == {j: k for k, j in enumerate(JOINTS)}
     assert actuator_index(model) == {j: k for k, j in enumerate(JOINTS)}

@@ -79,10 +79,14 @@ def test_output_kinds_merge_streams_and_see_scenes():
         nbformat.v4.new_output("stream", name="stdout", text="a"),
         nbformat.v4.new_output("stream", name="stderr", text="warning"),
         nbformat.v4.new_output("stream", name="stdout", text="b"),
-        nbformat.v4.new_output("display_data", data={"text/html": "<div><iframe srcdoc=''></iframe></div>"},
-                               metadata={nbx.SCENE_KEY: {"height": 400}}),
-        nbformat.v4.new_output("execute_result", data={"text/html": "<table></table>", "text/plain": "t"},
-                               execution_count=1),
+        nbformat.v4.new_output(
+            "display_data",
+            data={"text/html": "<div><iframe srcdoc=''></iframe></div>"},
+            metadata={nbx.SCENE_KEY: {"height": 400}},
+        ),
+        nbformat.v4.new_output(
+            "execute_result", data={"text/html": "<table></table>", "text/plain": "t"}, execution_count=1
+        ),
     ]
     assert nbx.output_kinds(cell) == ["text", "figure", "html"]
 

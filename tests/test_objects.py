@@ -151,8 +151,8 @@ def check_on_surface(geometry, pts, nrm, delta=1e-4):
     few samples within delta of an edge, where moving along -n can leave through the
     neighbouring face."""
     tol = 2 * PROBE_HALF * math.sqrt(3) + 1e-9
-    outside = np.array([probe_distance(geometry, p + delta * n) for p, n in zip(pts, nrm)])
-    inside = np.array([probe_distance(geometry, p - delta * n) for p, n in zip(pts, nrm)])
+    outside = np.array([probe_distance(geometry, p + delta * n) for p, n in zip(pts, nrm, strict=False)])
+    inside = np.array([probe_distance(geometry, p - delta * n) for p, n in zip(pts, nrm, strict=False)])
     assert np.allclose(outside, delta, atol=tol)
     assert np.all(inside >= -delta - tol) and np.all(inside <= delta)
     assert np.mean(inside < 0.0) >= 0.9
@@ -239,7 +239,7 @@ def test_mesh_samples_and_distances(tmp_path):
     assert np.allclose(np.max(np.abs(local) / (EXTENTS / 2), axis=1), 1.0)
     check_on_surface(obj.convex_hull(), pts, nrm)
     bvh = obj.bvh()
-    outside = [probe_distance(bvh, p + 1e-4 * n) for p, n in zip(pts, nrm)]
+    outside = [probe_distance(bvh, p + 1e-4 * n) for p, n in zip(pts, nrm, strict=False)]
     assert np.allclose(outside, 1e-4, atol=1e-6)
 
 
@@ -262,7 +262,9 @@ def test_non_convex_mesh_uses_its_bvh(tmp_path):
 def test_objects_pickle(tmp_path):
     path = tmp_path / "box.ply"
     box_mesh().export(path)
-    for obj in [make_object(spec) for spec in SPECS.values()] + [make_object({"type": "mesh", "path": str(path), "mass": 1})]:
+    for obj in [make_object(spec) for spec in SPECS.values()] + [
+        make_object({"type": "mesh", "path": str(path), "mass": 1})
+    ]:
         back = pickle.loads(pickle.dumps(obj))
         assert back.volume == obj.volume and back.mass == obj.mass and np.array_equal(back.com, obj.com)
 
@@ -280,8 +282,11 @@ def test_non_watertight_mesh_is_rejected(tmp_path):
 
 @pytest.mark.parametrize(
     "name, content, reason",
-    [("missing.stl", None, "no such file"), ("junk.stl", b"hello, not a mesh", "could not be read as STL"),
-     ("box.step", b"ISO-10303-21;", "unsupported mesh format")],
+    [
+        ("missing.stl", None, "no such file"),
+        ("junk.stl", b"hello, not a mesh", "could not be read as STL"),
+        ("box.step", b"ISO-10303-21;", "unsupported mesh format"),
+    ],
 )
 def test_unreadable_mesh_files_are_rejected(tmp_path, name, content, reason):
     path = tmp_path / name

@@ -24,8 +24,10 @@ def closest_approach(hand, finger, seed=0, starts=8):
 
     rng = np.random.default_rng(seed)
     best = min(
-        (minimize(gap2, rng.uniform(lo, hi), method="L-BFGS-B", bounds=list(zip(lo, hi)))
-         for _ in range(starts)),
+        (
+            minimize(gap2, rng.uniform(lo, hi), method="L-BFGS-B", bounds=list(zip(lo, hi, strict=False)))
+            for _ in range(starts)
+        ),
         key=lambda r: r.fun,
     )
     q = hand.q_neutral()
@@ -34,7 +36,10 @@ def closest_approach(hand, finger, seed=0, starts=8):
 
 
 @pytest.mark.parametrize("finger", ["index", "middle"])
-@pytest.mark.parametrize("hl,hb,side", [(0.19, 0.09, "right"), (0.173, 0.079, "left"), (0.19, 0.19 * 0.38, "right"), (0.19, 0.19 * 0.58, "right")])
+@pytest.mark.parametrize(
+    "hl,hb,side",
+    [(0.19, 0.09, "right"), (0.173, 0.079, "left"), (0.19, 0.19 * 0.38, "right"), (0.19, 0.19 * 0.58, "right")],
+)
 def test_thumb_reaches_finger_tip(finger, hl, hb, side):
     hand = fivehand.load_hand(hl=hl, hb=hb, side=side)
     q, gap = closest_approach(hand, finger)

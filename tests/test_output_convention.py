@@ -6,9 +6,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hostile_check import run_cli
 
 from fivehand.cli import build_parser
-from hostile_check import run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 TRIPOD = str(ROOT / "examples" / "grasps" / "box_tripod.json")
@@ -22,11 +22,23 @@ def _subcommands():
 
 
 def test_every_command_that_writes_files_takes_quiet():
-    writers = {name: {s for a in p._actions for s in a.option_strings}
-               for name, p in _subcommands().items()}
+    writers = {name: {s for a in p._actions for s in a.option_strings} for name, p in _subcommands().items()}
     writers = {name: flags for name, flags in writers.items() if flags & OUTPUT_FLAGS}
-    assert {"urdf", "mjcf", "srdf", "mesh", "analyze", "stiffness", "schema", "paper", "view", "report",
-            "workspace", "synthesize", "design"} <= set(writers)
+    assert {
+        "urdf",
+        "mjcf",
+        "srdf",
+        "mesh",
+        "analyze",
+        "stiffness",
+        "schema",
+        "paper",
+        "view",
+        "report",
+        "workspace",
+        "synthesize",
+        "design",
+    } <= set(writers)
     assert [name for name, flags in writers.items() if "--quiet" not in flags] == []
 
 
@@ -65,5 +77,5 @@ def test_paper_reports_each_file(tmp_path):
     assert rc == 0 and out == ""
     lines = err.splitlines()
     assert lines and all(line.startswith(f"wrote {tmp_path}") for line in lines)
-    assert {Path(line[len("wrote "):]).name for line in lines} >= {"report.md"}
-    assert all(Path(line[len("wrote "):]).is_file() for line in lines)
+    assert {Path(line[len("wrote ") :]).name for line in lines} >= {"report.md"}
+    assert all(Path(line[len("wrote ") :]).is_file() for line in lines)

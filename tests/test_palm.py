@@ -9,11 +9,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import trimesh
+from reference import BASE_POINTS, MCP_CENTRES
 
 import fivehand
 from fivehand.hand.poses import pose_q
-
-from reference import BASE_POINTS, MCP_CENTRES
 
 LONG = ("index", "middle", "ring", "little")
 #: hand-model.md radii of the metacarpals and knuckles, fractions of HB
@@ -59,11 +58,13 @@ def test_metacarpal_inertias_equal_trimesh_mass_properties_of_capsule_plus_pad(k
         solid.density = params.density
         i = link.find("inertial")
         a = {k: float(v) for k, v in i.find("inertia").attrib.items()}
-        inertia = np.array([[a["ixx"], a["ixy"], a["ixz"]], [a["ixy"], a["iyy"], a["iyz"]],
-                            [a["ixz"], a["iyz"], a["izz"]]])
+        inertia = np.array(
+            [[a["ixx"], a["ixy"], a["ixz"]], [a["ixy"], a["iyy"], a["iyz"]], [a["ixz"], a["iyz"], a["izz"]]]
+        )
         assert float(i.find("mass").get("value")) == pytest.approx(solid.mass, rel=2e-4), f
-        np.testing.assert_allclose(np.array(i.find("origin").get("xyz").split(), float), solid.center_mass,
-                                   atol=1e-4 * params.hb, err_msg=f)
+        np.testing.assert_allclose(
+            np.array(i.find("origin").get("xyz").split(), float), solid.center_mass, atol=1e-4 * params.hb, err_msg=f
+        )
         np.testing.assert_allclose(inertia, solid.moment_inertia, atol=5e-4 * np.abs(inertia).max(), err_msg=f)
 
 
@@ -75,8 +76,9 @@ def test_pads_run_from_the_base_points_to_the_knuckles_on_one_palmar_face(hl, hb
     pin.updateGeometryPlacements(hand.model, data, hand.collision_model, gdata, hand.q_neutral())
     objs = hand.collision_model.geometryObjects
     for f in LONG:
-        k = next(k for k, g in enumerate(objs) if g.name.startswith(f"{f}_metacarpal")
-                 and isinstance(g.geometry, coal.Box))
+        k = next(
+            k for k, g in enumerate(objs) if g.name.startswith(f"{f}_metacarpal") and isinstance(g.geometry, coal.Box)
+        )
         M, half = gdata.oMg[k], np.asarray(objs[k].geometry.halfSide)
         mcp = np.array([MCP_CENTRES[f][0] * hl, s * MCP_CENTRES[f][1] * hb, 0.0])
         base = np.array([BASE_POINTS[f][0] * hl, s * BASE_POINTS[f][1] * hb, 0.0])
@@ -98,9 +100,12 @@ def test_every_long_finger_rests_on_the_palm_in_the_fist(right_hand):
     pin.computeDistances(right_hand.model, data, cm, gdata, pose_q(right_hand, "fist"))
     palm = {"wrist"} | {f"{f}_metacarpal" for f in LONG}
     for f in LONG:
-        d = [r.min_distance for p, r in zip(cm.collisionPairs, gdata.distanceResults)
-             for a, b in ((links[p.first], links[p.second]), (links[p.second], links[p.first]))
-             if a.startswith(f + "_") and a.split("_")[1] in ("middle", "distal", "tip") and b in palm]
+        d = [
+            r.min_distance
+            for p, r in zip(cm.collisionPairs, gdata.distanceResults, strict=False)
+            for a, b in ((links[p.first], links[p.second]), (links[p.second], links[p.first]))
+            if a.startswith(f + "_") and a.split("_")[1] in ("middle", "distal", "tip") and b in palm
+        ]
         assert 0.0 < min(d) < 1e-3, (f, min(d))
 
 
@@ -108,10 +113,17 @@ def test_pads_move_with_the_cmc_arch(right_hand):
     """The ring and little pads ride on their metacarpals: CMC flexion lowers them."""
     data, gdata = right_hand.model.createData(), pin.GeometryData(right_hand.collision_model)
     objs = right_hand.collision_model.geometryObjects
-    k = next(k for k, g in enumerate(objs) if g.name.startswith("little_metacarpal") and isinstance(g.geometry, coal.Box))
+    k = next(
+        k for k, g in enumerate(objs) if g.name.startswith("little_metacarpal") and isinstance(g.geometry, coal.Box)
+    )
     z = []
     for angle in (0.0, math.radians(30)):
-        pin.updateGeometryPlacements(right_hand.model, data, right_hand.collision_model, gdata,
-                                     right_hand.q_from_angles({"little_cmc_flex": angle}))
+        pin.updateGeometryPlacements(
+            right_hand.model,
+            data,
+            right_hand.collision_model,
+            gdata,
+            right_hand.q_from_angles({"little_cmc_flex": angle}),
+        )
         z.append(gdata.oMg[k].translation[2])
     assert z[1] < z[0] - 0.005

@@ -13,15 +13,30 @@ from fivehand import HB_RANGE, HL_RANGE, RATIO_RANGE, HandParameters, InvalidPar
 @pytest.mark.parametrize(
     "kwargs,name",
     [
-        ({"hl": 0.0}, "hl"), ({"hl": -0.19}, "hl"), ({"hl": float("nan")}, "hl"),
-        ({"hl": float("inf")}, "hl"), ({"hl": "abc"}, "hl"), ({"hl": None}, "hl"),
-        ({"hl": True}, "hl"), ({"hl": [0.19]}, "hl"), ({"hl": 0.6}, "hl"), ({"hl": 0.04}, "hl"),
-        ({"hb": 0.0}, "hb"), ({"hb": -1}, "hb"), ({"hb": float("nan")}, "hb"),
-        ({"hb": float("-inf")}, "hb"), ({"hb": "x"}, "hb"), ({"hb": 0.3}, "hb"),
-        ({"hl": 0.19, "hb": 0.05}, "hb/hl"), ({"hl": 0.19, "hb": 0.12}, "hb/hl"),
-        ({"side": "up"}, "side"), ({"side": "Right"}, "side"), ({"side": 1}, "side"),
+        ({"hl": 0.0}, "hl"),
+        ({"hl": -0.19}, "hl"),
+        ({"hl": float("nan")}, "hl"),
+        ({"hl": float("inf")}, "hl"),
+        ({"hl": "abc"}, "hl"),
+        ({"hl": None}, "hl"),
+        ({"hl": True}, "hl"),
+        ({"hl": [0.19]}, "hl"),
+        ({"hl": 0.6}, "hl"),
+        ({"hl": 0.04}, "hl"),
+        ({"hb": 0.0}, "hb"),
+        ({"hb": -1}, "hb"),
+        ({"hb": float("nan")}, "hb"),
+        ({"hb": float("-inf")}, "hb"),
+        ({"hb": "x"}, "hb"),
+        ({"hb": 0.3}, "hb"),
+        ({"hl": 0.19, "hb": 0.05}, "hb/hl"),
+        ({"hl": 0.19, "hb": 0.12}, "hb/hl"),
+        ({"side": "up"}, "side"),
+        ({"side": "Right"}, "side"),
+        ({"side": 1}, "side"),
         ({"proportions": "vitruvian"}, "proportions"),
-        ({"radius_scale": 0.0}, "radius_scale"), ({"density": -5}, "density"),
+        ({"radius_scale": 0.0}, "radius_scale"),
+        ({"density": -5}, "density"),
     ],
 )
 def test_bad_parameters_raise(kwargs, name):
@@ -43,8 +58,10 @@ def test_urdf_string_validates():
 @given(hl=st.floats(allow_nan=True, allow_infinity=True), hb=st.floats(allow_nan=True, allow_infinity=True))
 def test_parameters_accept_exactly_the_documented_ranges(hl, hb):
     ok = (
-        math.isfinite(hl) and math.isfinite(hb)
-        and HL_RANGE[0] <= hl <= HL_RANGE[1] and HB_RANGE[0] <= hb <= HB_RANGE[1]
+        math.isfinite(hl)
+        and math.isfinite(hb)
+        and HL_RANGE[0] <= hl <= HL_RANGE[1]
+        and HB_RANGE[0] <= hb <= HB_RANGE[1]
         and RATIO_RANGE[0] <= hb / hl <= RATIO_RANGE[1]
     )
     if ok:

@@ -54,23 +54,29 @@ def _blob(subdivisions=3) -> trimesh.Trimesh:
     return trimesh.Trimesh(d * r[:, None] * [1.3, 1.0, 0.8], m.faces)
 
 
-def _compile(model) -> "mujoco.MjModel":
-    assets = "".join(f'<mesh name="p{k}" vertex="{" ".join(repr(float(x)) for x in p.ravel())}"/>'
-                     for k, p in enumerate(model.pieces))
+def _compile(model) -> mujoco.MjModel:
+    assets = "".join(
+        f'<mesh name="p{k}" vertex="{" ".join(repr(float(x)) for x in p.ravel())}"/>'
+        for k, p in enumerate(model.pieces)
+    )
     geoms = "".join(f'<geom type="mesh" mesh="p{k}"/>' for k in range(len(model.pieces)))
-    return mujoco.MjModel.from_xml_string(f'<mujoco><asset>{assets}</asset><worldbody><body name="o">{geoms}'
-                                          '</body></worldbody></mujoco>')
+    return mujoco.MjModel.from_xml_string(
+        f'<mujoco><asset>{assets}</asset><worldbody><body name="o">{geoms}</body></worldbody></mujoco>'
+    )
 
 
 def _probe(model, centre, radius) -> int:
     """MuJoCo contacts between the model's pieces and a ball at ``centre``."""
-    assets = "".join(f'<mesh name="p{k}" vertex="{" ".join(repr(float(x)) for x in p.ravel())}"/>'
-                     for k, p in enumerate(model.pieces))
+    assets = "".join(
+        f'<mesh name="p{k}" vertex="{" ".join(repr(float(x)) for x in p.ravel())}"/>'
+        for k, p in enumerate(model.pieces)
+    )
     geoms = "".join(f'<geom type="mesh" mesh="p{k}"/>' for k in range(len(model.pieces)))
     m = mujoco.MjModel.from_xml_string(
         f'<mujoco><asset>{assets}</asset><worldbody><body name="o">{geoms}</body>'
         f'<body pos="{" ".join(repr(float(x)) for x in centre)}"><freejoint/><geom type="sphere" size="{radius}"/>'
-        '</body></worldbody></mujoco>')
+        "</body></worldbody></mujoco>"
+    )
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
     return int(d.ncon)
@@ -78,19 +84,26 @@ def _probe(model, centre, radius) -> int:
 
 # -- intake: the defect named, the repair that fixes it -----------------------------------------------------------------
 
+
 def test_a_file_of_closed_bodies_sharing_edges_is_one_object_of_those_bodies_not_a_welded_surface(tmp_path):
     """Two boxes stacked on a shared face region and a third touching them along an edge: welding
     their vertices makes edges of 4 triangles (trimesh: not watertight); fivehand keeps the bodies."""
-    bodies = [_box([0, 0, 0], [0.04, 0.02, 0.02]), _box([0, 0, 0.02], [0.02, 0.02, 0.04]),
-              _box([0.04, 0.02, 0], [0.06, 0.04, 0.02])]
+    bodies = [
+        _box([0, 0, 0], [0.04, 0.02, 0.02]),
+        _box([0, 0, 0.02], [0.02, 0.02, 0.04]),
+        _box([0.04, 0.02, 0], [0.06, 0.04, 0.02]),
+    ]
     raw = trimesh.util.concatenate(bodies)
     welded = trimesh.Trimesh(raw.vertices, raw.faces, process=True)
     assert not welded.is_watertight  # the weld across bodies opens the surface
     obj = make_object({"type": "mesh", "path": _write(raw, tmp_path / "parts.stl"), "density": 1000})
     assert len(obj.bodies) == 3
     volume = 0.04 * 0.02 * 0.02 + 0.02 * 0.02 * 0.02 + 0.02 * 0.02 * 0.02  # disjoint interiors
-    com = (0.04 * 0.02 * 0.02 * np.array([0.02, 0.01, 0.01]) + 0.02 ** 3 * np.array([0.01, 0.01, 0.03])
-           + 0.02 ** 3 * np.array([0.05, 0.03, 0.01])) / volume
+    com = (
+        0.04 * 0.02 * 0.02 * np.array([0.02, 0.01, 0.01])
+        + 0.02**3 * np.array([0.01, 0.01, 0.03])
+        + 0.02**3 * np.array([0.05, 0.03, 0.01])
+    ) / volume
     assert obj.volume == pytest.approx(volume, rel=1e-6)  # STL stores float32
     assert np.allclose(obj.com, com, atol=1e-8)
     assert obj.mass == pytest.approx(1000 * volume)
@@ -104,8 +117,10 @@ def test_overlapping_bodies_are_one_object_with_the_unions_mass(tmp_path):
     """A VHACD-style file: convex hulls that overlap. Mass properties are the union's (a Monte Carlo
     estimate with trimesh's point containment as the reference), never the sum of the pieces'."""
     rng = np.random.default_rng(3)
-    hulls = [trimesh.convex.convex_hull(rng.normal(c, 0.008, size=(30, 3)))
-             for c in ([0, 0, 0], [0.012, 0, 0], [0.024, 0.004, 0], [0.012, 0.012, 0.004])]
+    hulls = [
+        trimesh.convex.convex_hull(rng.normal(c, 0.008, size=(30, 3)))
+        for c in ([0, 0, 0], [0.012, 0, 0], [0.024, 0.004, 0], [0.012, 0.012, 0.004])
+    ]
     raw = trimesh.util.concatenate(hulls)
     obj = make_object({"type": "mesh", "path": _write(raw, tmp_path / "vhacd.stl"), "mass": 0.1})
     assert len(obj.bodies) == 4
@@ -124,12 +139,16 @@ def test_a_non_manifold_mesh_is_refused_naming_the_edges_and_no_hole_filling(tmp
     """A closed box with a fin: one triangle hanging on a box edge (3 triangles on that edge)."""
     box = _box([0, 0, 0], [0.03, 0.03, 0.03])
     v = np.vstack([box.vertices, [[0.045, 0.015, 0.03]]])
-    edge = next(e for e in box.edges_unique if np.allclose(box.vertices[e][:, 2], 0.03)
-                and np.allclose(box.vertices[e][:, 0], 0.03))
+    edge = next(
+        e
+        for e in box.edges_unique
+        if np.allclose(box.vertices[e][:, 2], 0.03) and np.allclose(box.vertices[e][:, 0], 0.03)
+    )
     f = np.vstack([box.faces, [[edge[0], edge[1], len(v) - 1]]])
     with pytest.raises(ObjectError) as info:
-        make_object({"type": "mesh", "path": _write(trimesh.Trimesh(v, f, process=False), tmp_path / "fin.stl"),
-                     "mass": 0.1})
+        make_object(
+            {"type": "mesh", "path": _write(trimesh.Trimesh(v, f, process=False), tmp_path / "fin.stl"), "mass": 0.1}
+        )
     msg = str(info.value)
     assert "non-manifold edges" in msg and "fill_holes" not in msg and "no repair" in msg
 
@@ -192,6 +211,7 @@ def test_degenerate_triangles_are_named(tmp_path):
 
 # -- the simulation model ---------------------------------------------------------------------------------------------
 
+
 def test_a_non_convex_mesh_is_decomposed_into_few_convex_pieces_close_to_its_surface():
     mesh = _torus()
     model = sim_model(MeshObject(mesh.vertices, mesh.faces, mass=0.1))
@@ -216,7 +236,7 @@ def test_the_model_is_made_once_and_read_back_from_the_cache_by_content(monkeypa
     monkeypatch.setattr(pieces_mod, "_coacd", _no_decomposition)
     again = sim_model(MeshObject(mesh.vertices.copy(), mesh.faces.copy(), mass=0.3))  # same shape, other mass
     assert again.digest == first.digest and len(again.pieces) == len(first.pieces)
-    assert all(np.array_equal(a, b) for a, b in zip(again.pieces, first.pieces))
+    assert all(np.array_equal(a, b) for a, b in zip(again.pieces, first.pieces, strict=False))
     moved = mesh.copy().apply_translation([1e-4, 0, 0])
     with pytest.raises(AssertionError, match="decomposed again"):
         sim_model(MeshObject(moved.vertices, moved.faces, mass=0.1))
@@ -245,8 +265,15 @@ def _arrays(mesh):
 def test_a_mesh_that_is_a_sliver_everywhere_ends_its_job_with_the_reason_and_the_run_goes_on(tmp_path):
     plate = _box([0, 0, 0], [0.05, 0.04, 0.0003])
     path = _write(plate, tmp_path / "foil.stl")
-    job = fivehand.SynthesisJob(fivehand.HandParameters(), {"type": "mesh", "path": path, "mass": 0.01}, mu=0.8,
-                                n_grasps=1, max_attempts=2, seed=0, simulate=True)
+    job = fivehand.SynthesisJob(
+        fivehand.HandParameters(),
+        {"type": "mesh", "path": path, "mass": 0.01},
+        mu=0.8,
+        n_grasps=1,
+        max_attempts=2,
+        seed=0,
+        simulate=True,
+    )
     result = fivehand.synthesize(job)
     assert result.grasps == () and "hold test" in result.reason and "thinner than 0.5 mm" in result.reason
 
@@ -264,19 +291,28 @@ def test_a_fine_mesh_is_simplified_to_the_budget_before_it_is_modelled():
 
 def test_the_hold_test_runs_on_a_grasp_of_a_decomposed_mesh(tmp_path):
     path = _write(_torus(), tmp_path / "torus.stl")
-    job = fivehand.SynthesisJob(fivehand.HandParameters(), {"type": "mesh", "path": path, "mass": 0.05}, mu=1.0,
-                                kind="power", n_grasps=1, max_attempts=30, seed=0)
+    job = fivehand.SynthesisJob(
+        fivehand.HandParameters(),
+        {"type": "mesh", "path": path, "mass": 0.05},
+        mu=1.0,
+        kind="power",
+        n_grasps=1,
+        max_attempts=30,
+        seed=0,
+    )
     grasp = fivehand.synthesize(job).grasps[0]
     from fivehand.sim import build_scene, hold_test
 
     scene = build_scene(grasp)
-    assert 2 <= sum(1 for k in range(scene.model.ngeom)
-                    if scene.model.geom_bodyid[k] == scene.object_body) <= MAX_PIECES
+    assert (
+        2 <= sum(1 for k in range(scene.model.ngeom) if scene.model.geom_bodyid[k] == scene.object_body) <= MAX_PIECES
+    )
     result = hold_test(grasp)
     assert 0 <= result.hold_count <= 6
 
 
 # -- grasps in the object's own frame ---------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("kind", ["precision", "power"])
 def test_grasps_do_not_depend_on_where_the_file_puts_the_origin_and_axes(tmp_path, kind):
@@ -291,23 +327,31 @@ def test_grasps_do_not_depend_on_where_the_file_puts_the_origin_and_axes(tmp_pat
     moved = mesh.copy().apply_transform(A)
     results = []
     for name, m in (("a.stl", mesh), ("b.stl", moved)):
-        job = fivehand.SynthesisJob(fivehand.HandParameters(),
-                                    {"type": "mesh", "path": _write(m, tmp_path / name), "mass": 0.1},
-                                    mu=0.8, kind=kind, n_grasps=2, max_attempts=60, seed=0, plan_check=False)
+        job = fivehand.SynthesisJob(
+            fivehand.HandParameters(),
+            {"type": "mesh", "path": _write(m, tmp_path / name), "mass": 0.1},
+            mu=0.8,
+            kind=kind,
+            n_grasps=2,
+            max_attempts=60,
+            seed=0,
+            plan_check=False,
+        )
         results.append(fivehand.synthesize(job))
     a, b = results
     assert len(a.grasps) == len(b.grasps) == 2
-    for ga, gb in zip(a.grasps, b.grasps):
+    for ga, gb in zip(a.grasps, b.grasps, strict=False):
         assert ga.provenance["attempt"] == gb.provenance["attempt"]
         assert np.allclose(gb.pose @ A, ga.pose, atol=1e-6)
         assert [c.link for c in ga.contacts] == [c.link for c in gb.contacts]
-        for ca, cb in zip(ga.contacts, gb.contacts):
+        for ca, cb in zip(ga.contacts, gb.contacts, strict=False):
             assert np.allclose(ca.position, cb.position, atol=1e-6)
             assert np.allclose(ca.normal, cb.normal, atol=1e-5)
         assert ga.metrics["epsilon"] == pytest.approx(gb.metrics["epsilon"], abs=1e-6)
 
 
 # -- repairs on record, failures in jobs.csv, bounded cost ------------------------------------------------------------
+
 
 def test_a_repaired_mesh_records_what_the_repair_did_in_the_grasp_documents_provenance(tmp_path):
     """A ball with two triangles missing, repair: true: the document says which repair, and says it
@@ -316,15 +360,29 @@ def test_a_repaired_mesh_records_what_the_repair_did_in_the_grasp_documents_prov
     keep = np.ones(len(sphere.faces), bool)
     keep[[0, int(np.argmin(sphere.triangles_center @ sphere.triangles_center[0]))]] = False
     path = _write(trimesh.Trimesh(sphere.vertices, sphere.faces[keep]), tmp_path / "holes.stl")
-    job = fivehand.SynthesisJob(fivehand.HandParameters(), {"type": "mesh", "path": path, "mass": 0.1, "repair": True},
-                                mu=1.0, kind="power", n_grasps=1, max_attempts=40, seed=0)
+    job = fivehand.SynthesisJob(
+        fivehand.HandParameters(),
+        {"type": "mesh", "path": path, "mass": 0.1, "repair": True},
+        mu=1.0,
+        kind="power",
+        n_grasps=1,
+        max_attempts=40,
+        seed=0,
+    )
     grasp = fivehand.synthesize(job).grasps[0]
     want = ["filled 2 of 2 holes (a fan about each one's centre)"]
     assert grasp.provenance["mesh_repairs"] == want
     grasp.save(tmp_path / "g.json")
     assert fivehand.Grasp.load(tmp_path / "g.json").provenance["mesh_repairs"] == want
-    clean = fivehand.SynthesisJob(fivehand.HandParameters(), {"type": "sphere", "radius": 0.03, "mass": 0.1}, mu=1.0,
-                                  kind="power", n_grasps=1, max_attempts=40, seed=0)
+    clean = fivehand.SynthesisJob(
+        fivehand.HandParameters(),
+        {"type": "sphere", "radius": 0.03, "mass": 0.1},
+        mu=1.0,
+        kind="power",
+        n_grasps=1,
+        max_attempts=40,
+        seed=0,
+    )
     assert "mesh_repairs" not in fivehand.synthesize(clean).grasps[0].provenance
 
 
@@ -337,10 +395,19 @@ def test_a_mesh_the_hold_test_cannot_model_is_a_row_of_jobs_csv_with_the_reason_
 
     _write(_box([0, 0, 0], [0.05, 0.04, 0.0003]), tmp_path / "foil.stl")
     _write(_box([0, 0, 0], [0.05, 0.04, 0.03]), tmp_path / "block.stl")
-    (tmp_path / "jobs.yaml").write_text(yaml.safe_dump({
-        "objects": [{"name": "foil", "type": "mesh", "path": "foil.stl", "mass": 0.01},
-                    {"name": "block", "type": "mesh", "path": "block.stl", "mass": 0.05}],
-        "mu": 1.0, "simulate": True, "grasps": {"kind": "power", "count": 1, "max_attempts": 3}}))
+    (tmp_path / "jobs.yaml").write_text(
+        yaml.safe_dump(
+            {
+                "objects": [
+                    {"name": "foil", "type": "mesh", "path": "foil.stl", "mass": 0.01},
+                    {"name": "block", "type": "mesh", "path": "block.stl", "mass": 0.05},
+                ],
+                "mu": 1.0,
+                "simulate": True,
+                "grasps": {"kind": "power", "count": 1, "max_attempts": 3},
+            }
+        )
+    )
     summary = run_jobs(load_job_file(tmp_path / "jobs.yaml"), tmp_path / "out", workers=1, progress=False)
     assert summary.total == summary.done == 2 and summary.failed == {}
     rows = pd.read_csv(tmp_path / "out" / "jobs.csv").set_index("object")
@@ -397,8 +464,15 @@ def test_the_hold_test_of_a_mesh_at_the_face_limit_costs_at_most_2_s_and_1_gb(tm
     mesh = _uv_blob((158, 159))
     assert MAX_MESH_FACES - 1000 < len(mesh.faces) <= MAX_MESH_FACES and not mesh.is_convex
     path = _write(mesh, tmp_path / "blob100k.stl")
-    job = fivehand.SynthesisJob(fivehand.HandParameters(), {"type": "mesh", "path": path, "mass": 0.1}, mu=1.0,
-                                kind="power", n_grasps=1, max_attempts=40, seed=0)
+    job = fivehand.SynthesisJob(
+        fivehand.HandParameters(),
+        {"type": "mesh", "path": path, "mass": 0.1},
+        mu=1.0,
+        kind="power",
+        n_grasps=1,
+        max_attempts=40,
+        seed=0,
+    )
     grasp = fivehand.synthesize(job).grasps[0]
     grasp.save(tmp_path / "g.json")
     env = {**__import__("os").environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
@@ -436,7 +510,8 @@ def test_a_convex_mesh_with_a_vertex_of_more_than_255_neighbours_is_accepted_and
         coal.distance(om.geometry, coal.Transform3s(), ball, T, req, res)
         want = float(trimesh.proximity.closest_point(cone, [p])[1][0])
         assert res.min_distance + 1e-4 == pytest.approx(want, abs=1e-5)
-    job = fivehand.SynthesisJob(fivehand.HandParameters(), spec, mu=1.0, kind="power", n_grasps=1, max_attempts=30,
-                                seed=0)
+    job = fivehand.SynthesisJob(
+        fivehand.HandParameters(), spec, mu=1.0, kind="power", n_grasps=1, max_attempts=30, seed=0
+    )
     assert len(fivehand.synthesize(job).grasps) == 1
     assert np.all(np.isfinite(com))

@@ -4,9 +4,9 @@ before first use, links to the tools it builds on, and no internal history in th
 from __future__ import annotations
 
 import re
-import tomllib
 from pathlib import Path
 
+import tomllib
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -19,8 +19,11 @@ def test_the_licence_is_the_bsd_3_clause_text_pyproject_names():
     text = (ROOT / "LICENSE").read_text()
     assert text.startswith("BSD 3-Clause License") and "the fivehand authors" in text
     # the three clauses of the SPDX text
-    for clause in ("Redistributions of source code must retain", "Redistributions in binary form must reproduce",
-                   "Neither the name of the copyright holder nor the names of its"):
+    for clause in (
+        "Redistributions of source code must retain",
+        "Redistributions in binary form must reproduce",
+        "Neither the name of the copyright holder nor the names of its",
+    ):
         assert clause in text
 
 
@@ -52,7 +55,7 @@ def test_the_glossary_defines_each_abbreviation_before_its_first_use():
         # any use: the word, or inside a joint name such as index_mcp_flex or dip_pip
         uses = [m.start() for m in re.finditer(rf"(?<![A-Za-z]){term}(?![A-Za-z])", README, flags=re.IGNORECASE)]
         first = min(uses)
-        assert start < first < table_end, (term, README[first - 40:first + 40])
+        assert start < first < table_end, (term, README[first - 40 : first + 40])
 
 
 def test_the_tools_it_builds_on_are_linked():

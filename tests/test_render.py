@@ -24,8 +24,11 @@ def test_render_is_deterministic_and_matches_cache(tmp_path, monkeypatch):
 def test_cache_key_changes_with_every_argument():
     base = HandParameters()
     variants = [
-        HandParameters(hl=0.2), HandParameters(hb=0.085), HandParameters(side="left"),
-        HandParameters(proportions="buchholz"), HandParameters(radius_scale=0.9),
+        HandParameters(hl=0.2),
+        HandParameters(hb=0.085),
+        HandParameters(side="left"),
+        HandParameters(proportions="buchholz"),
+        HandParameters(radius_scale=0.9),
         HandParameters(density=1000.0),
     ]
     keys = {cache_key(base)} | {cache_key(v) for v in variants}

@@ -57,8 +57,12 @@ def test_no_file_points_outside_the_repository():
 
 
 def test_the_scan_catches_each_pattern():
-    for bad in ("see ../" "sha" "red/x.md", "in shared" "/design/hand-model.md", "/wo" "rk/main/x",
-                "the seed-" "paper.txt"):
+    for bad in (
+        "see ../" + "sha" + "red/x.md",
+        "in shared" + "/design/hand-model.md",
+        "/wo" + "rk/main/x",
+        "the seed-" + "paper.txt",
+    ):
         assert any(p.search(bad) for p in OUTSIDE), bad
     assert not any(p.search("docs/hand-model.md and fivehand/work/x.py") for p in OUTSIDE)
 

@@ -17,26 +17,36 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 import sys
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import mujoco
 import numpy as np
-import pinocchio as pin
 import pytest
 import trimesh
 
 from fivehand import Grasp, GraspContact, HandParameters, load_hand
-from fivehand.cli import main
-from fivehand.hand.actuators import joint_gains
-from fivehand.execution import ExecutionPlan
 from fivehand._util.errors import FivehandError, InvalidParameter, MissingDependency
+from fivehand.cli import main
+from fivehand.execution import ExecutionPlan
 from fivehand.export.mjcf import MjcfOptions, build_mjcf, joint_qpos_index, to_text
+from fivehand.hand.actuators import joint_gains
 from fivehand.objects import make_object
-from fivehand.sim import (AXES, DirectionHold, HoldProtocol, HoldResult, Thresholds, build_scene, hold_along_gravity,
-                          hold_test,
-                          object_geoms, object_inertia, pose_change, surface_pieces)
+from fivehand.sim import (
+    AXES,
+    DirectionHold,
+    HoldProtocol,
+    HoldResult,
+    Thresholds,
+    build_scene,
+    hold_along_gravity,
+    hold_test,
+    object_geoms,
+    object_inertia,
+    pose_change,
+    surface_pieces,
+)
 
 HAND = HandParameters()
 ROD = {"radius": 0.012, "length": 0.12, "mass": 0.05}
@@ -47,6 +57,7 @@ SHORT = HoldProtocol(close_time=0.2, close_stages=5, settle_time=0.05, pull_time
 
 
 # -- a rod closed in a fist, built without the synthesiser -------------------------------------------------------
+
 
 def fist_rod_grasp(mu: float) -> Grasp:
     """A rod across the palm (axis along the wrist's y), each long finger's MCP, PIP and DIP closed in
@@ -61,8 +72,13 @@ def fist_rod_grasp(mu: float) -> Grasp:
     palm_z = min(d0.geom_xpos[i][2] - m0.geom_size[i][2] for i in pads)  # the palmar face at rest
     r, length = ROD["radius"], ROD["length"]
     centre = np.array([0.40 * HAND.hl, 0.0, palm_z - r - 2e-4])
-    body = ET.SubElement(root.find("worldbody"), "body", name="rod", pos=" ".join(map(str, centre)),
-                         quat=f"{math.sqrt(0.5)} {math.sqrt(0.5)} 0 0")
+    body = ET.SubElement(
+        root.find("worldbody"),
+        "body",
+        name="rod",
+        pos=" ".join(map(str, centre)),
+        quat=f"{math.sqrt(0.5)} {math.sqrt(0.5)} 0 0",
+    )
     ET.SubElement(body, "geom", type="cylinder", size=f"{r} {length / 2}", contype="0", conaffinity="0")
     m = mujoco.MjModel.from_xml_string(to_text(root))
     d = mujoco.MjData(m)
@@ -72,8 +88,13 @@ def fist_rod_grasp(mu: float) -> Grasp:
 
     def distance(finger):
         mujoco.mj_kinematics(m, d)
-        geoms = [g for g in range(m.ngeom) if m.geom_contype[g] and m.body(m.geom_bodyid[g]).name.startswith(finger)
-                 and "metacarpal" not in m.body(m.geom_bodyid[g]).name]
+        geoms = [
+            g
+            for g in range(m.ngeom)
+            if m.geom_contype[g]
+            and m.body(m.geom_bodyid[g]).name.startswith(finger)
+            and "metacarpal" not in m.body(m.geom_bodyid[g]).name
+        ]
         return min(mujoco.mj_geomDistance(m, d, rod_geom, g, 0.05, ft) for g in geoms)
 
     angles = {j: float(hand.lower[hand.q_index[j]]) for j in ("thumb_tm_abd", "thumb_tm_flex")}
@@ -110,9 +131,18 @@ def fist_rod_grasp(mu: float) -> Grasp:
             squeeze[i] = min(q[i] + FIST_SQUEEZE, hand.upper[i])
     kp = joint_gains(HAND).kp_vector(hand.q_index)
     plan = ExecutionPlan(q.copy(), q.copy(), squeeze, kp, 1.0, np.zeros((len(contacts), 3)))
-    return Grasp(contacts=tuple(contacts), hand=HAND, q=q,
-                 object={"type": "cylinder", "radius": r, "height": length, "mass": ROD["mass"]},
-                 object_pose=T, gravity=np.array([0.0, 0.0, -9.81]), mu=mu, kind="power", tau_max=1.0, plan=plan)
+    return Grasp(
+        contacts=tuple(contacts),
+        hand=HAND,
+        q=q,
+        object={"type": "cylinder", "radius": r, "height": length, "mass": ROD["mass"]},
+        object_pose=T,
+        gravity=np.array([0.0, 0.0, -9.81]),
+        mu=mu,
+        kind="power",
+        tau_max=1.0,
+        plan=plan,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -150,8 +180,15 @@ def test_an_object_the_hand_does_not_touch_falls_as_semi_implicit_euler_says():
     ball = {"type": "sphere", "radius": 0.02, "mass": 0.2}
     T = np.eye(4)
     T[:3, 3] = [0.1, 0.0, -0.4]  # 30 cm below the hand
-    g = Grasp(contacts=(GraspContact("index_tip", [0.1, 0.0, -0.38], [0.0, 0.0, -1.0], [0.0, 0.0, -0.1]),),
-              hand=HAND, q=np.zeros(25), object=ball, object_pose=T, gravity=np.array([0.0, 0.0, -4.0]), mu=1.0)
+    g = Grasp(
+        contacts=(GraspContact("index_tip", [0.1, 0.0, -0.38], [0.0, 0.0, -1.0], [0.0, 0.0, -0.1]),),
+        hand=HAND,
+        q=np.zeros(25),
+        object=ball,
+        object_pose=T,
+        gravity=np.array([0.0, 0.0, -4.0]),
+        mu=1.0,
+    )
     result = hold_test(g, SHORT)
     assert result.hold_count == 0 and result.held_gravity is False
     dt, n = 0.002, 50  # the first check, 0.1 s into the pull: a = F / m = |g|
@@ -209,6 +246,7 @@ def test_gravity_off_the_axes_gets_its_own_run(fist):
 
 # -- the criterion, the result --------------------------------------------------------------------------------
 
+
 def test_a_run_that_comes_to_rest_ends_early_with_the_verdict_of_the_full_pull(fist):
     """The early end at rest (HoldProtocol.rest_speed) against the whole 2 s pull, the protocol it
     shortens: the same verdict in every direction, a held run ends within its bound, a failed one
@@ -219,7 +257,7 @@ def test_a_run_that_comes_to_rest_ends_early_with_the_verdict_of_the_full_pull(f
     for g in docs:
         scene = build_scene(g)
         a, b = hold_test(scene, full), hold_test(scene)
-        for x, y in zip(a.axes, b.axes):
+        for x, y in zip(a.axes, b.axes, strict=False):
             assert x.held == y.held, (g.object, x.label)
             assert x.seconds == pytest.approx(2.0) or not x.held
             if not x.held:  # a run that fails fails at the same check, before any rest
@@ -231,8 +269,14 @@ def test_a_run_that_comes_to_rest_ends_early_with_the_verdict_of_the_full_pull(f
 
 
 def test_the_rest_rule_is_validated():
-    for kwargs in ({"rest_speed": 0.0}, {"rest_speed": -1.0}, {"rest_turn_rate": 0.0}, {"rest_checks": 1},
-                   {"rest_checks": 2.5}, {"rest_checks": True}):
+    for kwargs in (
+        {"rest_speed": 0.0},
+        {"rest_speed": -1.0},
+        {"rest_turn_rate": 0.0},
+        {"rest_checks": 1},
+        {"rest_checks": 2.5},
+        {"rest_checks": True},
+    ):
         with pytest.raises(InvalidParameter, match=next(iter(kwargs))):
             HoldProtocol(**kwargs)
     assert HoldProtocol(rest_speed=None).as_dict()["rest_speed"] is None
@@ -268,21 +312,29 @@ def test_the_hold_criterion_is_2_cm_and_15_degrees_and_the_result_checks_itself(
 
 # -- the object as MuJoCo sees it ----------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("spec", [
-    {"type": "box", "size": [0.05, 0.03, 0.02], "mass": 0.2},
-    {"type": "sphere", "radius": 0.03, "mass": 0.1},
-    {"type": "cylinder", "radius": 0.01, "height": 0.1, "mass": 0.05},
-    {"type": "pyramid", "base_side": 0.06, "height": 0.05, "mass": 0.1},
-    {"type": "prism", "sides": [0.03, 0.04, 0.05], "length": 0.07, "mass": 0.1},
-])
+
+@pytest.mark.parametrize(
+    "spec",
+    [
+        {"type": "box", "size": [0.05, 0.03, 0.02], "mass": 0.2},
+        {"type": "sphere", "radius": 0.03, "mass": 0.1},
+        {"type": "cylinder", "radius": 0.01, "height": 0.1, "mass": 0.05},
+        {"type": "pyramid", "base_side": 0.06, "height": 0.05, "mass": 0.1},
+        {"type": "prism", "sides": [0.03, 0.04, 0.05], "length": 0.07, "mass": 0.1},
+    ],
+)
 def test_mass_properties_match_mujocos_own_inertia_of_the_geoms(spec):
     obj = make_object(spec)
     props = object_inertia(obj)
     geoms, assets = object_geoms(obj)
     assert len(geoms) == 1
-    xml = ("<mujoco><asset>" + "".join(f'<mesh name="{a["name"]}" vertex="{a["vertex"]}"/>' for a in assets)
-           + '</asset><worldbody><body><freejoint/><geom ' + " ".join(f'{k}="{v}"' for k, v in geoms[0].items())
-           + f' mass="{obj.mass}"/></body></worldbody></mujoco>')
+    xml = (
+        "<mujoco><asset>"
+        + "".join(f'<mesh name="{a["name"]}" vertex="{a["vertex"]}"/>' for a in assets)
+        + "</asset><worldbody><body><freejoint/><geom "
+        + " ".join(f'{k}="{v}"' for k, v in geoms[0].items())
+        + f' mass="{obj.mass}"/></body></worldbody></mujoco>'
+    )
     m = mujoco.MjModel.from_xml_string(xml)
     assert m.body_mass[1] == pytest.approx(props.mass)
     assert np.allclose(m.body_ipos[1], props.com, atol=1e-9)
@@ -291,25 +343,31 @@ def test_mass_properties_match_mujocos_own_inertia_of_the_geoms(spec):
 
 # -- non-convex meshes ------------------------------------------------------------------------------------------------
 
+
 def _torus():
     return trimesh.creation.torus(0.035, 0.012, major_sections=40, minor_sections=20)
 
 
 def _cup():
     R, H, w, b = 0.03, 0.08, 0.004, 0.005
-    return trimesh.creation.revolve(np.array([[0, 0], [R, 0], [R, H], [R - w, H], [R - w, b], [0, b]], float),
-                                    sections=48)
+    return trimesh.creation.revolve(
+        np.array([[0, 0], [R, 0], [R, H], [R - w, H], [R - w, b], [0, b]], float), sections=48
+    )
 
 
 def _probe(pieces, centre, radius) -> int:
     """MuJoCo contacts between the pieces (one body) and a ball at ``centre``."""
-    assets = "".join(f'<mesh name="p{k}" vertex="{" ".join(str(float(x)) for x in p.vertices.ravel())}"/>'
-                     for k, p in enumerate(pieces))
+    assets = "".join(
+        f'<mesh name="p{k}" vertex="{" ".join(str(float(x)) for x in p.vertices.ravel())}"/>'
+        for k, p in enumerate(pieces)
+    )
     geoms = "".join(f'<geom type="mesh" mesh="p{k}"/>' for k in range(len(pieces)))
-    xml = (f'<mujoco><asset>{assets}</asset><worldbody><body name="o">{geoms}</body>'
-           f'<body pos="{" ".join(str(float(x)) for x in centre)}"><freejoint/>'
-           f'<geom type="sphere" size="{radius}"/></body>'
-           '</worldbody></mujoco>')
+    xml = (
+        f'<mujoco><asset>{assets}</asset><worldbody><body name="o">{geoms}</body>'
+        f'<body pos="{" ".join(str(float(x)) for x in centre)}"><freejoint/>'
+        f'<geom type="sphere" size="{radius}"/></body>'
+        "</worldbody></mujoco>"
+    )
     m = mujoco.MjModel.from_xml_string(xml)
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
@@ -325,7 +383,7 @@ def test_a_non_convex_mesh_becomes_pieces_of_its_own_surface_spanning_no_hole(na
     assert trimesh.proximity.signed_distance(mesh, points).min() > -1e-9
     # the pieces' outer faces tile the surface
     outer = sum(trimesh.convex.convex_hull(p.vertices).area for p in pieces)  # not needed exactly, but larger
-    tiles = sum(_polygon_area(p.vertices[:len(p.vertices) // 2], p.normal) for p in pieces)
+    tiles = sum(_polygon_area(p.vertices[: len(p.vertices) // 2], p.normal) for p in pieces)
     assert tiles == pytest.approx(mesh.area, rel=1e-9) and outer > mesh.area
     assert sorted(f for p in pieces for f in p.faces) == list(range(len(mesh.faces)))
     # a ball in the hole (the cup's cavity) touches nothing; one on the surface does
@@ -355,6 +413,7 @@ def test_a_mesh_grasped_in_the_scene_collides_on_its_pieces(tmp_path):
 
 
 # -- errors and the command line ---------------------------------------------------------------------------------
+
 
 def test_without_mujoco_the_error_says_how_to_install_it(monkeypatch, fist, tmp_path, capsys):
     path = tmp_path / "rod.json"
@@ -388,13 +447,14 @@ def test_simulate_prints_the_six_pulls_and_writes_a_replay(fist, tmp_path, capsy
 
 # -- the hold test inside a batch ------------------------------------------------------------------------------
 
+
 def test_simulate_in_a_job_file_adds_the_hold_columns_and_keeps_old_job_ids(tmp_path):
     import csv
 
     import yaml
 
-    from fivehand.synthesis.batch import load_job_file
     from fivehand.synthesis import SynthesisJob
+    from fivehand.synthesis.batch import load_job_file
 
     spec = {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1}
     plain = {"objects": [spec], "mu": 0.8, "grasps": {"kind": "power", "count": 1, "max_attempts": 20}}

@@ -7,14 +7,13 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import random_q
+from reference import HAND_SIZES
 
 import fivehand
 from fivehand.export.srdf import srdf_string
 from fivehand.hand.poses import POSE_NAMES, pose_q
 from fivehand.hand.self_collision import PALM_LINKS, REASONS, DisabledPair, KinematicTree
-
-from conftest import random_q
-from reference import HAND_SIZES
 
 
 def geometry_links(gm):
@@ -69,8 +68,11 @@ def test_rules_by_kinematic_distance(right_hand):
             assert pair is not None and pair.reason == "Adjacent", (a, b)
         elif dist[a][b] >= 3 and not (a in PALM_LINKS and b in PALM_LINKS):
             assert pair is None, (a, b)
-        elif dist[a][b] == 2 and not tree.between(a, b).endswith("_knuckle") \
-                and not (a in PALM_LINKS and b in PALM_LINKS):
+        elif (
+            dist[a][b] == 2
+            and not tree.between(a, b).endswith("_knuckle")
+            and not (a in PALM_LINKS and b in PALM_LINKS)
+        ):
             assert pair is None, (a, b)  # e.g. proximal and distal phalanx: checked (default proportions)
     # the thumb metacarpal crosses the palm: its pairs with the far palm parts are checked
     assert frozenset(("thumb_metacarpal", "little_metacarpal")) not in disabled
@@ -90,13 +92,18 @@ def test_never_pairs_never_collide_and_default_pairs_overlap_at_rest(hl, hb):
     links = geometry_links(gm)
     reasons = {p.links: p.reason for p in hand.disabled_pairs}
     for a, b in itertools.combinations(range(len(links)), 2):
-        if reasons.get(frozenset((links[a], links[b]))) in ("Never", "Default") \
-                and gm.geometryObjects[a].parentJoint != gm.geometryObjects[b].parentJoint:
+        if (
+            reasons.get(frozenset((links[a], links[b]))) in ("Never", "Default")
+            and gm.geometryObjects[a].parentJoint != gm.geometryObjects[b].parentJoint
+        ):
             gm.addCollisionPair(pin.CollisionPair(a, b))
     data, gdata = hand.model.createData(), pin.GeometryData(gm)
     pin.computeCollisions(hand.model, data, gm, gdata, hand.q_neutral(), False)
-    at_rest = {frozenset((links[p.first], links[p.second]))
-               for p, r in zip(gm.collisionPairs, gdata.collisionResults) if r.isCollision()}
+    at_rest = {
+        frozenset((links[p.first], links[p.second]))
+        for p, r in zip(gm.collisionPairs, gdata.collisionResults, strict=False)
+        if r.isCollision()
+    }
     for pair, reason in reasons.items():
         rigid = len({gm.geometryObjects[k].parentJoint for k, link in enumerate(links) if link in pair}) == 1
         if reason == "Default":
@@ -104,7 +111,7 @@ def test_never_pairs_never_collide_and_default_pairs_overlap_at_rest(hl, hb):
     rng = np.random.default_rng(7)
     for q in random_q(hand, rng, 600):
         pin.computeCollisions(hand.model, data, gm, gdata, q, False)
-        for p, r in zip(gm.collisionPairs, gdata.collisionResults):
+        for p, r in zip(gm.collisionPairs, gdata.collisionResults, strict=False):
             pair = frozenset((links[p.first], links[p.second]))
             assert not (r.isCollision() and reasons[pair] == "Never"), sorted(pair)
 

@@ -52,14 +52,16 @@ def hand():
 
 # -- independent checks ---------------------------------------------------------
 
+
 def pyramid_edges(n, mu, k=8):
     """The convention's k-edge inscribed pyramid about inward unit normal n."""
     e = np.array([1.0, 0.0, 0.0]) if abs(n[2]) > 0.9 else np.array([0.0, 0.0, 1.0])
     t1 = np.cross(n, e)
     t1 /= np.linalg.norm(t1)
     t2 = np.cross(n, t1)
-    return np.array([n + mu * (math.cos(2 * math.pi * j / k) * t1 + math.sin(2 * math.pi * j / k) * t2)
-                     for j in range(k)])
+    return np.array(
+        [n + mu * (math.cos(2 * math.pi * j / k) * t1 + math.sin(2 * math.pi * j / k) * t2) for j in range(k)]
+    )
 
 
 def lp_force_closure_margin(grasp, com, rho):
@@ -73,8 +75,15 @@ def lp_force_closure_margin(grasp, com, rho):
     A_eq = np.vstack([np.c_[W.T, np.zeros(6)], np.r_[np.ones(n), 0.0]])
     b_eq = np.r_[np.zeros(6), 1.0]
     A_ub = np.c_[-np.eye(n), np.ones(n)]
-    r = linprog(np.r_[np.zeros(n), -1.0], A_ub=A_ub, b_ub=np.zeros(n), A_eq=A_eq, b_eq=b_eq,
-                bounds=[(None, None)] * (n + 1), method="highs")
+    r = linprog(
+        np.r_[np.zeros(n), -1.0],
+        A_ub=A_ub,
+        b_ub=np.zeros(n),
+        A_eq=A_eq,
+        b_eq=b_eq,
+        bounds=[(None, None)] * (n + 1),
+        method="highs",
+    )
     assert r.status == 0
     return float(r.x[-1])
 
@@ -144,6 +153,7 @@ def all_grasps(results):
 
 
 # -- tests ------------------------------------------------------------------------
+
 
 def test_sphere_and_box_get_both_kinds(results):
     for key, res in results.items():
@@ -260,12 +270,14 @@ print(json.dumps(synthesize(jobs[-1]).to_dict()["grasps"]))
 def assert_same_grasps(a, b):
     """Same kinds, q, poses and contact points bit for bit; forces and metrics to 1e-9."""
     assert len(a) == len(b) >= 1
-    for ga, gb in zip(a, b):
+    for ga, gb in zip(a, b, strict=False):
         assert (ga["kind"], ga["q"], ga["object_pose"]) == (gb["kind"], gb["q"], gb["object_pose"])
-        assert [(c["link"], c["position"], c["normal"]) for c in ga["contacts"]] == \
-               [(c["link"], c["position"], c["normal"]) for c in gb["contacts"]]
-        np.testing.assert_allclose([c["force"] for c in ga["contacts"]], [c["force"] for c in gb["contacts"]],
-                                   rtol=1e-9, atol=1e-9)
+        assert [(c["link"], c["position"], c["normal"]) for c in ga["contacts"]] == [
+            (c["link"], c["position"], c["normal"]) for c in gb["contacts"]
+        ]
+        np.testing.assert_allclose(
+            [c["force"] for c in ga["contacts"]], [c["force"] for c in gb["contacts"]], rtol=1e-9, atol=1e-9
+        )
         assert ga["metrics"].keys() == gb["metrics"].keys()
         for name, value in ga["metrics"].items():
             assert value == pytest.approx(gb["metrics"][name], rel=1e-9, abs=1e-9), name
@@ -281,8 +293,10 @@ def test_a_job_does_not_depend_on_the_jobs_run_before_it():
 
     box = [BOX, "any", 0]
     runs = [[box], [[SPHERE, "any", 0], box]]
-    procs = [subprocess.Popen([sys.executable, "-c", _IN_A_FRESH_PROCESS, json.dumps(r)], stdout=subprocess.PIPE,
-                              text=True) for r in runs]
+    procs = [
+        subprocess.Popen([sys.executable, "-c", _IN_A_FRESH_PROCESS, json.dumps(r)], stdout=subprocess.PIPE, text=True)
+        for r in runs
+    ]
     alone, after = [json.loads(p.communicate(timeout=600)[0]) for p in procs]
     assert all(p.returncode == 0 for p in procs)
     here = synthesize(SynthesisJob(HAND, BOX, mu=0.5, kind="any", n_grasps=2, seed=0, max_attempts=60))
@@ -304,8 +318,9 @@ def test_box_as_a_convex_gives_the_closed_form_distances():
     for p in rng.uniform(-2 * h, 2 * h, size=(300, 3)):
         outside = np.linalg.norm(np.maximum(np.abs(p) - h, 0.0))
         exact = (outside if outside > 0 else float(np.max(np.abs(p) - h))) - r
-        d = coal.distance(geom, coal.Transform3s(), coal.Sphere(r), coal.Transform3s(np.eye(3), p), req,
-                          coal.DistanceResult())
+        d = coal.distance(
+            geom, coal.Transform3s(), coal.Sphere(r), coal.Transform3s(np.eye(3), p), req, coal.DistanceResult()
+        )
         assert d == pytest.approx(exact, abs=2e-6), p
 
 

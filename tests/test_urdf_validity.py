@@ -8,17 +8,15 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yourdfpy
+from reference import HAND_SIZES, TABLES
 
 import fivehand
-
-from reference import HAND_SIZES, TABLES
 
 
 @pytest.mark.parametrize("hl,hb", HAND_SIZES[:3])
 @pytest.mark.parametrize("side", ["right", "left"])
 def test_yourdfpy_validates(hl, hb, side):
-    robot = yourdfpy.URDF.load(io.StringIO(fivehand.urdf_string(hl=hl, hb=hb, side=side)),
-                               load_meshes=False)
+    robot = yourdfpy.URDF.load(io.StringIO(fivehand.urdf_string(hl=hl, hb=hb, side=side)), load_meshes=False)
     assert robot.validate()
     assert len(robot.actuated_joint_names) == 25
 
@@ -33,9 +31,13 @@ def test_every_link_has_collision_and_positive_definite_inertia(right_hand):
         mass = float(link.find("inertial/mass").get("value"))
         assert mass > 0, name
         i = link.find("inertial/inertia").attrib
-        I = np.array([[float(i["ixx"]), float(i["ixy"]), float(i["ixz"])],
-                      [float(i["ixy"]), float(i["iyy"]), float(i["iyz"])],
-                      [float(i["ixz"]), float(i["iyz"]), float(i["izz"])]])
+        I = np.array(
+            [
+                [float(i["ixx"]), float(i["ixy"]), float(i["ixz"])],
+                [float(i["ixy"]), float(i["iyy"]), float(i["iyz"])],
+                [float(i["ixz"]), float(i["iyz"]), float(i["izz"])],
+            ]
+        )
         eig = np.linalg.eigvalsh(I)
         assert np.all(eig > 0), name
         # Triangle inequality of principal moments (physically realisable bodies).
@@ -85,6 +87,7 @@ def test_crossed_fingers_are_reported_in_collision(right_hand):
     geoms = right_hand.collision_model.geometryObjects
     pairs = [
         {geoms[p.first].name.rsplit("_", 2)[0], geoms[p.second].name.rsplit("_", 2)[0]}
-        for p, r in zip(right_hand.collision_model.collisionPairs, gdata.collisionResults) if r.isCollision()
+        for p, r in zip(right_hand.collision_model.collisionPairs, gdata.collisionResults, strict=False)
+        if r.isCollision()
     ]
     assert {"index", "middle"} in pairs

@@ -13,48 +13,83 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fivehand import FivehandError, Grasp
-from fivehand.synthesis.batch.jobfile import expand_jobs
 from fivehand.design.sweep import expand_sweep
 from fivehand.document.schema import json_schema
+from fivehand.synthesis.batch.jobfile import expand_jobs
 
 BASE_JOB = {
-    "objects": [{"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
-                {"name": "block", "type": "box", "size": [0.05, 0.04, 0.06], "density": 500}],
-    "hands": [{"hl": 0.19, "hb": 0.09, "side": "right", "proportions": "paper", "radius_scale": 1.0,
-               "density": 1100}],
+    "objects": [
+        {"name": "ball", "type": "sphere", "radius": 0.03, "mass": 0.1},
+        {"name": "block", "type": "box", "size": [0.05, 0.04, 0.06], "density": 500},
+    ],
+    "hands": [{"hl": 0.19, "hb": 0.09, "side": "right", "proportions": "paper", "radius_scale": 1.0, "density": 1100}],
     "mu": [0.5, 1.0],
     "grasps": {"kind": "any", "count": 2, "max_attempts": 20},
-    "seed": 0, "gravity": [0, 0, -9.81], "worst_axis": False, "simulate": False, "tau_max": 1.0,
+    "seed": 0,
+    "gravity": [0, 0, -9.81],
+    "worst_axis": False,
+    "simulate": False,
+    "tau_max": 1.0,
 }
 BASE_SWEEP = {
-    "hands": {"grid": {"hl": [0.17, 0.19], "ratio": [0.42, 0.47]},
-              "percentiles": {"sex": ["female", "male"], "p": [5, 50]},
-              "explicit": [{"name": "default", "hl": 0.19, "hb": 0.09}]},
+    "hands": {
+        "grid": {"hl": [0.17, 0.19], "ratio": [0.42, 0.47]},
+        "percentiles": {"sex": ["female", "male"], "p": [5, 50]},
+        "explicit": [{"name": "default", "hl": 0.19, "hb": 0.09}],
+    },
     "proportions": ["paper"],
     "objects": [{"name": "rectangle", "type": "box", "size": [0.10, 0.05, 0.03], "mass": 0.1}],
-    "mu": [0.5, 1.0], "seeds": 2,
+    "mu": [0.5, 1.0],
+    "seeds": 2,
     "grasps": {"kind": "any", "count": 2, "max_attempts": 10},
-    "kinematics": {"grid": 4}, "grasp_metrics": [], "pareto": ["mass_kg", "success_rate"],
+    "kinematics": {"grid": 4},
+    "grasp_metrics": [],
+    "pareto": ["mass_kg", "success_rate"],
     "optimize": {"hl": [0.165, 0.21], "ratio": [0.42, 0.48], "rounds": 1, "points": 3, "reference": "male-p50"},
 }
 BASE_GRASP = {
-    "format": "fivehand-grasp/1", "kind": "precision", "frame": "wrist",
+    "format": "fivehand-grasp/1",
+    "kind": "precision",
+    "frame": "wrist",
     "hand": {"hl": 0.19, "hb": 0.09, "side": "right"},
     "q": {"index_pip_flex": 0.3, "thumb_ip_flex": 0.5},
     "object": {"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.15},
     "object_pose": {"position": [0.11, -0.015, -0.05], "quaternion_xyzw": [0.0, 0.0, 0.0, 1.0]},
-    "mass": 0.15, "gravity": [0.0, 0.0, -9.81], "mu": 0.8, "planar": False, "contact_model": "pcwf",
-    "friction_edges": 8, "tau_max": 1.0, "min_normal_force": 0.0, "max_normal_force": None, "objective": "normal",
-    "contacts": [{"link": "index_tip", "position": [0.14, 0.0, -0.04], "normal": [-0.55, -0.82, -0.11],
-                  "force": [-0.09, -0.04, -0.06], "loaded": True, "mu": 0.7},
-                 {"link": "thumb_tip", "position": [0.09, -0.004, -0.035], "normal": [0.83, -0.55, -0.05],
-                  "force": [1.0, -0.4, 0.7], "loaded": True}],
+    "mass": 0.15,
+    "gravity": [0.0, 0.0, -9.81],
+    "mu": 0.8,
+    "planar": False,
+    "contact_model": "pcwf",
+    "friction_edges": 8,
+    "tau_max": 1.0,
+    "min_normal_force": 0.0,
+    "max_normal_force": None,
+    "objective": "normal",
+    "contacts": [
+        {
+            "link": "index_tip",
+            "position": [0.14, 0.0, -0.04],
+            "normal": [-0.55, -0.82, -0.11],
+            "force": [-0.09, -0.04, -0.06],
+            "loaded": True,
+            "mu": 0.7,
+        },
+        {
+            "link": "thumb_tip",
+            "position": [0.09, -0.004, -0.035],
+            "normal": [0.83, -0.55, -0.05],
+            "force": [1.0, -0.4, 0.7],
+            "loaded": True,
+        },
+    ],
     "metrics": {"epsilon": 0.09, "force_closure": True, "n_contacts": 2},
     "provenance": {"fivehand_version": "0.1.0", "created_by": "a test", "seed": 0, "attempt": 1},
 }
-FORMATS = {"job": (BASE_JOB, lambda d: expand_jobs(d, "jobs.yaml")),
-           "design": (BASE_SWEEP, lambda d: expand_sweep(d, "sweep.yaml")),
-           "grasp": (BASE_GRASP, Grasp.from_dict)}
+FORMATS = {
+    "job": (BASE_JOB, lambda d: expand_jobs(d, "jobs.yaml")),
+    "design": (BASE_SWEEP, lambda d: expand_sweep(d, "sweep.yaml")),
+    "grasp": (BASE_GRASP, Grasp.from_dict),
+}
 
 
 def _schema_keys(schema: Any) -> set[str]:
@@ -88,12 +123,44 @@ def _get(node: Any, path: tuple) -> Any:
 
 _text = st.text(alphabet=st.characters(codec="utf-8", exclude_categories=("Cs",)), max_size=12)
 _values = st.one_of(
-    st.floats(allow_nan=True, allow_infinity=True), st.integers(-(10**25), 10**25),
-    st.sampled_from([0, 1, -1, 2, 3, 5, 190, 0.5, 1e-9, 1e9, "", "any", "box", "mesh", "paper", "male-p50",
-                     True, False, None, [], {}, [0.1], [0.17, 0.19], {"type": "sphere"}]),
-    _text, st.booleans(), st.none(),
-    st.recursive(st.integers(-2, 3) | st.floats(-1, 1) | _text,
-                 lambda s: st.lists(s, max_size=3) | st.dictionaries(_text, s, max_size=2), max_leaves=6),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-(10**25), 10**25),
+    st.sampled_from(
+        [
+            0,
+            1,
+            -1,
+            2,
+            3,
+            5,
+            190,
+            0.5,
+            1e-9,
+            1e9,
+            "",
+            "any",
+            "box",
+            "mesh",
+            "paper",
+            "male-p50",
+            True,
+            False,
+            None,
+            [],
+            {},
+            [0.1],
+            [0.17, 0.19],
+            {"type": "sphere"},
+        ]
+    ),
+    _text,
+    st.booleans(),
+    st.none(),
+    st.recursive(
+        st.integers(-2, 3) | st.floats(-1, 1) | _text,
+        lambda s: st.lists(s, max_size=3) | st.dictionaries(_text, s, max_size=2),
+        max_leaves=6,
+    ),
 )
 MUTATIONS = ("replace", "delete", "unknown_key", "schema_key", "as_list", "as_mapping")
 
@@ -131,8 +198,13 @@ def _check(name: str, doc: dict) -> None:
         assert text and "\n" not in text and "Traceback" not in text, text
 
 
-SETTINGS = settings(max_examples=200, deadline=None, derandomize=True, database=None,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+SETTINGS = settings(
+    max_examples=200,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 
 
 @pytest.mark.parametrize("name", list(FORMATS))

@@ -74,5 +74,5 @@ def _assert_framed(img: np.ndarray, name: str) -> None:
 def test_a_grasp_view_frames_hand_and_object(right_hand, tmp_path):
     img = _render(right_hand, "power", tmp_path, grasp=True)
     _assert_framed(img, "power grasp")
-    blue = (img[..., 2] > img[..., 0] + 20)  # the object and cones are drawn blue, the hand skin-coloured
+    blue = img[..., 2] > img[..., 0] + 20  # the object and cones are drawn blue, the hand skin-coloured
     assert blue.sum() > MIN_DRAWN / 3

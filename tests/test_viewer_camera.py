@@ -118,8 +118,9 @@ def test_the_camera_frames_hand_and_object_together(right_hand):
     far[:3, 3] = [0.35, 0.0, -0.1]
     scene.show_object(BOX, far)
     lo, hi = scene.bounds()
-    corners = np.array([[0.35 + sx * 0.025, sy * 0.02, -0.1 + sz * 0.03] for sx in (-1, 1) for sy in (-1, 1)
-                        for sz in (-1, 1)])
+    corners = np.array(
+        [[0.35 + sx * 0.025, sy * 0.02, -0.1 + sz * 0.03] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+    )
     assert np.all(corners >= lo - 1e-12) and np.all(corners <= hi + 1e-12)
     assert scene.camera.distance > only_hand
     assert np.abs(project(scene, np.vstack([corners, hand_points(right_hand, pose_q(right_hand, "power"))]))).max() <= 1
@@ -157,8 +158,10 @@ def test_the_camera_properties_are_replayed_once(right_hand):
     scene = Scene()
     for pose in ("open", "fist", "power"):
         scene.show_hand(right_hand, pose_q(right_hand, pose))
-    names = [umsgpack.unpackb(p)["property"]
-             for p in tree_node(scene, "Cameras", "default", "rotated", "<object>").properties]
+    names = [
+        umsgpack.unpackb(p)["property"]
+        for p in tree_node(scene, "Cameras", "default", "rotated", "<object>").properties
+    ]
     assert sorted(names) == ["fov", "position"]
 
 
@@ -167,19 +170,34 @@ def _grasp_file(tmp_path):
     import json
 
     path = tmp_path / "g.json"
-    path.write_text(json.dumps({
-        "format": "fivehand-grasp/1", "hand": {"hl": 0.19, "hb": 0.09}, "q": {}, "mu": 0.5, "object": BOX,
-        "object_pose": {"position": [0.12, 0.0, -0.05], "quaternion_xyzw": [0, 0, 0, 1]},
-        "contacts": [{"position": [0.12, 0, -0.02], "normal": [0, 0, -1], "force": [0, 0, -2]},
-                     {"position": [0.12, 0.02, -0.05], "normal": [0, -1, 0], "force": [0, -1, 0]}],
-    }))
+    path.write_text(
+        json.dumps(
+            {
+                "format": "fivehand-grasp/1",
+                "hand": {"hl": 0.19, "hb": 0.09},
+                "q": {},
+                "mu": 0.5,
+                "object": BOX,
+                "object_pose": {"position": [0.12, 0.0, -0.05], "quaternion_xyzw": [0, 0, 0, 1]},
+                "contacts": [
+                    {"position": [0.12, 0, -0.02], "normal": [0, 0, -1], "force": [0, 0, -2]},
+                    {"position": [0.12, 0.02, -0.05], "normal": [0, -1, 0], "force": [0, -1, 0]},
+                ],
+            }
+        )
+    )
     return path
 
 
-@pytest.mark.parametrize("flags, forces, cones", [
-    ([], True, True), (["--no-cones"], True, False), (["--no-forces"], False, True),
-    (["--no-cones", "--no-forces"], False, False),
-])
+@pytest.mark.parametrize(
+    "flags, forces, cones",
+    [
+        ([], True, True),
+        (["--no-cones"], True, False),
+        (["--no-forces"], False, True),
+        (["--no-cones", "--no-forces"], False, False),
+    ],
+)
 def test_view_flags_leave_out_cones_and_forces(tmp_path, flags, forces, cones):
     from fivehand.cli import view_cmd
 

@@ -42,7 +42,10 @@ def test_html_writes_one_self_contained_page(run, tmp_path, capsys):
 
 
 GRASP = {
-    "format": "fivehand-grasp/1", "hand": {"hl": 0.19, "hb": 0.09}, "q": {}, "mu": 0.5,
+    "format": "fivehand-grasp/1",
+    "hand": {"hl": 0.19, "hb": 0.09},
+    "q": {},
+    "mu": 0.5,
     "object": {"type": "box", "size": [0.04, 0.04, 0.04], "mass": 0.1},
     "object_pose": {"position": [0.12, 0, -0.04], "quaternion_xyzw": [0, 0, 0, 1]},
     "contacts": [{"link": "index_tip", "position": [0.12, 0, -0.02], "normal": [0, 0, -1], "force": [0, 0, -2]}],
@@ -60,8 +63,8 @@ def test_grasp_file_object_and_contacts_reach_the_page(run, tmp_path):
 
 
 def test_the_document_hand_is_drawn_and_disagreeing_flags_exit_2(run, tmp_path, capsys):
-    from fivehand.cli.view_cmd import build_scene, view_hand_parameters
     from fivehand import Grasp, HandParameters
+    from fivehand.cli.view_cmd import build_scene, view_hand_parameters
 
     grasp = tmp_path / "g.json"
     grasp.write_text(json.dumps({**GRASP, "hand": {"hl": 0.17, "hb": 0.08, "side": "left"}}))
@@ -70,33 +73,51 @@ def test_the_document_hand_is_drawn_and_disagreeing_flags_exit_2(run, tmp_path, 
     args = cli.build_parser().parse_args(["view", "--grasp", str(grasp), "--hl", "0.170", "--side", "left"])
     assert view_hand_parameters(args, Grasp.load(grasp)) == HandParameters(0.17, 0.08, "left")  # agreeing flags
     assert build_scene(args).hand_viz.model.nq == 25
-    for flags, message in ((["--hl", "0.19"], "--hl=0.19 is invalid: allowed 0.17, the hand of"),
-                           (["--side", "right"], "--side='right' is invalid: allowed 'left', the hand of")):
+    for flags, message in (
+        (["--hl", "0.19"], "--hl=0.19 is invalid: allowed 0.17, the hand of"),
+        (["--side", "right"], "--side='right' is invalid: allowed 'left', the hand of"),
+    ):
         assert run("view", "--grasp", str(grasp), *flags, "--html", str(tmp_path / "o.html")) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and message in err and str(grasp) in err, err
     assert not (tmp_path / "o.html").exists()
 
 
-@pytest.mark.parametrize("option, content, message", [
-    ("--q", None, "cannot read"),
-    ("--grasp", None, "cannot read"),
-    ("--q", "{", "not valid JSON"),
-    ("--grasp", "{", "not valid JSON"),
-    ("--q", "[0.1, 0.2]", "a bare list is ambiguous"),
-    ("--grasp", "[0.1, 0.2]", "grasp=[0.1, 0.2] is invalid: allowed an object"),
-    ("--grasp", json.dumps({**GRASP, "q": [0.1, 0.2], "order": ["index_mcp_flex"]}), "len(q)=2"),
-    ("--q", json.dumps({"q": {"index_pip_flex": -0.5}}), "index_pip_flex=-0.5 is invalid: allowed [0, 1.91986] rad"),
-    ("--grasp", json.dumps({**GRASP, "q": {"index_pip_flex": -0.5}}), "q.index_pip_flex=-0.5 is invalid"),
-    ("--grasp", json.dumps({**GRASP, "object": {"type": "cone"}}), "object.type='cone'"),
-    ("--grasp", json.dumps({**GRASP, "contacts": [{"position": [0, 0]}]}), "contacts[0].normal='<missing>'"),
-    ("--grasp", json.dumps({**GRASP, "contacts": [{"position": [0, 0], "normal": [1, 0]}]}),
-     "contacts[0].position=[0.0, 0.0] is invalid: allowed 3 numbers"),
-    ("--grasp", json.dumps({**GRASP, "contacts": [{**GRASP["contacts"][0], "loaded": False}]}),
-     "contacts[0].loaded=False is invalid"),
-    ("--grasp", json.dumps({"q": [0.0] * 25, "contacts_frame": "wrist", "contacts": []}),
-     "grasp file of an older fivehand"),
-])
+@pytest.mark.parametrize(
+    "option, content, message",
+    [
+        ("--q", None, "cannot read"),
+        ("--grasp", None, "cannot read"),
+        ("--q", "{", "not valid JSON"),
+        ("--grasp", "{", "not valid JSON"),
+        ("--q", "[0.1, 0.2]", "a bare list is ambiguous"),
+        ("--grasp", "[0.1, 0.2]", "grasp=[0.1, 0.2] is invalid: allowed an object"),
+        ("--grasp", json.dumps({**GRASP, "q": [0.1, 0.2], "order": ["index_mcp_flex"]}), "len(q)=2"),
+        (
+            "--q",
+            json.dumps({"q": {"index_pip_flex": -0.5}}),
+            "index_pip_flex=-0.5 is invalid: allowed [0, 1.91986] rad",
+        ),
+        ("--grasp", json.dumps({**GRASP, "q": {"index_pip_flex": -0.5}}), "q.index_pip_flex=-0.5 is invalid"),
+        ("--grasp", json.dumps({**GRASP, "object": {"type": "cone"}}), "object.type='cone'"),
+        ("--grasp", json.dumps({**GRASP, "contacts": [{"position": [0, 0]}]}), "contacts[0].normal='<missing>'"),
+        (
+            "--grasp",
+            json.dumps({**GRASP, "contacts": [{"position": [0, 0], "normal": [1, 0]}]}),
+            "contacts[0].position=[0.0, 0.0] is invalid: allowed 3 numbers",
+        ),
+        (
+            "--grasp",
+            json.dumps({**GRASP, "contacts": [{**GRASP["contacts"][0], "loaded": False}]}),
+            "contacts[0].loaded=False is invalid",
+        ),
+        (
+            "--grasp",
+            json.dumps({"q": [0.0] * 25, "contacts_frame": "wrist", "contacts": []}),
+            "grasp file of an older fivehand",
+        ),
+    ],
+)
 def test_bad_files_exit_2_with_one_line_and_no_output(run, tmp_path, capsys, option, content, message):
     path = tmp_path / "in.json"
     if content is not None:
@@ -128,8 +149,13 @@ def _other_addresses() -> list[str]:
 
 
 def _serve(*argv) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-c", PRELUDE, "view", *argv], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    return subprocess.Popen(
+        [sys.executable, "-c", PRELUDE, "view", *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
 
 
 def _stop(proc: subprocess.Popen) -> None:

@@ -41,7 +41,7 @@ def test_report_links_only_files_it_wrote_and_shows_the_info_table(right_hand, t
     # every joint and its limits appear in the table
     for j in info["joints"]:
         i = parser.cells.index(j["name"])
-        assert parser.cells[i + 1:i + 3] == [f"{j['lower_deg']:.1f}", f"{j['upper_deg']:.1f}"]
+        assert parser.cells[i + 1 : i + 3] == [f"{j['lower_deg']:.1f}", f"{j['upper_deg']:.1f}"]
     assert "<script" in (index.parent / "hand.html").read_text()
 
 

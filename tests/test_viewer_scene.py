@@ -9,21 +9,17 @@ import re
 import numpy as np
 import pinocchio as pin
 import pytest
+import umsgpack
+from meshcat.servers.tree import find_node
 
 import fivehand
 import fivehand.hand.data
-import umsgpack
-
-import fivehand
-from meshcat.servers.tree import find_node
-
-from fivehand._util.errors import InvalidParameter, UnknownName
-from fivehand.hand.names import FINGERS, JOINTS
-from fivehand.hand.poses import POSE_NAMES, pose_angles, pose_q
 from fivehand import Grasp
+from fivehand._util.errors import InvalidParameter, ObjectError, UnknownName
 from fivehand.document import DocumentError
 from fivehand.document.configuration import load_configuration
-from fivehand._util.errors import ObjectError
+from fivehand.hand.names import FINGERS, JOINTS
+from fivehand.hand.poses import POSE_NAMES, pose_angles, pose_q
 from fivehand.viewer import Scene
 from fivehand.viewer.clouds import sample_tip_clouds
 from fivehand.viewer.markers import HEAD_FRACTION, y_to
@@ -61,7 +57,7 @@ FORCES = np.array([[0.0, 0.0, 4.0], [1.0, -2.0, 0.5], [-0.3, 0.0, 0.0]])
 def test_arrows_end_at_contacts_with_length_proportional_to_force():
     scene = Scene()
     scene.show_forces(POINTS, FORCES, scale=0.01)
-    for i, (p, f) in enumerate(zip(POINTS, FORCES)):
+    for i, (p, f) in enumerate(zip(POINTS, FORCES, strict=False)):
         shaft, head = geometry(scene, f"forces/{i}/shaft"), geometry(scene, f"forces/{i}/head")
         Ts, Th = transform(scene, f"forces/{i}/shaft"), transform(scene, f"forces/{i}/head")
         length = 0.01 * np.linalg.norm(f)
@@ -77,8 +73,9 @@ def test_arrow_lengths_scale_with_magnitude_and_zero_force_draws_nothing():
     scene = Scene()
     forces = np.array([[0, 0, 1.0], [0, 0, 3.0], [0, 0, 0.0]])
     scene.show_forces(POINTS, forces, scale=0.02)
-    total = [geometry(scene, f"forces/{i}/shaft")["height"] + geometry(scene, f"forces/{i}/head")["height"]
-             for i in range(2)]
+    total = [
+        geometry(scene, f"forces/{i}/shaft")["height"] + geometry(scene, f"forces/{i}/head")["height"] for i in range(2)
+    ]
     assert total == pytest.approx([0.02, 0.06])
     assert node(scene, "forces/2/shaft").object is None
     with pytest.raises(InvalidParameter, match="forces.shape"):
@@ -100,7 +97,7 @@ def test_friction_cones_open_away_from_the_object_with_half_angle_atan_mu():
     scene = Scene()
     normals = np.array([[0, 0, 1.0], [0, 2.0, 0], [-1.0, 0, 0]])
     scene.show_friction_cones(POINTS, normals, mu=[0.5, 0.8, 0.3], height=0.03)
-    for i, (p, n, mu) in enumerate(zip(POINTS, normals, [0.5, 0.8, 0.3])):
+    for i, (p, n, mu) in enumerate(zip(POINTS, normals, [0.5, 0.8, 0.3], strict=False)):
         g, T = geometry(scene, f"cones/{i}"), transform(scene, f"cones/{i}")
         assert g["height"] == 0.03 and g["radiusBottom"] == 0.0
         assert g["radiusTop"] / g["height"] == pytest.approx(mu)
@@ -139,8 +136,9 @@ def test_objects_of_every_type_keep_their_dimensions_and_pose(tmp_path):
     scene.show_object({"type": "cylinder", "radius": 0.02, "height": 0.1, "mass": 0.1}, T, name="cyl")
     scene.show_object({"type": "pyramid", "base_side": 0.04, "height": 0.05, "mass": 0.1}, name="pyr")
     scene.show_object({"type": "prism", "sides": [0.03, 0.04, 0.05], "length": 0.06, "mass": 0.1}, name="prism")
-    scene.show_object(fivehand.make_object({"type": "mesh", "path": "part.stl", "scale": 2, "mass": 0.1}, tmp_path),
-                      name="mesh")
+    scene.show_object(
+        fivehand.make_object({"type": "mesh", "path": "part.stl", "scale": 2, "mass": 0.1}, tmp_path), name="mesh"
+    )
     box = geometry(scene, "box")
     assert box["type"] == "BoxGeometry"
     assert [box["width"], box["height"], box["depth"]] == pytest.approx([0.05, 0.04, 0.03])
@@ -171,15 +169,21 @@ def test_objects_of_every_type_keep_their_dimensions_and_pose(tmp_path):
     np.testing.assert_allclose(mesh.max(axis=0) - mesh.min(axis=0), [0.02, 0.04, 0.06], atol=1e-7)
 
 
-@pytest.mark.parametrize("spec, match", [
-    ({"type": "torus", "mass": 1}, "object.type='torus'"),
-    ({"type": "box", "size": [0.1, 0.1], "mass": 1}, "object.size="),
-    ({"type": "box", "size": [0.1, -0.1, 0.1], "mass": 1}, r"object.size\[1\]=-0.1"),
-    ({"type": "sphere", "mass": 1}, "object.radius='<missing>'"),
-    ({"type": "cylinder", "radius": 0.01, "height": 0, "mass": 1}, "object.height=0"),
-    ({"type": "pyramid", "size": [0.04, 0.04], "height": 0.05, "mass": 1}, "object.size=.*allowed one of the keys mass, density, type, base_side, height"),
-    ({"type": "sphere", "radius": 0.01}, "mass"),
-])
+@pytest.mark.parametrize(
+    "spec, match",
+    [
+        ({"type": "torus", "mass": 1}, "object.type='torus'"),
+        ({"type": "box", "size": [0.1, 0.1], "mass": 1}, "object.size="),
+        ({"type": "box", "size": [0.1, -0.1, 0.1], "mass": 1}, r"object.size\[1\]=-0.1"),
+        ({"type": "sphere", "mass": 1}, "object.radius='<missing>'"),
+        ({"type": "cylinder", "radius": 0.01, "height": 0, "mass": 1}, "object.height=0"),
+        (
+            {"type": "pyramid", "size": [0.04, 0.04], "height": 0.05, "mass": 1},
+            "object.size=.*allowed one of the keys mass, density, type, base_side, height",
+        ),
+        ({"type": "sphere", "radius": 0.01}, "mass"),
+    ],
+)
 def test_bad_objects_name_the_value_and_what_is_allowed(spec, match):
     with pytest.raises(InvalidParameter, match=match):
         Scene().show_object(spec)
@@ -203,8 +207,7 @@ def test_hand_geometry_is_placed_by_forward_kinematics(right_hand):
     objects = right_hand.visual_model.geometryObjects
     assert len(objects) > 30
     for k, g in enumerate(objects):
-        np.testing.assert_allclose(transform(scene, f"hand/visuals/{g.name}"), gdata.oMg[k].homogeneous,
-                                   atol=1e-6)
+        np.testing.assert_allclose(transform(scene, f"hand/visuals/{g.name}"), gdata.oMg[k].homogeneous, atol=1e-6)
 
 
 def test_collision_geometry_is_drawn_in_its_own_colour(right_hand):
@@ -299,16 +302,19 @@ def test_q_by_name_and_as_a_list_with_its_order_are_the_same(right_hand, tmp_pat
         assert q_list[right_hand.q_index[j]] == a
 
 
-@pytest.mark.parametrize("content, match", [
-    ("[0.0, 0.1]", "a bare list is ambiguous"),
-    (json.dumps({"q": [0.0] * 25}), "a bare list is ambiguous"),
-    (json.dumps({"order": ["index_mcp_flex"], "q": [0.1, 0.2]}), "len(q)=2 is invalid: allowed len(order) = 1"),
-    (json.dumps({"order": ["index_knuckle"], "q": [0.1]}), "unknown joint 'index_knuckle'"),
-    ('{"index_mcp_flex": 2.0}', r"q.index_mcp_flex=2.0 is invalid: allowed [-0.523599, 1.5708] rad"),
-    ('{"index_knuckle": 0.1}', "unknown joint 'index_knuckle'"),
-    ("{not json", "not valid JSON"),
-    ('"q"', "q='q'"),
-])
+@pytest.mark.parametrize(
+    "content, match",
+    [
+        ("[0.0, 0.1]", "a bare list is ambiguous"),
+        (json.dumps({"q": [0.0] * 25}), "a bare list is ambiguous"),
+        (json.dumps({"order": ["index_mcp_flex"], "q": [0.1, 0.2]}), "len(q)=2 is invalid: allowed len(order) = 1"),
+        (json.dumps({"order": ["index_knuckle"], "q": [0.1]}), "unknown joint 'index_knuckle'"),
+        ('{"index_mcp_flex": 2.0}', r"q.index_mcp_flex=2.0 is invalid: allowed [-0.523599, 1.5708] rad"),
+        ('{"index_knuckle": 0.1}', "unknown joint 'index_knuckle'"),
+        ("{not json", "not valid JSON"),
+        ('"q"', "q='q'"),
+    ],
+)
 def test_bad_q_files_raise_naming_file_and_value(right_hand, tmp_path, content, match):
     path = tmp_path / "q.json"
     path.write_text(content)
@@ -318,13 +324,19 @@ def test_bad_q_files_raise_naming_file_and_value(right_hand, tmp_path, content, 
 
 
 def test_a_grasp_document_draws_object_contacts_forces_and_cones(right_hand):
-    grasp = Grasp.from_dict({
-        "hand": {}, "q": {"index_mcp_flex": 0.5}, "mu": 0.4,
-        "object": {"type": "sphere", "radius": 0.03, "mass": 0.1},
-        "object_pose": {"position": [0.1, 0, -0.05], "quaternion_xyzw": [0, 0, 0, 1]},
-        "contacts": [{"position": [0.1, 0, -0.02], "normal": [0, 0, -2], "force": [0, 0, -1.5]},
-                     {"position": [0.13, 0, -0.05], "normal": [-1, 0, 0], "force": [0, 0, 0], "mu": 0.9}],
-    })
+    grasp = Grasp.from_dict(
+        {
+            "hand": {},
+            "q": {"index_mcp_flex": 0.5},
+            "mu": 0.4,
+            "object": {"type": "sphere", "radius": 0.03, "mass": 0.1},
+            "object_pose": {"position": [0.1, 0, -0.05], "quaternion_xyzw": [0, 0, 0, 1]},
+            "contacts": [
+                {"position": [0.1, 0, -0.02], "normal": [0, 0, -2], "force": [0, 0, -1.5]},
+                {"position": [0.13, 0, -0.05], "normal": [-1, 0, 0], "force": [0, 0, 0], "mu": 0.9},
+            ],
+        }
+    )
     assert [c.loaded for c in grasp.contacts] == [True, False]
     np.testing.assert_allclose(grasp.contacts[0].normal, [0, 0, -1])
     scene = Scene()

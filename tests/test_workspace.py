@@ -75,7 +75,9 @@ ARC_CASES = [
     ("thumb", "thumb_ip_flex", {"thumb_mcp_flex": 20}, lambda L: L[2]),
     # PIP bent by 60 deg: law of cosines between the proximal and the rest.
     (
-        "index", "index_mcp_flex", {"index_pip_flex": 60},
+        "index",
+        "index_mcp_flex",
+        {"index_pip_flex": 60},
         lambda L: math.sqrt(L[1] ** 2 + (L[2] + L[3]) ** 2 + 2 * L[1] * (L[2] + L[3]) * math.cos(math.radians(60))),
     ),
 ]
@@ -93,7 +95,7 @@ def test_sweeping_one_flexion_traces_a_circle_of_the_chain_length(right_hand, fi
     P = chain.tip_positions(Q)
 
     data = hand.model.createData()
-    pin.forwardKinematics(hand.model, data, hand.q_from_angles(dict(zip(names, base))))
+    pin.forwardKinematics(hand.model, data, hand.q_from_angles(dict(zip(names, base, strict=False))))
     M = data.oMi[hand.model.getJointId(joint)]
     centre, axis = M.translation, M.rotation[:, 1]  # flexion is about the joint's y axis
     expected = radius(TABLES[finger](hand.params.hl, hand.params.hb))

@@ -14,8 +14,9 @@ TEMPLATE = Path(__file__).resolve().parents[1] / "urdf" / "fivehand.urdf.xacro"
 
 def xacro(*args: str) -> subprocess.CompletedProcess:
     code = "import sys, xacro; sys.argv = ['xacro'] + sys.argv[1:]; xacro.main()"
-    return subprocess.run([sys.executable, "-c", code, str(TEMPLATE), *args], capture_output=True, text=True,
-                          timeout=120)
+    return subprocess.run(
+        [sys.executable, "-c", code, str(TEMPLATE), *args], capture_output=True, text=True, timeout=120
+    )
 
 
 def canonical(urdf: str) -> str:

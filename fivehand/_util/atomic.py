@@ -23,8 +23,13 @@ from pathlib import Path
 from .errors import FivehandError, brief
 
 #: What a non-regular file is called in messages.
-_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-          (stat.S_ISFIFO, "a FIFO"), (stat.S_ISSOCK, "a socket"))
+_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISSOCK, "a socket"),
+)
 
 
 class OutputError(FivehandError):
@@ -53,8 +58,9 @@ def check_target(path: str | os.PathLike, force: bool = False) -> Path:
     if st is not None and not stat.S_ISREG(st.st_mode):
         if stat.S_ISLNK(st.st_mode):
             if not force:
-                raise OutputError(f"{name} is a symbolic link: not replaced (pass --force to replace the link "
-                                  "itself by the file)")
+                raise OutputError(
+                    f"{name} is a symbolic link: not replaced (pass --force to replace the link itself by the file)"
+                )
         else:
             kind = next((k for test, k in _KINDS if test(st.st_mode)), "not a regular file")
             hint = "give a file name inside it" if kind == "a directory" else "write to stdout and redirect instead"
@@ -91,8 +97,9 @@ def write_bytes_atomic(path: str | os.PathLike, data: bytes, force: bool = False
         except FileNotFoundError:
             pass
         if isinstance(exc, OSError):
-            raise OutputError(f"cannot write {brief(str(path), 120)}: {exc.strerror or exc} (nothing written)") \
-                from None
+            raise OutputError(
+                f"cannot write {brief(str(path), 120)}: {exc.strerror or exc} (nothing written)"
+            ) from None
         raise
 
 

@@ -9,7 +9,8 @@ the allowed range so that the message says how to fix the call.
 from __future__ import annotations
 
 import reprlib
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 from .input_limits import MAX_HINT_CHARS, MAX_MESSAGE_CHARS, MAX_VALUE_CHARS
 
@@ -20,26 +21,29 @@ _CONTROL.update({0x09: "\\t", 0x0A: "\\n", 0x0D: "\\r", 0x2028: "\\u2028", 0x202
 
 def escape(text: Any) -> str:
     """``text`` with every control character written as an escape (``\\n``, ``\\x1b``, ...):
-    a message made of it stays on one line, whatever the input held."""
+    a message made of it stays on one line, whatever the input held.
+    """
     return str(text).translate(_CONTROL)
 
 
 def shorten(text: Any, limit: int = MAX_MESSAGE_CHARS, middle: bool = False) -> str:
     """``text`` escaped (:func:`escape`) and cut to at most ``limit`` characters: its end
     replaced by "...", or with ``middle`` its middle (a message's start names the file and
-    the field, its end what is allowed)."""
+    the field, its end what is allowed).
+    """
     text = escape(text)
     if len(text) <= limit:
         return text
     if middle:
         head = (limit - 3) // 2
-        return text[:head] + "..." + text[len(text) - (limit - 3 - head):]
+        return text[:head] + "..." + text[len(text) - (limit - 3 - head) :]
     return text[: max(0, limit - 3)] + "..."
 
 
 class _Brief(reprlib.Repr):
     """``repr`` of at most a few levels and items: cost and length bounded whatever the value
-    (a YAML alias "bomb" shares its lists, so a full repr would be exponential in its size)."""
+    (a YAML alias "bomb" shares its lists, so a full repr would be exponential in its size).
+    """
 
     def __init__(self) -> None:
         super().__init__()
@@ -62,7 +66,8 @@ _BRIEF = _Brief()
 
 def brief(value: Any, limit: int = MAX_VALUE_CHARS) -> str:
     """A one-line rendering of ``value`` of at most ``limit`` characters, for messages:
-    few items of a list, the start of a long string, control characters escaped."""
+    few items of a list, the start of a long string, control characters escaped.
+    """
     if isinstance(value, str):
         if len(value) <= limit:
             return shorten(repr(value), 2 * limit)
@@ -77,14 +82,15 @@ def hint_suffix(hint: str) -> str:
 
 def one_line(text: str, hint: str = "", limit: int = MAX_MESSAGE_CHARS) -> str:
     """A message of one line: ``text`` (which may end with `` (hint)``) cut in its middle to
-    ``limit`` characters, the hint kept whole after it (the advice is the useful part)."""
+    ``limit`` characters, the hint kept whole after it (the advice is the useful part).
+    """
     suffix = hint_suffix(escape(hint)) if hint else ""
     if suffix and text.endswith(suffix):
         return shorten(text[: len(text) - len(suffix)], limit, middle=True) + suffix
     return shorten(text, limit, middle=True)
 
 
-def _rebuild(cls: type, args: tuple, state: dict) -> "FivehandError":
+def _rebuild(cls: type, args: tuple, state: dict) -> FivehandError:
     """Unpickle a :class:`FivehandError` without calling its ``__init__`` (see ``__reduce__``)."""
     exc = cls.__new__(cls)
     BaseException.__init__(exc, *args)
@@ -127,7 +133,7 @@ class InvalidParameter(FivehandError, ValueError):
         self.head = f"{shorten(name, 80)}={brief(value)} is invalid: allowed {shorten(allowed, 150)}"
         super().__init__(self.head + hint_suffix(self.hint))
 
-    def renamed(self, name: str) -> "InvalidParameter":
+    def renamed(self, name: str) -> InvalidParameter:
         """The same error under another field name (e.g. with its file's prefix), hint kept."""
         return InvalidParameter(name, self.value, self.allowed, self.hint)
 

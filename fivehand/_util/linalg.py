@@ -86,13 +86,16 @@ def full_row_rank_qr(A: np.ndarray, rcond: float = QR_RCOND, pivot_ratio: float 
 
 def cached_constant(make):
     """Decorator: ``make(*args)`` computed once per argument (64 kept) and returned read-only, so
-    every caller shares one array."""
+    every caller shares one array.
+    """
+
     @functools.lru_cache(maxsize=64)
     @functools.wraps(make)
     def get(*args):
         out = make(*args)
         out.setflags(write=False)
         return out
+
     return get
 
 

@@ -30,8 +30,14 @@ class ProgressBar:
             ``stream.isatty()``.
     """
 
-    def __init__(self, label: str = "sampling", unit: str = "configurations",
-                 stream: TextIO | None = None, width: int = 30, tty: bool | None = None) -> None:
+    def __init__(
+        self,
+        label: str = "sampling",
+        unit: str = "configurations",
+        stream: TextIO | None = None,
+        width: int = 30,
+        tty: bool | None = None,
+    ) -> None:
         self.label, self.unit = label, unit
         self.stream = sys.stderr if stream is None else stream
         self.tty = _isatty(self.stream) if tty is None else bool(tty)

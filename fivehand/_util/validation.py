@@ -7,7 +7,8 @@ naming the value received and the allowed range.
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable
+from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
@@ -50,7 +51,8 @@ def number_in_range(
     """Return ``value`` as a float in ``[lo, hi]`` (``(lo, hi]`` if ``lo_open``), else raise.
 
     The message gives the range with ``unit``; a length (``unit="m"``) that is in range once
-    divided by 1000 (millimetres given for metres) also gets the hint "did you mean ... m?"."""
+    divided by 1000 (millimetres given for metres) also gets the hint "did you mean ... m?".
+    """
     unit_txt = f" {unit}" if unit else ""
     allowed = f"{'(' if lo_open else '['}{lo:g}, {hi:g}]{unit_txt}"
     x = _to_float(name, value, allowed, hint)

@@ -20,7 +20,7 @@ import importlib
 import os
 import re
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 from .._util.errors import FivehandError, one_line
 
@@ -47,7 +47,9 @@ COMMANDS: tuple[str, ...] = (
 #: Exit code when stdout's reader has gone (128 + SIGPIPE, as a shell reports it).
 EXIT_BROKEN_PIPE = 141
 
-_ROLE = re.compile(r":(?:py:)?(?:mod|func|class|meth|attr|data|obj|exc|const|ref|doc|term):`~?([^`<]*?)(?:\s*<[^>]*>)?`")
+_ROLE = re.compile(
+    r":(?:py:)?(?:mod|func|class|meth|attr|data|obj|exc|const|ref|doc|term):`~?([^`<]*?)(?:\s*<[^>]*>)?`"
+)
 _LITERAL = re.compile(r"``(.+?)``", re.S)  # a literal may wrap onto the next line
 _BOLD = re.compile(r"\*\*(.+?)\*\*", re.S)
 
@@ -133,9 +135,10 @@ def _dispatch(argv: Sequence[str] | None) -> int:
 
 def _keep_hint(exc: FivehandError) -> FivehandError:
     """A file's error re-raised from one with advice (``raise DocumentError(path, str(err)) from None``,
-    as ``Grasp.load`` does) cuts the advice with the reason: rebuild it with the advice as its hint."""
-    from ..document.read import DocumentError
+    as ``Grasp.load`` does) cuts the advice with the reason: rebuild it with the advice as its hint.
+    """
     from .._util.errors import hint_suffix
+    from ..document.read import DocumentError
 
     cause = exc.__cause__ or exc.__context__
     hint = getattr(cause, "hint", "")

@@ -13,8 +13,8 @@ def register(subparsers) -> None:
         "analyze",
         help="force closure, Ferrari-Canny epsilon, optimal forces and joint torques of a grasp document",
         description="Analyse a grasp document (fivehand-grasp/1, e.g. one that 'fivehand synthesize' wrote, or a "
-                    "bare-contact file such as examples/grasps/box_tripod.json). With a hand and q it adds the "
-                    "joint torques tau = J^T f and their check against tau_max.",
+        "bare-contact file such as examples/grasps/box_tripod.json). With a hand and q it adds the "
+        "joint torques tau = J^T f and their check against tau_max.",
     )
     p.add_argument("grasp", metavar="DOC.json", help="grasp document")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -46,15 +46,18 @@ def table(d: dict) -> str:
             "",
             "contact  normal [N]   force [N]",
         ]
-        for i, (fn, f) in enumerate(zip(d["normal_forces"], d["forces"])):
-            lines.append(f"{i:>7d}  {_num(fn, '>10.6f')}   ["
-                         + ", ".join(_num(v, ' .6f') for v in f) + "]")
+        for i, (fn, f) in enumerate(zip(d["normal_forces"], d["forces"], strict=False)):
+            lines.append(f"{i:>7d}  {_num(fn, '>10.6f')}   [" + ", ".join(_num(v, " .6f") for v in f) + "]")
     torques = d.get("joint_torques")
     if torques is not None:
         check = {None: "", True: "  (within tau_max)", False: "  (EXCEEDS tau_max)"}[d["within_tau_max"]]
-        lines += ["", f"max |tau|            {d['max_abs_torque']:.6g} N m"
-                  + (f" of tau_max {d['tau_max']:g} N m" if d["tau_max"] is not None else "") + check,
-                  "joint              tau [N m]"]
+        lines += [
+            "",
+            f"max |tau|            {d['max_abs_torque']:.6g} N m"
+            + (f" of tau_max {d['tau_max']:g} N m" if d["tau_max"] is not None else "")
+            + check,
+            "joint              tau [N m]",
+        ]
         lines += [f"{j:<18} {t: .6f}" for j, t in torques.items() if abs(t) >= 5e-7]  # those that show
     return "\n".join(lines) + "\n"
 

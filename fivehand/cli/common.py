@@ -13,9 +13,20 @@ import sys
 
 from .._util.atomic import OutputError, check_target, write_text_atomic
 
-__all__ = ["OutputError", "add_batch_arguments", "add_force_argument", "add_hand_arguments", "add_quiet_argument",
-           "add_runner_arguments", "check_output", "emit", "hand_parameters", "workers_count", "wrote",
-           "write_text_atomic"]
+__all__ = [
+    "OutputError",
+    "add_batch_arguments",
+    "add_force_argument",
+    "add_hand_arguments",
+    "add_quiet_argument",
+    "add_runner_arguments",
+    "check_output",
+    "emit",
+    "hand_parameters",
+    "workers_count",
+    "wrote",
+    "write_text_atomic",
+]
 
 
 def add_hand_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,30 +42,44 @@ def add_hand_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--side", default="right", help="right | left (default right)")
     group.add_argument("--proportions", default="paper", help="paper | buchholz (default paper)")
     group.add_argument("--radius-scale", default="1.0", help="scale on the collision radii (default 1)")
-    group.add_argument("--density", default="1100", help="density of the links in kg/m^3 for the inertias (default 1100)")
+    group.add_argument(
+        "--density", default="1100", help="density of the links in kg/m^3 for the inertias (default 1100)"
+    )
 
 
 def hand_parameters(args: argparse.Namespace):
     """The validated :class:`~fivehand.HandParameters` named by the hand arguments."""
     from ..hand.parameters import HandParameters
 
-    return HandParameters(hl=args.hl, hb=args.hb, side=args.side, proportions=args.proportions,
-                          radius_scale=args.radius_scale, density=args.density)
+    return HandParameters(
+        hl=args.hl,
+        hb=args.hb,
+        side=args.side,
+        proportions=args.proportions,
+        radius_scale=args.radius_scale,
+        density=args.density,
+    )
 
 
 def add_batch_arguments(parser: argparse.ArgumentParser, unit: str = "jobs") -> None:
     """Add the batch runner's flags ``--out --workers --scheduler --resume`` (``synthesize``, ``design``);
-    ``unit`` names what ``--resume`` skips."""
+    ``unit`` names what ``--resume`` skips.
+    """
     parser.add_argument("--out", required=True, help="results folder (created if missing)")
     add_runner_arguments(parser, unit)
 
 
 def add_runner_arguments(parser: argparse.ArgumentParser, unit: str = "jobs", where: str = "--out") -> None:
     """Add ``--workers --scheduler --resume`` (the batch runner's flags but ``--out``; ``simulate DIR``
-    writes into DIR); ``unit`` names what ``--resume`` skips, ``where`` the folder it finishes."""
+    writes into DIR); ``unit`` names what ``--resume`` skips, ``where`` the folder it finishes.
+    """
     parser.add_argument("--workers", default=None, help="local worker processes (default: all cores)")
-    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                        help="run on this Dask scheduler instead (needs pip install fivehand[dask])")
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="tcp://HOST:PORT",
+        help="run on this Dask scheduler instead (needs pip install fivehand[dask])",
+    )
     parser.add_argument("--resume", action="store_true", help=f"finish a run in {where}, skipping finished {unit}")
 
 
@@ -75,8 +100,11 @@ def workers_count(text: str | None) -> int | None:
 
 def add_force_argument(parser: argparse.ArgumentParser) -> None:
     """Add ``--force``: replace an output that is a symbolic link (the link itself)."""
-    parser.add_argument("--force", action="store_true",
-                        help="replace the output even if it is a symbolic link (never a directory or device)")
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="replace the output even if it is a symbolic link (never a directory or device)",
+    )
 
 
 def check_output(output: str | None, force: bool = False) -> None:
@@ -87,9 +115,11 @@ def check_output(output: str | None, force: bool = False) -> None:
 
 def add_quiet_argument(parser: argparse.ArgumentParser, progress: bool = False) -> None:
     """Add ``--quiet``: no ``wrote PATH`` lines on stderr (and no progress bar, with ``progress``)."""
-    parser.add_argument("--quiet", action="store_true",
-                        help="no 'wrote PATH' lines" + (" and no progress bar" if progress else "")
-                             + " (errors still go to stderr)")
+    parser.add_argument(
+        "--quiet",
+        action="store_true",
+        help="no 'wrote PATH' lines" + (" and no progress bar" if progress else "") + " (errors still go to stderr)",
+    )
 
 
 def wrote(args: argparse.Namespace, what: object) -> None:
@@ -100,7 +130,8 @@ def wrote(args: argparse.Namespace, what: object) -> None:
 
 def emit(text: str, output: str | None, force: bool = False, args: argparse.Namespace | None = None) -> None:
     """Write ``text`` to ``output`` atomically, or to stdout when ``output`` is None or '-';
-    a file written is reported with :func:`wrote` when ``args`` are given."""
+    a file written is reported with :func:`wrote` when ``args`` are given.
+    """
     if output in (None, "-"):
         sys.stdout.write(text)
         if not text.endswith("\n"):

@@ -32,13 +32,19 @@ from .common import add_batch_arguments, add_quiet_argument, workers_count, wrot
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "design", help="design study: hand sizes x objects x mu x seeds, or --optimize a metric",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+        "design",
+        help="design study: hand sizes x objects x mu x seeds, or --optimize a metric",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("sweep", metavar="SWEEP.yaml", help="sweep file (YAML or JSON)")
     add_batch_arguments(p, "work")
-    p.add_argument("--optimize", default=None, metavar="METRIC",
-                   help="search the sweep's optimize box of HL and HB/HL for the best METRIC")
+    p.add_argument(
+        "--optimize",
+        default=None,
+        metavar="METRIC",
+        help="search the sweep's optimize box of HL and HB/HL for the best METRIC",
+    )
     p.add_argument("--no-figures", action="store_true", help="skip the heat maps and the Pareto front")
     add_quiet_argument(p, progress=True)
     p.set_defaults(func=run)
@@ -54,26 +60,40 @@ def run(args: argparse.Namespace) -> int:
             return _optimize(args, sweep, workers)
         return _sweep(args, sweep, workers)
     except KeyboardInterrupt:
-        print(f"fivehand design: interrupted: finished work is kept in {args.out} (rerun with --resume to finish)",
-              file=sys.stderr)
+        print(
+            f"fivehand design: interrupted: finished work is kept in {args.out} (rerun with --resume to finish)",
+            file=sys.stderr,
+        )
         return 130
 
 
 def _sweep(args, sweep, workers: int | None) -> int:
     from ..design.runner import run_design
 
-    summary = run_design(sweep, args.out, workers=workers, scheduler=args.scheduler, resume=args.resume,
-                         progress=not args.quiet, figures=not args.no_figures)
+    summary = run_design(
+        sweep,
+        args.out,
+        workers=workers,
+        scheduler=args.scheduler,
+        resume=args.resume,
+        progress=not args.quiet,
+        figures=not args.no_figures,
+    )
     _print_table(summary.table)
     skipped = f", {summary.skipped} finished before" if summary.skipped else ""
-    wrote(args, f"{summary.out_dir}/: {summary.hands} hands, {summary.runs} synthesis runs "
-          f"({summary.done} tasks run{skipped}); design.csv, seeds.csv, summary.json, figures/, synthesis/ "
-          f"({summary.seconds:.1f} s)")
+    wrote(
+        args,
+        f"{summary.out_dir}/: {summary.hands} hands, {summary.runs} synthesis runs "
+        f"({summary.done} tasks run{skipped}); design.csv, seeds.csv, summary.json, figures/, synthesis/ "
+        f"({summary.seconds:.1f} s)",
+    )
     if summary.failed:
         for key, error in list(summary.failed.items())[:5]:
             print(f"fivehand design: {key} failed: {error}", file=sys.stderr)
-        print(f"fivehand design: {len(summary.failed)} tasks failed; the others are kept (rerun with --resume to "
-              "retry)", file=sys.stderr)
+        print(
+            f"fivehand design: {len(summary.failed)} tasks failed; the others are kept (rerun with --resume to retry)",
+            file=sys.stderr,
+        )
         return 1
     return 0
 
@@ -81,8 +101,15 @@ def _sweep(args, sweep, workers: int | None) -> int:
 def _optimize(args, sweep, workers: int | None) -> int:
     from ..design.optimize import optimize_design
 
-    result = optimize_design(sweep, args.optimize, args.out, workers=workers, scheduler=args.scheduler,
-                             resume=args.resume, progress=not args.quiet)
+    result = optimize_design(
+        sweep,
+        args.optimize,
+        args.out,
+        workers=workers,
+        scheduler=args.scheduler,
+        resume=args.resume,
+        progress=not args.quiet,
+    )
     print(result.verdict)
     wrote(args, f"{args.out}/: optimize.json, optimize.csv, optimize.png ({len(result.evaluations)} designs)")
     return 0
@@ -93,13 +120,17 @@ def _print_table(table) -> None:
     if table is None:
         return
     names = ["success_rate", "best_epsilon", "force_ratio"]
-    print(f"{'hand':<18} {'HL':>6} {'HB/HL':>6} {'mass kg':>7} {'Kapandji':>8} {'pad gap':>7}  "
-          + "  ".join(f"{n:>17}" for n in names))
+    print(
+        f"{'hand':<18} {'HL':>6} {'HB/HL':>6} {'mass kg':>7} {'Kapandji':>8} {'pad gap':>7}  "
+        + "  ".join(f"{n:>17}" for n in names)
+    )
     for hand in table.sweep.hands:
         kin = table.kinematics.get(hand.hand_id)
-        head = (f"{hand.label[:18]:<18} {hand.params.hl:6.3f} {hand.ratio:6.3f} "
-                + (f"{kin.mass_kg:7.3f} {kin.kapandji_score:>6}/10 {100 * kin.pad_gap_m:5.1f}cm" if kin else
-                   f"{'-':>7} {'-':>8} {'-':>7}"))
+        head = f"{hand.label[:18]:<18} {hand.params.hl:6.3f} {hand.ratio:6.3f} " + (
+            f"{kin.mass_kg:7.3f} {kin.kapandji_score:>6}/10 {100 * kin.pad_gap_m:5.1f}cm"
+            if kin
+            else f"{'-':>7} {'-':>8} {'-':>7}"
+        )
         cells = []
         for n in names:
             s = table.hand_summary(n, hand)

@@ -16,8 +16,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--coupling-ratio", default="0.6666666666666666", help="DIP/PIP ratio of --coupling (default 2/3)")
     p.add_argument("--timestep", default="0.002", help="integration step in s (default 0.002)")
     p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
-    p.add_argument("--scene", action="store_true",
-                   help="also write scene_<name>.xml beside the output: floor and lights, including the hand")
+    p.add_argument(
+        "--scene",
+        action="store_true",
+        help="also write scene_<name>.xml beside the output: floor and lights, including the hand",
+    )
     add_force_argument(p)
     add_quiet_argument(p)
     p.set_defaults(func=run)
@@ -26,6 +29,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from .._util.errors import InvalidParameter
     from ..export.mjcf import MjcfOptions, build_mjcf, scene_string, to_text
+
     if args.scene and args.output in (None, "-"):
         raise InvalidParameter("--output", args.output, "a file path (--scene writes the scene beside it)")
     check_output(args.output, args.force)
@@ -33,8 +37,9 @@ def run(args: argparse.Namespace) -> int:
     if scene is not None:
         check_output(str(scene), args.force)
     params = hand_parameters(args)
-    options = MjcfOptions(tau_max=args.tau_max, coupling=args.coupling, coupling_ratio=args.coupling_ratio,
-                          timestep=args.timestep)
+    options = MjcfOptions(
+        tau_max=args.tau_max, coupling=args.coupling, coupling_ratio=args.coupling_ratio, timestep=args.timestep
+    )
     emit(to_text(build_mjcf(params, options)), args.output, args.force, args)
     if scene is not None:
         emit(scene_string(Path(args.output).name, params), str(scene), args.force, args)

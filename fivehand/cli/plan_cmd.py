@@ -19,8 +19,11 @@ from .common import add_force_argument, add_quiet_argument, check_output, emit
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("plan", help="execution plan of a grasp document (pregrasp, grasp, squeeze) and its check",
-                              description=__doc__.split("\n\n", 1)[1])
+    p = subparsers.add_parser(
+        "plan",
+        help="execution plan of a grasp document (pregrasp, grasp, squeeze) and its check",
+        description=__doc__.split("\n\n", 1)[1],
+    )
     p.add_argument("grasp", metavar="DOC.json", help="grasp document with a hand, q, an object and mu")
     p.add_argument("-o", "--output", default=None, help="output document (default: stdout)")
     add_force_argument(p)
@@ -29,9 +32,9 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from .._util.errors import InvalidParameter
     from ..document.grasp import Grasp
     from ..document.read import DocumentError
-    from .._util.errors import InvalidParameter
     from ..execution import plan_grasp
 
     check_output(args.output, args.force)
@@ -44,8 +47,14 @@ def run(args: argparse.Namespace) -> int:
     emit(doc.to_json(), args.output, args.force, args)
     if not args.quiet:
         for load in planned.prediction.loads:
-            print(f"{load.label:<8} margin {load.margin:6.3f}  torque ratio {load.torque_ratio:5.3f}  "
-                  f"{'holds' if load.holds else 'fails'}", file=sys.stderr)
-        print(f"predicted to {'hold' if planned.prediction.holds else 'fail'}; squeeze normal force "
-              f"{planned.squeeze_normal_force:.3g} N", file=sys.stderr)
+            print(
+                f"{load.label:<8} margin {load.margin:6.3f}  torque ratio {load.torque_ratio:5.3f}  "
+                f"{'holds' if load.holds else 'fails'}",
+                file=sys.stderr,
+            )
+        print(
+            f"predicted to {'hold' if planned.prediction.holds else 'fail'}; squeeze normal force "
+            f"{planned.squeeze_normal_force:.3g} N",
+            file=sys.stderr,
+        )
     return 0

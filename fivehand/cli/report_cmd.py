@@ -10,10 +10,11 @@ from .common import add_hand_arguments, add_quiet_argument, hand_parameters, wro
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "report", help="write an HTML report: 3-D view, info table, figures, files",
+        "report",
+        help="write an HTML report: 3-D view, info table, figures, files",
         description="Write DIR/index.html: the hand in 3-D, its info table, the workspace "
-                    "and paper figures, the best synthesised grasps (--synthesis), a design "
-                    "study (--design) and links to the URDF and JSON files.",
+        "and paper figures, the best synthesised grasps (--synthesis), a design "
+        "study (--design) and links to the URDF and JSON files.",
     )
     add_hand_arguments(p)
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if missing)")
@@ -21,8 +22,11 @@ def register(subparsers) -> None:
     p.add_argument("--no-figures", action="store_true", help="skip the workspace and paper sections")
     p.add_argument("--synthesis", metavar="DIR", help="a 'fivehand synthesize' results folder to summarise")
     p.add_argument("--design", metavar="DIR", help="a 'fivehand design' results folder to summarise")
-    p.add_argument("--full-clouds", action="store_true",
-                   help="keep every workspace sample in workspace/clouds.npz (tens of MB; default: a subset)")
+    p.add_argument(
+        "--full-clouds",
+        action="store_true",
+        help="keep every workspace sample in workspace/clouds.npz (tens of MB; default: a subset)",
+    )
     add_quiet_argument(p)
     p.set_defaults(func=run)
 
@@ -32,9 +36,14 @@ def run(args: argparse.Namespace) -> int:
     from ..report.page import screenshot_report, write_report
     from ..viewer.browser import BrowserError
 
-    index = write_report(args.out, load_hand(hand_parameters(args)), figures=not args.no_figures,
-                         synthesis=args.synthesis, design=args.design,
-                         full_clouds=args.full_clouds)
+    index = write_report(
+        args.out,
+        load_hand(hand_parameters(args)),
+        figures=not args.no_figures,
+        synthesis=args.synthesis,
+        design=args.design,
+        full_clouds=args.full_clouds,
+    )
     wrote(args, index)
     if args.screenshot:
         try:

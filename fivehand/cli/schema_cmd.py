@@ -10,9 +10,10 @@ from .common import add_force_argument, add_quiet_argument, check_output, emit
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "schema", help="print the JSON Schema of a file format: grasp | job | object | design",
+        "schema",
+        help="print the JSON Schema of a file format: grasp | job | object | design",
         description="Print the JSON Schema (draft 2020-12) of a grasp document, a synthesize job file, an "
-                    "object spec or a design sweep file.",
+        "object spec or a design sweep file.",
     )
     p.add_argument("name", metavar="FORMAT", help="grasp | job | object | design")
     p.add_argument("-o", "--output", default=None, help="write to this file (atomically) instead of stdout")

@@ -33,7 +33,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-
 from pathlib import Path
 
 from .common import add_force_argument, add_runner_arguments, check_output, emit, workers_count
@@ -46,17 +45,28 @@ FAILED_LISTED = 5
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "simulate", help="MuJoCo hold test of a grasp document (pulled along +-x, +-y, +-z)",
+        "simulate",
+        help="MuJoCo hold test of a grasp document (pulled along +-x, +-y, +-z)",
         description=__doc__.split("\n\n", 1)[1],
     )
-    p.add_argument("grasp", metavar="DOC.json|DIR",
-                   help="grasp document with a hand, q and an object, or a folder written by fivehand synthesize")
+    p.add_argument(
+        "grasp",
+        metavar="DOC.json|DIR",
+        help="grasp document with a hand, q and an object, or a folder written by fivehand synthesize",
+    )
     p.add_argument("--json", action="store_true", help="print the result as JSON instead of a table (DOC only)")
     p.add_argument("--html", metavar="OUT", help="also write a self-contained HTML replay of the motion (DOC only)")
-    p.add_argument("--preset", choices=PRESETS, default="fivehand",
-                   help="the protocol and physics: fivehand's (default) or DexGraspBench's (DOC only)")
-    p.add_argument("--full-pull", action="store_true",
-                   help="pull for the whole 2 s, not ending a run once the object is at rest (DOC only)")
+    p.add_argument(
+        "--preset",
+        choices=PRESETS,
+        default="fivehand",
+        help="the protocol and physics: fivehand's (default) or DexGraspBench's (DOC only)",
+    )
+    p.add_argument(
+        "--full-pull",
+        action="store_true",
+        help="pull for the whole 2 s, not ending a run once the object is at rest (DOC only)",
+    )
     add_force_argument(p)
     add_runner_arguments(p, "grasps (DIR only)", where="DIR")
     p.add_argument("--quiet", action="store_true", help="print nothing (errors still go to stderr)")
@@ -70,11 +80,12 @@ def table(d: dict) -> str:
     if d["gravity"] is not None and d["gravity"]["label"] == "gravity":
         runs.append(d["gravity"])
     for r in runs:
-        lines.append(f"{r['label']:<8} {r['force']:9.3f} {'yes' if r['held'] else 'no':>5} "
-                     f"{1000 * r['translation']:11.2f} {r['rotation_deg']:13.2f} {r['seconds']:9.2f}")
+        lines.append(
+            f"{r['label']:<8} {r['force']:9.3f} {'yes' if r['held'] else 'no':>5} "
+            f"{1000 * r['translation']:11.2f} {r['rotation_deg']:13.2f} {r['seconds']:9.2f}"
+        )
     g = d["gravity"]
-    along = "no gravity" if g is None else \
-        f"{'held' if g['held'] else 'not held'} along gravity ({_direction(g)})"
+    along = "no gravity" if g is None else f"{'held' if g['held'] else 'not held'} along gravity ({_direction(g)})"
     lines += ["", f"held in {d['hold_count']} of 6 directions; {along}"]
     return "\n".join(lines) + "\n"
 
@@ -86,13 +97,12 @@ def _direction(run: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from .._util.errors import InvalidParameter
     from ..document.grasp import Grasp
+    from ..document.read import DocumentError
     from ..sim import hold_test
     from ..sim.engine import mujoco_module
     from ..sim.replay import REPLAY_FPS, replay_scene
-
-    from ..document.read import DocumentError
-    from .._util.errors import InvalidParameter
     from ..sim.scene import check_simulable
 
     mujoco_module("fivehand simulate")  # a missing MuJoCo fails before any work
@@ -100,8 +110,12 @@ def run(args: argparse.Namespace) -> int:
         return run_folder(args)
     for flag, value in (("--workers", args.workers), ("--scheduler", args.scheduler), ("--resume", args.resume)):
         if value not in (None, False):
-            raise InvalidParameter(flag, value, "only with a results folder (fivehand simulate DIR)",
-                                   hint=f"{args.grasp} is a grasp document")
+            raise InvalidParameter(
+                flag,
+                value,
+                "only with a results folder (fivehand simulate DIR)",
+                hint=f"{args.grasp} is a grasp document",
+            )
     check_output(args.html, args.force)
     grasp = Grasp.load(args.grasp)
     try:
@@ -142,37 +156,54 @@ def run(args: argparse.Namespace) -> int:
 
 def run_folder(args: argparse.Namespace) -> int:
     """``fivehand simulate DIR``: :func:`fivehand.synthesis.batch.simulate.run_simulations` on the folder."""
-    from ..synthesis.batch.simulate import rates_table, run_simulations
     from .._util.errors import InvalidParameter
+    from ..synthesis.batch.simulate import rates_table, run_simulations
 
-    for flag, value in (("--json", args.json), ("--html", args.html), ("--force", args.force),
-                        ("--preset", None if args.preset == "fivehand" else args.preset),
-                        ("--full-pull", args.full_pull)):
+    for flag, value in (
+        ("--json", args.json),
+        ("--html", args.html),
+        ("--force", args.force),
+        ("--preset", None if args.preset == "fivehand" else args.preset),
+        ("--full-pull", args.full_pull),
+    ):
         if value not in (None, False):
-            raise InvalidParameter(flag, value, "only with a grasp document (fivehand simulate DOC.json)",
-                                   hint=f"{args.grasp} is a folder")
+            raise InvalidParameter(
+                flag, value, "only with a grasp document (fivehand simulate DOC.json)", hint=f"{args.grasp} is a folder"
+            )
     workers = workers_count(args.workers)
     try:
-        summary = run_simulations(args.grasp, workers=workers, scheduler=args.scheduler, resume=args.resume,
-                                  progress=not args.quiet)
+        summary = run_simulations(
+            args.grasp, workers=workers, scheduler=args.scheduler, resume=args.resume, progress=not args.quiet
+        )
     except KeyboardInterrupt:
         kept = len(list((Path(args.grasp) / "sim").glob("*.json")))
-        print(f"fivehand simulate: interrupted: {kept} grasps tested and kept in {args.grasp} "
-              "(rerun with --resume to finish)", file=sys.stderr)
+        print(
+            f"fivehand simulate: interrupted: {kept} grasps tested and kept in {args.grasp} "
+            "(rerun with --resume to finish)",
+            file=sys.stderr,
+        )
         return 130
     if not args.quiet:
         sys.stdout.write(rates_table(summary.rates))
         skipped = f", {summary.skipped} tested before" if summary.skipped else ""
-        print(f"wrote {summary.out_dir}/: {summary.total} grasps ({summary.done} tested{skipped}); sim/, "
-              f"results.csv, sim_summary.csv ({summary.seconds:.1f} s)")
+        print(
+            f"wrote {summary.out_dir}/: {summary.total} grasps ({summary.done} tested{skipped}); sim/, "
+            f"results.csv, sim_summary.csv ({summary.seconds:.1f} s)"
+        )
     if summary.unfinished:
-        print(f"fivehand simulate: {summary.unfinished} of {summary.jobs} jobs of {args.grasp} are not finished: "
-              "their grasps are not tested (finish them with fivehand synthesize JOBFILE --out DIR --resume, "
-              "then simulate DIR --resume)", file=sys.stderr)
+        print(
+            f"fivehand simulate: {summary.unfinished} of {summary.jobs} jobs of {args.grasp} are not finished: "
+            "their grasps are not tested (finish them with fivehand synthesize JOBFILE --out DIR --resume, "
+            "then simulate DIR --resume)",
+            file=sys.stderr,
+        )
     if summary.failed:
         for key, error in list(summary.failed.items())[:FAILED_LISTED]:
             print(f"fivehand simulate: grasp {key} failed: {error}", file=sys.stderr)
-        print(f"fivehand simulate: {len(summary.failed)} of {summary.total} grasps failed; the others are kept "
-              "(rerun with --resume to retry)", file=sys.stderr)
+        print(
+            f"fivehand simulate: {len(summary.failed)} of {summary.total} grasps failed; the others are kept "
+            "(rerun with --resume to retry)",
+            file=sys.stderr,
+        )
         return 1
     return 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_force_argument, add_quiet_argument, add_hand_arguments, check_output, emit, hand_parameters
+from .common import add_force_argument, add_hand_arguments, add_quiet_argument, check_output, emit, hand_parameters
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -19,6 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..export.mjcf import to_text
     from ..export.srdf import build_srdf
+
     check_output(args.output, args.force)
     emit(to_text(build_srdf(hand_parameters(args))), args.output, args.force, args)
     return 0

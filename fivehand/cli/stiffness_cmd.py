@@ -37,39 +37,62 @@ def register(subparsers) -> None:
         "stiffness",
         help="grasp stiffness, compliance ellipsoid and response to a load of a grasp document",
         description="Compliance analysis of a grasp document with hand and q (e.g. one that 'fivehand synthesize' "
-                    "wrote): the grasp stiffness K about the object's centre of mass, its principal stiffnesses "
-                    "and directions, stiffness_min, sigma_min_G, isotropy, manipulability volume, internal forces; "
-                    "with --wrench the object's displacement and the contact-force changes under that load. Every "
-                    "contact is a spring, loaded or not (--loaded-only drops the unloaded ones). Springs: a "
-                    "linearised Hertz pad per contact and the hand's servo gains per joint, unless --ks/--kq/--pad-* "
-                    "say otherwise (docs/compliance.md).",
+        "wrote): the grasp stiffness K about the object's centre of mass, its principal stiffnesses "
+        "and directions, stiffness_min, sigma_min_G, isotropy, manipulability volume, internal forces; "
+        "with --wrench the object's displacement and the contact-force changes under that load. Every "
+        "contact is a spring, loaded or not (--loaded-only drops the unloaded ones). Springs: a "
+        "linearised Hertz pad per contact and the hand's servo gains per joint, unless --ks/--kq/--pad-* "
+        "say otherwise (docs/compliance.md).",
     )
     p.add_argument("grasp", metavar="DOC.json", help="grasp document with hand and q")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("-o", "--output", default=None, help="write to this file (atomically) instead of stdout")
     p.add_argument("--kq", metavar="SPEC", help=f"joint stiffness: {_KQ}; default the servo gains kp")
-    p.add_argument("--ks", metavar="SPEC", action="append", default=[],
-                   help=f"contact springs: {_KS}; components left out keep the pad model's (repeatable)")
-    p.add_argument("--pad-modulus", metavar="PA", default=None,
-                   help="Young's modulus of the pad model in Pa (default 1e6)")
-    p.add_argument("--pad-preload", metavar="N", default=None,
-                   help="preload the pad model is linearised at, in N (default 1)")
-    p.add_argument("--contact-model", metavar="MODEL", default=None,
-                   help="pcwf | sfc (soft finger: adds a torsional spring); default the document's")
-    p.add_argument("--loaded-only", action="store_true",
-                   help="analyse only the contacts that carry load in the stored force solution")
-    p.add_argument("--wrench", metavar="FX,FY,FZ,MX,MY,MZ", default=None,
-                   help="external wrench on the object about its centre [N, N m], wrist frame: print the "
-                        "object's displacement and the contact-force changes under it")
-    p.add_argument("--html", metavar="OUT", default=None,
-                   help="also write a self-contained meshcat page: hand, object, compliance ellipsoid, "
-                        "principal directions, internal forces")
+    p.add_argument(
+        "--ks",
+        metavar="SPEC",
+        action="append",
+        default=[],
+        help=f"contact springs: {_KS}; components left out keep the pad model's (repeatable)",
+    )
+    p.add_argument(
+        "--pad-modulus", metavar="PA", default=None, help="Young's modulus of the pad model in Pa (default 1e6)"
+    )
+    p.add_argument(
+        "--pad-preload", metavar="N", default=None, help="preload the pad model is linearised at, in N (default 1)"
+    )
+    p.add_argument(
+        "--contact-model",
+        metavar="MODEL",
+        default=None,
+        help="pcwf | sfc (soft finger: adds a torsional spring); default the document's",
+    )
+    p.add_argument(
+        "--loaded-only",
+        action="store_true",
+        help="analyse only the contacts that carry load in the stored force solution",
+    )
+    p.add_argument(
+        "--wrench",
+        metavar="FX,FY,FZ,MX,MY,MZ",
+        default=None,
+        help="external wrench on the object about its centre [N, N m], wrist frame: print the "
+        "object's displacement and the contact-force changes under it",
+    )
+    p.add_argument(
+        "--html",
+        metavar="OUT",
+        default=None,
+        help="also write a self-contained meshcat page: hand, object, compliance ellipsoid, "
+        "principal directions, internal forces",
+    )
     add_force_argument(p)
     add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
 # -- parsing ---------------------------------------------------------------------------------------------------
+
 
 def _number(name: str, text: str, allow_inf: bool = False) -> float:
     try:
@@ -149,6 +172,7 @@ def parse_ks(grasp, specs, base):
 
 # -- output ----------------------------------------------------------------------------------------------------
 
+
 def _vec(v, scale: float = 1.0, fmt: str = "8.3f") -> str:
     return "[" + ", ".join(f"{scale * x:{fmt}}" for x in v) + "]"
 
@@ -168,21 +192,28 @@ def table(d: dict) -> str:
     ]
     for c in d["contacts"]:
         loaded = {True: "yes", False: "no", None: "-"}[c["loaded"]]
-        lines.append(f"{c['index']:>7d}  {c['link']:<18}  {loaded:<6} {c['k_n']:>10.1f}  {c['k_t']:>10.1f}"
-                     f"   {c['k_theta']:.3e}")
+        lines.append(
+            f"{c['index']:>7d}  {c['link']:<18}  {loaded:<6} {c['k_n']:>10.1f}  {c['k_t']:>10.1f}   {c['k_theta']:.3e}"
+        )
     kq = [v for v in d["joint_stiffness"].values() if v is not None]
     rigid = len(d["joint_stiffness"]) - len(kq)
-    lines.append("joint springs        " + (f"{min(kq):.3g} .. {max(kq):.3g} N m/rad" if kq else "none")
-                 + (f" ({rigid} joints rigid)" if rigid else ""))
-    lines += ["", f"stiffness_min        {d['stiffness_min']:.6g} N/m  (smallest principal translational stiffness)",
-              "principal translational stiffness [N/m]  direction (wrist frame)"]
+    lines.append(
+        "joint springs        "
+        + (f"{min(kq):.3g} .. {max(kq):.3g} N m/rad" if kq else "none")
+        + (f" ({rigid} joints rigid)" if rigid else "")
+    )
+    lines += [
+        "",
+        f"stiffness_min        {d['stiffness_min']:.6g} N/m  (smallest principal translational stiffness)",
+        "principal translational stiffness [N/m]  direction (wrist frame)",
+    ]
     lines += [f"  {t['stiffness']:>14.6g}  {_vec(t['direction'])}" for t in d["principal_translational"]]
     lines += ["principal rotational stiffness about the centre [N m/rad]  axis"]
     lines += [f"  {t['stiffness']:>14.6g}  {_vec(t['direction'])}" for t in d["principal_rotational"]]
     free = len(d["free_motions"])
     lines += [
-        f"rank of K            {d['rank_K']} of 6" + (f"  ({free} free twist(s): the object is not held along them)"
-                                                      if free else ""),
+        f"rank of K            {d['rank_K']} of 6"
+        + (f"  ({free} free twist(s): the object is not held along them)" if free else ""),
         f"compliance_max       {_g(None if d['compliance_max'] is None else 1e3 * d['compliance_max'], '.4g', ' mm/N')}"
         "  (largest displacement of the centre per newton through it)",
         f"sigma_min_G          {d['sigma_min_G']:.6g}  (torque rows / {1e3 * d['torque_length']:.1f} mm)",
@@ -195,12 +226,14 @@ def table(d: dict) -> str:
     r = d["response"]
     if r is not None:
         w = r["wrench"]
-        lines += ["", f"under the wrench f = {_vec(w[:3], 1, '.4g')} N, m = {_vec(w[3:], 1, '.4g')} N m "
-                      "about the centre:",
-                  f"object translation   {_vec(r['translation'], 1e3, '.4f')} mm",
-                  f"object rotation      {_vec(r['rotation'], 1e3, '.4f')} mrad",
-                  "contact  force change [N]"]
-        for c, f in zip(d["contacts"], r["contact_forces"]):
+        lines += [
+            "",
+            f"under the wrench f = {_vec(w[:3], 1, '.4g')} N, m = {_vec(w[3:], 1, '.4g')} N m about the centre:",
+            f"object translation   {_vec(r['translation'], 1e3, '.4f')} mm",
+            f"object rotation      {_vec(r['rotation'], 1e3, '.4f')} mrad",
+            "contact  force change [N]",
+        ]
+        for c, f in zip(d["contacts"], r["contact_forces"], strict=False):
             lines.append(f"{c['index']:>7d}  {_vec(f, 1, '9.5f')}")
         taus = {j: t for j, t in r["joint_torques"].items() if t is not None and abs(t) >= 5e-7}
         if taus:
@@ -210,10 +243,10 @@ def table(d: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from .._util.validation import choice
     from ..compliance import PadModel
     from ..compliance.document import check_document, compliance_report, default_springs, grasp_compliance
     from ..document.grasp import Grasp
-    from .._util.validation import choice
 
     check_output(args.output, args.force)
     check_output(args.html, args.force)
@@ -222,14 +255,22 @@ def run(args: argparse.Namespace) -> int:
     if args.contact_model is not None:
         choice("--contact-model", args.contact_model, ("pcwf", "sfc"))
     wrench = None if args.wrench is None else parse_wrench(args.wrench)
-    pad = PadModel(**{field: _number(flag, value) for field, flag, value in (
-        ("modulus", "--pad-modulus", args.pad_modulus), ("preload", "--pad-preload", args.pad_preload))
-        if value is not None})
+    pad = PadModel(
+        **{
+            field: _number(flag, value)
+            for field, flag, value in (
+                ("modulus", "--pad-modulus", args.pad_modulus),
+                ("preload", "--pad-preload", args.pad_preload),
+            )
+            if value is not None
+        }
+    )
     hand = grasp.load_hand()
     kq = None if args.kq is None else parse_kq(hand, args.kq)
     ks = parse_ks(grasp, args.ks, default_springs(grasp, pad, hand)) if args.ks else pad
-    analysis = grasp_compliance(grasp, hand=hand, contact_model=args.contact_model, ks=ks, kq=kq,
-                                loaded_only=args.loaded_only)
+    analysis = grasp_compliance(
+        grasp, hand=hand, contact_model=args.contact_model, ks=ks, kq=kq, loaded_only=args.loaded_only
+    )
     report = compliance_report(analysis, grasp, hand=hand, wrench=wrench)
     if args.html:
         write_html(args.html, grasp, analysis, args.force)

@@ -28,13 +28,18 @@ TABLE_ROWS = 20
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "synthesize", help="batch grasp synthesis from a job file (local cores or a Dask cluster)",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+        "synthesize",
+        help="batch grasp synthesis from a job file (local cores or a Dask cluster)",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("jobs", metavar="JOBS.yaml", help="job file (YAML or JSON)")
     add_batch_arguments(p, "jobs")
-    p.add_argument("--simulate", action="store_true",
-                   help="MuJoCo hold test of every grasp, as 'simulate: true' in the job file (pip install fivehand[sim])")
+    p.add_argument(
+        "--simulate",
+        action="store_true",
+        help="MuJoCo hold test of every grasp, as 'simulate: true' in the job file (pip install fivehand[sim])",
+    )
     add_quiet_argument(p, progress=True)
     p.set_defaults(func=run)
 
@@ -52,22 +57,32 @@ def run(args: argparse.Namespace) -> int:
         mujoco_module("the hold test (simulate)")  # a missing MuJoCo stops the run before any work
     workers = workers_count(args.workers)
     try:
-        summary = run_jobs(job_list, args.out, workers=workers, scheduler=args.scheduler, resume=args.resume,
-                           progress=not args.quiet)
+        summary = run_jobs(
+            job_list, args.out, workers=workers, scheduler=args.scheduler, resume=args.resume, progress=not args.quiet
+        )
     except KeyboardInterrupt:
         kept = len(list((Path(args.out) / "jobs").glob("*.json")))
-        print(f"fivehand synthesize: interrupted: {kept} of {len(job_list)} jobs finished and kept in {args.out} "
-              "(rerun with --resume to finish)", file=sys.stderr)
+        print(
+            f"fivehand synthesize: interrupted: {kept} of {len(job_list)} jobs finished and kept in {args.out} "
+            "(rerun with --resume to finish)",
+            file=sys.stderr,
+        )
         return 130
     _print_table(summary.out_dir)
     skipped = f", {summary.skipped} finished before" if summary.skipped else ""
-    wrote(args, f"{summary.out_dir}/: {summary.total} jobs ({summary.done} run{skipped}), {summary.grasps} grasps; "
-          f"results.csv, jobs.csv, grasps/ ({summary.seconds:.1f} s)")
+    wrote(
+        args,
+        f"{summary.out_dir}/: {summary.total} jobs ({summary.done} run{skipped}), {summary.grasps} grasps; "
+        f"results.csv, jobs.csv, grasps/ ({summary.seconds:.1f} s)",
+    )
     if summary.failed:
         for job_id, error in list(summary.failed.items())[:5]:
             print(f"fivehand synthesize: job {job_id} failed: {error}", file=sys.stderr)
-        print(f"fivehand synthesize: {len(summary.failed)} of {summary.total} jobs failed; the others are kept "
-              "(rerun with --resume to retry)", file=sys.stderr)
+        print(
+            f"fivehand synthesize: {len(summary.failed)} of {summary.total} jobs failed; the others are kept "
+            "(rerun with --resume to retry)",
+            file=sys.stderr,
+        )
         return 1
     return 0
 
@@ -87,8 +102,10 @@ def _print_table(out: Path) -> None:
         top = best.get(row["job_id"])
         score = f"{float(top['score']):10.4g}" if top else f"{'-':>10}"
         eps = f"{float(top['epsilon']):8.4g}" if top else f"{'-':>8}"
-        line = (f"{row['object'][:14]:<14} {float(row['hl']):6.3f} {float(row['hb']):6.3f} {float(row['mu']):5.2f} "
-                f"{row['kind_wanted']:<9} {int(row['n_found']):>2}/{int(row['n_grasps']):<2} {score} {eps}")
+        line = (
+            f"{row['object'][:14]:<14} {float(row['hl']):6.3f} {float(row['hb']):6.3f} {float(row['mu']):5.2f} "
+            f"{row['kind_wanted']:<9} {int(row['n_found']):>2}/{int(row['n_grasps']):<2} {score} {eps}"
+        )
         print(line + (f"  ({row['reason']})" if row["reason"] else ""))
     if len(jobs) > TABLE_ROWS:
         print(f"... {len(jobs) - TABLE_ROWS} more jobs in jobs.csv")

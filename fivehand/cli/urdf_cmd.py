@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_force_argument, add_quiet_argument, add_hand_arguments, check_output, emit, hand_parameters
+from .common import add_force_argument, add_hand_arguments, add_quiet_argument, check_output, emit, hand_parameters
 
 
 def register(sub: argparse._SubParsersAction) -> None:

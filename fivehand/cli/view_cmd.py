@@ -19,7 +19,8 @@ from .common import add_force_argument, add_hand_arguments, add_quiet_argument, 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "view", help="show the hand in a 3-D meshcat viewer (server or HTML file)",
+        "view",
+        help="show the hand in a 3-D meshcat viewer (server or HTML file)",
         description=__doc__.split("\n\n")[1],
     )
     add_hand_arguments(p)
@@ -33,8 +34,12 @@ def register(subparsers) -> None:
     p.add_argument("--workspace", action="store_true", help="add fingertip clouds, one colour per finger")
     p.add_argument("--no-cones", action="store_true", help="with --grasp: leave out the friction cones")
     p.add_argument("--no-forces", action="store_true", help="with --grasp: leave out the force arrows")
-    p.add_argument("--camera", default="iso", metavar="VIEW",
-                   help="front | side | top | iso: the view the camera frames the scene from (default iso)")
+    p.add_argument(
+        "--camera",
+        default="iso",
+        metavar="VIEW",
+        help="front | side | top | iso: the view the camera frames the scene from (default iso)",
+    )
     p.add_argument("--host", default="127.0.0.1", help="interface to serve on (default 127.0.0.1)")
     p.add_argument("--port", type=int, default=None, help="web port (default: first free from 7000)")
     p.add_argument("--html", metavar="OUT", help="write a self-contained HTML page and exit")
@@ -66,16 +71,20 @@ def view_hand_parameters(args: argparse.Namespace, grasp=None):
     for name in given:
         if flags[name] != doc[name]:
             flag = "--" + name.replace("_", "-")
-            raise InvalidParameter(flag, flags[name], f"{doc[name]!r}, the hand of {args.grasp}",
-                                   hint=f"omit {flag} to draw the document's hand")
+            raise InvalidParameter(
+                flag,
+                flags[name],
+                f"{doc[name]!r}, the hand of {args.grasp}",
+                hint=f"omit {flag} to draw the document's hand",
+            )
     return grasp.hand
 
 
 def build_scene(args: argparse.Namespace):
     """The :class:`~fivehand.viewer.Scene` the arguments describe."""
+    from .._util.errors import InvalidParameter
     from ..document.configuration import load_configuration
     from ..document.grasp import Grasp
-    from .._util.errors import InvalidParameter
     from ..hand.hand import load_hand
     from ..hand.poses import pose_q
     from ..viewer import Scene
@@ -117,7 +126,10 @@ def run(args: argparse.Namespace) -> int:
         wrote(args, args.html)
         return 0
     if not is_loopback(args.host):
-        print(f"fivehand view: warning: serving on {args.host} without authentication: anyone who can reach this "
-              "machine's ports can see the scene (--host 127.0.0.1 keeps it on this machine)", file=sys.stderr)
+        print(
+            f"fivehand view: warning: serving on {args.host} without authentication: anyone who can reach this "
+            "machine's ports can see the scene (--host 127.0.0.1 keeps it on this machine)",
+            file=sys.stderr,
+        )
     serve(scene.vis.window, host=args.host, port=args.port)
     return 0

@@ -23,8 +23,8 @@ import json
 import time
 from pathlib import Path
 
-from .._util.errors import InvalidParameter
 from .._util.atomic import write_bytes_atomic
+from .._util.errors import InvalidParameter
 from .._util.progress import ProgressBar
 from .common import OutputError, add_hand_arguments, add_quiet_argument, hand_parameters, write_text_atomic, wrote
 
@@ -36,7 +36,9 @@ PROGRESS_THRESHOLD = 200_000
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "workspace", help="fingertip workspace, hulls, tip span, envelope (paper Fig. 2, 3)", description=__doc__,
+        "workspace",
+        help="fingertip workspace, hulls, tip span, envelope (paper Fig. 2, 3)",
+        description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_hand_arguments(p)
@@ -44,8 +46,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--samples", default=None, help="uniform random samples per finger instead of the grid")
     p.add_argument("--seed", default=str(DEFAULT_SAMPLES_SEED), help="seed of --samples (default 0)")
     p.add_argument("--out", required=True, help="output directory (created if missing)")
-    p.add_argument("--cloud-points", default=None, metavar="N",
-                   help="keep at most N points per finger in clouds.npz (a seeded subset; default: all)")
+    p.add_argument(
+        "--cloud-points",
+        default=None,
+        metavar="N",
+        help="keep at most N points per finger in clouds.npz (a seeded subset; default: all)",
+    )
     add_quiet_argument(p, progress=True)
     p.set_defaults(func=run)
 
@@ -61,7 +67,8 @@ def _cloud_points(value: str) -> int:
 
 def subsample(cloud, n: int | None, seed: int = 0):
     """At most ``n`` rows of the (N, 3) ``cloud`` (all with ``n`` None): a uniform random subset
-    without replacement from ``default_rng(seed)``, in their original order."""
+    without replacement from ``default_rng(seed)``, in their original order.
+    """
     import numpy as np
 
     if n is None or len(cloud) <= n:
@@ -122,8 +129,9 @@ def run(args: argparse.Namespace) -> int:
     write_text_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     env = ws.envelope
     wrote(
-        args, f"{out}/: hand hull {ws.hand_volume_cm3:.0f} cm^3, envelope ball {env.diameter * 100:.1f} cm, "
-        f"tip span {summary['tip_span_m'] * 100:.1f} cm ({summary['seconds']:.1f} s)"
+        args,
+        f"{out}/: hand hull {ws.hand_volume_cm3:.0f} cm^3, envelope ball {env.diameter * 100:.1f} cm, "
+        f"tip span {summary['tip_span_m'] * 100:.1f} cm ({summary['seconds']:.1f} s)",
     )
     return 0
 

@@ -19,7 +19,6 @@ document: ``fivehand stiffness``, the synthesis metrics).
 """
 
 from .analysis import ComplianceAnalysis, analyze_compliance
-from .vectorised import StiffnessBatch, stiffness_batch
 from .contacts import HAND_CONTACT_MODELS, HandContact, as_hand_contacts
 from .document import compliance_metrics, compliance_report, grasp_compliance
 from .errors import SingularGrasp
@@ -45,6 +44,7 @@ from .stiffness import (
 )
 from .subspaces import GraspSubspaces, RigidBodyMotions, grasp_subspaces
 from .synergies import Synergies, synergies_from
+from .vectorised import StiffnessBatch, stiffness_batch
 
 __all__ = [
     "ComplianceAnalysis",

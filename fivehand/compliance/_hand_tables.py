@@ -6,16 +6,17 @@ Computed once per :class:`fivehand.Hand` (held weakly) and read-only after.
 from __future__ import annotations
 
 import weakref
+from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from ..hand.actuators import joint_gains
 from .._util.errors import UnknownName
+from ..hand.actuators import joint_gains
 
-_TABLES: "weakref.WeakKeyDictionary[Any, dict]" = weakref.WeakKeyDictionary()
+_TABLES: weakref.WeakKeyDictionary[Any, dict] = weakref.WeakKeyDictionary()
 
 
 def _tables(hand) -> dict:
@@ -34,8 +35,9 @@ def link_joints(hand) -> Mapping[str, int]:
     """``{link: Pinocchio id of its parent joint}`` (0 for the wrist) for every link."""
     t = _tables(hand)
     if "joints" not in t:
-        t["joints"] = MappingProxyType({f.name: int(f.parentJoint) for f in hand.model.frames
-                                        if f.type == pin.FrameType.BODY})
+        t["joints"] = MappingProxyType(
+            {f.name: int(f.parentJoint) for f in hand.model.frames if f.type == pin.FrameType.BODY}
+        )
     return t["joints"]
 
 
@@ -58,7 +60,7 @@ def link_supports(hand) -> Mapping[str, np.ndarray]:
             mask = np.zeros(model.nv)
             for j in model.supports[joint]:
                 if j > 0:
-                    mask[model.idx_vs[j]:model.idx_vs[j] + model.nvs[j]] = 1.0
+                    mask[model.idx_vs[j] : model.idx_vs[j] + model.nvs[j]] = 1.0
             mask.setflags(write=False)
             out[link] = mask
         t["supports"] = MappingProxyType(out)

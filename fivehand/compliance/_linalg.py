@@ -43,7 +43,8 @@ def singular_values(A: np.ndarray) -> np.ndarray:
 def rank_of(s: np.ndarray, rtol: float = RANK_RTOL, scale: float | None = None) -> int:
     """Numerical rank from singular values ``s`` (descending): those above ``rtol`` times
     ``scale`` (default the largest; pass the size of the terms a matrix was computed
-    from when it may be rounding noise only)."""
+    from when it may be rounding noise only).
+    """
     top = (float(s[0]) if s.size else 0.0) if scale is None else float(scale)
     if s.size == 0 or not top > 0.0:
         return 0
@@ -52,7 +53,8 @@ def rank_of(s: np.ndarray, rtol: float = RANK_RTOL, scale: float | None = None) 
 
 def range_and_null(A: np.ndarray, rtol: float = RANK_RTOL, scale: float | None = None):
     """Orthonormal bases of range(A) (m, r), null(A) (n, n - r), null(Aᵀ) (m, m - r), and r
-    (``scale`` as in :func:`rank_of`)."""
+    (``scale`` as in :func:`rank_of`).
+    """
     u, s, vt = svd(A, full=True)
     r = rank_of(s, rtol, scale)
     return u[:, :r], vt[r:].T.copy(), u[:, r:].copy(), r
@@ -73,9 +75,8 @@ def cholesky_inverse_factor(C: np.ndarray) -> np.ndarray | None:
     return rinv
 
 
-
 def spd_logdet(C: np.ndarray) -> float | None:
-    """log det C of a symmetric positive-definite ``C`` (Cholesky); ``None`` if not SPD."""
+    """Log det C of a symmetric positive-definite ``C`` (Cholesky); ``None`` if not SPD."""
     r, info = lapack.dpotrf(C, lower=0, clean=0)
     if info != 0:
         return None

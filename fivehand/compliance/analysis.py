@@ -9,9 +9,10 @@ JSON-able dict, e.g. for a results table (``stiffness_min``, ``sigma_min_G``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -39,8 +40,7 @@ class ComplianceAnalysis:
     torque_length: float = 1.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "torque_length",
-                           positive_number("torque_length", self.torque_length, "m"))
+        object.__setattr__(self, "torque_length", positive_number("torque_length", self.torque_length, "m"))
 
     @cached_property
     def stiffness(self) -> GraspStiffness:
@@ -89,7 +89,7 @@ class ComplianceAnalysis:
         """The quasi-static response to a reference change (nr,) [rad] and a wrench (6,) [N; N m]."""
         return self.maps.respond(reference, wrench)
 
-    def compute(self) -> "ComplianceAnalysis":
+    def compute(self) -> ComplianceAnalysis:
         """Compute every part now (returns self)."""
         self.stiffness, self.maps, self.subspaces, self.manipulability, self.indices  # noqa: B018
         return self
@@ -155,11 +155,18 @@ def _clean(v):
     return v
 
 
-def analyze_compliance(hand, q: Any, contacts: Sequence[Any], *,
-                       contact_model: str | Sequence[str] | None = None,
-                       ks: ContactStiffness | PadModel | None = None, kq: Any = None,
-                       center: Any = None, synergies: Any = None,
-                       torque_length: float = 1.0) -> ComplianceAnalysis:
+def analyze_compliance(
+    hand,
+    q: Any,
+    contacts: Sequence[Any],
+    *,
+    contact_model: str | Sequence[str] | None = None,
+    ks: ContactStiffness | PadModel | None = None,
+    kq: Any = None,
+    center: Any = None,
+    synergies: Any = None,
+    torque_length: float = 1.0,
+) -> ComplianceAnalysis:
     """The compliance analysis of ``hand`` at ``q`` (25,) holding an object at ``contacts``.
 
     Arguments as :func:`~fivehand.compliance.problem.build_compliance_problem`
@@ -172,6 +179,7 @@ def analyze_compliance(hand, q: Any, contacts: Sequence[Any], *,
         >>> a = analyze_compliance(hand, q, [("index_tip", p1, n1), ("thumb_tip", p2, n2)])  # doctest: +SKIP
         >>> a.stiffness.matrix.shape, a.summary()["stiffness_min"]  # doctest: +SKIP
     """
-    problem = build_compliance_problem(hand, q, contacts, contact_model=contact_model, ks=ks, kq=kq,
-                                       center=center, synergies=synergies)
+    problem = build_compliance_problem(
+        hand, q, contacts, contact_model=contact_model, ks=ks, kq=kq, center=center, synergies=synergies
+    )
     return ComplianceAnalysis(problem, torque_length)

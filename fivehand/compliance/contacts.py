@@ -20,8 +20,9 @@ The same fields are what synthesis writes for each contact of a grasp
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -58,10 +59,13 @@ class HandContact:
             raise InvalidParameter("normal", n.tolist(), "a non-zero direction")
         n = n / norm
         if self.model == "fpc":
-            raise InvalidParameter("model", self.model, " | ".join(HAND_CONTACT_MODELS),
-                                   "a frictionless contact has no tangential stiffness; use pcwf")
-        model = self.model if self.model in HAND_CONTACT_MODELS else choice("model", self.model,
-                                                                             HAND_CONTACT_MODELS)
+            raise InvalidParameter(
+                "model",
+                self.model,
+                " | ".join(HAND_CONTACT_MODELS),
+                "a frictionless contact has no tangential stiffness; use pcwf",
+            )
+        model = self.model if self.model in HAND_CONTACT_MODELS else choice("model", self.model, HAND_CONTACT_MODELS)
         p.setflags(write=False)
         n.setflags(write=False)
         object.__setattr__(self, "position", p)
@@ -95,15 +99,18 @@ def _fields(i: int, c: Any, model: str | None) -> tuple[Any, Any, Any, Any]:
         try:
             return c["link"], c["position"], c["normal"], model or c.get("model", "pcwf")
         except KeyError as exc:
-            raise InvalidParameter(f"contacts[{i}]", dict(c), "a mapping with link, position, normal",
-                                   f"missing {exc.args[0]!r}") from None
+            raise InvalidParameter(
+                f"contacts[{i}]", dict(c), "a mapping with link, position, normal", f"missing {exc.args[0]!r}"
+            ) from None
     if all(hasattr(c, a) for a in ("link", "position", "normal")):
         return c.link, c.position, c.normal, model or getattr(c, "model", None) or "pcwf"
     if isinstance(c, list) and len(c) == 3:
         return c[0], c[1], c[2], model or "pcwf"
-    raise InvalidParameter(f"contacts[{i}]", c,
-                           "a HandContact, an object or mapping with link, position and normal, "
-                           "or a (link, position, normal) tuple")
+    raise InvalidParameter(
+        f"contacts[{i}]",
+        c,
+        "a HandContact, an object or mapping with link, position and normal, or a (link, position, normal) tuple",
+    )
 
 
 def _one(i: int, c: Any, model: str | None) -> HandContact:
@@ -116,8 +123,9 @@ def _one(i: int, c: Any, model: str | None) -> HandContact:
         try:
             link, position, normal = c["link"], c["position"], c["normal"]
         except KeyError as exc:
-            raise InvalidParameter(f"contacts[{i}]", dict(c), "a mapping with link, position, normal",
-                                   f"missing {exc.args[0]!r}") from None
+            raise InvalidParameter(
+                f"contacts[{i}]", dict(c), "a mapping with link, position, normal", f"missing {exc.args[0]!r}"
+            ) from None
         model = model or c.get("model", "pcwf")
     elif all(hasattr(c, a) for a in ("link", "position", "normal")):
         link, position, normal = c.link, c.position, c.normal
@@ -126,12 +134,18 @@ def _one(i: int, c: Any, model: str | None) -> HandContact:
         link, position, normal = c
         model = model or "pcwf"
     else:
-        raise InvalidParameter(f"contacts[{i}]", c,
-                               "a HandContact, an object or mapping with link, position and normal, "
-                               "or a (link, position, normal) tuple")
+        raise InvalidParameter(
+            f"contacts[{i}]",
+            c,
+            "a HandContact, an object or mapping with link, position and normal, or a (link, position, normal) tuple",
+        )
     if model == "fpc":
-        raise InvalidParameter(f"contacts[{i}].model", model, " | ".join(HAND_CONTACT_MODELS),
-                               "a frictionless contact has no tangential stiffness; use pcwf")
+        raise InvalidParameter(
+            f"contacts[{i}].model",
+            model,
+            " | ".join(HAND_CONTACT_MODELS),
+            "a frictionless contact has no tangential stiffness; use pcwf",
+        )
     try:
         return HandContact(link, position, normal, model)
     except InvalidParameter as exc:
@@ -147,8 +161,9 @@ def _models(contacts: Sequence[Any], contact_model) -> list:
         return [contact_model] * len(contacts)
     models = list(contact_model)
     if len(models) != len(contacts):
-        raise InvalidParameter("contact_model", contact_model,
-                               f"one model for all or {len(contacts)} (one per contact)")
+        raise InvalidParameter(
+            "contact_model", contact_model, f"one model for all or {len(contacts)} (one per contact)"
+        )
     return models
 
 
@@ -159,13 +174,16 @@ def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] |
     the analyses' fast path (no :class:`HandContact` objects are built).
     """
     contacts = contacts if isinstance(contacts, (list, tuple)) else list(contacts)
-    if (contact_model is None or type(contact_model) is str) and contacts and all(
-            type(c) is tuple and len(c) == 3 and type(c[0]) is str and c[0] for c in contacts):
+    if (
+        (contact_model is None or type(contact_model) is str)
+        and contacts
+        and all(type(c) is tuple and len(c) == 3 and type(c[0]) is str and c[0] for c in contacts)
+    ):
         fast = _tuple_arrays(contacts, contact_model or "pcwf")  # (link, point, normal) tuples
         if fast is not None:
             return fast
     models_in = _models(contacts, contact_model)
-    fields = [_fields(i, c, m) for i, (c, m) in enumerate(zip(contacts, models_in))]
+    fields = [_fields(i, c, m) for i, (c, m) in enumerate(zip(contacts, models_in, strict=False))]
     links = tuple(f[0] for f in fields)
     models = tuple(f[3] for f in fields)
     try:
@@ -174,9 +192,15 @@ def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] |
     except (TypeError, ValueError):
         P = N = None
     m = len(fields)
-    ok = (P is not None and P.shape == (m, 3) and N.shape == (m, 3) and np.isfinite(P).all()
-          and np.isfinite(N).all() and all(isinstance(x, str) and x for x in links)
-          and all(x in HAND_CONTACT_MODELS for x in models))
+    ok = (
+        P is not None
+        and P.shape == (m, 3)
+        and N.shape == (m, 3)
+        and np.isfinite(P).all()
+        and np.isfinite(N).all()
+        and all(isinstance(x, str) and x for x in links)
+        and all(x in HAND_CONTACT_MODELS for x in models)
+    )
     if ok:
         norm = np.sqrt(np.einsum("ij,ij->i", N, N))
         ok = bool((norm > 1e-12).all())
@@ -188,7 +212,8 @@ def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] |
 
 def _tuple_arrays(contacts, model: str):
     """:func:`contact_arrays` of (link, point, normal) tuples with one model, or None to let the
-    general path validate (and name what is wrong)."""
+    general path validate (and name what is wrong).
+    """
     if model not in HAND_CONTACT_MODELS:
         return None
     m = len(contacts)
@@ -205,8 +230,9 @@ def _tuple_arrays(contacts, model: str):
     return tuple(c[0] for c in contacts), X[:m], N / norm[:, None], (model,) * m
 
 
-def as_hand_contacts(contacts: Sequence[Any], contact_model: str | Sequence[str] | None = None
-                     ) -> tuple[HandContact, ...]:
+def as_hand_contacts(
+    contacts: Sequence[Any], contact_model: str | Sequence[str] | None = None
+) -> tuple[HandContact, ...]:
     """``contacts`` as a non-empty tuple of :class:`HandContact`.
 
     Args:
@@ -219,4 +245,4 @@ def as_hand_contacts(contacts: Sequence[Any], contact_model: str | Sequence[str]
     """
     contacts = contacts if isinstance(contacts, (list, tuple)) else list(contacts)
     models = _models(contacts, contact_model)
-    return tuple(_one(i, c, m) for i, (c, m) in enumerate(zip(contacts, models)))
+    return tuple(_one(i, c, m) for i, (c, m) in enumerate(zip(contacts, models, strict=False)))

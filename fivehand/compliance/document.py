@@ -50,18 +50,27 @@ METRICS: tuple[str, ...] = ("stiffness_min", "sigma_min_G")
 def check_document(grasp) -> None:
     """Raise :class:`InvalidParameter` unless ``grasp`` can be analysed (module doc): hand, q, links, pcwf | sfc."""
     if grasp.planar:
-        raise InvalidParameter("planar", True, "a spatial grasp document with hand and q",
-                               "compliance analysis needs the hand's kinematics")
+        raise InvalidParameter(
+            "planar",
+            True,
+            "a spatial grasp document with hand and q",
+            "compliance analysis needs the hand's kinematics",
+        )
     if grasp.hand is None or grasp.q is None:
-        raise InvalidParameter("hand", "<missing>", "a grasp document with hand and q",
-                               "a bare-contact document has no hand to be compliant; "
-                               "analyse a document that 'fivehand synthesize' wrote, or add hand and q")
+        raise InvalidParameter(
+            "hand",
+            "<missing>",
+            "a grasp document with hand and q",
+            "a bare-contact document has no hand to be compliant; "
+            "analyse a document that 'fivehand synthesize' wrote, or add hand and q",
+        )
     for i, c in enumerate(grasp.contacts):
         if c.link is None:
             raise InvalidParameter(f"contacts[{i}].link", "<missing>", "the hand link touching the object")
     if grasp.contact_model == "fpc":
-        raise InvalidParameter("contact_model", "fpc", "pcwf | sfc",
-                               "a frictionless contact has no tangential stiffness")
+        raise InvalidParameter(
+            "contact_model", "fpc", "pcwf | sfc", "a frictionless contact has no tangential stiffness"
+        )
 
 
 def analysed_contacts(grasp, loaded_only: bool = False) -> list[int]:
@@ -77,9 +86,15 @@ def analysed_contacts(grasp, loaded_only: bool = False) -> list[int]:
     return keep
 
 
-def grasp_compliance(grasp, *, hand=None, contact_model: str | None = None,
-                     ks: ContactStiffness | PadModel | None = None, kq: Any = None,
-                     loaded_only: bool = False) -> ComplianceAnalysis:
+def grasp_compliance(
+    grasp,
+    *,
+    hand=None,
+    contact_model: str | None = None,
+    ks: ContactStiffness | PadModel | None = None,
+    kq: Any = None,
+    loaded_only: bool = False,
+) -> ComplianceAnalysis:
     """The :class:`ComplianceAnalysis` of a grasp document (conventions in the module doc).
 
     Args:
@@ -99,18 +114,21 @@ def grasp_compliance(grasp, *, hand=None, contact_model: str | None = None,
     check_document(grasp)
     model = grasp.contact_model if contact_model is None else contact_model
     if model == "fpc":
-        raise InvalidParameter("contact_model", "fpc", "pcwf | sfc",
-                               "a frictionless contact has no tangential stiffness")
+        raise InvalidParameter(
+            "contact_model", "fpc", "pcwf | sfc", "a frictionless contact has no tangential stiffness"
+        )
     hand = grasp.load_hand() if hand is None else hand
     keep = analysed_contacts(grasp, loaded_only)
     contacts = [grasp.contacts[i] for i in keep]
     if isinstance(ks, ContactStiffness):
         if len(ks) != len(grasp.contacts):
-            raise InvalidParameter("ks", f"springs for {len(ks)} contacts",
-                                   f"springs for the document's {len(grasp.contacts)} contacts")
+            raise InvalidParameter(
+                "ks", f"springs for {len(ks)} contacts", f"springs for the document's {len(grasp.contacts)} contacts"
+            )
         ks = ContactStiffness(ks.normal[keep], ks.tangential[keep], ks.torsional[keep])
-    problem = build_compliance_problem(hand, grasp.q, contacts, contact_model=model, ks=ks, kq=kq,
-                                       center=grasp.analysis_center())
+    problem = build_compliance_problem(
+        hand, grasp.q, contacts, contact_model=model, ks=ks, kq=kq, center=grasp.analysis_center()
+    )
     rho = grasp.analysis_torque_length()
     return ComplianceAnalysis(problem, problem.length if rho is None else rho)
 
@@ -122,8 +140,9 @@ def default_springs(grasp, pad: PadModel | None = None, hand=None) -> ContactSti
     return contact_stiffness(hand, [c.link for c in grasp.contacts], pad)
 
 
-def compliance_columns(hand, q, contacts, center, torque_length: float | None = None,
-                       contact_model: str = "pcwf") -> dict[str, float]:
+def compliance_columns(
+    hand, q, contacts, center, torque_length: float | None = None, contact_model: str = "pcwf"
+) -> dict[str, float]:
     """``{"stiffness_min": [N/m], "sigma_min_G": ...}`` of a grasp given as pieces, default springs.
 
     Args:
@@ -154,13 +173,20 @@ def compliance_metrics(grasp, hand=None) -> dict[str, float]:
         check_document(grasp)
     except InvalidParameter:
         return {}
-    return compliance_columns(grasp.load_hand() if hand is None else hand, grasp.q, grasp.contacts,
-                              grasp.analysis_center(), grasp.analysis_torque_length(), grasp.contact_model)
+    return compliance_columns(
+        grasp.load_hand() if hand is None else hand,
+        grasp.q,
+        grasp.contacts,
+        grasp.analysis_center(),
+        grasp.analysis_torque_length(),
+        grasp.contact_model,
+    )
 
 
 def _directions(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Ascending eigenvalues and unit eigenvectors (columns) of the symmetric 3 x 3 ``M``,
-    each vector's largest component made positive (a sign convention for printing)."""
+    each vector's largest component made positive (a sign convention for printing).
+    """
     w, V = np.linalg.eigh(0.5 * (M + M.T))
     signs = np.sign(V[np.argmax(np.abs(V), axis=0), np.arange(3)])
     return w, V * np.where(signs == 0, 1.0, signs)
@@ -193,23 +219,37 @@ def compliance_report(analysis: ComplianceAnalysis, grasp, *, hand=None, wrench:
     hand = grasp.load_hand() if hand is None else hand
     keep = analysed_contacts(grasp, p.n_contacts < len(grasp.contacts))
     if len(keep) != p.n_contacts:
-        raise InvalidParameter("analysis", f"an analysis of {p.n_contacts} contacts",
-                               f"grasp_compliance of this grasp ({len(grasp.contacts)} contacts, "
-                               f"{len(analysed_contacts(grasp, True))} loaded)")
+        raise InvalidParameter(
+            "analysis",
+            f"an analysis of {p.n_contacts} contacts",
+            f"grasp_compliance of this grasp ({len(grasp.contacts)} contacts, "
+            f"{len(analysed_contacts(grasp, True))} loaded)",
+        )
 
     def by_joint(values) -> dict[str, float | None]:
-        return {j: (float(values[hand.q_index[j]]) if np.isfinite(values[hand.q_index[j]]) else None)
-                for j in JOINTS}
+        return {j: (float(values[hand.q_index[j]]) if np.isfinite(values[hand.q_index[j]]) else None) for j in JOINTS}
 
     out: dict[str, Any] = dict(analysis.summary())
-    out["contacts"] = [{"index": k, "link": p.links[i], "loaded": grasp.contacts[k].loaded,
-                        "k_n": float(p.stiffness.normal[i]), "k_t": float(p.stiffness.tangential[i]),
-                        "k_theta": float(p.stiffness.torsional[i])} for i, k in enumerate(keep)]
+    out["contacts"] = [
+        {
+            "index": k,
+            "link": p.links[i],
+            "loaded": grasp.contacts[k].loaded,
+            "k_n": float(p.stiffness.normal[i]),
+            "k_t": float(p.stiffness.tangential[i]),
+            "k_theta": float(p.stiffness.torsional[i]),
+        }
+        for i, k in enumerate(keep)
+    ]
     out["joint_stiffness"] = by_joint(p.kq)
     kt, Vt = _directions(np.asarray(st.matrix[:3, :3]))
     kr, Vr = _directions(np.asarray(st.matrix[3:, 3:]))
-    out["principal_translational"] = [{"stiffness": float(k), "direction": v.tolist()} for k, v in zip(kt, Vt.T)]
-    out["principal_rotational"] = [{"stiffness": float(k), "direction": v.tolist()} for k, v in zip(kr, Vr.T)]
+    out["principal_translational"] = [
+        {"stiffness": float(k), "direction": v.tolist()} for k, v in zip(kt, Vt.T, strict=False)
+    ]
+    out["principal_rotational"] = [
+        {"stiffness": float(k), "direction": v.tolist()} for k, v in zip(kr, Vr.T, strict=False)
+    ]
     out["stiffness_matrix"] = np.asarray(st.matrix).tolist()
     out["free_motions"] = np.asarray(st.free_motions).T.tolist()
     E = analysis.subspaces.controllable_internal_forces
@@ -224,11 +264,20 @@ def compliance_report(analysis: ComplianceAnalysis, grasp, *, hand=None, wrench:
             "rotation": r.object_motion[3:].tolist(),
             "contact_forces": [r.contact_force(i).tolist() for i in range(p.n_contacts)],
             "torsion_moments": [float(r.contact_forces[k]) if k >= 0 else 0.0 for k in p.torsion_index]
-            if soft.any() else None,
+            if soft.any()
+            else None,
             "joint_torques": by_joint(r.joint_torques),
         }
     return out
 
 
-__all__ = ["METRICS", "analysed_contacts", "check_document", "compliance_columns",
-           "compliance_metrics", "compliance_report", "default_springs", "grasp_compliance"]
+__all__ = [
+    "METRICS",
+    "analysed_contacts",
+    "check_document",
+    "compliance_columns",
+    "compliance_metrics",
+    "compliance_report",
+    "default_springs",
+    "grasp_compliance",
+]

@@ -25,8 +25,10 @@ class SingularGrasp(FivehandError):
         self.what = what
         self.free_motions = np.asarray(free_motions, dtype=float)
         k = self.free_motions.shape[1] if self.free_motions.ndim == 2 else 0
-        msg = (f"{what} is undefined: the contacts leave the object free along {k} twist(s) "
-               f"(columns of free_motions, [m; rad] about the grasp centre)")
+        msg = (
+            f"{what} is undefined: the contacts leave the object free along {k} twist(s) "
+            f"(columns of free_motions, [m; rad] about the grasp centre)"
+        )
         if hint:
             msg += f"; {hint}"
         super().__init__(msg)

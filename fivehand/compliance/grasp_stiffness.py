@@ -61,7 +61,7 @@ class GraspStiffness:
 
     @property
     def free_motions(self) -> np.ndarray:
-        """shape (6, 6 − rank), twists the grasp does not resist (K u = 0)."""
+        """Shape (6, 6 − rank), twists the grasp does not resist (K u = 0)."""
         return self.eigenvectors[:, : 6 - self.rank]
 
     @property
@@ -76,7 +76,7 @@ class GraspStiffness:
 
     @property
     def translational_stiffness(self) -> np.ndarray:
-        """shape (3,), eigenvalues of K's translation block [N/m], ascending."""
+        """Shape (3,), eigenvalues of K's translation block [N/m], ascending."""
         return self.translational[0]
 
     @property
@@ -86,7 +86,7 @@ class GraspStiffness:
 
     @cached_property
     def rotational_stiffness(self) -> np.ndarray:
-        """shape (3,), eigenvalues of K's rotation block about the centre [N m/rad], ascending."""
+        """Shape (3,), eigenvalues of K's rotation block about the centre [N m/rad], ascending."""
         return sym_eigvals(np.ascontiguousarray(self.matrix[3:, 3:]))
 
     # -- solves ------------------------------------------------------------------
@@ -110,8 +110,8 @@ class GraspStiffness:
         With K̃ = D K D = W Λ Wᵀ and u_i = D w_i, K⁺ = D K̃⁺ D; K⁺ = K⁻¹ at full rank.
         """
         r = self.rank
-        U = self.eigenvectors[:, 6 - r:]
-        out = (U / self.eigenvalues[6 - r:]) @ U.T
+        U = self.eigenvectors[:, 6 - r :]
+        out = (U / self.eigenvalues[6 - r :]) @ U.T
         out.setflags(write=False)
         return out
 
@@ -127,8 +127,9 @@ class GraspStiffness:
             lost = np.abs(self.free_motions.T @ w)  # = W₀ᵀ D w, the scaled free components
             size = np.linalg.norm((w.T * self._scale()).T, axis=0)
             if (lost > 1e-8 * np.maximum(size, 1e-300)).any():
-                raise SingularGrasp(what, self.free_motions,
-                                    "the wrench pushes along them; add contacts or a soft finger")
+                raise SingularGrasp(
+                    what, self.free_motions, "the wrench pushes along them; add contacts or a soft finger"
+                )
         return self.pseudo_inverse @ w
 
     def compliance(self) -> np.ndarray:
@@ -138,7 +139,7 @@ class GraspStiffness:
         return self.pseudo_solve(np.eye(6))
 
     def translational_compliance(self) -> np.ndarray:
-        """shape (3, 3) [m/N]: how far the centre moves per newton of force through it.
+        """Shape (3, 3) [m/N]: how far the centre moves per newton of force through it.
 
         The translation block of K⁻¹ (the object free to turn). Defined also for a
         rank-deficient K whose free motions are rotations about axes through the
@@ -149,9 +150,11 @@ class GraspStiffness:
         if self.rank < 6:
             v = np.linalg.norm(self.free_motions[:3], axis=0)
             if (v > 1e-8).any():
-                raise SingularGrasp("the translational compliance at the centre", self.free_motions,
-                                    "a force through the centre moves the object freely; "
-                                    "choose a centre on the free rotation axis")
+                raise SingularGrasp(
+                    "the translational compliance at the centre",
+                    self.free_motions,
+                    "a force through the centre moves the object freely; choose a centre on the free rotation axis",
+                )
         return self.pseudo_solve(forces, "the translational compliance")[:3]
 
     # -- checks ---------------------------------------------------------------------
@@ -197,7 +200,6 @@ def _inverse_factor(problem: ComplianceProblem) -> np.ndarray:
     if Rinv is None:  # pragma: no cover - C = Ks⁻¹ + PSD is positive definite
         raise InvalidParameter("contact compliance", "not positive definite", "positive springs")
     return Rinv
-
 
 
 def grasp_stiffness(problem: ComplianceProblem) -> GraspStiffness:

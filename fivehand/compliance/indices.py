@@ -51,8 +51,11 @@ class GraspIndices:
 
 def scaled_grasp_matrix(G: np.ndarray, torque_length: float = 1.0) -> np.ndarray:
     """G with its torque rows divided by ``torque_length`` ρ [m], shape (6, nc)."""
-    rho = torque_length if type(torque_length) is float and 0.0 < torque_length < np.inf \
+    rho = (
+        torque_length
+        if type(torque_length) is float and 0.0 < torque_length < np.inf
         else positive_number("torque_length", torque_length, "m")
+    )
     return G if rho == 1.0 else np.vstack([G[:3], G[3:] / rho])
 
 
@@ -71,8 +74,11 @@ def grasp_singular_values(problem: ComplianceProblem, torque_length: float = 1.0
 
 def grasp_indices(problem: ComplianceProblem, torque_length: float = 1.0) -> GraspIndices:
     """The :class:`GraspIndices` of ``problem`` 's G and J (torque rows of G / ρ)."""
-    rho = torque_length if type(torque_length) is float and 0.0 < torque_length < np.inf \
+    rho = (
+        torque_length
+        if type(torque_length) is float and 0.0 < torque_length < np.inf
         else positive_number("torque_length", torque_length, "m")
+    )
     Gs = scaled_grasp_matrix(problem.G, rho)
     s = grasp_singular_values(problem, rho)
     smax = float(s[0]) if s.size else 0.0

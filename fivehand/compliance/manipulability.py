@@ -59,7 +59,7 @@ class Ellipsoid:
         """The map M (d, k) of the unit ball onto the ellipsoid: directions · diag(semi-axes)."""
         return self.directions * self.semi_axes
 
-    def project(self, rows=slice(0, 3)) -> "Ellipsoid":
+    def project(self, rows=slice(0, 3)) -> Ellipsoid:
         """The ellipsoid's shadow on the coordinates ``rows`` (default the translation)."""
         finite = np.isfinite(self.semi_axes)
         M = self.directions[rows][:, finite] * self.semi_axes[finite]
@@ -109,7 +109,8 @@ def _right_axes(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def image_ellipsoid(M: np.ndarray, scale: float | None = None) -> Ellipsoid:
     """{M x : ‖x‖ <= 1} for ``M`` (d, n): semi-axes the singular values of M (those above
-    :data:`ELLIPSOID_RTOL` times ``scale``, default the largest), descending."""
+    :data:`ELLIPSOID_RTOL` times ``scale``, default the largest), descending.
+    """
     if M.size == 0:
         return Ellipsoid(np.zeros((M.shape[0], 0)), np.zeros(0))
     s, U = _gram_axes(M)
@@ -120,8 +121,7 @@ def image_ellipsoid(M: np.ndarray, scale: float | None = None) -> Ellipsoid:
     return Ellipsoid(U[:, keep][:, ::-1].copy(), s[keep][::-1].copy())
 
 
-def preimage_ellipsoid(F: np.ndarray, basis: np.ndarray | None = None,
-                       scale: float | None = None) -> Ellipsoid:
+def preimage_ellipsoid(F: np.ndarray, basis: np.ndarray | None = None, scale: float | None = None) -> Ellipsoid:
     """{y : ‖F y‖ <= 1} for ``F`` (p, d): semi-axes 1/σ_i, ``inf`` along null(F), descending.
 
     With ``basis`` (d, b) orthonormal, only y in its span (the ellipsoid is flat
@@ -207,8 +207,10 @@ class GraspManipulability:
         """One :class:`ContactManipulability` per contact."""
         p = self.maps.problem
         links = p.links or (None,) * p.n_contacts
-        return tuple(ContactManipulability(i, link, finger_of(link), self.contact_singular_values[i],
-                                           self.contact_directions[i]) for i, link in enumerate(links))
+        return tuple(
+            ContactManipulability(i, link, finger_of(link), self.contact_singular_values[i], self.contact_directions[i])
+            for i, link in enumerate(links)
+        )
 
     def residuals(self) -> dict[str, float]:
         """Relative residuals: each ellipsoid reproduces the map it describes (~1e-15)."""
@@ -220,8 +222,7 @@ class GraspManipulability:
         F = self.maps.synergy_forces[1]
         finite = np.isfinite(self.force.semi_axes)
         edge = F @ (self.force.directions[:, finite] * self.force.semi_axes[finite])
-        out["force ‖Σ_w a_i d_i‖ = 1"] = float(np.max(np.abs(np.linalg.norm(edge, axis=0) - 1.0),
-                                                     initial=0.0))
+        out["force ‖Σ_w a_i d_i‖ = 1"] = float(np.max(np.abs(np.linalg.norm(edge, axis=0) - 1.0), initial=0.0))
         worst = 0.0
         for c in self.contacts:
             Ji = p.contact_part(p.J, c.index)[:3]
@@ -249,12 +250,14 @@ def contact_singular_values(maps: QuasistaticMaps) -> tuple[np.ndarray, np.ndarr
 def grasp_manipulability(maps: QuasistaticMaps, subspaces: GraspSubspaces) -> GraspManipulability:
     """The :class:`GraspManipulability` of a grasp from its maps and subspaces."""
     stiffness = maps.stiffness
-    kin = image_ellipsoid(subspaces.rigid_body_motions.object_motion,  # V_r ker(P_r)
-                          scale=maps.motion_scale)
+    kin = image_ellipsoid(
+        subspaces.rigid_body_motions.object_motion,  # V_r ker(P_r)
+        scale=maps.motion_scale,
+    )
     basis = None
     if stiffness.rank < 6:  # only the wrenches the grasp resists: range(K) = range(G)
         u, s, _ = maps.problem.G_svd
-        basis = u[:, :rank_of(s)]
+        basis = u[:, : rank_of(s)]
     p = maps.problem
     Pw = maps.contact_forces[1]
     JS = p.J if p.synergies is None else p.J @ p.S

@@ -34,9 +34,10 @@ import functools
 import math
 import threading
 import weakref
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -115,16 +116,18 @@ class ComplianceProblem:
     def slices(self) -> tuple[slice, ...]:
         """Where each contact's coordinates sit in the stacked vectors."""
         starts = self.translation_index[:, 0]
-        return tuple(slice(int(a), int(a) + (4 if m == "sfc" else 3)) for a, m in zip(starts, self.models))
+        return tuple(
+            slice(int(a), int(a) + (4 if m == "sfc" else 3)) for a, m in zip(starts, self.models, strict=False)
+        )
 
     @cached_property
     def translation_index(self) -> np.ndarray:
-        """shape (m, 3), the stacked indices of each contact's force (or stretch) components."""
+        """Shape (m, 3), the stacked indices of each contact's force (or stretch) components."""
         return coordinate_indices(self.models)[0]
 
     @cached_property
     def torsion_index(self) -> np.ndarray:
-        """shape (m,), the stacked index of each contact's torsional coordinate, −1 if none."""
+        """Shape (m,), the stacked index of each contact's torsional coordinate, −1 if none."""
         return coordinate_indices(self.models)[1]
 
     @cached_property
@@ -145,8 +148,8 @@ class ComplianceProblem:
     def Ks(self) -> np.ndarray:
         """Block-diagonal contact stiffness, shape (nc, nc) [N/m; N m/rad]."""
         K = np.zeros((self.nc, self.nc))
-        for i, (sl, n) in enumerate(zip(self.slices, self.normals)):
-            K[sl.start:sl.start + 3, sl.start:sl.start + 3] = self.stiffness.block(i, n)
+        for i, (sl, n) in enumerate(zip(self.slices, self.normals, strict=False)):
+            K[sl.start : sl.start + 3, sl.start : sl.start + 3] = self.stiffness.block(i, n)
             if sl.stop - sl.start == 4:
                 K[sl.start + 3, sl.start + 3] = self.stiffness.torsional[i]
         return K
@@ -195,8 +198,9 @@ def _skew_rows(r: np.ndarray) -> np.ndarray:
     return _skews(r).transpose(1, 0, 2).reshape(3, 3 * len(r))
 
 
-def _grasp_matrix(positions: np.ndarray, normals: np.ndarray, trans: np.ndarray, tors: np.ndarray,
-                  c: np.ndarray) -> np.ndarray:
+def _grasp_matrix(
+    positions: np.ndarray, normals: np.ndarray, trans: np.ndarray, tors: np.ndarray, c: np.ndarray
+) -> np.ndarray:
     m = len(positions)
     soft = tors >= 0
     if not soft.any():  # hard fingers: contiguous blocks
@@ -223,8 +227,9 @@ def _block_positions(models: tuple[str, ...]) -> np.ndarray:
     return out
 
 
-def _contact_compliance(normals: np.ndarray, models: tuple[str, ...], tors: np.ndarray,
-                        ks: ContactStiffness, nc: int) -> np.ndarray:
+def _contact_compliance(
+    normals: np.ndarray, models: tuple[str, ...], tors: np.ndarray, ks: ContactStiffness, nc: int
+) -> np.ndarray:
     nn = normals[:, :, None] * normals[:, None, :]
     blocks = nn * (1.0 / ks.normal - 1.0 / ks.tangential)[:, None, None] + _EYE3 / ks.tangential[:, None, None]
     Cs = np.zeros((nc, nc))
@@ -239,8 +244,9 @@ _EYE3 = np.eye(3)
 _EYE3.setflags(write=False)
 
 
-def _stacked_jacobian(J_lin: np.ndarray, J_ang: np.ndarray | None, normals: np.ndarray,
-                      trans: np.ndarray, tors: np.ndarray, nc: int) -> np.ndarray:
+def _stacked_jacobian(
+    J_lin: np.ndarray, J_ang: np.ndarray | None, normals: np.ndarray, trans: np.ndarray, tors: np.ndarray, nc: int
+) -> np.ndarray:
     soft = tors >= 0
     if not soft.any():
         return J_lin
@@ -255,13 +261,14 @@ def _stacked_jacobian(J_lin: np.ndarray, J_ang: np.ndarray | None, normals: np.n
 def _hard_templates(m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For m hard fingers: G's template [I … I; 0] (6, 3m), the map K (3m, 9m) with
     (d.ravel() @ K) = the torque rows [[d_1]x … [d_m]x].ravel(), and the flat positions of
-    the contacts' 3 x 3 blocks in a (3m, 3m) matrix."""
+    the contacts' 3 x 3 blocks in a (3m, 3m) matrix.
+    """
     G0 = np.zeros((6, 3 * m))
     G0[0:3] = np.tile(np.eye(3), m)
     K = np.zeros((3 * m, 3, 3 * m))
     skew = SKEW_MAP.reshape(3, 3, 3)  # r @ SKEW_MAP → [r]x: skew[k, a, b] is d[k]'s weight in [r]x[a, b]
     for i in range(m):
-        K[3 * i:3 * i + 3, :, 3 * i:3 * i + 3] = skew
+        K[3 * i : 3 * i + 3, :, 3 * i : 3 * i + 3] = skew
     at = _block_positions(("pcwf",) * m)
     for a in (G0, K, at):
         a.setflags(write=False)
@@ -304,10 +311,18 @@ def _as_synergies(synergies: Any, nv: int) -> Synergies | None:
     return synergies
 
 
-def assemble_problem(positions: np.ndarray, normals: np.ndarray, models: Sequence[str],
-                     J_lin: np.ndarray, J_ang: np.ndarray | None, ks: ContactStiffness,
-                     kq: np.ndarray, center: Any = None, synergies: Any = None,
-                     links: Sequence[str] | None = None) -> ComplianceProblem:
+def assemble_problem(
+    positions: np.ndarray,
+    normals: np.ndarray,
+    models: Sequence[str],
+    J_lin: np.ndarray,
+    J_ang: np.ndarray | None,
+    ks: ContactStiffness,
+    kq: np.ndarray,
+    center: Any = None,
+    synergies: Any = None,
+    links: Sequence[str] | None = None,
+) -> ComplianceProblem:
     """A :class:`ComplianceProblem` from validated arrays (see :func:`problem_from_jacobians`)."""
     m = len(models)
     if len(ks) != m:
@@ -333,16 +348,40 @@ def assemble_problem(positions: np.ndarray, normals: np.ndarray, models: Sequenc
     cz = _zeros(nv) if syn is None else 1.0 / syn.kz
     for a in (G, J, Cs, c, positions, normals):
         a.setflags(write=False)
-    problem = ComplianceProblem(G, J, Cs, 1.0 / kq, S, cz, c, length, positions, normals, tuple(models),
-                                None if links is None else tuple(links), ks, kq, syn)
+    problem = ComplianceProblem(
+        G,
+        J,
+        Cs,
+        1.0 / kq,
+        S,
+        cz,
+        c,
+        length,
+        positions,
+        normals,
+        tuple(models),
+        None if links is None else tuple(links),
+        ks,
+        kq,
+        syn,
+    )
     problem.__dict__["translation_index"] = trans  # cached_property values, already at hand
     problem.__dict__["torsion_index"] = tors
     return problem
 
 
-def problem_from_jacobians(positions: Any, normals: Any, J_lin: Any, J_ang: Any = None, *,
-                           contact_model: str | Sequence[str] = "pcwf", ks: Any, kq: Any,
-                           center: Any = None, synergies: Any = None) -> ComplianceProblem:
+def problem_from_jacobians(
+    positions: Any,
+    normals: Any,
+    J_lin: Any,
+    J_ang: Any = None,
+    *,
+    contact_model: str | Sequence[str] = "pcwf",
+    ks: Any,
+    kq: Any,
+    center: Any = None,
+    synergies: Any = None,
+) -> ComplianceProblem:
     """The model of any hand given by its contact Jacobians (no Pinocchio model needed).
 
     Args:
@@ -358,8 +397,10 @@ def problem_from_jacobians(positions: Any, normals: Any, J_lin: Any, J_ang: Any 
     P = np.asarray(positions, dtype=float)
     if P.ndim != 2 or P.shape[1] != 3 or P.shape[0] < 1:
         raise InvalidParameter("positions.shape", P.shape, "(m, 3) with m >= 1")
-    contacts = as_hand_contacts([(f"contact{i}", p, n) for i, (p, n) in
-                                 enumerate(zip(P, np.broadcast_to(normals, P.shape)))], contact_model)
+    contacts = as_hand_contacts(
+        [(f"contact{i}", p, n) for i, (p, n) in enumerate(zip(P, np.broadcast_to(normals, P.shape), strict=False))],
+        contact_model,
+    )
     JL = np.array(J_lin, dtype=float)
     if JL.ndim != 2 or JL.shape[0] != 3 * len(contacts) or not np.isfinite(JL).all():
         raise InvalidParameter("J_lin.shape", JL.shape, f"({3 * len(contacts)}, nv), finite")
@@ -373,8 +414,9 @@ def problem_from_jacobians(positions: Any, normals: Any, J_lin: Any, J_ang: Any 
         raise InvalidParameter("J_ang", None, f"an array {JL.shape}", "soft-finger contacts need it")
     if not isinstance(ks, ContactStiffness):
         if "sfc" in [c.model for c in contacts]:
-            raise InvalidParameter("ks", ks, "a ContactStiffness",
-                                   "soft-finger contacts need a torsional stiffness [N m/rad]")
+            raise InvalidParameter(
+                "ks", ks, "a ContactStiffness", "soft-finger contacts need a torsional stiffness [N m/rad]"
+            )
         ks = ContactStiffness.uniform(len(contacts), ks, ks, 1.0)
     kq = stiffness_vector("kq", kq, JL.shape[1])
     positions = np.array([c.position for c in contacts])
@@ -462,10 +504,17 @@ def link_point_jacobians(hand, q: np.ndarray, links: Sequence[str], P: np.ndarra
     return J_lin, J_ang
 
 
-def build_compliance_problem(hand, q: Any, contacts: Sequence[Any], *,
-                             contact_model: str | Sequence[str] | None = None,
-                             ks: ContactStiffness | PadModel | None = None, kq: Any = None,
-                             center: Any = None, synergies: Any = None) -> ComplianceProblem:
+def build_compliance_problem(
+    hand,
+    q: Any,
+    contacts: Sequence[Any],
+    *,
+    contact_model: str | Sequence[str] | None = None,
+    ks: ContactStiffness | PadModel | None = None,
+    kq: Any = None,
+    center: Any = None,
+    synergies: Any = None,
+) -> ComplianceProblem:
     """The compliant model of ``hand`` at ``q`` holding an object at ``contacts``.
 
     Args:

@@ -61,7 +61,7 @@ class QuasistaticMaps:
         """The model the maps describe."""
         return self.stiffness.problem
 
-    def respond(self, reference=None, wrench=None) -> "QuasistaticResponse":
+    def respond(self, reference=None, wrench=None) -> QuasistaticResponse:
         """The response to the reference change Δr (nr,) [rad] and the wrench Δw (6,) [N; N m].
 
         Either may be omitted (zero). A wrench the grasp cannot resist (rank
@@ -84,14 +84,23 @@ class QuasistaticMaps:
             finite = all(np.isfinite(np.linalg.norm(x)) and np.all(np.isfinite(x)) for x in parts)
         if not finite:
             name, value = ("wrench", w) if w.any() else ("reference", r)
-            raise InvalidParameter(name, value.tolist(), "a load whose response is finite (the motion, forces and "
-                                   "torques it gives overflow)", hint="give the load in N and N m, a small change")
+            raise InvalidParameter(
+                name,
+                value.tolist(),
+                "a load whose response is finite (the motion, forces and torques it gives overflow)",
+                hint="give the load in N and N m, a small change",
+            )
         return QuasistaticResponse(
-            reference=r, wrench=w, object_motion=apply(self.object_motion),
-            contact_forces=apply(self.contact_forces), joint_torques=apply(self.joint_torques),
+            reference=r,
+            wrench=w,
+            object_motion=apply(self.object_motion),
+            contact_forces=apply(self.contact_forces),
+            joint_torques=apply(self.joint_torques),
             joint_motion=apply(self.joint_motion),
             synergy_motion=apply(self.synergy_motion) if syn else None,
-            synergy_forces=apply(self.synergy_forces) if syn else None, problem=p)
+            synergy_forces=apply(self.synergy_forces) if syn else None,
+            problem=p,
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,12 +145,12 @@ class QuasistaticResponse:
             "equilibrium G Δλ = −Δw": relative(n(p.G @ lam + self.wrench), n(p.G, 2) * n(lam), n(self.wrench)),
             "contacts Ks⁻¹ Δλ = J Δq − Gᵀ Δu": relative(n(p.Cs @ lam - stretch), n(p.Cs @ lam), n(stretch)),
             "torques Δτ = Jᵀ Δλ": relative(n(tau - p.J.T @ lam), n(tau)),
-            "joints Kq⁻¹ Δτ = S Δz − Δq": relative(n(p.cq * tau - (p.S @ dz - dq)), n(p.cq * tau),
-                                                   n(p.S @ dz), n(dq)),
+            "joints Kq⁻¹ Δτ = S Δz − Δq": relative(n(p.cq * tau - (p.S @ dz - dq)), n(p.cq * tau), n(p.S @ dz), n(dq)),
         }
         if self.synergy_motion is not None:
             out["synergies Kz⁻¹ Δσ = Δz_r − Δz"] = relative(
-                n(p.cz * sigma - (self.reference - dz)), n(p.cz * sigma), n(self.reference))
+                n(p.cz * sigma - (self.reference - dz)), n(p.cz * sigma), n(self.reference)
+            )
             out["synergy forces Δσ = Sᵀ Δτ"] = relative(n(self.synergy_forces - sigma), n(sigma))
         return out
 
@@ -180,7 +189,7 @@ def quasistatic_maps(stiffness: GraspStiffness) -> QuasistaticMaps:
         cq = p.cq[:, None]
         Qr = cq * Tr
         np.negative(Qr, out=Qr)
-        Qr.flat[::p.nv + 1] += 1.0  # I − Kq⁻¹ T_r
+        Qr.flat[:: p.nv + 1] += 1.0  # I − Kq⁻¹ T_r
         Qw = cq * Tw
         np.negative(Qw, out=Qw)
     else:
@@ -189,8 +198,9 @@ def quasistatic_maps(stiffness: GraspStiffness) -> QuasistaticMaps:
         Zw = -p.cz[:, None] * Sw
         Qr = S @ Zr - p.cq[:, None] * Tr
         Qw = S @ Zw - p.cq[:, None] * Tw
-    return QuasistaticMaps((Vr, Vw), (Pr, Pw), (Tr, Tw), (Qr, Qw), (Zr, Zw), (Sr, Sw), stiffness,
-                           frobenius(KcJS), frobenius(Vr))
+    return QuasistaticMaps(
+        (Vr, Vw), (Pr, Pw), (Tr, Tw), (Qr, Qw), (Zr, Zw), (Sr, Sw), stiffness, frobenius(KcJS), frobenius(Vr)
+    )
 
 
 def frobenius(A: np.ndarray) -> float:

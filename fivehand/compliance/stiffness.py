@@ -34,14 +34,15 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
 from .._util.errors import InvalidParameter, UnknownName
-from ..hand.names import JOINTS
 from .._util.validation import number_in_range
+from ..hand.names import JOINTS
 from ._hand_tables import default_joint_stiffness, hand_table, link_pad_radii, parent_joint
 
 #: Allowed ranges of the pad model's parameters.
@@ -71,8 +72,7 @@ class PadModel:
         object.__setattr__(self, "modulus", number_in_range("modulus", self.modulus, *MODULUS_RANGE, "Pa"))
         object.__setattr__(self, "poisson", number_in_range("poisson", self.poisson, *POISSON_RANGE))
         object.__setattr__(self, "preload", number_in_range("preload", self.preload, *PRELOAD_RANGE, "N"))
-        object.__setattr__(self, "flat_radius",
-                           number_in_range("flat_radius", self.flat_radius, *RADIUS_RANGE, "m"))
+        object.__setattr__(self, "flat_radius", number_in_range("flat_radius", self.flat_radius, *RADIUS_RANGE, "m"))
 
     def contact_radius(self, radius: float) -> float:
         """Hertz contact radius a [m] of a pad of ``radius`` R [m] under the preload."""
@@ -130,14 +130,18 @@ class ContactStiffness:
         object.__setattr__(self, "torsional", _positive_array("torsional", self.torsional, n, "N m/rad"))
 
     @classmethod
-    def uniform(cls, n_contacts: int, normal: float, tangential: float | None = None,
-                torsional: float = 1.0) -> "ContactStiffness":
+    def uniform(
+        cls, n_contacts: int, normal: float, tangential: float | None = None, torsional: float = 1.0
+    ) -> ContactStiffness:
         """The same springs at ``n_contacts`` contacts; ``tangential`` defaults to ``normal``."""
         if isinstance(n_contacts, bool) or not isinstance(n_contacts, (int, np.integer)) or n_contacts < 1:
             raise InvalidParameter("n_contacts", n_contacts, "an integer >= 1")
         t = normal if tangential is None else tangential
-        return cls(np.broadcast_to(normal, (n_contacts,)), np.broadcast_to(t, (n_contacts,)),
-                   np.broadcast_to(torsional, (n_contacts,)))
+        return cls(
+            np.broadcast_to(normal, (n_contacts,)),
+            np.broadcast_to(t, (n_contacts,)),
+            np.broadcast_to(torsional, (n_contacts,)),
+        )
 
     def __len__(self) -> int:
         return int(self.normal.size)

@@ -59,7 +59,7 @@ class RigidBodyMotions:
     def object_motions(self) -> np.ndarray:
         """Orthonormal basis (6, j) of the object twists the hand imposes rigidly."""
         u, s, _ = svd(self.object_motion, full=False)
-        return u[:, :rank_of(s)]
+        return u[:, : rank_of(s)]
 
     def residuals(self, maps: QuasistaticMaps) -> dict[str, float]:
         """Relative residuals: no force or torque change, contacts moving with the object."""
@@ -70,8 +70,11 @@ class RigidBodyMotions:
         return {
             "Δλ = 0": relative(n(self.contact_forces), scale_f),
             "Δτ = 0": relative(n(self.joint_torques), scale_t),
-            "J Δq = Gᵀ Δu": relative(n(p.J @ self.joint_motion - p.G.T @ self.object_motion),
-                                     n(p.J, 2) * n(self.joint_motion), n(p.G, 2) * n(self.object_motion)),
+            "J Δq = Gᵀ Δu": relative(
+                n(p.J @ self.joint_motion - p.G.T @ self.object_motion),
+                n(p.J, 2) * n(self.joint_motion),
+                n(p.G, 2) * n(self.object_motion),
+            ),
         }
 
 
@@ -113,8 +116,12 @@ class GraspSubspaces:
             "J null(J) = 0": relative(n(p.J @ self.internal_motions), nJ),
             "Jᵀ null(Jᵀ) = 0": relative(n(p.J.T @ self.structural_forces), nJ),
         }
-        for name, B in (("E", E), ("null(G)", A), ("null(J)", self.internal_motions),
-                        ("null(Jᵀ)", self.structural_forces)):
+        for name, B in (
+            ("E", E),
+            ("null(G)", A),
+            ("null(J)", self.internal_motions),
+            ("null(Jᵀ)", self.structural_forces),
+        ):
             out[f"{name} orthonormal"] = n(B.T @ B - np.eye(B.shape[1]))
         out.update(self.rigid_body_motions.residuals(self.maps))
         return out
@@ -128,7 +135,7 @@ def grasp_subspaces(maps: QuasistaticMaps) -> GraspSubspaces:
     """The :class:`GraspSubspaces` of the grasp whose quasi-static maps are ``maps``."""
     p = maps.problem
     _, sG, vtG = p.G_svd
-    nullG = vtG[rank_of(sG):].T.copy()
+    nullG = vtG[rank_of(sG) :].T.copy()
     Pr = maps.contact_forces[0]
     qr = full_row_rank_qr(p.J) if p.synergies is None and nullG.shape[1] + 6 == p.nc else None
     if qr is not None:
@@ -139,10 +146,11 @@ def grasp_subspaces(maps: QuasistaticMaps) -> GraspSubspaces:
         nc = p.nc
         nullJ, nullJt = Q[:, nc:].copy(), np.zeros((nc, 0))
         uh, sh, _ = svd(Rinv.T @ p.G.T, full=False)  # R⁻ᵀ Gᵀ, (nc, 6)
-        ker = np.hstack([nullJ, Q[:, :nc] @ uh[:, :rank_of(sh)]])
+        ker = np.hstack([nullJ, Q[:, :nc] @ uh[:, : rank_of(sh)]])
         E = nullG
-        rb = RigidBodyMotions(ker, maps.object_motion[0] @ ker, maps.joint_motion[0] @ ker,
-                              Pr @ ker, maps.joint_torques[0] @ ker, p)
+        rb = RigidBodyMotions(
+            ker, maps.object_motion[0] @ ker, maps.joint_motion[0] @ ker, Pr @ ker, maps.joint_torques[0] @ ker, p
+        )
         return GraspSubspaces(nullG, E, nullJ, nullJt, rb, maps)
     uJ, sJ, vtJ = svd(p.J, full=True)
     rJ = rank_of(sJ)
@@ -151,7 +159,7 @@ def grasp_subspaces(maps: QuasistaticMaps) -> GraspSubspaces:
         # the same, when only the SVD finds J of full row rank
         E = nullG
         uh, sh, _ = svd((uJ.T @ p.G.T) / sJ[:, None], full=False)  # Σ⁻¹ Uᵀ Gᵀ, (nc, 6)
-        ker = np.hstack([nullJ, vtJ[:rJ].T @ uh[:, :rank_of(sh)]])
+        ker = np.hstack([nullJ, vtJ[:rJ].T @ uh[:, : rank_of(sh)]])
     elif p.synergies is None:
         # P_r = M J vanishes on null(J): its SVD is that of B = P_r V_r (nc, rank J), smaller.
         # P_r can cancel to rounding (e.g. one contact): its rank is against its terms' size
@@ -162,6 +170,7 @@ def grasp_subspaces(maps: QuasistaticMaps) -> GraspSubspaces:
         ker = np.hstack([nullJ, Vr @ wbt[rP:].T])
     else:
         E, ker, _, _ = range_and_null(Pr, scale=maps.force_scale)
-    rb = RigidBodyMotions(ker, maps.object_motion[0] @ ker, maps.joint_motion[0] @ ker,
-                          Pr @ ker, maps.joint_torques[0] @ ker, p)
+    rb = RigidBodyMotions(
+        ker, maps.object_motion[0] @ ker, maps.joint_motion[0] @ ker, Pr @ ker, maps.joint_torques[0] @ ker, p
+    )
     return GraspSubspaces(nullG, E, nullJ, nullJt, rb, maps)

@@ -16,8 +16,9 @@ configurations.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any
 
 import numpy as np
 
@@ -54,8 +55,7 @@ class Synergies:
         if not np.isfinite(S).all():
             raise InvalidParameter("synergies", "non-finite entries", "finite numbers")
         if np.linalg.matrix_rank(S) < S.shape[1]:
-            raise InvalidParameter("synergies", f"rank {np.linalg.matrix_rank(S)}",
-                                   f"{S.shape[1]} independent columns")
+            raise InvalidParameter("synergies", f"rank {np.linalg.matrix_rank(S)}", f"{S.shape[1]} independent columns")
         S.setflags(write=False)
         object.__setattr__(self, "matrix", S)
         object.__setattr__(self, "kz", stiffness_vector("kz", self.kz, S.shape[1]))
@@ -65,7 +65,7 @@ class Synergies:
         """s, the number of columns."""
         return int(self.matrix.shape[1])
 
-    def with_stiffness(self, kz: Any) -> "Synergies":
+    def with_stiffness(self, kz: Any) -> Synergies:
         """The same synergies with stiffness ``kz`` [N m/rad] (a number or s of them)."""
         return Synergies(self.matrix, kz, self.mean, self.variance, self.explained)
 
@@ -95,8 +95,9 @@ def configurations(grasps: Any) -> np.ndarray:
     return Q
 
 
-def synergies_from(grasps: Any, n: int | None = None, *, variance: float = DEFAULT_VARIANCE,
-                   kz: Any = math.inf) -> Synergies:
+def synergies_from(
+    grasps: Any, n: int | None = None, *, variance: float = DEFAULT_VARIANCE, kz: Any = math.inf
+) -> Synergies:
     """Eigengrasps: the first principal components of a set of grasp configurations.
 
     Args:

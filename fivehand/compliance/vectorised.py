@@ -11,8 +11,9 @@ by grasp (one ``computeJointJacobians`` each). The formulas are those of
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -21,7 +22,7 @@ from .._util.errors import InvalidParameter
 from .._util.validation import choice, positive_number
 from ._hand_tables import link_supports, parent_joint
 from .contacts import HAND_CONTACT_MODELS
-from .problem import pinocchio_data, coordinate_indices
+from .problem import coordinate_indices, pinocchio_data
 from .stiffness import ContactStiffness, PadModel, contact_stiffness, joint_stiffness
 
 
@@ -62,9 +63,19 @@ def _array(name: str, value: Any, shape: tuple) -> np.ndarray:
     return a
 
 
-def stiffness_batch(hand, q: Any, links: Sequence[str], positions: Any, normals: Any, *,
-                    contact_model: str = "pcwf", ks: ContactStiffness | PadModel | None = None,
-                    kq: Any = None, center: Any = None, torque_length: float = 1.0) -> StiffnessBatch:
+def stiffness_batch(
+    hand,
+    q: Any,
+    links: Sequence[str],
+    positions: Any,
+    normals: Any,
+    *,
+    contact_model: str = "pcwf",
+    ks: ContactStiffness | PadModel | None = None,
+    kq: Any = None,
+    center: Any = None,
+    torque_length: float = 1.0,
+) -> StiffnessBatch:
     """K, ``stiffness_min`` and ``sigma_min_G`` of B grasps with the same contact links.
 
     Args:
@@ -116,8 +127,10 @@ def stiffness_batch(hand, q: Any, links: Sequence[str], positions: Any, normals:
         Jw[b] = data.J
     Jv, Jo = Jw[:, None, :3], Jw[:, None, 3:]  # (B, 1, 3, nv)
     x, y, z = (P[..., k, None] for k in range(3))  # (B, m, 1)
-    cross = np.stack([y * Jo[:, :, 2] - z * Jo[:, :, 1], z * Jo[:, :, 0] - x * Jo[:, :, 2],
-                      x * Jo[:, :, 1] - y * Jo[:, :, 0]], axis=2)  # (B, m, 3, nv)
+    cross = np.stack(
+        [y * Jo[:, :, 2] - z * Jo[:, :, 1], z * Jo[:, :, 0] - x * Jo[:, :, 2], x * Jo[:, :, 1] - y * Jo[:, :, 0]],
+        axis=2,
+    )  # (B, m, 3, nv)
     J_lin = (Jv - cross) * mask[None, :, None, :]
     soft = model == "sfc"
     trans, tors = coordinate_indices([model] * m)

@@ -16,13 +16,34 @@ from .._util.lazy import attach
 from .anthropometry import PERCENTILES, PercentileHand, percentile_hand, percentile_hands
 from .sweep import DesignHand, Sweep, SweepFileError, expand_sweep, load_sweep
 
-__all__ = ["PERCENTILES", "DesignHand", "PercentileHand", "Sweep", "SweepFileError", "expand_sweep", "load_sweep",
-           "percentile_hand", "percentile_hands", "run_design", "optimize_design", "kinematic_metrics",
-           "kapandji_score", "opposition_volumes", "GraspMetric", "register_grasp_metric"]
+__all__ = [
+    "PERCENTILES",
+    "DesignHand",
+    "PercentileHand",
+    "Sweep",
+    "SweepFileError",
+    "expand_sweep",
+    "load_sweep",
+    "percentile_hand",
+    "percentile_hands",
+    "run_design",
+    "optimize_design",
+    "kinematic_metrics",
+    "kapandji_score",
+    "opposition_volumes",
+    "GraspMetric",
+    "register_grasp_metric",
+]
 
-_LAZY = {"run_design": "runner", "optimize_design": "optimize", "kinematic_metrics": "kinematic_metrics",
-         "kapandji_score": "opposition", "opposition_volumes": "opposition", "GraspMetric": "grasp_metrics",
-         "register_grasp_metric": "grasp_metrics"}
+_LAZY = {
+    "run_design": "runner",
+    "optimize_design": "optimize",
+    "kinematic_metrics": "kinematic_metrics",
+    "kapandji_score": "opposition",
+    "opposition_volumes": "opposition",
+    "GraspMetric": "grasp_metrics",
+    "register_grasp_metric": "grasp_metrics",
+}
 
 
 __getattr__, __dir__ = attach(__name__, _LAZY)

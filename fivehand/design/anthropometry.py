@@ -23,12 +23,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .._util.errors import InvalidParameter
-from ..hand.parameters import HandParameters
 from .._util.validation import choice
+from ..hand.parameters import HandParameters
 
 #: The source of :data:`PERCENTILES`, as cited in docs/design-study.md.
-SOURCE = ("ANSUR II (2012 U.S. Army Anthropometric Survey), Gordon et al. 2014, NATICK/TR-15/007; "
-          "percentiles computed from the public working databases (1,986 women, 4,082 men)")
+SOURCE = (
+    "ANSUR II (2012 U.S. Army Anthropometric Survey), Gordon et al. 2014, NATICK/TR-15/007; "
+    "percentiles computed from the public working databases (1,986 women, 4,082 men)"
+)
 SEXES: tuple[str, ...] = ("female", "male")
 #: Percentiles tabulated.
 LEVELS: tuple[int, ...] = (5, 50, 95)

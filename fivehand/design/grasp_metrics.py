@@ -48,8 +48,8 @@ from typing import Any
 import numpy as np
 
 from .._util.errors import FivehandError, InvalidParameter
-from ..synthesis.job import SynthesisJob, SynthesisResult
 from .._util.validation import choice
+from ..synthesis.job import SynthesisJob, SynthesisResult
 
 DIRECTIONS: tuple[str, ...] = ("max", "min")
 REDUCTIONS: tuple[str, ...] = ("mean", "best", "median", "max", "min")
@@ -108,14 +108,17 @@ class GraspMetric:
     def resolve(self) -> Callable[[Any, SynthesisJob], float]:
         """The function itself; MetricUnavailable when it is not set or does not import."""
         if self.function is None:
-            raise MetricUnavailable(f"grasp metric {self.name!r} is not available yet ({self.source}): set "
-                                    f"GRASP_METRICS[{self.name!r}].function in fivehand/design/grasp_metrics.py")
+            raise MetricUnavailable(
+                f"grasp metric {self.name!r} is not available yet ({self.source}): set "
+                f"GRASP_METRICS[{self.name!r}].function in fivehand/design/grasp_metrics.py"
+            )
         module, _, attr = self.function.partition(":")
         try:
             return getattr(importlib.import_module(module), attr)
         except (ImportError, AttributeError) as exc:
-            raise MetricUnavailable(f"grasp metric {self.name!r} needs {self.function} ({self.source}), which "
-                                    f"cannot be imported: {exc}") from None
+            raise MetricUnavailable(
+                f"grasp metric {self.name!r} needs {self.function} ({self.source}), which cannot be imported: {exc}"
+            ) from None
 
 
 def _epsilons(r: SynthesisResult) -> list[float]:
@@ -140,8 +143,11 @@ def median_epsilon(r: SynthesisResult) -> float:
 
 
 def force_ratio(r: SynthesisResult) -> float:
-    ratios = [float(g.metrics["total_normal_force"]) / float(g.metrics["weight"]) for g in r.grasps
-              if float(g.metrics.get("weight", 0.0)) > 0]
+    ratios = [
+        float(g.metrics["total_normal_force"]) / float(g.metrics["weight"])
+        for g in r.grasps
+        if float(g.metrics.get("weight", 0.0)) > 0
+    ]
     return min(ratios, default=math.nan)
 
 
@@ -155,23 +161,36 @@ def stiffness_min(r: SynthesisResult) -> float:
 
 
 #: The built-in metrics of one run, in table order.
-RESULT_METRICS: dict[str, ResultMetric] = {m.name: m for m in (
-    ResultMetric("success_rate", "", "max", "verified grasps per attempt", success_rate),
-    ResultMetric("n_grasps", "", "max", "verified grasps found", n_grasps),
-    ResultMetric("best_epsilon", "", "max", "largest Ferrari-Canny epsilon (L1) of the grasps", best_epsilon),
-    ResultMetric("median_epsilon", "", "max", "median epsilon of the grasps", median_epsilon),
-    ResultMetric("force_ratio", "", "min", "least total normal force over the object's weight", force_ratio),
-    ResultMetric("best_torque_nm", "N m", "min", "largest joint torque of the best-ranked grasp", best_torque_nm),
-    ResultMetric("stiffness_min", "N/m", "max", "grasp stiffness (smallest principal translational stiffness) "
-                 "of the best-ranked grasp", stiffness_min),
-)}
+RESULT_METRICS: dict[str, ResultMetric] = {
+    m.name: m
+    for m in (
+        ResultMetric("success_rate", "", "max", "verified grasps per attempt", success_rate),
+        ResultMetric("n_grasps", "", "max", "verified grasps found", n_grasps),
+        ResultMetric("best_epsilon", "", "max", "largest Ferrari-Canny epsilon (L1) of the grasps", best_epsilon),
+        ResultMetric("median_epsilon", "", "max", "median epsilon of the grasps", median_epsilon),
+        ResultMetric("force_ratio", "", "min", "least total normal force over the object's weight", force_ratio),
+        ResultMetric("best_torque_nm", "N m", "min", "largest joint torque of the best-ranked grasp", best_torque_nm),
+        ResultMetric(
+            "stiffness_min",
+            "N/m",
+            "max",
+            "grasp stiffness (smallest principal translational stiffness) of the best-ranked grasp",
+            stiffness_min,
+        ),
+    )
+}
 
 #: Optional per-grasp metrics (module doc). Plug the simulation and compliance functions in here.
 GRASP_METRICS: dict[str, GraspMetric] = {
     "hold_rate": GraspMetric(
-        "hold_rate", "", "max", "share of the grasps that hold the object in a MuJoCo simulation",
-        "fivehand.sim.design_metric:hold_rate", reduce="mean",
-        source="fivehand.sim (pip install fivehand[sim]): 1.0 when held along gravity"),
+        "hold_rate",
+        "",
+        "max",
+        "share of the grasps that hold the object in a MuJoCo simulation",
+        "fivehand.sim.design_metric:hold_rate",
+        reduce="mean",
+        source="fivehand.sim (pip install fivehand[sim]): 1.0 when held along gravity",
+    ),
 }
 
 
@@ -207,8 +226,9 @@ def design_synthesize(job: SynthesisJob, metrics: Sequence[GraspMetric] = ()) ->
     if not metrics:
         return result
     fns = [(m.name, m.resolve()) for m in metrics]
-    grasps = tuple(replace(g, metrics={**g.metrics, **{name: float(fn(g, job)) for name, fn in fns}})
-                   for g in result.grasps)
+    grasps = tuple(
+        replace(g, metrics={**g.metrics, **{name: float(fn(g, job)) for name, fn in fns}}) for g in result.grasps
+    )
     return replace(result, grasps=grasps)
 
 
@@ -234,8 +254,13 @@ def spread(values: Sequence[float]) -> dict[str, float]:
     x = np.asarray([v for v in values if v is not None and math.isfinite(v)], dtype=float)
     if len(x) == 0:
         return {"mean": math.nan, "std": math.nan, "min": math.nan, "max": math.nan, "n": 0}
-    return {"mean": float(x.mean()), "std": float(x.std(ddof=1)) if len(x) > 1 else math.nan,
-            "min": float(x.min()), "max": float(x.max()), "n": int(len(x))}
+    return {
+        "mean": float(x.mean()),
+        "std": float(x.std(ddof=1)) if len(x) > 1 else math.nan,
+        "min": float(x.min()),
+        "max": float(x.max()),
+        "n": int(len(x)),
+    }
 
 
 def metric_direction(name: str, kinematic: Mapping[str, str]) -> str:

@@ -26,8 +26,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from ..hand.names import FINGERS
 from ..hand.parameters import HandParameters
@@ -36,10 +37,16 @@ OPPOSED: tuple[str, ...] = tuple(f for f in FINGERS if f != "thumb")
 
 #: Every kinematic column with the direction that is better.
 KINEMATIC_COLUMNS: dict[str, str] = {
-    **{f"hull_{f}_cm3": "max" for f in FINGERS}, "hull_hand_cm3": "max",
-    **{f"opposition_{f}_cm3": "max" for f in OPPOSED}, "opposition_total_cm3": "max",
-    "kapandji_score": "max", "kapandji_stage": "max",
-    "envelope_m": "max", "tip_span_m": "max", "pad_gap_m": "max", "mass_kg": "min",
+    **{f"hull_{f}_cm3": "max" for f in FINGERS},
+    "hull_hand_cm3": "max",
+    **{f"opposition_{f}_cm3": "max" for f in OPPOSED},
+    "opposition_total_cm3": "max",
+    "kapandji_score": "max",
+    "kapandji_stage": "max",
+    "envelope_m": "max",
+    "tip_span_m": "max",
+    "pad_gap_m": "max",
+    "mass_kg": "min",
 }
 
 
@@ -79,10 +86,17 @@ class KinematicMetrics:
             if isinstance(value, float) and not (math.isfinite(value) and value >= 0):
                 raise InvalidParameter(name, value, "a finite number >= 0")
         pattern = self.kapandji_pattern
-        if not (0 <= self.kapandji_stage <= self.kapandji_score <= 10 and len(pattern) == 10
-                and set(pattern) <= {"+", "-"} and pattern.count("+") == self.kapandji_score):
-            raise InvalidParameter("kapandji", (self.kapandji_score, self.kapandji_stage, self.kapandji_pattern),
-                                   "stage <= score <= 10 and a 10-character +/- pattern with score +")
+        if not (
+            0 <= self.kapandji_stage <= self.kapandji_score <= 10
+            and len(pattern) == 10
+            and set(pattern) <= {"+", "-"}
+            and pattern.count("+") == self.kapandji_score
+        ):
+            raise InvalidParameter(
+                "kapandji",
+                (self.kapandji_score, self.kapandji_stage, self.kapandji_pattern),
+                "stage <= score <= 10 and a 10-character +/- pattern with score +",
+            )
 
     def columns(self) -> dict[str, Any]:
         """The table columns, in :data:`KINEMATIC_COLUMNS` order, then ``kapandji_pattern``."""
@@ -90,10 +104,15 @@ class KinematicMetrics:
         cols["hull_hand_cm3"] = float(self.hull_hand_cm3)
         cols.update({f"opposition_{f}_cm3": float(self.opposition_cm3[f]) for f in OPPOSED})
         cols["opposition_total_cm3"] = float(sum(self.opposition_cm3[f] for f in OPPOSED))
-        cols.update(kapandji_score=int(self.kapandji_score), kapandji_stage=int(self.kapandji_stage),
-                    envelope_m=float(self.envelope_m), tip_span_m=float(self.tip_span_m),
-                    pad_gap_m=float(self.pad_gap_m), mass_kg=float(self.mass_kg),
-                    kapandji_pattern=self.kapandji_pattern)
+        cols.update(
+            kapandji_score=int(self.kapandji_score),
+            kapandji_stage=int(self.kapandji_stage),
+            envelope_m=float(self.envelope_m),
+            tip_span_m=float(self.tip_span_m),
+            pad_gap_m=float(self.pad_gap_m),
+            mass_kg=float(self.mass_kg),
+            kapandji_pattern=self.kapandji_pattern,
+        )
         return cols
 
     def to_dict(self) -> dict[str, Any]:
@@ -103,7 +122,7 @@ class KinematicMetrics:
         return d
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "KinematicMetrics":
+    def from_dict(cls, d: Mapping[str, Any]) -> KinematicMetrics:
         d = dict(d)
         d["hand"] = HandParameters(**d["hand"])
         return cls(**d)
@@ -122,10 +141,20 @@ def kinematic_metrics(params: HandParameters, grid: int = 6) -> KinematicMetrics
     ws = compute_workspace(hand, WorkspaceSampling("grid", grid))
     kap = kapandji_score(hand)
     return KinematicMetrics(
-        hand=params, grid=int(grid), hull_cm3=ws.finger_volumes_cm3, hull_hand_cm3=ws.hand_volume_cm3,
-        opposition_cm3=opposition_volumes(ws), kapandji_score=kap.score, kapandji_stage=kap.stage,
-        kapandji_pattern=kap.pattern, envelope_m=float(ws.envelope.diameter), tip_span_m=tip_span(ws),
-        pad_gap_m=pad_gap(synthesis_hand(params)), mass_kg=hand.total_mass, seconds=time.perf_counter() - t0)
+        hand=params,
+        grid=int(grid),
+        hull_cm3=ws.finger_volumes_cm3,
+        hull_hand_cm3=ws.hand_volume_cm3,
+        opposition_cm3=opposition_volumes(ws),
+        kapandji_score=kap.score,
+        kapandji_stage=kap.stage,
+        kapandji_pattern=kap.pattern,
+        envelope_m=float(ws.envelope.diameter),
+        tip_span_m=tip_span(ws),
+        pad_gap_m=pad_gap(synthesis_hand(params)),
+        mass_kg=hand.total_mass,
+        seconds=time.perf_counter() - t0,
+    )
 
 
 def tip_span(workspace) -> float:

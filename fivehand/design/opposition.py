@@ -48,8 +48,8 @@ from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError
 
 from .._util.errors import FivehandError
 from .._util.linalg import skew
-from ..kinematics.finger_chain import hand_chains
 from ..hand.names import FINGERS, ROOT_LINK
+from ..kinematics.finger_chain import hand_chains
 
 M3_TO_CM3 = 1e6
 #: Half-angle [rad] of the pad cones (thumb pulp and fingertip pulp): 60 degrees.
@@ -85,8 +85,13 @@ def hull_intersection_volume(a: ConvexHull, b: ConvexHull) -> float:
     """
     H = np.vstack([a.equations, b.equations])
     A, d = H[:, :3], H[:, 3]
-    res = linprog(c=[0.0, 0.0, 0.0, -1.0], A_ub=np.hstack([A, np.linalg.norm(A, axis=1)[:, None]]), b_ub=-d,
-                  bounds=[(None, None)] * 3 + [(0.0, None)], method="highs")
+    res = linprog(
+        c=[0.0, 0.0, 0.0, -1.0],
+        A_ub=np.hstack([A, np.linalg.norm(A, axis=1)[:, None]]),
+        b_ub=-d,
+        bounds=[(None, None)] * 3 + [(0.0, None)],
+        method="highs",
+    )
     if res.status == 2:  # infeasible: no point is inside both
         return 0.0
     if res.status != 0:
@@ -177,7 +182,7 @@ def _joint_axes(hand) -> dict[int, np.ndarray]:
     """``{joint id: unit axis in its own frame}`` for every finger joint."""
     out = {}
     for f, chain in hand_chains(hand).items():
-        for jid, joint in zip(hand.finger_joint_ids[f], chain.joints):
+        for jid, joint in zip(hand.finger_joint_ids[f], chain.joints, strict=False):
             e = np.zeros(3)
             e[joint.axis] = joint.sign
             out[int(jid)] = e
@@ -233,10 +238,13 @@ def kapandji_targets(hand) -> tuple[KapandjiTarget, ...]:
 
     targets.append(radial_side(1, "index_middle", "index finger, middle phalanx, radial side"))
     targets.append(radial_side(2, "index_distal", "index finger, distal phalanx, radial side"))
-    for stage, f in zip((3, 4, 5, 6), ("index", "middle", "ring", "little")):
+    for stage, f in zip((3, 4, 5, 6), ("index", "middle", "ring", "little"), strict=False):
         joint, centre, radius = _pad(hand, f)
-        targets.append(KapandjiTarget(stage, f"{f} fingertip (pad)", f"{f}_tip", joint, centre,
-                                      _volar(axes, joint, centre), radius, f))
+        targets.append(
+            KapandjiTarget(
+                stage, f"{f} fingertip (pad)", f"{f}_tip", joint, centre, _volar(axes, joint, centre), radius, f
+            )
+        )
     targets.append(crease(7, "little_middle", 1.0, "little finger, DIP crease"))
     targets.append(crease(8, "little_proximal", 1.0, "little finger, PIP crease"))
     targets.append(crease(9, "little_proximal", 0.25, "little finger, proximal crease"))
@@ -262,8 +270,9 @@ def _palm_target(hand, data: pin.Data) -> KapandjiTarget:
     p_b[k] = sign * half[k]
     n = np.zeros(3)
     n[k] = sign
-    return KapandjiTarget(10, "distal palmar crease (palm, under the little metacarpal)", ROOT_LINK, 0,
-                          M.act(p_b), M.rotation @ n)
+    return KapandjiTarget(
+        10, "distal palmar crease (palm, under the little metacarpal)", ROOT_LINK, 0, M.act(p_b), M.rotation @ n
+    )
 
 
 # -- Kapandji score -------------------------------------------------------------------------------------------
@@ -301,15 +310,17 @@ class KapandjiResult:
     @property
     def pattern(self) -> str:
         """The targets as ten characters, stage 1 first, ``+`` reached and ``-`` not: ``"++++++----"``
-        (not digits, so that a table reader keeps it a string)."""
+        (not digits, so that a table reader keeps it a string).
+        """
         return "".join("+" if r else "-" for r in self.reached)
 
     def residual(self, hand) -> float:
         """Recheck every reached target by forward kinematics: the largest error [m] or cone excess
-        (times :data:`_CONE_SCALE` HL) over them (0.0 when none is reached)."""
+        (times :data:`_CONE_SCALE` HL) over them (0.0 when none is reached).
+        """
         worst = 0.0
         problem = _Problem(hand)
-        for t, q in zip(self.targets, self.configurations):
+        for t, q in zip(self.targets, self.configurations, strict=False):
             if q is not None:
                 err, cone = problem.measure(t, q)
                 worst = max(worst, err, problem.cone_scale * max(0.0, cone))
@@ -343,7 +354,8 @@ class _Problem:
 
     def _place(self, target: KapandjiTarget, q: np.ndarray, jacobians: bool = False):
         """Thumb pad centre c, thumb pulp u, target point o and normal n in the wrist frame (and their
-        Jacobians over all of q: (3, nv) each, when asked)."""
+        Jacobians over all of q: (3, nv) each, when asked).
+        """
         model, data = self.model, self.data
         if jacobians:
             pin.computeJointJacobians(model, data, q)  # also the forward kinematics
@@ -417,8 +429,17 @@ class _Problem:
 
         for k in range(STARTS):
             x0 = 0.5 * (lo + hi) if k == 0 else rng.uniform(lo, hi)
-            sol = least_squares(lambda x: evaluate(x)[0], x0, jac=lambda x: evaluate(x)[1], bounds=(lo, hi),
-                                method="trf", xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=100)
+            sol = least_squares(
+                lambda x: evaluate(x)[0],
+                x0,
+                jac=lambda x: evaluate(x)[1],
+                bounds=(lo, hi),
+                method="trf",
+                xtol=1e-10,
+                ftol=1e-12,
+                gtol=1e-10,
+                max_nfev=100,
+            )
             q[idx] = np.clip(sol.x, lo, hi)
             err, cone = self.measure(target, q)
             best = min(best, err)
@@ -432,5 +453,6 @@ def kapandji_score(hand) -> KapandjiResult:
     targets = kapandji_targets(hand)
     problem = _Problem(hand)
     found = [problem.solve(t) for t in targets]
-    return KapandjiResult(targets, tuple(q is not None for q, _ in found), tuple(q for q, _ in found),
-                          np.array([e for _, e in found]))
+    return KapandjiResult(
+        targets, tuple(q is not None for q, _ in found), tuple(q for q, _ in found), np.array([e for _, e in found])
+    )

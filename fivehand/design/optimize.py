@@ -119,23 +119,38 @@ class OptimizeResult:
         where = f"HL {b.hl:.4f} m, HB/HL {b.ratio:.3f} (HB {b.hl * b.ratio:.4f} m)"
         if not c.seeds:
             if c.difference == 0:
-                return (f"best {self.metric} at {where}: {b.mean:.4g}, the same as {self.reference.label} "
-                        "(a kinematic metric, computed exactly)")
-            return (f"best {self.metric} at {where}: {b.mean:.4g} against {self.reference.mean:.4g} for "
-                    f"{self.reference.label} (a kinematic metric, computed exactly: no seed noise)")
-        by = ("no different" if c.difference == 0 else
-              f"{abs(c.difference):.3g} {'better' if c.difference > 0 else 'worse'}")
-        noise = ("within the seed noise" if c.within_noise else "beyond the seed noise")
-        return (f"best {self.metric} at {where}: on {len(c.seeds)} fresh seeds {_mean(c.best):.4g} against "
-                f"{_mean(c.reference):.4g} for {self.reference.label}, {by} "
-                f"(95% CI of the paired difference [{c.ci[0]:.3g}, {c.ci[1]:.3g}]): {noise}")
+                return (
+                    f"best {self.metric} at {where}: {b.mean:.4g}, the same as {self.reference.label} "
+                    "(a kinematic metric, computed exactly)"
+                )
+            return (
+                f"best {self.metric} at {where}: {b.mean:.4g} against {self.reference.mean:.4g} for "
+                f"{self.reference.label} (a kinematic metric, computed exactly: no seed noise)"
+            )
+        by = (
+            "no different"
+            if c.difference == 0
+            else f"{abs(c.difference):.3g} {'better' if c.difference > 0 else 'worse'}"
+        )
+        noise = "within the seed noise" if c.within_noise else "beyond the seed noise"
+        return (
+            f"best {self.metric} at {where}: on {len(c.seeds)} fresh seeds {_mean(c.best):.4g} against "
+            f"{_mean(c.reference):.4g} for {self.reference.label}, {by} "
+            f"(95% CI of the paired difference [{c.ci[0]:.3g}, {c.ci[1]:.3g}]): {noise}"
+        )
 
     def to_dict(self) -> dict[str, Any]:
-        d = {"metric": self.metric, "direction": self.direction, "bounds": {k: list(v) for k, v in self.bounds.items()},
-             "best": _evaluation(self.best), "reference": _evaluation(self.reference),
-             "comparison": {**asdict(self.comparison), "confidence": CONFIDENCE},
-             "verdict": self.verdict, "evaluations": [_evaluation(e) for e in self.evaluations],
-             "method": "successive grid refinement; best and reference re-evaluated on fresh seeds, paired t interval"}
+        d = {
+            "metric": self.metric,
+            "direction": self.direction,
+            "bounds": {k: list(v) for k, v in self.bounds.items()},
+            "best": _evaluation(self.best),
+            "reference": _evaluation(self.reference),
+            "comparison": {**asdict(self.comparison), "confidence": CONFIDENCE},
+            "verdict": self.verdict,
+            "evaluations": [_evaluation(e) for e in self.evaluations],
+            "method": "successive grid refinement; best and reference re-evaluated on fresh seeds, paired t interval",
+        }
         return _clean(d)
 
 
@@ -145,13 +160,28 @@ def _mean(values) -> float:
 
 
 def _evaluation(e: Evaluation) -> dict[str, Any]:
-    return {"label": e.label, "hl": e.hl, "ratio": e.ratio, "hb": round(e.hl * e.ratio, DIGITS), "round": e.round,
-            "mean": e.mean, "std": e.std, "values": list(e.values)}
+    return {
+        "label": e.label,
+        "hl": e.hl,
+        "ratio": e.ratio,
+        "hb": round(e.hl * e.ratio, DIGITS),
+        "round": e.round,
+        "mean": e.mean,
+        "std": e.std,
+        "values": list(e.values),
+    }
 
 
-def optimize_design(sweep: Sweep, metric: str, out_dir: str | Path, workers: int | None = None,
-                    scheduler: str | None = None, resume: bool = False, progress: bool = True,
-                    synthesize_fn=None) -> OptimizeResult:
+def optimize_design(
+    sweep: Sweep,
+    metric: str,
+    out_dir: str | Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    synthesize_fn=None,
+) -> OptimizeResult:
     """Search the sweep's ``optimize`` box for the best ``metric`` (module doc); writes into ``out_dir``.
 
     Raises:
@@ -171,8 +201,9 @@ def optimize_design(sweep: Sweep, metric: str, out_dir: str | Path, workers: int
     if out.exists() and not out.is_dir():
         raise OutputError(f"--out {str(out)!r} exists and is not a directory")
     if out.is_dir() and any(out.iterdir()) and not resume:
-        raise OutputError(f"--out {str(out)!r} is not empty: pass --resume to finish an optimisation there, or "
-                          "choose another --out")
+        raise OutputError(
+            f"--out {str(out)!r} is not empty: pass --resume to finish an optimisation there, or choose another --out"
+        )
     out.mkdir(parents=True, exist_ok=True)
     opt = sweep.optimize
     sign = 1.0 if direction == "max" else -1.0
@@ -182,11 +213,22 @@ def optimize_design(sweep: Sweep, metric: str, out_dir: str | Path, workers: int
 
     def evaluate(hands: list[DesignHand], folder: Path, seeds=None) -> dict[str, tuple[float, ...]]:
         sub = replace(base, hands=tuple(hands), seeds=tuple(seeds) if seeds is not None else base.seeds)
-        summary = run_design(sub, folder, workers=workers, scheduler=scheduler, resume=True, progress=progress,
-                             synthesize_fn=synthesize_fn, figures=False, kinematics=kinematic)
+        summary = run_design(
+            sub,
+            folder,
+            workers=workers,
+            scheduler=scheduler,
+            resume=True,
+            progress=progress,
+            synthesize_fn=synthesize_fn,
+            figures=False,
+            kinematics=kinematic,
+        )
         if summary.failed:
-            raise OptimizeError(f"{len(summary.failed)} tasks failed in {folder} (rerun with --resume): "
-                                + next(iter(summary.failed.values())))
+            raise OptimizeError(
+                f"{len(summary.failed)} tasks failed in {folder} (rerun with --resume): "
+                + next(iter(summary.failed.values()))
+            )
         return {h.label: tuple(summary.table.hand_values(metric, h)) for h in hands}
 
     evaluated: dict[tuple[float, float], Evaluation] = {}
@@ -196,9 +238,12 @@ def optimize_design(sweep: Sweep, metric: str, out_dir: str | Path, workers: int
     for k in range(opt.rounds + 1):
         hls = np.clip(centre[0] + np.linspace(-1, 1, opt.points) * half[0], *opt.hl)
         rs = np.clip(centre[1] + np.linspace(-1, 1, opt.points) * half[1], *opt.ratio)
-        new = [(hl, r, DesignHand(f"r{k}-HL{hl:g}-R{r:g}", _params(hl, r, sweep), "optimize"))
-               for hl in dict.fromkeys(round(float(h), DIGITS) for h in hls)
-               for r in dict.fromkeys(round(float(x), DIGITS) for x in rs) if (hl, r) not in evaluated]
+        new = [
+            (hl, r, DesignHand(f"r{k}-HL{hl:g}-R{r:g}", _params(hl, r, sweep), "optimize"))
+            for hl in dict.fromkeys(round(float(h), DIGITS) for h in hls)
+            for r in dict.fromkeys(round(float(x), DIGITS) for x in rs)
+            if (hl, r) not in evaluated
+        ]
         new = [n for n in new if n[2].params != ref_hand.params]  # a hand once per folder
         values = evaluate([h for _, _, h in new] + ([ref_hand] if k == 0 else []), out / f"round-{k}")
         for hl, r, h in new:
@@ -217,8 +262,15 @@ def optimize_design(sweep: Sweep, metric: str, out_dir: str | Path, workers: int
         best_hand = DesignHand(best.label, _params(best.hl, best.ratio, sweep), "optimize")
         v = evaluate([best_hand, ref_hand], out / "validation", seeds)
         comparison = _compare(seeds, v[best_hand.label], v[ref_hand.label], sign)
-    result = OptimizeResult(metric, direction, {"hl": tuple(opt.hl), "ratio": tuple(opt.ratio)},
-                            tuple(evaluated.values()), best, reference_eval, comparison)
+    result = OptimizeResult(
+        metric,
+        direction,
+        {"hl": tuple(opt.hl), "ratio": tuple(opt.ratio)},
+        tuple(evaluated.values()),
+        best,
+        reference_eval,
+        comparison,
+    )
     write_text_atomic(out / "optimize.json", json.dumps(result.to_dict(), indent=2) + "\n")
     write_text_atomic(out / "optimize.csv", _csv(result))
     write_bytes_atomic(out / "optimize.png", _figure(result))
@@ -233,8 +285,13 @@ def _reference(text: str) -> tuple[str, int]:
 def _params(hl: float, ratio: float, sweep: Sweep, hb: float | None = None) -> HandParameters:
     """The hand HL x HB/HL with the sweep's side, proportions and density (those of its first hand)."""
     p = sweep.hands[0].params if sweep.hands else HandParameters()
-    return HandParameters(hl=hl, hb=round(hl * ratio, DIGITS) if hb is None else hb, side=p.side,
-                          proportions=p.proportions, density=p.density)
+    return HandParameters(
+        hl=hl,
+        hb=round(hl * ratio, DIGITS) if hb is None else hb,
+        side=p.side,
+        proportions=p.proportions,
+        density=p.density,
+    )
 
 
 def _best(evals: list[Evaluation], sign: float) -> Evaluation:
@@ -265,8 +322,18 @@ def _csv(result: OptimizeResult) -> str:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["round", "label", "hl", "hb", "ratio", "mean", "std", "values"])
     for e in [*result.evaluations, result.reference]:
-        w.writerow([e.round, e.label, e.hl, round(e.hl * e.ratio, DIGITS), e.ratio, e.mean, e.std,
-                    ";".join(repr(v) for v in e.values)])
+        w.writerow(
+            [
+                e.round,
+                e.label,
+                e.hl,
+                round(e.hl * e.ratio, DIGITS),
+                e.ratio,
+                e.mean,
+                e.std,
+                ";".join(repr(v) for v in e.values),
+            ]
+        )
     return buf.getvalue()
 
 
@@ -277,15 +344,24 @@ def _figure(result: OptimizeResult) -> bytes:
     fig, ax = plt.subplots(figsize=(6.2, 4.6), layout="constrained")
     evals = list(result.evaluations)
     means = np.array([e.mean for e in evals])
-    sc = ax.scatter([e.hl for e in evals], [e.ratio for e in evals], c=means, s=[70 - 15 * e.round for e in evals],
-                    cmap="viridis" if result.direction == "max" else "viridis_r", edgecolors="k", linewidths=0.4)
+    sc = ax.scatter(
+        [e.hl for e in evals],
+        [e.ratio for e in evals],
+        c=means,
+        s=[70 - 15 * e.round for e in evals],
+        cmap="viridis" if result.direction == "max" else "viridis_r",
+        edgecolors="k",
+        linewidths=0.4,
+    )
     fig.colorbar(sc, ax=ax, label=f"{result.metric} (mean over seeds)")
     ax.plot(result.best.hl, result.best.ratio, "*", ms=16, mfc="none", mec="C3", mew=1.5, label="best")
     ax.plot(result.reference.hl, result.reference.ratio, "D", ms=9, mfc="none", mec="k", label=result.reference.label)
     ax.set_xlabel("hand length HL [m]")
     ax.set_ylabel("HB / HL")
-    ax.set_title(f"optimising {result.metric} ({'max' if result.direction == 'max' else 'min'}): "
-                 f"{len(evals)} designs", fontsize=10)
+    ax.set_title(
+        f"optimising {result.metric} ({'max' if result.direction == 'max' else 'min'}): {len(evals)} designs",
+        fontsize=10,
+    )
     ax.legend(fontsize=8, loc="best")
     return png_bytes(fig)
 

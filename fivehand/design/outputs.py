@@ -31,10 +31,24 @@ from .table import DesignTable, design_table, pareto_front
 
 SEEDS_CSV, DESIGN_CSV, SUMMARY = "seeds.csv", "design.csv", "summary.json"
 #: Kinematic columns drawn as heat maps.
-KINEMATIC_MAPS: tuple[str, ...] = ("hull_hand_cm3", "opposition_total_cm3", "kapandji_score", "envelope_m",
-                                   "tip_span_m", "pad_gap_m", "mass_kg")
-_UNITS = {**{k: "cm^3" for k in KINEMATIC_COLUMNS if k.endswith("_cm3")}, "envelope_m": "m", "tip_span_m": "m",
-          "pad_gap_m": "m", "mass_kg": "kg", "kapandji_score": "", "kapandji_stage": ""}
+KINEMATIC_MAPS: tuple[str, ...] = (
+    "hull_hand_cm3",
+    "opposition_total_cm3",
+    "kapandji_score",
+    "envelope_m",
+    "tip_span_m",
+    "pad_gap_m",
+    "mass_kg",
+)
+_UNITS = {
+    **{k: "cm^3" for k in KINEMATIC_COLUMNS if k.endswith("_cm3")},
+    "envelope_m": "m",
+    "tip_span_m": "m",
+    "pad_gap_m": "m",
+    "mass_kg": "kg",
+    "kapandji_score": "",
+    "kapandji_stage": "",
+}
 
 
 def write_tables(sweep, store, synth) -> DesignTable:
@@ -59,12 +73,22 @@ def write_outputs(sweep, store, synth, figures: bool = True) -> DesignTable:
 
 def metric_info(table: DesignTable) -> dict[str, dict[str, str]]:
     """``{metric: {unit, direction, description}}`` of every metric of the table."""
-    info = {m.name: {"unit": m.unit, "direction": m.direction, "description": m.description}
-            for m in RESULT_METRICS.values()}
-    info.update({m.name: {"unit": m.unit, "direction": m.direction, "description": m.description}
-                 for m in table.sweep.grasp_metrics})
-    info.update({k: {"unit": _UNITS.get(k, ""), "direction": d, "description": "kinematic (docs/design-study.md)"}
-                 for k, d in KINEMATIC_COLUMNS.items()})
+    info = {
+        m.name: {"unit": m.unit, "direction": m.direction, "description": m.description}
+        for m in RESULT_METRICS.values()
+    }
+    info.update(
+        {
+            m.name: {"unit": m.unit, "direction": m.direction, "description": m.description}
+            for m in table.sweep.grasp_metrics
+        }
+    )
+    info.update(
+        {
+            k: {"unit": _UNITS.get(k, ""), "direction": d, "description": "kinematic (docs/design-study.md)"}
+            for k, d in KINEMATIC_COLUMNS.items()
+        }
+    )
     return info
 
 
@@ -74,9 +98,14 @@ def summarize(table: DesignTable) -> dict[str, Any]:
     hands = []
     for hand in sweep.hands:
         kin = table.kinematics.get(hand.hand_id)
-        hands.append({**table.hand_fields(hand), "complete": table.complete(hand),
-                      "kinematics": None if kin is None else kin.columns(),
-                      "grasp": {m: table.hand_summary(m, hand) for m in table.grasp_metric_names}})
+        hands.append(
+            {
+                **table.hand_fields(hand),
+                "complete": table.complete(hand),
+                "kinematics": None if kin is None else kin.columns(),
+                "grasp": {m: table.hand_summary(m, hand) for m in table.grasp_metric_names},
+            }
+        )
     best = {}
     for name in table.metric_names:
         values = {h.label: s["mean"] for h in sweep.hands if (s := table.hand_summary(name, h))["n"]}
@@ -85,21 +114,34 @@ def summarize(table: DesignTable) -> dict[str, Any]:
             pick = (max if table.direction(name) == "max" else min)(values, key=values.get)
             best[name] = {"label": pick, "mean": values[pick]}
     x, y = sweep.pareto
-    points = {h.label: (table.hand_summary(x, h)["mean"], table.hand_summary(y, h)["mean"]) for h in sweep.hands
-              if table.hand_summary(x, h)["n"] and table.hand_summary(y, h)["n"]}
+    points = {
+        h.label: (table.hand_summary(x, h)["mean"], table.hand_summary(y, h)["mean"])
+        for h in sweep.hands
+        if table.hand_summary(x, h)["n"] and table.hand_summary(y, h)["n"]
+    }
     return {
-        "format": "fivehand-design-summary/1", "sweep_file": str(sweep.path), "digest": sweep.digest(),
-        "settings": {"objects": [n for n, _ in sweep.objects], "mu": list(sweep.mus), "seeds": list(sweep.seeds),
-                     "grasps": {"kind": sweep.kind, "count": sweep.count, "max_attempts": sweep.max_attempts},
-                     "kinematics_grid": sweep.grid, "grasp_metrics": [m.name for m in sweep.grasp_metrics]},
+        "format": "fivehand-design-summary/1",
+        "sweep_file": str(sweep.path),
+        "digest": sweep.digest(),
+        "settings": {
+            "objects": [n for n, _ in sweep.objects],
+            "mu": list(sweep.mus),
+            "seeds": list(sweep.seeds),
+            "grasps": {"kind": sweep.kind, "count": sweep.count, "max_attempts": sweep.max_attempts},
+            "kinematics_grid": sweep.grid,
+            "grasp_metrics": [m.name for m in sweep.grasp_metrics],
+        },
         "complete": all(table.complete(h) for h in sweep.hands),
         "metrics": metric_info(table),
         "aggregation": "grasp metrics per hand: per seed the mean over the (object, mu) cells with a finite value, "
-                       "then mean, std (ddof 1), min, max over the seeds",
+        "then mean, std (ddof 1), min, max over the seeds",
         "hands": hands,
         "best": best,
-        "pareto": {"metrics": [x, y], "directions": [table.direction(x), table.direction(y)],
-                   "front": pareto_front(points, (table.direction(x), table.direction(y)))},
+        "pareto": {
+            "metrics": [x, y],
+            "directions": [table.direction(x), table.direction(y)],
+            "front": pareto_front(points, (table.direction(x), table.direction(y))),
+        },
     }
 
 
@@ -107,7 +149,7 @@ def summarize(table: DesignTable) -> dict[str, Any]:
 
 
 def new_figure():
-    """matplotlib's pyplot on the Agg backend (unless one is already chosen), for a new figure."""
+    """Matplotlib's pyplot on the Agg backend (unless one is already chosen), for a new figure."""
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -141,8 +183,9 @@ def heatmap_png(table: DesignTable, name: str) -> bytes:
     panels = [(None, None)] if kinematic else [(o, mu) for o, _ in sweep.objects for mu in sweep.mus]
     ncols = 2 if len(panels) == 4 else min(len(panels), 3)
     nrows = math.ceil(len(panels) / ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols + 0.8, 3.8 * nrows + 0.4), squeeze=False,
-                             layout="constrained")
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(4.6 * ncols + 0.8, 3.8 * nrows + 0.4), squeeze=False, layout="constrained"
+    )
     data = []
     for obj, mu in panels:
         cells = []
@@ -165,7 +208,7 @@ def heatmap_png(table: DesignTable, name: str) -> bytes:
         vmin, vmax = vmin - 0.5, vmax + 0.5
     cmap = plt.get_cmap("viridis" if table.direction(name) == "max" else "viridis_r")
     mappable = None
-    for k, ((obj, mu), cells) in enumerate(zip(panels, data)):
+    for k, ((obj, mu), cells) in enumerate(zip(panels, data, strict=False)):
         ax = axes[k // ncols][k % ncols]
         mappable = _draw_cells(ax, cells, cmap, vmin, vmax) or mappable
         ax.set_xlabel("hand length HL [m]")
@@ -176,8 +219,9 @@ def heatmap_png(table: DesignTable, name: str) -> bytes:
     if mappable is not None:
         fig.colorbar(mappable, ax=axes.ravel().tolist(), shrink=0.9, label=_label(name))
     spread_txt = "" if kinematic else f"; mean ± std over {len(sweep.seeds)} seeds"
-    fig.suptitle(f"{name}{spread_txt} ({'higher' if table.direction(name) == 'max' else 'lower'} is better)",
-                 fontsize=11)
+    fig.suptitle(
+        f"{name}{spread_txt} ({'higher' if table.direction(name) == 'max' else 'lower'} is better)", fontsize=11
+    )
     return png_bytes(fig)
 
 
@@ -197,8 +241,17 @@ def _draw_cells(ax, cells, cmap, vmin, vmax):
         Z = np.array([[grid[(h, r)][2] for h in hls] for r in rs])
         mappable = ax.pcolormesh(_edges(hls), _edges(rs), np.ma.masked_invalid(Z), cmap=cmap, norm=norm)
     else:
-        mappable = ax.scatter([c[0] for c in cells], [c[1] for c in cells], c=[c[2] for c in cells], cmap=cmap,
-                              norm=norm, marker="s", s=900, edgecolors="k", linewidths=0.5)
+        mappable = ax.scatter(
+            [c[0] for c in cells],
+            [c[1] for c in cells],
+            c=[c[2] for c in cells],
+            cmap=cmap,
+            norm=norm,
+            marker="s",
+            s=900,
+            edgecolors="k",
+            linewidths=0.5,
+        )
         pad_x = 0.12 * (max(hls) - min(hls)) + 0.006
         pad_y = 0.12 * (max(rs) - min(rs)) + 0.006
         ax.set_xlim(min(hls) - pad_x, max(hls) + pad_x)
@@ -206,8 +259,7 @@ def _draw_cells(ax, cells, cmap, vmin, vmax):
     for hl, r, mean, std, hand in cells:
         txt = _fmt(mean) + ("" if not math.isfinite(std) else f"\n±{_fmt(std)}")
         shade = norm(mean) if math.isfinite(mean) else 0.5
-        ax.annotate(txt, (hl, r), ha="center", va="center", fontsize=7,
-                    color="white" if shade < 0.5 else "black")
+        ax.annotate(txt, (hl, r), ha="center", va="center", fontsize=7, color="white" if shade < 0.5 else "black")
         if not full:
             ax.annotate(hand.label, (hl, r), xytext=(0, 19), textcoords="offset points", ha="center", fontsize=6)
     return mappable
@@ -234,8 +286,17 @@ def pareto_png(table: DesignTable) -> bytes:
     fig, ax = plt.subplots(figsize=(6.0, 4.4), layout="constrained")
     for label, (px, py) in pts.items():
         on = label in front
-        ax.errorbar(px, py, xerr=err[label][0], yerr=err[label][1], fmt="o" if on else ".",
-                    color="C3" if on else "0.5", ms=7 if on else 5, capsize=2, lw=0.8)
+        ax.errorbar(
+            px,
+            py,
+            xerr=err[label][0],
+            yerr=err[label][1],
+            fmt="o" if on else ".",
+            color="C3" if on else "0.5",
+            ms=7 if on else 5,
+            capsize=2,
+            lw=0.8,
+        )
         ax.annotate(label, (px, py), xytext=(4, 4), textcoords="offset points", fontsize=7)
     if front:
         f = sorted((pts[k] for k in front), key=lambda p: p[0])
@@ -253,8 +314,22 @@ def pareto_png(table: DesignTable) -> bytes:
 def _design_columns(table: DesignTable) -> list[str]:
     from .grasp_metrics import STATS
 
-    hand = ["hand_id", "label", "source", "hl", "hb", "ratio", "proportions", "side", "object", "object_type", "mu",
-            "n_seeds", *KINEMATIC_COLUMNS, "kapandji_pattern"]
+    hand = [
+        "hand_id",
+        "label",
+        "source",
+        "hl",
+        "hb",
+        "ratio",
+        "proportions",
+        "side",
+        "object",
+        "object_type",
+        "mu",
+        "n_seeds",
+        *KINEMATIC_COLUMNS,
+        "kapandji_pattern",
+    ]
     return hand + [f"{m}_{s}" for m in table.grasp_metric_names for s in STATS]
 
 
@@ -281,8 +356,12 @@ def _clean(value: Any) -> Any:
 # -- the report section ---------------------------------------------------------------------------------------
 
 #: Figures of a design folder the report shows, when present.
-REPORT_FIGURES: tuple[str, ...] = ("pareto.png", "heatmap-success_rate.png", "heatmap-best_epsilon.png",
-                                   "heatmap-kapandji_score.png")
+REPORT_FIGURES: tuple[str, ...] = (
+    "pareto.png",
+    "heatmap-success_rate.png",
+    "heatmap-best_epsilon.png",
+    "heatmap-kapandji_score.png",
+)
 
 
 def read_summary(design_dir) -> dict[str, Any]:
@@ -333,28 +412,51 @@ def report_section(design_dir, out) -> tuple[str, list]:
         return f"{stats['mean']:.{digits}g}" + ("" if std is None else f" ± {std:.2g}")
 
     front = set(summary["pareto"]["front"])
-    head = ["hand", "HL [m]", "HB/HL", "mass [kg]", "Kapandji", "opposition [cm³]", "pad gap [cm]",
-            "success rate", "best ε", "force / weight"]
+    head = [
+        "hand",
+        "HL [m]",
+        "HB/HL",
+        "mass [kg]",
+        "Kapandji",
+        "opposition [cm³]",
+        "pad gap [cm]",
+        "success rate",
+        "best ε",
+        "force / weight",
+    ]
     rows = []
     for h in summary["hands"]:
         k = h["kinematics"] or {}
         g = h["grasp"]
-        cells = [h["label"] + (" ★" if h["label"] in front else ""), f"{h['hl']:.3f}", f"{h['ratio']:.3f}",
-                 f"{k['mass_kg']:.3f}" if k else "–", f"{k['kapandji_score']}/10" if k else "–",
-                 f"{k['opposition_total_cm3']:.0f}" if k else "–", f"{100 * k['pad_gap_m']:.1f}" if k else "–",
-                 ms(g.get("success_rate")), ms(g.get("best_epsilon")), ms(g.get("force_ratio"))]
+        cells = [
+            h["label"] + (" ★" if h["label"] in front else ""),
+            f"{h['hl']:.3f}",
+            f"{h['ratio']:.3f}",
+            f"{k['mass_kg']:.3f}" if k else "–",
+            f"{k['kapandji_score']}/10" if k else "–",
+            f"{k['opposition_total_cm3']:.0f}" if k else "–",
+            f"{100 * k['pad_gap_m']:.1f}" if k else "–",
+            ms(g.get("success_rate")),
+            ms(g.get("best_epsilon")),
+            ms(g.get("force_ratio")),
+        ]
         rows.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
-    table = ("<table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in head) + "</tr>" + "".join(rows)
-             + "</table>")
+    table = "<table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in head) + "</tr>" + "".join(rows) + "</table>"
     s = summary["settings"]
     x, y = summary["pareto"]["metrics"]
-    imgs = "".join(f"<figure><img src='design/{html.escape(p.name)}' alt='{html.escape(p.stem)}'>"
-                   f"<figcaption>{html.escape(p.name)}</figcaption></figure>" for p in files if p.suffix == ".png")
+    imgs = "".join(
+        f"<figure><img src='design/{html.escape(p.name)}' alt='{html.escape(p.stem)}'>"
+        f"<figcaption>{html.escape(p.name)}</figcaption></figure>"
+        for p in files
+        if p.suffix == ".png"
+    )
     note = "" if summary["complete"] else "<p class='note'>The sweep is not finished: rerun it with --resume.</p>"
-    text = (f"<h2>Design study</h2><p>{len(summary['hands'])} hands × {len(s['objects'])} objects "
-            f"({html.escape(', '.join(s['objects']))}) × μ {html.escape(', '.join(f'{m:g}' for m in s['mu']))} × "
-            f"{len(s['seeds'])} seeds, {s['grasps']['count']} grasps of {s['grasps']['max_attempts']} attempts "
-            f"each, from <code>{html.escape(str(design_dir))}</code>. Grasp metrics: mean ± std over the seeds "
-            f"of the mean over objects and μ. ★: on the Pareto front of {html.escape(x)} and {html.escape(y)}."
-            f"</p>{note}{table}{imgs}")
+    text = (
+        f"<h2>Design study</h2><p>{len(summary['hands'])} hands × {len(s['objects'])} objects "
+        f"({html.escape(', '.join(s['objects']))}) × μ {html.escape(', '.join(f'{m:g}' for m in s['mu']))} × "
+        f"{len(s['seeds'])} seeds, {s['grasps']['count']} grasps of {s['grasps']['max_attempts']} attempts "
+        f"each, from <code>{html.escape(str(design_dir))}</code>. Grasp metrics: mean ± std over the seeds "
+        f"of the mean over objects and μ. ★: on the Pareto front of {html.escape(x)} and {html.escape(y)}."
+        f"</p>{note}{table}{imgs}"
+    )
     return text, files

@@ -23,9 +23,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..hand.parameters import HandParameters
 from ..synthesis.batch.runner import check_workers, dask_client, run_tasks
 from ..synthesis.batch.store import ResultStore
-from ..hand.parameters import HandParameters
 from ..synthesis.job import SynthesisResult
 from .grasp_metrics import GraspMetric, design_synthesize
 from .kinematic_metrics import KinematicMetrics, kinematic_metrics
@@ -74,9 +74,17 @@ def design_task(task, metrics: Sequence[GraspMetric] = (), synthesize_fn: Callab
     return design_synthesize(task, metrics)
 
 
-def run_design(sweep: Sweep, out_dir: str | os.PathLike, workers: int | None = None, scheduler: str | None = None,
-               resume: bool = False, progress: bool = True, synthesize_fn: Callable | None = None,
-               figures: bool = True, kinematics: bool = True) -> DesignSummary:
+def run_design(
+    sweep: Sweep,
+    out_dir: str | os.PathLike,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    synthesize_fn: Callable | None = None,
+    figures: bool = True,
+    kinematics: bool = True,
+) -> DesignSummary:
     """Run ``sweep`` into ``out_dir`` (layout in :mod:`~fivehand.design.store`) and write its outputs.
 
     Args:
@@ -164,4 +172,3 @@ def run_design(sweep: Sweep, out_dir: str | os.PathLike, workers: int | None = N
     summary.table = write_outputs(sweep, store, synth, figures=figures)
     summary.seconds = time.perf_counter() - t0
     return summary
-

@@ -49,7 +49,7 @@ class DesignStore:
         return self.root / "synthesis"
 
     @classmethod
-    def open(cls, root: str | Path, sweep: Sweep, resume: bool = False) -> "DesignStore":
+    def open(cls, root: str | Path, sweep: Sweep, resume: bool = False) -> DesignStore:
         """Check that ``root`` may take this sweep; writes nothing.
 
         Raises:
@@ -63,8 +63,9 @@ class DesignStore:
         manifest = root / MANIFEST
         if not manifest.exists():
             if root.is_dir() and any(root.iterdir()):
-                raise OutputError(f"--out {str(root)!r} is not empty and holds no design study ({MANIFEST}): "
-                                  "choose another --out")
+                raise OutputError(
+                    f"--out {str(root)!r} is not empty and holds no design study ({MANIFEST}): choose another --out"
+                )
             return store
         try:
             data = read_value(manifest)
@@ -74,12 +75,15 @@ class DesignStore:
         if fmt != FORMAT:
             raise OutputError(f"{str(manifest)!r} has format {fmt!r}, not {FORMAT!r}: choose another --out")
         if not resume:
-            raise OutputError(f"--out {str(root)!r} already holds a design study: pass --resume to finish it, or "
-                              "choose another --out")
+            raise OutputError(
+                f"--out {str(root)!r} already holds a design study: pass --resume to finish it, or choose another --out"
+            )
         if digest != sweep.digest():
-            raise OutputError(f"--out {str(root)!r} holds the results of another sweep (other hands, jobs, grid or "
-                              f"per-grasp metrics than {sweep.path.name}): choose another --out, or resume with the "
-                              "sweep file that made it")
+            raise OutputError(
+                f"--out {str(root)!r} holds the results of another sweep (other hands, jobs, grid or "
+                f"per-grasp metrics than {sweep.path.name}): choose another --out, or resume with the "
+                "sweep file that made it"
+            )
         return store
 
     def prepare(self) -> set[str]:
@@ -91,9 +95,15 @@ class DesignStore:
                 raise OutputError(f"cannot create {str(sub)!r}: {exc.strerror}") from None
             for tmp in sub.glob(".*.tmp"):  # left by a kill during an atomic write
                 tmp.unlink(missing_ok=True)
-        manifest = {"format": FORMAT, "sweep_file": str(self.sweep.path), "digest": self.sweep.digest(),
-                    "hands": [{"hand_id": h.hand_id, "label": h.label, "source": h.source,
-                               "hand": asdict(h.params)} for h in self.sweep.hands]}
+        manifest = {
+            "format": FORMAT,
+            "sweep_file": str(self.sweep.path),
+            "digest": self.sweep.digest(),
+            "hands": [
+                {"hand_id": h.hand_id, "label": h.label, "source": h.source, "hand": asdict(h.params)}
+                for h in self.sweep.hands
+            ],
+        }
         write_text_atomic(self.root / MANIFEST, json.dumps(manifest, indent=2) + "\n")
         for hand in self.sweep.hands:
             metrics = self.load(hand)

@@ -57,9 +57,9 @@ from typing import Any
 
 import numpy as np
 
-from ..synthesis.batch.jobfile import JobFileError, read_objects, read_spec, validate_file
 from .._util.errors import FivehandError, InvalidParameter
 from ..hand.parameters import HB_RANGE, HandParameters
+from ..synthesis.batch.jobfile import JobFileError, read_objects, read_spec, validate_file
 from ..synthesis.job import SynthesisJob
 from .anthropometry import percentile_hand
 from .grasp_metrics import RESULT_METRICS, GraspMetric, grasp_metric
@@ -147,9 +147,19 @@ class Sweep:
 
     def job(self, params: HandParameters, spec: Mapping[str, Any], mu: float, seed: int) -> SynthesisJob:
         """The synthesis job of one (hand, object, mu, seed)."""
-        return SynthesisJob(hand=params, object_spec=spec, mu=mu, kind=self.kind, n_grasps=self.count, seed=seed,
-                            gravity=self.gravity, worst_axis=self.worst_axis, tau_max=self.tau_max,
-                            max_attempts=self.max_attempts, best_of=self.best_of)
+        return SynthesisJob(
+            hand=params,
+            object_spec=spec,
+            mu=mu,
+            kind=self.kind,
+            n_grasps=self.count,
+            seed=seed,
+            gravity=self.gravity,
+            worst_axis=self.worst_axis,
+            tau_max=self.tau_max,
+            max_attempts=self.max_attempts,
+            best_of=self.best_of,
+        )
 
     def cells(self, hands=None):
         """``(hand, object name, spec, mu, seed, job)`` for every run, hand-major (of ``hands`` only, if given)."""
@@ -160,8 +170,13 @@ class Sweep:
 
     @functools.cached_property
     def _cells(self) -> tuple:
-        return tuple((hand, name, spec, mu, seed, self.job(hand.params, spec, mu, seed))
-                     for hand in self.hands for name, spec in self.objects for mu in self.mus for seed in self.seeds)
+        return tuple(
+            (hand, name, spec, mu, seed, self.job(hand.params, spec, mu, seed))
+            for hand in self.hands
+            for name, spec in self.objects
+            for mu in self.mus
+            for seed in self.seeds
+        )
 
     @functools.cached_property
     def jobs(self) -> tuple[SynthesisJob, ...]:
@@ -178,8 +193,12 @@ class Sweep:
 
     def digest(self) -> str:
         """Hash of everything that decides the results (not the labels, Pareto or optimiser settings)."""
-        data = {"hands": [h.hand_id for h in self.hands], "jobs": list(self.job_ids), "grid": self.grid,
-                "grasp_metrics": [asdict(m) for m in self.grasp_metrics]}
+        data = {
+            "hands": [h.hand_id for h in self.hands],
+            "jobs": list(self.job_ids),
+            "grid": self.grid,
+            "grasp_metrics": [asdict(m) for m in self.grasp_metrics],
+        }
         return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -203,8 +222,11 @@ def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:
 
     path = Path(path).expanduser().absolute()
     if not isinstance(data, Mapping):
-        raise SweepFileError(path, "", "a sweep file must be a mapping with at least 'hands', 'objects' and 'mu' "
-                                       f"(got {type(data).__name__})")
+        raise SweepFileError(
+            path,
+            "",
+            f"a sweep file must be a mapping with at least 'hands', 'objects' and 'mu' (got {type(data).__name__})",
+        )
     model = validate_file(SweepFileModel, data, path, "sweep file", SweepFileError)
     try:
         objects = tuple(read_objects(list(data["objects"]), path))
@@ -228,32 +250,50 @@ def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:
     known = [*RESULT_METRICS, *(m.name for m in metrics), *KINEMATIC_COLUMNS]
     for i, name in enumerate(model.pareto):
         if name not in known:
-            raise SweepFileError(path, f"pareto[{i}]", f"{name!r} is not a metric of this sweep: one of "
-                                                      + " | ".join(known))
+            raise SweepFileError(
+                path, f"pareto[{i}]", f"{name!r} is not a metric of this sweep: one of " + " | ".join(known)
+            )
     if model.pareto[0] == model.pareto[1]:
         raise SweepFileError(path, "pareto", f"{model.pareto} names one metric twice: give two different ones")
     opt = model.optimize
     for axis in ("hl", "ratio"):
         lo, hi = getattr(opt, axis)
         if not lo < hi:
-            raise SweepFileError(path, f"optimize.{axis}", f"[{lo:g}, {hi:g}] is not a range: give [lower, upper] "
-                                                           "with lower < upper")
+            raise SweepFileError(
+                path, f"optimize.{axis}", f"[{lo:g}, {hi:g}] is not a range: give [lower, upper] with lower < upper"
+            )
     if opt.points % 2 == 0:
-        raise SweepFileError(path, "optimize.points", f"{opt.points} is even: give an odd number, so that each grid "
-                                                      "is centred on the best point so far")
+        raise SweepFileError(
+            path,
+            "optimize.points",
+            f"{opt.points} is even: give an odd number, so that each grid is centred on the best point so far",
+        )
     try:
         sex, p = opt.reference.rsplit("-p", 1)
         percentile_hand(sex, int(p))
     except (ValueError, FivehandError):
-        raise SweepFileError(path, "optimize.reference", f"{opt.reference!r} is not a percentile hand: one of "
-                                                         "female-p5 ... male-p95") from None
+        raise SweepFileError(
+            path, "optimize.reference", f"{opt.reference!r} is not a percentile hand: one of female-p5 ... male-p95"
+        ) from None
     g = tuple(model.gravity)
-    return Sweep(path=path, hands=hands, objects=objects, mus=mus, seeds=seeds, kind=model.grasps.kind,
-                 count=model.grasps.count, max_attempts=model.grasps.max_attempts,
-                 best_of=model.grasps.best_of, gravity=g,
-                 worst_axis=model.worst_axis, tau_max=model.tau_max, grid=model.kinematics.grid,
-                 grasp_metrics=tuple(metrics), pareto=tuple(model.pareto),
-                 optimize=OptimizeSettings(tuple(opt.hl), tuple(opt.ratio), opt.rounds, opt.points, opt.reference))
+    return Sweep(
+        path=path,
+        hands=hands,
+        objects=objects,
+        mus=mus,
+        seeds=seeds,
+        kind=model.grasps.kind,
+        count=model.grasps.count,
+        max_attempts=model.grasps.max_attempts,
+        best_of=model.grasps.best_of,
+        gravity=g,
+        worst_axis=model.worst_axis,
+        tau_max=model.tau_max,
+        grid=model.kinematics.grid,
+        grasp_metrics=tuple(metrics),
+        pareto=tuple(model.pareto),
+        optimize=OptimizeSettings(tuple(opt.hl), tuple(opt.ratio), opt.rounds, opt.points, opt.reference),
+    )
 
 
 def _axis(value, path: Path, field: str, lo: float, hi: float) -> list[float]:
@@ -263,8 +303,9 @@ def _axis(value, path: Path, field: str, lo: float, hi: float) -> list[float]:
         values = [round(float(v), DIGITS) for v in np.linspace(value.start, value.stop, value.num)]
         for v in values:
             if not lo <= v <= hi:
-                raise SweepFileError(path, field, f"the range {value.start:g} .. {value.stop:g} leaves [{lo:g}, "
-                                                  f"{hi:g}]")
+                raise SweepFileError(
+                    path, field, f"the range {value.start:g} .. {value.stop:g} leaves [{lo:g}, {hi:g}]"
+                )
     if len(set(values)) != len(values):
         raise SweepFileError(path, field, f"{values} repeats a value")
     return values
@@ -299,16 +340,18 @@ def _hands(model, path: Path) -> tuple[DesignHand, ...]:
             try:
                 if not HB_RANGE[0] <= hb <= HB_RANGE[1]:
                     raise InvalidParameter("hb", hb, f"[{HB_RANGE[0]:g}, {HB_RANGE[1]:g}] m")
-                params = HandParameters(hl=hl, hb=hb, side=model.side, proportions=proportions,
-                                        density=model.density)
+                params = HandParameters(hl=hl, hb=hb, side=model.side, proportions=proportions, density=model.density)
             except FivehandError as exc:
                 raise SweepFileError(path, where, str(exc)) from None
             hand = DesignHand(label, params, source)
             if label in seen.values():
                 raise SweepFileError(path, where, f"the label {label!r} is used twice: name the hands apart")
             if hand.hand_id in seen:
-                raise SweepFileError(path, where, f"{label!r} is the same hand as {seen[hand.hand_id]!r} "
-                                                  f"(HL {hl:g} m, HB {hb:g} m): list it once")
+                raise SweepFileError(
+                    path,
+                    where,
+                    f"{label!r} is the same hand as {seen[hand.hand_id]!r} (HL {hl:g} m, HB {hb:g} m): list it once",
+                )
             seen[hand.hand_id] = label
             hands.append(hand)
     return tuple(hands)

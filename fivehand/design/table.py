@@ -59,22 +59,40 @@ class DesignTable:
 
     def hand_fields(self, hand: DesignHand) -> dict[str, Any]:
         p = hand.params
-        return {"hand_id": hand.hand_id, "label": hand.label, "source": hand.source, "hl": p.hl, "hb": p.hb,
-                "ratio": p.hb / p.hl, "proportions": p.proportions, "side": p.side}
+        return {
+            "hand_id": hand.hand_id,
+            "label": hand.label,
+            "source": hand.source,
+            "hl": p.hl,
+            "hb": p.hb,
+            "ratio": p.hb / p.hl,
+            "proportions": p.proportions,
+            "side": p.side,
+        }
 
     def seed_rows(self) -> list[dict[str, Any]]:
         rows = []
         for hand, name, spec, mu, seed, job in self.sweep.cells():
             key = (hand.hand_id, name, mu, seed)
             if key in self.runs:
-                rows.append({**self.hand_fields(hand), "object": name, "object_type": spec["type"], "mu": mu,
-                             "seed": seed, **self.run_info[key], **self.runs[key]})
+                rows.append(
+                    {
+                        **self.hand_fields(hand),
+                        "object": name,
+                        "object_type": spec["type"],
+                        "mu": mu,
+                        "seed": seed,
+                        **self.run_info[key],
+                        **self.runs[key],
+                    }
+                )
         return rows
 
     def complete(self, hand: DesignHand) -> bool:
         """Whether the hand's kinematics and all its runs are finished."""
         return hand.hand_id in self.kinematics and all(
-            (hand.hand_id, name, mu, seed) in self.runs for _, name, _, mu, seed, _ in self.sweep.cells([hand]))
+            (hand.hand_id, name, mu, seed) in self.runs for _, name, _, mu, seed, _ in self.sweep.cells([hand])
+        )
 
     def design_rows(self) -> list[dict[str, Any]]:
         rows = []
@@ -85,8 +103,14 @@ class DesignTable:
                     keys = [(hand.hand_id, name, mu, s) for s in self.sweep.seeds]
                     if kin is None or not all(k in self.runs for k in keys):
                         continue
-                    row = {**self.hand_fields(hand), "object": name, "object_type": spec["type"], "mu": mu,
-                           "n_seeds": len(keys), **kin.columns()}
+                    row = {
+                        **self.hand_fields(hand),
+                        "object": name,
+                        "object_type": spec["type"],
+                        "mu": mu,
+                        "n_seeds": len(keys),
+                        **kin.columns(),
+                    }
                     for m in self.grasp_metric_names:
                         stats = spread([self.runs[k][m] for k in keys])
                         row.update({f"{m}_{s}": stats[s] for s in STATS})
@@ -95,14 +119,16 @@ class DesignTable:
 
     def hand_values(self, name: str, hand: DesignHand) -> list[float]:
         """Metric ``name`` of ``hand``: per seed, the mean over the finite (object, mu) cells (NaN when none
-        is finite); a kinematic metric as one value. Empty when not finished."""
+        is finite); a kinematic metric as one value. Empty when not finished.
+        """
         if name in KINEMATIC_COLUMNS:
             kin = self.kinematics.get(hand.hand_id)
             return [] if kin is None else [float(kin.columns()[name])]
         out = []
         for seed in self.sweep.seeds:
-            cells = [self.runs.get((hand.hand_id, obj, mu, seed)) for obj, _ in self.sweep.objects
-                     for mu in self.sweep.mus]
+            cells = [
+                self.runs.get((hand.hand_id, obj, mu, seed)) for obj, _ in self.sweep.objects for mu in self.sweep.mus
+            ]
             if any(c is None for c in cells):
                 return []
             finite = [c[name] for c in cells if math.isfinite(c[name])]
@@ -116,23 +142,30 @@ class DesignTable:
 
 def design_table(sweep: Sweep, store, synth) -> DesignTable:
     """The :class:`DesignTable` of what ``store`` (:class:`.store.DesignStore`) and ``synth`` (its
-    :class:`~fivehand.synthesis.batch.store.ResultStore`) hold."""
+    :class:`~fivehand.synthesis.batch.store.ResultStore`) hold.
+    """
     runs, info = {}, {}
-    for (hand, name, _, mu, seed, job), job_id in zip(sweep.cells(), sweep.job_ids):
+    for (hand, name, _, mu, seed, job), job_id in zip(sweep.cells(), sweep.job_ids, strict=False):
         result = synth.results.get(job_id)
         if result is None:
             continue
         key = (hand.hand_id, name, mu, seed)
         runs[key] = run_values(result, sweep.grasp_metrics)
-        info[key] = {"job_id": job_id, "attempts": result.attempts, "found": len(result.grasps),
-                     "reason": result.reason or "", "seconds": result.seconds}
+        info[key] = {
+            "job_id": job_id,
+            "attempts": result.attempts,
+            "found": len(result.grasps),
+            "reason": result.reason or "",
+            "seconds": result.seconds,
+        }
     return DesignTable(sweep, dict(store.hands), runs, info)
 
 
 def pareto_front(points: Mapping[str, tuple[float, float]], directions: tuple[str, str]) -> list[str]:
     """Keys of the non-dominated points ``{key: (x, y)}`` (``directions`` ``"max"``/``"min"`` per axis),
     in the order given. A point dominates another when it is as good on both axes and better on one;
-    points with a NaN coordinate are left out."""
+    points with a NaN coordinate are left out.
+    """
     sign = np.array([1.0 if d == "max" else -1.0 for d in directions])
     pts = {k: sign * np.asarray(v, dtype=float) for k, v in points.items() if np.all(np.isfinite(v))}
     front = []

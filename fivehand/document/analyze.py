@@ -67,8 +67,11 @@ class DocumentAnalysis:
     def metrics(self) -> dict[str, bool | int | float]:
         """The document metrics this analysis recomputes (same names and types as the synthesiser's)."""
         a, f, g = self.analysis, self.analysis.forces, self.grasp
-        out: dict[str, bool | int | float] = {"force_closure": bool(a.force_closure), "epsilon": float(a.epsilon),
-                                              "n_contacts": len(g.contacts)}
+        out: dict[str, bool | int | float] = {
+            "force_closure": bool(a.force_closure),
+            "epsilon": float(a.epsilon),
+            "n_contacts": len(g.contacts),
+        }
         if f.solved:
             out["total_normal_force"] = float(f.total_normal_force)
             out["equilibrium_residual"] = float(f.equilibrium_residual)
@@ -83,8 +86,7 @@ class DocumentAnalysis:
         """JSON-ready: the analysis fields, then the joint torques by name [N m] and their check."""
         d = self.analysis.as_dict()
         hand = self.grasp.load_hand()
-        d["joint_torques"] = None if self.torques is None else \
-            {j: float(self.torques[hand.q_index[j]]) for j in JOINTS}
+        d["joint_torques"] = None if self.torques is None else {j: float(self.torques[hand.q_index[j]]) for j in JOINTS}
         d["max_abs_torque"] = self.max_torque
         d["tau_max"] = self.grasp.tau_max
         d["within_tau_max"] = self.within_tau_max
@@ -95,10 +97,19 @@ class DocumentAnalysis:
 def analysis_spec(grasp: Grasp, jacobian: np.ndarray | None = None) -> GraspSpec:
     """The analysis problem of ``grasp`` (see module doc); ``jacobian`` bounds the torques."""
     bound = jacobian is not None and grasp.tau_max is not None and grasp.contact_model == "pcwf"
-    return GraspSpec(grasp.analysis_contacts(), grasp.planar, grasp.friction_edges, grasp.analysis_center(),
-                     grasp.analysis_torque_length(), grasp.analysis_wrench(), grasp.min_normal_force,
-                     grasp.max_normal_force, grasp.objective, jacobian if bound else None,
-                     grasp.tau_max if bound else None)
+    return GraspSpec(
+        grasp.analysis_contacts(),
+        grasp.planar,
+        grasp.friction_edges,
+        grasp.analysis_center(),
+        grasp.analysis_torque_length(),
+        grasp.analysis_wrench(),
+        grasp.min_normal_force,
+        grasp.max_normal_force,
+        grasp.objective,
+        jacobian if bound else None,
+        grasp.tau_max if bound else None,
+    )
 
 
 def contact_jacobian(grasp: Grasp) -> np.ndarray | None:
@@ -107,8 +118,9 @@ def contact_jacobian(grasp: Grasp) -> np.ndarray | None:
         return None
     from ..kinematics import hand_jacobian
 
-    return hand_jacobian(grasp.load_hand(), grasp.q, [(c.link, c.position) for c in grasp.contacts],
-                         point_frame="wrist")
+    return hand_jacobian(
+        grasp.load_hand(), grasp.q, [(c.link, c.position) for c in grasp.contacts], point_frame="wrist"
+    )
 
 
 def analyze_document(grasp: Grasp) -> DocumentAnalysis:

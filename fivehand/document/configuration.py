@@ -16,14 +16,15 @@ object itself. In code a configuration is the (25,) vector in Pinocchio's order
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
 from .._util.errors import InvalidParameter, UnknownName
-from ..hand.names import JOINTS
 from .._util.validation import number_in_range, real_number
+from ..hand.names import JOINTS
 from .read import DocumentError, read_value
 
 #: The allowed forms, for messages.
@@ -44,18 +45,19 @@ def angles_from(q: Any, order: Any = None, prefix: str = "q") -> dict[str, float
         names = [f"{prefix}.{j}" for j, _ in pairs]
     elif isinstance(q, list):
         if order is None:
-            raise InvalidParameter(prefix, f"<a list of {len(q)} angles>", FORMS,
-                                   hint="a bare list is ambiguous: name the joints")
+            raise InvalidParameter(
+                prefix, f"<a list of {len(q)} angles>", FORMS, hint="a bare list is ambiguous: name the joints"
+            )
         if not isinstance(order, list) or not all(isinstance(j, str) for j in order):
             raise InvalidParameter("order", order, "a list of joint names")
         if len(order) != len(q):
             raise InvalidParameter(f"len({prefix})", len(q), f"len(order) = {len(order)} angles")
-        pairs = list(zip(order, q))
+        pairs = list(zip(order, q, strict=False))
         names = [f"{prefix}[{i}]" for i in range(len(q))]
     else:
         raise InvalidParameter(prefix, q, FORMS)
     angles: dict[str, float] = {}
-    for name, (joint, value) in zip(names, pairs):
+    for name, (joint, value) in zip(names, pairs, strict=False):
         if joint not in JOINTS:
             raise UnknownName("joint", joint, JOINTS)
         if joint in angles:
@@ -69,8 +71,14 @@ def q_vector(hand, angles: Mapping[str, float], prefix: str = "q") -> np.ndarray
     lower, upper = hand.lower, hand.upper
     for joint, a in angles.items():
         i = hand.q_index[joint]
-        number_in_range(f"{prefix}.{joint}", a, lower[i], upper[i], "rad",
-                        hint=f"[{math.degrees(lower[i]):g}, {math.degrees(upper[i]):g}] deg")
+        number_in_range(
+            f"{prefix}.{joint}",
+            a,
+            lower[i],
+            upper[i],
+            "rad",
+            hint=f"[{math.degrees(lower[i]):g}, {math.degrees(upper[i]):g}] deg",
+        )
     return hand.q_from_angles(dict(angles))
 
 

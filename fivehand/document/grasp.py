@@ -49,16 +49,31 @@ from __future__ import annotations
 
 import functools
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Annotated, Any, Literal, Mapping
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
 
 from .._util.errors import InvalidParameter, UnknownName
-from ..hand.parameters import HandParameters
+from .._util.input_limits import (
+    MAX_CONTACTS,
+    MAX_COORDINATE,
+    MAX_FORCE,
+    MAX_FRICTION_EDGES,
+    MAX_GAMMA,
+    MAX_GRAVITY,
+    MAX_MASS,
+    MAX_MU,
+    MAX_TAU,
+    MAX_TORQUE_LENGTH,
+    MIN_FRICTION_EDGES,
+    MIN_TORQUE_LENGTH,
+)
 from .._util.validation import choice, number_in_range
+from ..hand.parameters import HandParameters
 from .configuration import angles_dict, angles_from, q_vector
 from .hand import HandRecord, hand_dict, hand_parameters
 from .object import ObjectSpec, build_object, object_spec
@@ -66,29 +81,41 @@ from .plan import PlanModel, plan_dict, plan_from
 from .pose import PoseModel, pose_dict, pose_matrix
 from .read import DocumentError, read_value
 from .validate import Coordinate, FileModel, ForceComponent, Gamma, Mu, Name, Text, validate
-from .._util.input_limits import (MAX_CONTACTS, MAX_COORDINATE, MAX_FORCE, MAX_FRICTION_EDGES, MAX_GAMMA, MAX_GRAVITY, MAX_MASS,
-                      MAX_MU, MAX_TAU, MAX_TORQUE_LENGTH, MIN_FRICTION_EDGES, MIN_TORQUE_LENGTH)
 
 #: The ``format`` of the documents this module writes.
 FORMAT = "fivehand-grasp/2"
 #: The formats read: ``/1`` is ``/2`` without ``plan``.
 READ_FORMATS = ("fivehand-grasp/1", "fivehand-grasp/2")
 #: The units of every document.
-UNITS: Mapping[str, str] = {"length": "m", "angle": "rad", "mass": "kg", "force": "N", "torque": "N m",
-                            "acceleration": "m/s^2"}
+UNITS: Mapping[str, str] = {
+    "length": "m",
+    "angle": "rad",
+    "mass": "kg",
+    "force": "N",
+    "torque": "N m",
+    "acceleration": "m/s^2",
+}
 #: A contact force of norm <= LOAD_TOL [N] is "no load" (``loaded: false``).
 LOAD_TOL = 1e-9
 #: Types of the metrics that are not numbers (the rest are floats).
-METRIC_TYPES: Mapping[str, type] = {"force_closure": bool, "n_contacts": int, "worst_axis_infeasible": int,
-                                    "sim_hold_gravity": bool, "sim_hold_6": int, "plan_holds": bool}
+METRIC_TYPES: Mapping[str, type] = {
+    "force_closure": bool,
+    "n_contacts": int,
+    "worst_axis_infeasible": int,
+    "sim_hold_gravity": bool,
+    "sim_hold_6": int,
+    "plan_holds": bool,
+}
 CONTACT_MODELS = ("fpc", "pcwf", "sfc")
 GRASP_KINDS = ("precision", "power")
 
 Vector = Annotated[list[float], Field(min_length=2, max_length=3, description="3 components (2 when planar)")]
-Position = Annotated[list[Coordinate], Field(min_length=2, max_length=3,
-                                             description="[m], 3 components (2 when planar)")]
-ForceVector = Annotated[list[ForceComponent], Field(min_length=2, max_length=3,
-                                                    description="[N], 3 components (2 when planar)")]
+Position = Annotated[
+    list[Coordinate], Field(min_length=2, max_length=3, description="[m], 3 components (2 when planar)")
+]
+ForceVector = Annotated[
+    list[ForceComponent], Field(min_length=2, max_length=3, description="[N], 3 components (2 when planar)")
+]
 NormalForce = Annotated[float, Field(ge=0, le=MAX_FORCE, description="[N]")]
 
 
@@ -111,8 +138,10 @@ class ProvenanceModel(FileModel):
     job_id: Text | None = None
     seed: Annotated[int | None, Field(ge=0, le=2**63 - 1)] = None
     attempt: Annotated[int | None, Field(ge=0, le=2**63 - 1, description="the synthesis candidate index")] = None
-    mesh_repairs: Annotated[list[Text] | None, Field(max_length=16, description="what repair: true did to the "
-                                                      "object's mesh (fivehand.objects.mesh_check)")] = None
+    mesh_repairs: Annotated[
+        list[Text] | None,
+        Field(max_length=16, description="what repair: true did to the object's mesh (fivehand.objects.mesh_check)"),
+    ] = None
 
 
 class ContactRecord(FileModel):
@@ -135,14 +164,18 @@ class GraspModel(FileModel):
     units: UnitsModel | None = None
     frame: Literal["wrist"] | None = None
     hand: HandRecord | None = None
-    q: Annotated[dict[Name, float] | Annotated[list[float], Field(max_length=64)] | None,
-                 Field(description="{joint: angle [rad]}")] = None
+    q: Annotated[
+        dict[Name, float] | Annotated[list[float], Field(max_length=64)] | None,
+        Field(description="{joint: angle [rad]}"),
+    ] = None
     order: Annotated[list[Name] | None, Field(max_length=64, description="joint names of a list q")] = None
     object: ObjectSpec | None = None
     object_pose: PoseModel | None = None
     mass: Annotated[float | None, Field(gt=0, le=MAX_MASS, description="[kg]")] = None
-    gravity: Annotated[list[Annotated[float, Field(ge=-MAX_GRAVITY, le=MAX_GRAVITY)]] | None,
-                       Field(min_length=3, max_length=3, description="[m/s^2]")] = None
+    gravity: Annotated[
+        list[Annotated[float, Field(ge=-MAX_GRAVITY, le=MAX_GRAVITY)]] | None,
+        Field(min_length=3, max_length=3, description="[m/s^2]"),
+    ] = None
     planar: bool = False
     mu: Mu | None = None
     contact_model: Literal["fpc", "pcwf", "sfc"] = "pcwf"
@@ -150,8 +183,7 @@ class GraspModel(FileModel):
     gamma: Gamma = 0.0
     tau_max: Annotated[float | None, Field(gt=0, le=MAX_TAU, description="joint torque bound [N m]")] = None
     center: Position | None = None
-    torque_length: Annotated[float | None, Field(ge=MIN_TORQUE_LENGTH, le=MAX_TORQUE_LENGTH,
-                                                 description="[m]")] = None
+    torque_length: Annotated[float | None, Field(ge=MIN_TORQUE_LENGTH, le=MAX_TORQUE_LENGTH, description="[m]")] = None
     external_wrench: Annotated[list[ForceComponent] | None, Field(min_length=3, max_length=6)] = None
     min_normal_force: NormalForce = 0.0
     max_normal_force: NormalForce | None = None
@@ -258,7 +290,7 @@ class Grasp:
     # -- the document ----------------------------------------------------------------------------------------
 
     @classmethod
-    def load(cls, path: str | Path) -> "Grasp":
+    def load(cls, path: str | Path) -> Grasp:
         """Read and check the grasp document at ``path``.
 
         Raises:
@@ -293,8 +325,7 @@ class Grasp:
             d["q"] = angles_dict(_hand(self.hand), self.q)
         if self.object is not None:
             d["object"] = dict(self.object)
-            d["object_pose"] = {"position": _floats(self.pose[:3, 3]),
-                                "quaternion_xyzw": _floats(self.quaternion_xyzw)}
+            d["object_pose"] = {"position": _floats(self.pose[:3, 3]), "quaternion_xyzw": _floats(self.quaternion_xyzw)}
         for key in ("mass", "gravity", "mu"):
             if getattr(self, key) is not None:
                 d[key] = _plain(getattr(self, key))
@@ -319,7 +350,7 @@ class Grasp:
         return d
 
     @classmethod
-    def from_dict(cls, data: Any, base_dir: str | Path | None = None) -> "Grasp":
+    def from_dict(cls, data: Any, base_dir: str | Path | None = None) -> Grasp:
         """Check a decoded document (module doc) and build the grasp.
 
         ``base_dir``: the folder relative mesh paths are taken from.
@@ -339,25 +370,41 @@ class Grasp:
         elif m.order is not None:
             raise InvalidParameter("order", m.order, "absent without q")
         contacts = []
-        for i, (c, rc) in enumerate(zip(m.contacts, raw["contacts"])):
+        for i, (c, rc) in enumerate(zip(m.contacts, raw["contacts"], strict=False)):
             contact = GraspContact(c.link, c.position, c.normal, c.force, c.mu, c.gamma)
             if c.loaded is not None and c.loaded != contact.loaded:
-                allowed = "absent without a force" if contact.force is None else \
-                    f"{contact.loaded} (|force| {'>' if contact.loaded else '<='} {LOAD_TOL:g} N)"
+                allowed = (
+                    "absent without a force"
+                    if contact.force is None
+                    else f"{contact.loaded} (|force| {'>' if contact.loaded else '<='} {LOAD_TOL:g} N)"
+                )
                 raise InvalidParameter(f"contacts[{i}].loaded", c.loaded, allowed)
             contacts.append(contact)
         return cls(
-            contacts=tuple(contacts), hand=hand, q=q,
+            contacts=tuple(contacts),
+            hand=hand,
+            q=q,
             object=None if m.object is None else object_spec(raw["object"]),
             object_pose=None if m.object_pose is None else pose_matrix(m.object_pose),
             quaternion_xyzw=None if m.object_pose is None else m.object_pose.quaternion_xyzw,
-            mass=m.mass, gravity=m.gravity, mu=m.mu, contact_model=m.contact_model,
-            friction_edges=m.friction_edges, gamma=m.gamma, tau_max=m.tau_max, planar=m.planar, center=m.center,
-            torque_length=m.torque_length, external_wrench=m.external_wrench,
-            min_normal_force=m.min_normal_force, max_normal_force=m.max_normal_force, objective=m.objective,
-            kind=m.kind, plan=None if m.plan is None else plan_from(_hand(hand), raw["plan"], m.plan),
-            metrics=dict(m.metrics), provenance={} if m.provenance is None else
-            m.provenance.model_dump(exclude_none=True),
+            mass=m.mass,
+            gravity=m.gravity,
+            mu=m.mu,
+            contact_model=m.contact_model,
+            friction_edges=m.friction_edges,
+            gamma=m.gamma,
+            tau_max=m.tau_max,
+            planar=m.planar,
+            center=m.center,
+            torque_length=m.torque_length,
+            external_wrench=m.external_wrench,
+            min_normal_force=m.min_normal_force,
+            max_normal_force=m.max_normal_force,
+            objective=m.objective,
+            kind=m.kind,
+            plan=None if m.plan is None else plan_from(_hand(hand), raw["plan"], m.plan),
+            metrics=dict(m.metrics),
+            provenance={} if m.provenance is None else m.provenance.model_dump(exclude_none=True),
             base_dir=None if base_dir is None else Path(base_dir),
         )
 
@@ -422,18 +469,28 @@ class Grasp:
         """The contacts as :class:`fivehand.grasp.Contact` (their mu, model and gamma)."""
         from ..grasp.contact import Contact
 
-        return tuple(Contact(c.position, c.normal, self.mu if c.mu is None else c.mu, self.contact_model,
-                             self.gamma if c.gamma is None else c.gamma) for c in self.contacts)
+        return tuple(
+            Contact(
+                c.position,
+                c.normal,
+                self.mu if c.mu is None else c.mu,
+                self.contact_model,
+                self.gamma if c.gamma is None else c.gamma,
+            )
+            for c in self.contacts
+        )
 
-    def with_provenance(self, **fields: Any) -> "Grasp":
+    def with_provenance(self, **fields: Any) -> Grasp:
         """A copy whose provenance has ``fields`` added or replaced."""
         return replace(self, provenance={**self.provenance, **fields})
 
 
 # -- checks --------------------------------------------------------------------------------------------------------
 
+
 def _check(g: Grasp) -> None:
     """Every rule of the document on a grasp built in code or from a file (see module doc)."""
+
     def setattr_(name, value):
         object.__setattr__(g, name, value)
 
@@ -443,10 +500,14 @@ def _check(g: Grasp) -> None:
     choice("contact_model", g.contact_model, CONTACT_MODELS)
     if g.planar and g.contact_model == "sfc":
         raise InvalidParameter("contact_model", g.contact_model, "fpc | pcwf for a planar grasp")
-    if isinstance(g.friction_edges, bool) or not isinstance(g.friction_edges, (int, np.integer)) \
-            or not MIN_FRICTION_EDGES <= g.friction_edges <= MAX_FRICTION_EDGES:
-        raise InvalidParameter("friction_edges", g.friction_edges,
-                               f"an integer in [{MIN_FRICTION_EDGES}, {MAX_FRICTION_EDGES}]")
+    if (
+        isinstance(g.friction_edges, bool)
+        or not isinstance(g.friction_edges, (int, np.integer))
+        or not MIN_FRICTION_EDGES <= g.friction_edges <= MAX_FRICTION_EDGES
+    ):
+        raise InvalidParameter(
+            "friction_edges", g.friction_edges, f"an integer in [{MIN_FRICTION_EDGES}, {MAX_FRICTION_EDGES}]"
+        )
     setattr_("friction_edges", int(g.friction_edges))
     setattr_("gamma", number_in_range("gamma", g.gamma, 0.0, MAX_GAMMA, "m"))
     if g.mu is not None:
@@ -485,7 +546,9 @@ def _check(g: Grasp) -> None:
             if not isinstance(c.link, str):
                 raise InvalidParameter(f"{name}.link", c.link, "a link name")
             if hand is not None and not hand.model.existFrame(c.link):
-                raise InvalidParameter(f"{name}.link", c.link, "a link of the hand, e.g. index_tip, thumb_distal, wrist")
+                raise InvalidParameter(
+                    f"{name}.link", c.link, "a link of the hand, e.g. index_tip, thumb_distal, wrist"
+                )
         p = _vector(f"{name}.position", c.position, dim, MAX_COORDINATE, "m")
         n = _vector(f"{name}.normal", c.normal, dim)
         peak = float(np.max(np.abs(n)))
@@ -527,15 +590,27 @@ def _check(g: Grasp) -> None:
     if g.center is not None:
         setattr_("center", _vector("center", g.center, dim, MAX_COORDINATE, "m"))
     if g.torque_length is not None:
-        setattr_("torque_length", number_in_range("torque_length", g.torque_length, MIN_TORQUE_LENGTH,
-                                                  MAX_TORQUE_LENGTH, "m"))
+        setattr_(
+            "torque_length",
+            number_in_range("torque_length", g.torque_length, MIN_TORQUE_LENGTH, MAX_TORQUE_LENGTH, "m"),
+        )
     if g.external_wrench is not None:
-        setattr_("external_wrench", _vector("external_wrench", g.external_wrench, 3 if g.planar else 6, MAX_FORCE,
-                                            "N, N m"))
+        setattr_(
+            "external_wrench", _vector("external_wrench", g.external_wrench, 3 if g.planar else 6, MAX_FORCE, "N, N m")
+        )
     setattr_("min_normal_force", number_in_range("min_normal_force", g.min_normal_force, 0.0, MAX_FORCE, "N"))
     if g.max_normal_force is not None:
-        setattr_("max_normal_force", number_in_range("max_normal_force", g.max_normal_force, g.min_normal_force,
-                                                     MAX_FORCE, "N", hint="must be >= min_normal_force"))
+        setattr_(
+            "max_normal_force",
+            number_in_range(
+                "max_normal_force",
+                g.max_normal_force,
+                g.min_normal_force,
+                MAX_FORCE,
+                "N",
+                hint="must be >= min_normal_force",
+            ),
+        )
     if g.plan is not None:
         _check_plan(g, hand)
     setattr_("metrics", typed_metrics(g.metrics))
@@ -544,7 +619,8 @@ def _check(g: Grasp) -> None:
 
 def _check_plan(g: Grasp, hand) -> None:
     """The plan belongs to this document: its grasp is q, its tau_max the document's, one force per
-    contact, its targets within the joint limits."""
+    contact, its targets within the joint limits.
+    """
     from ..execution.plan import ExecutionPlan
 
     plan = g.plan
@@ -553,12 +629,17 @@ def _check_plan(g: Grasp, hand) -> None:
     if hand is None or g.object is None:
         raise InvalidParameter("plan", "<given>", "absent without a hand and an object")
     if len(plan.grasp) != hand.model.nq or not np.allclose(plan.grasp, g.q, rtol=0, atol=1e-9):
-        raise InvalidParameter("plan.grasp", "<differs from q>", "the document's q (within 1e-9 rad)",
-                               hint="the plan is stale: recompute it (fivehand plan DOC)")
+        raise InvalidParameter(
+            "plan.grasp",
+            "<differs from q>",
+            "the document's q (within 1e-9 rad)",
+            hint="the plan is stale: recompute it (fivehand plan DOC)",
+        )
     if len(plan.forces) != len(g.contacts):
         raise InvalidParameter("plan.forces", f"<{len(plan.forces)} forces>", f"one per contact ({len(g.contacts)})")
-    if (plan.tau_max is None) != (g.tau_max is None) or (plan.tau_max is not None
-                                                         and abs(plan.tau_max - g.tau_max) > 1e-12 * g.tau_max):
+    if (plan.tau_max is None) != (g.tau_max is None) or (
+        plan.tau_max is not None and abs(plan.tau_max - g.tau_max) > 1e-12 * g.tau_max
+    ):
         raise InvalidParameter("plan.tau_max", plan.tau_max, f"the document's tau_max ({g.tau_max})")
     for key in ("pregrasp", "squeeze"):
         v = getattr(plan, key)
@@ -592,13 +673,19 @@ def _refuse_old_formats(data: Any) -> None:
     if not isinstance(data, dict) or "format" in data:
         return
     obj = data.get("object")
-    if "contacts_frame" in data or (isinstance(obj, dict) and "pose" in obj) or \
-            (isinstance(data.get("q"), list) and "order" not in data):
+    if (
+        "contacts_frame" in data
+        or (isinstance(obj, dict) and "pose" in obj)
+        or (isinstance(data.get("q"), list) and "order" not in data)
+    ):
         raise InvalidParameter(
-            "format", "<missing>", f"{FORMAT!r}",
+            "format",
+            "<missing>",
+            f"{FORMAT!r}",
             hint="this is a grasp file of an older fivehand (results format fivehand-batch/1): re-run "
-                 "`fivehand synthesize JOBFILE --out NEWDIR` to get grasp documents, or write q by joint name, "
-                 "the object as in job files and object_pose as {position, quaternion_xyzw}")
+            "`fivehand synthesize JOBFILE --out NEWDIR` to get grasp documents, or write q by joint name, "
+            "the object as in job files and object_pose as {position, quaternion_xyzw}",
+        )
 
 
 @functools.lru_cache(maxsize=16)
@@ -633,5 +720,14 @@ def _plain(v: Any) -> Any:
     return float(v) if isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool) else v
 
 
-__all__ = ["FORMAT", "READ_FORMATS", "Grasp", "GraspContact", "GraspModel", "LOAD_TOL", "METRIC_TYPES", "UNITS", "typed_metrics"]
-
+__all__ = [
+    "FORMAT",
+    "READ_FORMATS",
+    "Grasp",
+    "GraspContact",
+    "GraspModel",
+    "LOAD_TOL",
+    "METRIC_TYPES",
+    "UNITS",
+    "typed_metrics",
+]

@@ -28,14 +28,23 @@ from __future__ import annotations
 import functools
 import os
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
 
 from .._util.errors import InvalidParameter, ObjectError, UnknownName
-from .._util.input_limits import (MAX_COORDINATE, MAX_DENSITY, MAX_MASS, MAX_MESH_BYTES, MAX_MESH_FACES, MAX_MESH_SCALE,
-                      MAX_TEXT_CHARS, MIN_MESH_SCALE, MIN_OBJECT_LENGTH)
+from .._util.input_limits import (
+    MAX_COORDINATE,
+    MAX_DENSITY,
+    MAX_MASS,
+    MAX_MESH_BYTES,
+    MAX_MESH_FACES,
+    MAX_MESH_SCALE,
+    MAX_TEXT_CHARS,
+    MIN_MESH_SCALE,
+    MIN_OBJECT_LENGTH,
+)
 from .read import DocumentError, check_file
 from .validate import Coordinate, FileModel, validate
 
@@ -60,8 +69,10 @@ class _Spec(FileModel):
 class BoxSpec(_Spec):
     """Box: full side lengths ``size`` or ``half_extents`` [m]."""
 
-    model_config = {**FileModel.model_config,
-                    "json_schema_extra": _exactly_one(("mass", "density"), ("size", "half_extents"))}
+    model_config = {
+        **FileModel.model_config,
+        "json_schema_extra": _exactly_one(("mass", "density"), ("size", "half_extents")),
+    }
 
     type: Literal["box"]
     size: Lengths3 | None = None
@@ -94,13 +105,16 @@ class PyramidSpec(_Spec):
 class PrismSpec(_Spec):
     """Right triangular prism along z: triangle by ``sides`` or by ``vertices`` (x, y) [m]."""
 
-    model_config = {**FileModel.model_config,
-                    "json_schema_extra": _exactly_one(("mass", "density"), ("sides", "vertices"))}
+    model_config = {
+        **FileModel.model_config,
+        "json_schema_extra": _exactly_one(("mass", "density"), ("sides", "vertices")),
+    }
 
     type: Literal["prism"]
     sides: Lengths3 | None = None
-    vertices: Annotated[list[Annotated[list[Coordinate], Field(min_length=2, max_length=2)]] | None,
-                        Field(min_length=3, max_length=3)] = None
+    vertices: Annotated[
+        list[Annotated[list[Coordinate], Field(min_length=2, max_length=2)]] | None, Field(min_length=3, max_length=3)
+    ] = None
     length: Length
 
 
@@ -108,17 +122,26 @@ class MeshSpec(_Spec):
     """Closed triangle mesh from a file; ``scale`` in metres per file unit."""
 
     type: Literal["mesh"]
-    path: Annotated[str, Field(min_length=1, max_length=MAX_TEXT_CHARS, pattern=r"^[^\x00-\x1f]*$",
-                               description="STL, OBJ or PLY; relative to the file naming it")]
+    path: Annotated[
+        str,
+        Field(
+            min_length=1,
+            max_length=MAX_TEXT_CHARS,
+            pattern=r"^[^\x00-\x1f]*$",
+            description="STL, OBJ or PLY; relative to the file naming it",
+        ),
+    ]
     scale: Annotated[float, Field(ge=MIN_MESH_SCALE, le=MAX_MESH_SCALE, description="[m per file unit]")] = 1.0
-    repair: Annotated[bool, Field(description="repair holes, winding and degenerate triangles "
-                                              "(fivehand.objects.mesh_check)")] = False
+    repair: Annotated[
+        bool, Field(description="repair holes, winding and degenerate triangles (fivehand.objects.mesh_check)")
+    ] = False
 
 
 SPEC_MODELS: tuple[type[_Spec], ...] = (BoxSpec, CylinderSpec, SphereSpec, PyramidSpec, PrismSpec, MeshSpec)
 #: Any object spec, told apart by its ``type``.
-ObjectSpec = Annotated[Union[BoxSpec, CylinderSpec, SphereSpec, PyramidSpec, PrismSpec, MeshSpec],
-                       Field(discriminator="type")]
+ObjectSpec = Annotated[
+    BoxSpec | CylinderSpec | SphereSpec | PyramidSpec | PrismSpec | MeshSpec, Field(discriminator="type")
+]
 
 
 class ObjectFile(FileModel):
@@ -134,11 +157,13 @@ def object_spec(data: Any, prefix: str = "object") -> dict[str, Any]:
         InvalidParameter: naming ``prefix.field`` and the allowed values.
     """
     if not isinstance(data, dict):
-        raise InvalidParameter(prefix or "object", data, "an object spec {type: ..., ...} (see `fivehand schema object`)")
+        raise InvalidParameter(
+            prefix or "object", data, "an object spec {type: ..., ...} (see `fivehand schema object`)"
+        )
     try:
         model = validate(ObjectFile, {"object": data}).object
     except InvalidParameter as exc:  # named "object..." by the wrapper: rename to prefix
-        rest = exc.name[len("object"):]
+        rest = exc.name[len("object") :]
         raise exc.renamed(prefix + rest if prefix else rest.lstrip(".")) from None
     dump = model.model_dump(exclude_unset=True)
     return {key: dump[key] for key in data if key in dump}  # the keys given, in the order given
@@ -158,7 +183,9 @@ def build_object(spec: dict[str, Any], base_dir: str | Path | None = None, prefi
         name = f"{prefix}.{exc.name}" if prefix else exc.name
         raise exc.renamed(name) from None
     except UnknownName as exc:
-        raise InvalidParameter(f"{prefix}.type" if prefix else "type", exc.name, "one of " + " | ".join(exc.valid)) from None
+        raise InvalidParameter(
+            f"{prefix}.type" if prefix else "type", exc.name, "one of " + " | ".join(exc.valid)
+        ) from None
 
 
 @functools.lru_cache(maxsize=32)
@@ -184,16 +211,22 @@ def _build(spec_json: str, base_dir: str | None):
         raise ObjectError(str(path), exc.reason) from None
     obj = make_object(spec, base_dir)
     if len(obj.faces) > MAX_MESH_FACES:
-        raise ObjectError(str(path), f"{len(obj.faces)} triangles, more than {MAX_MESH_FACES}: simplify it first "
-                                     "(e.g. MeshLab's quadric edge collapse, or trimesh's simplify_quadric_decimation with "
-                                     "fast-simplification, which pip install fivehand[sim] installs)")
+        raise ObjectError(
+            str(path),
+            f"{len(obj.faces)} triangles, more than {MAX_MESH_FACES}: simplify it first "
+            "(e.g. MeshLab's quadric edge collapse, or trimesh's simplify_quadric_decimation with "
+            "fast-simplification, which pip install fivehand[sim] installs)",
+        )
     reach = float(np.max(np.abs(obj.vertices)))
     extent = float(np.max(np.ptp(obj.vertices, axis=0)))
     if reach > MAX_COORDINATE or extent < MIN_OBJECT_LENGTH:
         size = "larger than" if reach > MAX_COORDINATE else "smaller than"
         limit = f"±{MAX_COORDINATE:g} m" if reach > MAX_COORDINATE else f"{MIN_OBJECT_LENGTH:g} m"
-        raise ObjectError(str(path), f"the mesh times scale {spec.get('scale', 1.0):g} is {size} {limit}: set "
-                                     "scale to the metres per file unit (e.g. 0.001 for a file in millimetres)")
+        raise ObjectError(
+            str(path),
+            f"the mesh times scale {spec.get('scale', 1.0):g} is {size} {limit}: set "
+            "scale to the metres per file unit (e.g. 0.001 for a file in millimetres)",
+        )
     return obj
 
 

@@ -31,8 +31,9 @@ from .configuration import angles_dict, angles_from
 from .validate import FileModel, ForceComponent, Name
 
 Angles = Annotated[dict[Name, float], Field(max_length=64, description="{joint: angle [rad]}")]
-Gains = Annotated[dict[Name, Annotated[float, Field(gt=0, le=1e6)]], Field(max_length=64,
-                                                                         description="{joint: kp [N m/rad]}")]
+Gains = Annotated[
+    dict[Name, Annotated[float, Field(gt=0, le=1e6)]], Field(max_length=64, description="{joint: kp [N m/rad]}")
+]
 Stiffness = Annotated[float, Field(gt=0, le=1e9, description="[N/m]")]
 
 
@@ -44,18 +45,24 @@ class PlanModel(FileModel):
     squeeze: Angles
     kp: Gains
     tau_max: Annotated[float | None, Field(gt=0, le=MAX_TAU, description="[N m]")] = None
-    contact_stiffness: Annotated[list[Stiffness], Field(min_length=2, max_length=2,
-                                                        description="(k_n, k_t) [N/m]")]
-    forces: Annotated[list[Annotated[list[ForceComponent], Field(min_length=3, max_length=3)]],
-                      Field(max_length=64, description="f* per contact [N], wrist frame")]
+    contact_stiffness: Annotated[list[Stiffness], Field(min_length=2, max_length=2, description="(k_n, k_t) [N/m]")]
+    forces: Annotated[
+        list[Annotated[list[ForceComponent], Field(min_length=3, max_length=3)]],
+        Field(max_length=64, description="f* per contact [N], wrist frame"),
+    ]
 
 
 def plan_dict(hand, plan) -> dict[str, Any]:
     """The file form of an :class:`~fivehand.execution.ExecutionPlan` of ``hand``."""
-    return {"pregrasp": angles_dict(hand, plan.pregrasp), "grasp": angles_dict(hand, plan.grasp),
-            "squeeze": angles_dict(hand, plan.squeeze), "kp": angles_dict(hand, plan.kp),
-            "tau_max": plan.tau_max, "contact_stiffness": [float(x) for x in plan.contact_stiffness],
-            "forces": [[float(x) for x in f] for f in plan.forces]}
+    return {
+        "pregrasp": angles_dict(hand, plan.pregrasp),
+        "grasp": angles_dict(hand, plan.grasp),
+        "squeeze": angles_dict(hand, plan.squeeze),
+        "kp": angles_dict(hand, plan.kp),
+        "tau_max": plan.tau_max,
+        "contact_stiffness": [float(x) for x in plan.contact_stiffness],
+        "forces": [[float(x) for x in f] for f in plan.forces],
+    }
 
 
 def plan_from(hand, raw: dict, m: PlanModel):
@@ -72,14 +79,25 @@ def plan_from(hand, raw: dict, m: PlanModel):
         values = angles_from(raw[key], prefix=f"plan.{key}")
         missing = [j for j in hand.q_index if j not in values]
         if missing and key == "kp":
-            raise InvalidParameter(f"plan.{key}", f"<{len(values)} joints>", "every joint of the hand",
-                                   hint=f"missing {', '.join(missing[:4])}{' ...' if len(missing) > 4 else ''}")
+            raise InvalidParameter(
+                f"plan.{key}",
+                f"<{len(values)} joints>",
+                "every joint of the hand",
+                hint=f"missing {', '.join(missing[:4])}{' ...' if len(missing) > 4 else ''}",
+            )
         v = np.zeros(hand.model.nq)
         for j, a in values.items():
             v[hand.q_index[j]] = a
         vectors[key] = v
-    return ExecutionPlan(vectors["pregrasp"], vectors["grasp"], vectors["squeeze"], vectors["kp"], m.tau_max,
-                         np.array(m.forces, dtype=float).reshape(-1, 3), tuple(m.contact_stiffness))
+    return ExecutionPlan(
+        vectors["pregrasp"],
+        vectors["grasp"],
+        vectors["squeeze"],
+        vectors["kp"],
+        m.tau_max,
+        np.array(m.forces, dtype=float).reshape(-1, 3),
+        tuple(m.contact_stiffness),
+    )
 
 
 __all__ = ["PlanModel", "plan_dict", "plan_from"]

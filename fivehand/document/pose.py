@@ -27,8 +27,10 @@ class PoseModel(FileModel):
     """An object's placement in the wrist frame (see :mod:`fivehand.document.pose`)."""
 
     position: Annotated[list[Coordinate], Field(min_length=3, max_length=3, description="origin [m]")]
-    quaternion_xyzw: Annotated[list[Annotated[float, Field(ge=-MAX_QUATERNION_COMPONENT, le=MAX_QUATERNION_COMPONENT)]],
-                               Field(min_length=4, max_length=4, description="unit quaternion, scalar last")]
+    quaternion_xyzw: Annotated[
+        list[Annotated[float, Field(ge=-MAX_QUATERNION_COMPONENT, le=MAX_QUATERNION_COMPONENT)]],
+        Field(min_length=4, max_length=4, description="unit quaternion, scalar last"),
+    ]
 
 
 def pose_matrix(pose: PoseModel, name: str = "object_pose") -> np.ndarray:
@@ -37,8 +39,9 @@ def pose_matrix(pose: PoseModel, name: str = "object_pose") -> np.ndarray:
 
     quat = np.asarray(pose.quaternion_xyzw, dtype=float)
     if abs(np.linalg.norm(quat) - 1.0) > QUATERNION_TOL:
-        raise InvalidParameter(f"{name}.quaternion_xyzw", pose.quaternion_xyzw,
-                               "a unit quaternion [x, y, z, w] (norm 1 within 1e-3)")
+        raise InvalidParameter(
+            f"{name}.quaternion_xyzw", pose.quaternion_xyzw, "a unit quaternion [x, y, z, w] (norm 1 within 1e-3)"
+        )
     T = np.eye(4)
     T[:3, :3] = Rotation.from_quat(quat / np.linalg.norm(quat)).as_matrix()
     T[:3, 3] = pose.position
@@ -59,6 +62,7 @@ def pose_dict(T: Any) -> dict[str, list[float]]:
     R = T[:3, :3]
     if not (np.allclose(R.T @ R, np.eye(3), atol=1e-6) and np.linalg.det(R) > 0 and np.allclose(T[3], [0, 0, 0, 1])):
         raise InvalidParameter("object_pose", T.tolist(), "a rigid transform (rotation block, last row 0 0 0 1)")
-    return {"position": [float(x) for x in T[:3, 3]],
-            "quaternion_xyzw": [float(x) for x in Rotation.from_matrix(R).as_quat()]}
-
+    return {
+        "position": [float(x) for x in T[:3, 3]],
+        "quaternion_xyzw": [float(x) for x in Rotation.from_matrix(R).as_quat()],
+    }

@@ -69,8 +69,13 @@ class HugeInteger:
         return f"<an integer of {self.digits} digits>"
 
 
-_KINDS = ((stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a FIFO"),
-          (stat.S_ISSOCK, "a socket"), (stat.S_ISDIR, "a directory"))
+_KINDS = (
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISSOCK, "a socket"),
+    (stat.S_ISDIR, "a directory"),
+)
 
 
 def _megabytes(n: int) -> str:
@@ -86,8 +91,7 @@ def check_file(path: str | Path, max_bytes: int, what: str = "file") -> None:
     read_bytes(path, max_bytes, what, read=False)
 
 
-def read_bytes(path: str | Path, max_bytes: int = MAX_DOCUMENT_BYTES, what: str = "file",
-               read: bool = True) -> bytes:
+def read_bytes(path: str | Path, max_bytes: int = MAX_DOCUMENT_BYTES, what: str = "file", read: bool = True) -> bytes:
     """The bytes of the regular file ``path``, at most ``max_bytes`` of them (see module doc).
 
     Raises:
@@ -125,8 +129,9 @@ def read_bytes(path: str | Path, max_bytes: int = MAX_DOCUMENT_BYTES, what: str 
         os.close(fd)
 
 
-def read_value(path: str | Path, syntax: str = "json", *, max_bytes: int = MAX_DOCUMENT_BYTES,
-               max_values: int = MAX_VALUES) -> Any:
+def read_value(
+    path: str | Path, syntax: str = "json", *, max_bytes: int = MAX_DOCUMENT_BYTES, max_values: int = MAX_VALUES
+) -> Any:
     """The JSON (or YAML, a superset of JSON) value stored in the file ``path``.
 
     JSON's non-standard ``NaN`` / ``Infinity`` are read as floats, which every
@@ -216,7 +221,8 @@ _STRING = None
 
 def _json(path: Path, text: str, max_values: int) -> Any:
     """json.loads after two linear scans: at most one value per comma or bracket, and the
-    bracket depth outside strings (so a deep or huge input is refused before it is built)."""
+    bracket depth outside strings (so a deep or huge input is refused before it is built).
+    """
     global _STRING
     import re
 
@@ -265,8 +271,9 @@ def _yaml_loader():
             super().flatten_mapping(node)
             self.merged = getattr(self, "merged", 0) + len(node.value)  # a merge key copies entries: count them
             if self.merged > MAX_VALUES:
-                raise yaml.constructor.ConstructorError(None, None, "too many entries copied by merge keys (<<)",
-                                                        node.start_mark)
+                raise yaml.constructor.ConstructorError(
+                    None, None, "too many entries copied by merge keys (<<)", node.start_mark
+                )
 
     Loader.add_constructor("tag:yaml.org,2002:int", Loader.construct_yaml_int)
     _LOADER = Loader
@@ -275,7 +282,8 @@ def _yaml_loader():
 
 def _yaml(path: Path, text: str, max_values: int) -> Any:
     """yaml.load after a streaming pass over the parser's events that stops at the first
-    level beyond MAX_DEPTH or value beyond ``max_values`` (aliases counted once here)."""
+    level beyond MAX_DEPTH or value beyond ``max_values`` (aliases counted once here).
+    """
     import yaml
 
     loader = _yaml_loader()

@@ -14,8 +14,12 @@ from typing import Any
 #: The formats with a schema.
 SCHEMAS: tuple[str, ...] = ("grasp", "job", "object", "design")
 
-_TITLES = {"grasp": "fivehand grasp document (fivehand-grasp/1)", "job": "fivehand synthesize job file",
-           "object": "fivehand object spec", "design": "fivehand design sweep file"}
+_TITLES = {
+    "grasp": "fivehand grasp document (fivehand-grasp/1)",
+    "job": "fivehand synthesize job file",
+    "object": "fivehand object spec",
+    "design": "fivehand design sweep file",
+}
 
 
 def json_schema(name: str) -> dict[str, Any]:
@@ -27,12 +31,15 @@ def json_schema(name: str) -> dict[str, Any]:
     choice("schema", name, SCHEMAS)
     if name == "grasp":
         from .grasp import GraspModel as model
+
         schema = model.model_json_schema()
     elif name == "job":
         from .job import JobFileModel as model
+
         schema = model.model_json_schema()
     elif name == "design":
         from .sweep import SweepFileModel as model
+
         schema = model.model_json_schema()
     else:
         from .object import ObjectSpec

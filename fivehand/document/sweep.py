@@ -74,8 +74,9 @@ class OptimizeSpec(FileModel):
     ratio: Annotated[list[Ratio], Field(min_length=2, max_length=2, description="[lower, upper]")] = [0.42, 0.48]
     rounds: Annotated[int, Field(ge=1, le=8, description="grid refinements after the first grid")] = 2
     points: Annotated[int, Field(ge=3, le=9, description="points per axis of each grid (odd)")] = 3
-    reference: Annotated[str, Field(min_length=1, description="percentile hand compared with, e.g. male-p50")] = \
+    reference: Annotated[str, Field(min_length=1, description="percentile hand compared with, e.g. male-p50")] = (
         "male-p50"
+    )
 
 
 class SweepFileModel(FileModel):
@@ -87,15 +88,22 @@ class SweepFileModel(FileModel):
     density: Annotated[float, Field(ge=DENSITY_RANGE[0], le=DENSITY_RANGE[1], description="[kg/m^3]")] = 1100.0
     objects: Annotated[list[NamedObjectSpec], Field(min_length=1)]
     mu: Mu | Annotated[list[Mu], Field(min_length=1)]
-    seeds: Annotated[int, Field(ge=1, le=MAX_SEEDS, description="seeds 0 .. n-1")] | \
-        Annotated[list[Annotated[int, Field(ge=0, le=2**63 - 1)]], Field(min_length=1, max_length=MAX_SEEDS)] = 3
+    seeds: (
+        Annotated[int, Field(ge=1, le=MAX_SEEDS, description="seeds 0 .. n-1")]
+        | Annotated[list[Annotated[int, Field(ge=0, le=2**63 - 1)]], Field(min_length=1, max_length=MAX_SEEDS)]
+    ) = 3
     grasps: GraspsWanted = GraspsWanted(count=5, max_attempts=100)
-    gravity: Annotated[list[float], Field(min_length=3, max_length=3, description="wrist frame [m/s^2]")] = \
-        [0.0, 0.0, -9.81]
+    gravity: Annotated[list[float], Field(min_length=3, max_length=3, description="wrist frame [m/s^2]")] = [
+        0.0,
+        0.0,
+        -9.81,
+    ]
     worst_axis: bool = False
     tau_max: Annotated[float, Field(gt=0, le=1e3, description="joint torque bound [N m]")] = 1.0
     kinematics: KinematicsSpec = KinematicsSpec()
     grasp_metrics: Annotated[list[str], Field(description="optional per-grasp metrics, by name")] = []
-    pareto: Annotated[list[str], Field(min_length=2, max_length=2, description="two metrics")] = \
-        ["mass_kg", "success_rate"]
+    pareto: Annotated[list[str], Field(min_length=2, max_length=2, description="two metrics")] = [
+        "mass_kg",
+        "success_rate",
+    ]
     optimize: OptimizeSpec = OptimizeSpec()

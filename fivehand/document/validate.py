@@ -120,7 +120,8 @@ _UNIT = re.compile(r"\[([A-Za-z][A-Za-z0-9/^ ]{0,7})\]")
 def _range(metadata: list[Any], value: Any) -> tuple[str, str] | None:
     """``(allowed, hint)`` of a number out of its bounds: both bounds and the unit, e.g.
     ``"[0.05, 0.5] m"``; for a length that is in range once divided by 1000 (millimetres
-    given for metres) the hint ``"did you mean 0.19 m?"``. None without two bounds."""
+    given for metres) the hint ``"did you mean 0.19 m?"``. None without two bounds.
+    """
     lo = hi = None
     lo_open = hi_open = False
     unit = ""
@@ -151,7 +152,8 @@ def _range(metadata: list[Any], value: Any) -> tuple[str, str] | None:
 
 def _leaf_metadata(model: type[BaseModel], data: Any, keys: list[Any]) -> list[Any]:
     """The Field metadata (``FieldInfo``s, ``annotated_types`` bounds) of the value at ``keys``
-    inside ``data`` validated by ``model``; [] when the path cannot be followed."""
+    inside ``data`` validated by ``model``; [] when the path cannot be followed.
+    """
     tp: Any = model
     node = data
     meta: list[Any] = []
@@ -177,7 +179,8 @@ def _leaf_metadata(model: type[BaseModel], data: Any, keys: list[Any]) -> list[A
 
 def _unwrap(tp: Any, node: Any) -> tuple[Any, list[Any]]:
     """``tp`` without its Annotated layers and, for a union, the member that fits ``node``
-    (a list for a list, a number for a number), with the metadata of the layers removed."""
+    (a list for a list, a number for a number), with the metadata of the layers removed.
+    """
     meta: list[Any] = []
     for _ in range(8):
         origin = typing.get_origin(tp)
@@ -223,9 +226,17 @@ def _tags(text: str) -> str:
 
 
 _TYPE_WORDS = {
-    "float_type": "a number", "int_type": "an integer", "bool_type": "true | false", "string_type": "a string",
-    "list_type": "a list", "dict_type": "an object", "model_type": "an object", "model_attributes_type": "an object",
-    "finite_number": "a finite number", "int_from_float": "an integer", "none_required": "null",
+    "float_type": "a number",
+    "int_type": "an integer",
+    "bool_type": "true | false",
+    "string_type": "a string",
+    "list_type": "a list",
+    "dict_type": "an object",
+    "model_type": "an object",
+    "model_attributes_type": "an object",
+    "finite_number": "a finite number",
+    "int_from_float": "an integer",
+    "none_required": "null",
 }
 
 
@@ -240,7 +251,9 @@ def _allowed(kind: str, ctx: dict, msg: str) -> str:
         return f"a number {bounds[kind]} {bound:g}" if isinstance(bound, (int, float)) else msg
     if kind in ("too_short", "too_long"):
         lo, hi = ctx.get("min_length"), ctx.get("max_length")
-        return f"a list of {lo if kind == 'too_short' else hi} {'or more ' if kind == 'too_short' else 'or fewer '}items"
+        return (
+            f"a list of {lo if kind == 'too_short' else hi} {'or more ' if kind == 'too_short' else 'or fewer '}items"
+        )
     if kind in ("string_too_short", "string_too_long"):
         lo, hi = ctx.get("min_length"), ctx.get("max_length")
         return f"a string of {'at least ' + str(lo) if kind == 'string_too_short' else 'at most ' + str(hi)} characters"
@@ -278,7 +291,8 @@ def _field_names(model: type[BaseModel], data: Any, keys: list[Any]) -> list[str
 
 def _model_of(tp: Any, node: Any) -> Any:
     """The BaseModel class ``tp`` stands for at ``node`` (unwrapping Optional, unions by
-    ``type``), or None when it is no model (a list, a number) or cannot be told."""
+    ``type``), or None when it is no model (a list, a number) or cannot be told.
+    """
     if isinstance(tp, type) and issubclass(tp, BaseModel):
         return tp
     origin = typing.get_origin(tp)

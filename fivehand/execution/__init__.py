@@ -11,9 +11,22 @@ The derivation is written up in ``docs/execution-plan.md``.
 """
 
 from .plan import BACKOFF, CONTACT_STIFFNESS, ExecutionPlan, PlannedGrasp, plan_grasp
-from .prediction import LOAD_LABELS, REQUIRED_MARGIN, HoldPrediction, LoadPrediction, predict_hold, load_cases
+from .prediction import LOAD_LABELS, REQUIRED_MARGIN, HoldPrediction, LoadPrediction, load_cases, predict_hold
 from .servo_model import ContactForces, ServoContactModel, contact_forces
 
-__all__ = ["BACKOFF", "CONTACT_STIFFNESS", "ContactForces", "ExecutionPlan", "HoldPrediction", "LOAD_LABELS",
-           "LoadPrediction", "PlannedGrasp", "REQUIRED_MARGIN", "ServoContactModel", "contact_forces", "plan_grasp",
-           "predict_hold", "load_cases"]
+__all__ = [
+    "BACKOFF",
+    "CONTACT_STIFFNESS",
+    "ContactForces",
+    "ExecutionPlan",
+    "HoldPrediction",
+    "LOAD_LABELS",
+    "LoadPrediction",
+    "PlannedGrasp",
+    "REQUIRED_MARGIN",
+    "ServoContactModel",
+    "contact_forces",
+    "plan_grasp",
+    "predict_hold",
+    "load_cases",
+]

@@ -7,7 +7,7 @@ those of :mod:`fivehand.synthesis.distances`. Lengths in m, wrist frame.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -29,16 +29,25 @@ def point_shape_distance(shape, M, point) -> float:
 
 def contact_gaps(sh, data, links: Sequence[str], points: np.ndarray) -> np.ndarray:
     """Each contact point's signed distance (m,) [m] to its link's shapes at ``data.oMi``,
-    clipped to +-:data:`MAX_GAP` (0 for a link without shapes)."""
+    clipped to +-:data:`MAX_GAP` (0 for a link without shapes).
+    """
     out = np.zeros(len(links))
-    for k, (link, p) in enumerate(zip(links, points)):
+    for k, (link, p) in enumerate(zip(links, points, strict=False)):
         ds = [point_shape_distance(s, sh.shape_transform(data, s), p) for s in sh.shapes if s.link == link]
         out[k] = min(ds) if ds else 0.0
     return np.clip(out, -MAX_GAP, MAX_GAP)
 
 
-def pregrasp_state(sh, om, object_pose, q: np.ndarray, back: np.ndarray, movable: np.ndarray,
-                   links: Sequence[str], scales: Sequence[float]) -> tuple[np.ndarray, float]:
+def pregrasp_state(
+    sh,
+    om,
+    object_pose,
+    q: np.ndarray,
+    back: np.ndarray,
+    movable: np.ndarray,
+    links: Sequence[str],
+    scales: Sequence[float],
+) -> tuple[np.ndarray, float]:
     """The first ``q + s back`` (clipped to the limits) over ``scales`` at which no shape is deeper
     in the object than at ``q`` and no registered self-collision pair collides, and the smallest
     distance [m] from the object to a shape of a movable contact's link there; ``(q, 0.0)`` when none is.
@@ -54,7 +63,7 @@ def pregrasp_state(sh, om, object_pose, q: np.ndarray, back: np.ndarray, movable
     T = np.asarray(object_pose, dtype=float)
     pin.forwardKinematics(model, data, q)
     floor = min(0.0, min(d.distance for d in all_distances(sh, data, om, T))) - 1e-6
-    moved = {link for link, mv in zip(links, movable) if mv}
+    moved = {link for link, mv in zip(links, movable, strict=False) if mv}
     for s in scales:
         qp = np.clip(q + s * back, hand.lower, hand.upper)
         if pin.computeCollisions(model, data, hand.collision_model, gdata, qp, True):
@@ -62,6 +71,6 @@ def pregrasp_state(sh, om, object_pose, q: np.ndarray, back: np.ndarray, movable
         ds = all_distances(sh, data, om, T)  # computeCollisions ran the forward kinematics at qp
         if min(d.distance for d in ds) < floor:
             continue
-        near = [d.distance for shape, d in zip(sh.shapes, ds) if shape.link in moved]
+        near = [d.distance for shape, d in zip(sh.shapes, ds, strict=False) if shape.link in moved]
         return qp, float(min(near)) if near else 0.0
     return np.asarray(q, dtype=float).copy(), 0.0

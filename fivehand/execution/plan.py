@@ -69,15 +69,18 @@ class ExecutionPlan:
         for name in ("pregrasp", "grasp", "squeeze", "kp"):
             a = np.array(getattr(self, name), dtype=float)
             if a.ndim != 1 or (n is not None and len(a) != n) or not np.all(np.isfinite(a)):
-                raise InvalidParameter(f"plan.{name}", a.tolist() if a.size < 40 else a.shape,
-                                       "one finite value per joint")
+                raise InvalidParameter(
+                    f"plan.{name}", a.tolist() if a.size < 40 else a.shape, "one finite value per joint"
+                )
             n = len(a)
             object.__setattr__(self, name, a)
         if not np.all(self.kp > 0):
             raise InvalidParameter("plan.kp", self.kp.tolist(), "stiffnesses > 0 N m/rad")
         f = np.array(self.forces, dtype=float)
         if f.ndim != 2 or f.shape[1] != 3 or not np.all(np.isfinite(f)):
-            raise InvalidParameter("plan.forces", f.tolist() if f.size < 60 else f.shape, "one finite 3-vector [N] per contact")
+            raise InvalidParameter(
+                "plan.forces", f.tolist() if f.size < 60 else f.shape, "one finite 3-vector [N] per contact"
+            )
         object.__setattr__(self, "forces", f)
         kn, kt = (float(x) for x in self.contact_stiffness)
         if not (np.isfinite(kn) and np.isfinite(kt) and kn > 0 and kt > 0):
@@ -104,16 +107,20 @@ class PlannedGrasp:
     """
 
     plan: ExecutionPlan
-    prediction: "HoldPrediction"
+    prediction: HoldPrediction
     cases: tuple[str, ...]
     pregrasp_clearance: float
     squeeze_normal_force: float
 
     def metrics(self) -> dict[str, float | bool]:
         """The grasp-document metrics of the plan: the prediction's ``plan_*``,
-        ``squeeze_normal_force`` [N] and ``pregrasp_clearance`` [m]."""
-        return {**self.prediction.metrics(), "squeeze_normal_force": self.squeeze_normal_force,
-                "pregrasp_clearance": self.pregrasp_clearance}
+        ``squeeze_normal_force`` [N] and ``pregrasp_clearance`` [m].
+        """
+        return {
+            **self.prediction.metrics(),
+            "squeeze_normal_force": self.squeeze_normal_force,
+            "pregrasp_clearance": self.pregrasp_clearance,
+        }
 
 
 def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
@@ -130,19 +137,22 @@ def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
     import pinocchio as pin
 
     from ..hand.actuators import joint_gains
-    from ..kinematics import hand_jacobian
     from ..hand.self_collision import PALM_PAD_LINKS
+    from ..kinematics import hand_jacobian
     from ..synthesis.hand_model import synthesis_hand as make_synthesis_hand
     from ..synthesis.object_model import object_model as make_object_model
     from .geometry import contact_gaps, pregrasp_state
-    from .prediction import predict_hold, load_cases
+    from .prediction import load_cases, predict_hold
     from .servo_model import ServoContactModel, contact_forces
     from .squeeze import gap_motion, normal_motion, squeeze_press
 
     for name in ("hand", "q", "object", "mu"):
         if getattr(grasp, name) is None:
-            raise InvalidParameter(name, "<missing>", "a grasp document with a hand, q, an object and mu "
-                                   "(a bare-contact document has no execution plan)")
+            raise InvalidParameter(
+                name,
+                "<missing>",
+                "a grasp document with a hand, q, an object and mu (a bare-contact document has no execution plan)",
+            )
     hand = grasp.load_hand()
     sh = make_synthesis_hand(grasp.hand) if synthesis_hand is None else synthesis_hand
     om = make_object_model(dict(grasp.object)) if object_model is None else object_model
@@ -153,9 +163,11 @@ def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
     normals = np.array([c.normal for c in contacts], dtype=float)
     mu = np.array([grasp.mu if c.mu is None else c.mu for c in contacts], dtype=float)
     kp = joint_gains(hand.params).kp_vector(hand.q_index)
-    J = hand_jacobian(hand, q, [(link, p) for link, p in zip(links, points)], point_frame="wrist")
+    J = hand_jacobian(hand, q, [(link, p) for link, p in zip(links, points, strict=False)], point_frame="wrist")
     model = ServoContactModel(links, points, normals, mu, grasp.analysis_center(), J, kp, CONTACT_STIFFNESS)
-    movable = np.array([link not in PALM_PAD_LINKS and bool(np.any(J[3 * k:3 * k + 3])) for k, link in enumerate(links)])
+    movable = np.array(
+        [link not in PALM_PAD_LINKS and bool(np.any(J[3 * k : 3 * k + 3])) for k, link in enumerate(links)]
+    )
 
     data = hand.model.createData()
     pin.forwardKinematics(hand.model, data, q)

@@ -20,8 +20,8 @@ A grasp's prediction holds when every load case holds.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
@@ -37,7 +37,8 @@ FREE_MARGIN = -1.0
 
 def load_cases(mass: float, gravity) -> dict[str, np.ndarray]:
     """The external wrenches (6,) [N, N m] of the check by label: ``rest`` (none), the weight
-    ``m |g|`` along each axis direction, and ``gravity`` (``m g``) when g lies along no axis."""
+    ``m |g|`` along each axis direction, and ``gravity`` (``m g``) when g lies along no axis.
+    """
     g = np.asarray(gravity, dtype=float)
     weight = float(mass * np.linalg.norm(g))
     loads = {"rest": np.zeros(6)}
@@ -95,7 +96,8 @@ class HoldPrediction:
     def metrics(self) -> dict[str, float | bool]:
         """Grasp-document metrics: ``plan_margin_<case>`` per load case (``rest``, ``px``, ``mx``,
         ``py``, ``my``, ``pz``, ``mz``, ``gravity``), ``plan_margin`` (the smallest),
-        ``plan_torque_ratio`` (the largest) and ``plan_holds``."""
+        ``plan_torque_ratio`` (the largest) and ``plan_holds``.
+        """
         out: dict[str, float | bool] = {f"plan_margin_{metric_suffix(p.label)}": p.margin for p in self.loads}
         out["plan_margin"] = self.margin
         out["plan_torque_ratio"] = max(p.torque_ratio for p in self.loads)
@@ -108,10 +110,12 @@ def metric_suffix(label: str) -> str:
     return {"+": "p", "-": "m"}[label[0]] + label[1] if label[0] in "+-" else label
 
 
-def predict_hold(model: ServoContactModel, dq: np.ndarray, loads: Mapping[str, np.ndarray],
-                 tau_max: float | None) -> HoldPrediction:
+def predict_hold(
+    model: ServoContactModel, dq: np.ndarray, loads: Mapping[str, np.ndarray], tau_max: float | None
+) -> HoldPrediction:
     """Predict every load case of ``loads`` (label -> wrench (6,)) for the servo offset ``dq``
-    (25,) [rad] past the contact pose (module doc)."""
+    (25,) [rad] past the contact pose (module doc).
+    """
     out = []
     cache: dict = {}
     for label, w in loads.items():
@@ -124,14 +128,24 @@ def predict_hold(model: ServoContactModel, dq: np.ndarray, loads: Mapping[str, n
         worst = float(np.min(margin)) if len(margin) else FREE_MARGIN
         tau = model.jacobian.T @ cf.forces.ravel()
         ratio = 0.0 if tau_max is None else float(np.max(np.abs(tau)) / tau_max)
-        out.append(LoadPrediction(label, w, cf.forces, cf.active, max(worst, FREE_MARGIN), ratio,
-                                  worst >= REQUIRED_MARGIN and ratio <= 1.0))
+        out.append(
+            LoadPrediction(
+                label,
+                w,
+                cf.forces,
+                cf.active,
+                max(worst, FREE_MARGIN),
+                ratio,
+                worst >= REQUIRED_MARGIN and ratio <= 1.0,
+            )
+        )
     return HoldPrediction(tuple(out))
 
 
 def friction_margins(forces: np.ndarray, normals: np.ndarray, mu: np.ndarray) -> np.ndarray:
     """``1 - |f_t| / (mu f_n)`` per contact (k,) for forces and unit normals (k, 3); -inf where
-    ``mu f_n`` is 0 and a tangential force remains, 1 for a zero force."""
+    ``mu f_n`` is 0 and a tangential force remains, 1 for a zero force.
+    """
     fn = np.einsum("ij,ij->i", forces, normals)
     ft = np.linalg.norm(forces - fn[:, None] * normals, axis=1)
     cap = mu * np.maximum(fn, 0.0)

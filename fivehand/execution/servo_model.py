@@ -69,10 +69,15 @@ class ServoContactModel:
     def __post_init__(self) -> None:
         m = len(self.links)
         if self.points.shape != (m, 3) or self.normals.shape != (m, 3) or self.mu.shape != (m,):
-            raise InvalidParameter("contacts", f"<{m} links, points {self.points.shape}, normals "
-                                   f"{self.normals.shape}>", "m links, (m, 3) points and normals, m mu")
+            raise InvalidParameter(
+                "contacts",
+                f"<{m} links, points {self.points.shape}, normals {self.normals.shape}>",
+                "m links, (m, 3) points and normals, m mu",
+            )
         if self.jacobian.shape != (3 * m, len(self.kp)):
-            raise InvalidParameter("jacobian", f"<shape {self.jacobian.shape}>", f"(3m, nq) = ({3 * m}, {len(self.kp)})")
+            raise InvalidParameter(
+                "jacobian", f"<shape {self.jacobian.shape}>", f"(3m, nq) = ({3 * m}, {len(self.kp)})"
+            )
         if not np.all(np.isfinite(self.kp) & (self.kp > 0)):
             raise InvalidParameter("kp", self.kp.tolist(), "servo stiffnesses > 0 N m/rad")
         kn, kt = self.contact_stiffness
@@ -90,13 +95,14 @@ class ServoContactModel:
         G = np.zeros((6, 3 * len(idx)))
         for j, k in enumerate(idx):
             x, y, z = self.points[k] - self.center
-            G[:3, 3 * j:3 * j + 3] = np.eye(3)
-            G[3:, 3 * j:3 * j + 3] = [[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]]
+            G[:3, 3 * j : 3 * j + 3] = np.eye(3)
+            G[3:, 3 * j : 3 * j + 3] = [[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]]
         return G
 
     def stiffness(self, active: np.ndarray | None = None, sliding: np.ndarray | None = None) -> np.ndarray:
         """``Kc`` (3m_a, 3m_a) [N/m] of the active contacts (module doc); a ``sliding`` contact (m,)
-        keeps only its normal spring (tangential stiffness :data:`SLIDING_KT` of k_t)."""
+        keeps only its normal spring (tangential stiffness :data:`SLIDING_KT` of k_t).
+        """
         rows = _rows(self.m, active)
         J = self.jacobian[rows]
         kn, kt = self.contact_stiffness
@@ -105,14 +111,15 @@ class ServoContactModel:
             n = self.normals[k]
             nn = np.outer(n, n)
             kt_k = kt * SLIDING_KT if sliding is not None and sliding[k] else kt
-            C[3 * j:3 * j + 3, 3 * j:3 * j + 3] += nn / kn + (np.eye(3) - nn) / kt_k
+            C[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] += nn / kn + (np.eye(3) - nn) / kt_k
         return np.linalg.inv(C)
 
     def response(self, active: np.ndarray | None = None, sliding: np.ndarray | None = None):
         """``(Kc, R, P)`` of the active contacts (module doc), with the pseudo-inverse of ``G Kc G^T``
         (cut-off :data:`SINGULAR_RTOL`): a direction the contacts do not resist (a pinch's turn about the
         line of its pads) takes no load, and :func:`contact_forces` checks that none is asked of it;
-        None without contacts."""
+        None without contacts.
+        """
         if active is not None and not np.any(active):
             return None
         Kc = self.stiffness(active, sliding)
@@ -138,8 +145,9 @@ class ContactForces:
     held: bool
 
 
-def contact_forces(model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray,
-                   cache: dict | None = None) -> ContactForces:
+def contact_forces(
+    model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray, cache: dict | None = None
+) -> ContactForces:
     """The contact forces when servos offset by ``dq`` (25,) [rad] from the contact pose hold the
     object under the external ``wrench`` (6,) [N, N m] (module doc).
 
@@ -157,11 +165,13 @@ def contact_forces(model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray,
     dq = np.asarray(dq, dtype=float)
     wrench = np.asarray(wrench, dtype=float)
     if dq.shape != model.kp.shape or not np.all(np.isfinite(dq)):
-        raise InvalidParameter("dq", dq.tolist() if dq.size < 40 else f"<shape {dq.shape}>",
-                               f"{len(model.kp)} finite joint offsets [rad]")
+        raise InvalidParameter(
+            "dq", dq.tolist() if dq.size < 40 else f"<shape {dq.shape}>", f"{len(model.kp)} finite joint offsets [rad]"
+        )
     if wrench.shape != (6,) or not np.all(np.isfinite(wrench)):
-        raise InvalidParameter("wrench", wrench.tolist() if wrench.size < 40 else f"<shape {wrench.shape}>",
-                               "6 finite numbers [N, N m]")
+        raise InvalidParameter(
+            "wrench", wrench.tolist() if wrench.size < 40 else f"<shape {wrench.shape}>", "6 finite numbers [N, N m]"
+        )
     active = np.ones(m, dtype=bool)
     sliding = np.zeros(m, dtype=bool)
     press = model.jacobian @ dq
@@ -181,8 +191,9 @@ def contact_forces(model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray,
         lam = (P @ (Kc @ press[_rows(m, active)]) - R @ wrench).reshape(-1, 3)
         residual = G @ lam.ravel() + wrench
         scale = max(float(np.linalg.norm(wrench)), float(np.abs(lam).max(initial=0.0)), 1e-9)
-        if np.linalg.norm(residual[:3]) > EQUILIBRIUM_RTOL * scale or \
-                np.linalg.norm(residual[3:]) > EQUILIBRIUM_RTOL * scale * max(spread, 1e-3):
+        if np.linalg.norm(residual[:3]) > EQUILIBRIUM_RTOL * scale or np.linalg.norm(
+            residual[3:]
+        ) > EQUILIBRIUM_RTOL * scale * max(spread, 1e-3):
             break  # the load (or the preload) pushes along a direction nothing resists
         idx = np.flatnonzero(active)
         normal = np.einsum("ij,ij->i", lam, model.normals[idx])

@@ -39,8 +39,8 @@ to the joint limits.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
@@ -84,8 +84,13 @@ class SqueezePress:
     cases: tuple[str, ...]
 
 
-def squeeze_press(model: ServoContactModel, weight: np.ndarray, loads: Mapping[str, np.ndarray],
-                  tau_max: float | None, bounds: tuple[np.ndarray, np.ndarray] | None = None) -> SqueezePress:
+def squeeze_press(
+    model: ServoContactModel,
+    weight: np.ndarray,
+    loads: Mapping[str, np.ndarray],
+    tau_max: float | None,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
+) -> SqueezePress:
     """The squeeze press (module doc).
 
     Args:
@@ -105,30 +110,37 @@ def squeeze_press(model: ServoContactModel, weight: np.ndarray, loads: Mapping[s
     first = [k == "rest" or np.allclose(loads[k], weight, rtol=0, atol=1e-12) for k in labels]
     shares = [R @ loads[k] for k in labels]
     dq, slack = _solve(model, A, shares, first, weight, None, bounds)  # the torque rows only when needed
-    if tau_max is not None and max(np.max(np.abs(model.jacobian.T @ (A @ dq - s))) for s in shares) \
-            > TORQUE_FRACTION * tau_max:
+    if (
+        tau_max is not None
+        and max(np.max(np.abs(model.jacobian.T @ (A @ dq - s))) for s in shares) > TORQUE_FRACTION * tau_max
+    ):
         dq, slack = _solve(model, A, shares, first, weight, tau_max, bounds)
     low = least_energy(A, dq, model.kp)
-    if bounds is None or (np.all(low >= np.minimum(bounds[0], 0.0) - 1e-12) and np.all(low <= np.maximum(bounds[1], 0.0) + 1e-12)):
+    if bounds is None or (
+        np.all(low >= np.minimum(bounds[0], 0.0) - 1e-12) and np.all(low <= np.maximum(bounds[1], 0.0) + 1e-12)
+    ):
         dq = low
-    cases = tuple(k for k, t in zip(labels, slack) if t <= SLACK_TOL)
+    cases = tuple(k for k, t in zip(labels, slack, strict=False) if t <= SLACK_TOL)
     return SqueezePress(dq, cases)
 
 
 def least_energy(A: np.ndarray, dq: np.ndarray, kp: np.ndarray) -> np.ndarray:
     """The least servo-energy offset (25,) with the internal forces ``A dq`` of ``dq``:
     ``Kp^-1 A^T (A Kp^-1 A^T)^+ A dq``. The QP pins ``A dq`` to its tolerance but the rest of ``dq``
-    only through its small regulariser; this makes the press a function of its forces alone."""
+    only through its small regulariser; this makes the press a function of its forces alone.
+    """
     AK = A / kp
     return AK.T @ (np.linalg.pinv(AK @ A.T, rcond=RCOND, hermitian=True) @ (A @ dq))
 
 
-def _solve(model: ServoContactModel, A: np.ndarray, shares, first, weight: np.ndarray, tau_max: float | None,
-           bounds=None):
+def _solve(
+    model: ServoContactModel, A: np.ndarray, shares, first, weight: np.ndarray, tau_max: float | None, bounds=None
+):
     """The QP of the module doc for the load cases whose compliant shares ``R w`` (3m,) are given,
     with a slack ``t >= 0`` (in units of the weight) on the cone and torque rows of each group of
     cases (``first``, then all) so that the QP always has a solution; ``(dq (25,) [rad], shortfall
-    of each case (L,) [weights])``."""
+    of each case (L,) [weights])``.
+    """
     import proxsuite
 
     m, n, L = model.m, len(model.kp), len(shares)
@@ -143,7 +155,7 @@ def _solve(model: ServoContactModel, A: np.ndarray, shares, first, weight: np.nd
         for e in range(PYRAMID_EDGES):  # (mu' n - t_e) . f >= 0
             a = 2 * math.pi * e / PYRAMID_EDGES
             row = np.zeros(3 * m)
-            row[3 * k:3 * k + 3] = inscribed * nk - math.cos(a) * t1 - math.sin(a) * t2
+            row[3 * k : 3 * k + 3] = inscribed * nk - math.cos(a) * t1 - math.sin(a) * t2
             rows.append(row)
     rows = np.array(rows)
     Cf = rows @ A / F  # cone rows on the internal force, per unit dq
@@ -153,7 +165,7 @@ def _solve(model: ServoContactModel, A: np.ndarray, shares, first, weight: np.nd
     # Every load case has the same rows, only their bounds differ (lambda_j = A dq - s_j): the cases of
     # a group hold together when the rows meet the tightest bound of the group, elementwise. Two
     # groups: rest and gravity (first), and every case; a slack t_g >= 0 each.
-    groups = [[s for s, f in zip(shares, first) if f], list(shares)]
+    groups = [[s for s, f in zip(shares, first, strict=False) if f], list(shares)]
     S = len(groups)
     blocks, lower, upper = [], [], []
     for j, group in enumerate(groups):  # Cf dq + t_j >= max_s C s / F;  |J^T A dq - J^T s| <= tau (1 + t_j)
@@ -249,16 +261,18 @@ def polish(H: np.ndarray, g: np.ndarray, C: np.ndarray, lo: np.ndarray, hi: np.n
 
 def gap_motion(model: ServoContactModel, gaps: np.ndarray, movable: np.ndarray) -> np.ndarray:
     """``dq_c`` (25,) [rad]: the free motion closing each movable contact's gap (m,) [m] (module
-    doc; a negative gap, a penetration, counts as 0)."""
+    doc; a negative gap, a penetration, counts as 0).
+    """
     return normal_motion(model, np.maximum(np.asarray(gaps, dtype=float), 0.0), movable)
 
 
 def normal_motion(model: ServoContactModel, distances: np.ndarray, movable: np.ndarray) -> np.ndarray:
     """The least servo-energy joint motion (25,) [rad] moving each movable contact ``distances``
-    (m,) [m] along its normal (to first order); zero when none is movable."""
+    (m,) [m] along its normal (to first order); zero when none is movable.
+    """
     idx = np.flatnonzero(movable)
     if not len(idx):
         return np.zeros_like(model.kp)
-    A = np.stack([model.normals[k] @ model.jacobian[3 * k:3 * k + 3] for k in idx])  # (k, 25)
+    A = np.stack([model.normals[k] @ model.jacobian[3 * k : 3 * k + 3] for k in idx])  # (k, 25)
     AC = A / model.kp
     return AC.T @ np.linalg.lstsq(AC @ A.T, np.asarray(distances, dtype=float)[idx], rcond=RCOND)[0]

@@ -15,8 +15,19 @@ from __future__ import annotations
 from .._util.lazy import attach
 
 _LAZY = {
-    **dict.fromkeys(("MjcfOptions", "build_mjcf", "mjcf_string", "scene_string",
-                     "qpos_joint_names", "joint_qpos_index", "actuator_index", "COUPLINGS"), "mjcf"),
+    **dict.fromkeys(
+        (
+            "MjcfOptions",
+            "build_mjcf",
+            "mjcf_string",
+            "scene_string",
+            "qpos_joint_names",
+            "joint_qpos_index",
+            "actuator_index",
+            "COUPLINGS",
+        ),
+        "mjcf",
+    ),
     **dict.fromkeys(("srdf_string", "build_srdf"), "srdf"),
     **dict.fromkeys(("hand_mesh", "export_mesh", "MESH_FORMATS"), "mesh"),
 }

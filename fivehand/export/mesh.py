@@ -16,8 +16,8 @@ import numpy as np
 
 from .._util.atomic import write_bytes_atomic
 from .._util.errors import InvalidParameter
-from ..hand.hand import Hand
 from .._util.validation import choice
+from ..hand.hand import Hand
 
 #: Formats :func:`export_mesh` writes.
 MESH_FORMATS: tuple[str, ...] = ("stl", "glb", "obj")
@@ -29,7 +29,8 @@ SKIN_RGBA = (217, 184, 158, 255)
 
 def hand_scene(hand: Hand, q: np.ndarray | None = None):
     """The hand at ``q`` (shape (25,), Pinocchio order [rad]; default neutral) as a
-    ``trimesh.Scene`` in the wrist frame [m], one node per visual geometry."""
+    ``trimesh.Scene`` in the wrist frame [m], one node per visual geometry.
+    """
     import coal
     import pinocchio as pin
     import trimesh
@@ -41,8 +42,9 @@ def hand_scene(hand: Hand, q: np.ndarray | None = None):
     for k, g in enumerate(hand.visual_model.geometryObjects):
         shape = g.geometry
         if isinstance(shape, coal.Cylinder):
-            mesh = trimesh.creation.cylinder(radius=shape.radius, height=2.0 * shape.halfLength,
-                                             sections=CYLINDER_SECTIONS)
+            mesh = trimesh.creation.cylinder(
+                radius=shape.radius, height=2.0 * shape.halfLength, sections=CYLINDER_SECTIONS
+            )
         elif isinstance(shape, coal.Sphere):
             mesh = trimesh.creation.icosphere(subdivisions=SPHERE_SUBDIVISIONS, radius=shape.radius)
         elif isinstance(shape, coal.Box):
@@ -72,13 +74,18 @@ def format_of(path: str | os.PathLike, fmt: str | None = None) -> str:
         return choice("format", fmt, MESH_FORMATS)
     suffix = Path(path).suffix.lower().lstrip(".")
     if suffix not in MESH_FORMATS:
-        raise InvalidParameter("format", None, " | ".join(MESH_FORMATS),
-                               hint=f"give --format, or an output ending in one of them (got {str(path)!r})")
+        raise InvalidParameter(
+            "format",
+            None,
+            " | ".join(MESH_FORMATS),
+            hint=f"give --format, or an output ending in one of them (got {str(path)!r})",
+        )
     return suffix
 
 
-def export_mesh(path: str | os.PathLike, hand: Hand, q: np.ndarray | None = None, fmt: str | None = None,
-                force: bool = False) -> str:
+def export_mesh(
+    path: str | os.PathLike, hand: Hand, q: np.ndarray | None = None, fmt: str | None = None, force: bool = False
+) -> str:
     """Write the hand at ``q`` to ``path`` (format ``fmt`` or from the suffix); returns the format."""
     fmt = format_of(path, fmt)
     write_bytes_atomic(path, mesh_bytes(hand_scene(hand, q), fmt), force)

@@ -14,9 +14,7 @@ the per-grasp functions and the QP builder share its vectorised construction. :m
 builds and solves the grasp-force QP.
 """
 
-from .vectorised import BatchClosure, batch_force_closure, batch_wrenches
 from .contact import CONTACT_MODELS, Contact, make_contacts
-from .force_closure import ForceClosureResult, force_closure, force_closure_test
 from .force import (
     GraspForceQP,
     GraspForceResult,
@@ -25,9 +23,11 @@ from .force import (
     solve_batch,
     solve_grasp_force_qp,
 )
+from .force_closure import ForceClosureResult, force_closure, force_closure_test
 from .friction import cone_edges, cone_faces, cone_margin, tangent_basis
 from .grasp_matrix import grasp_matrix
 from .quality import GraspQuality, epsilon_l1, epsilon_linf, grasp_quality, gws_volume
+from .vectorised import BatchClosure, batch_force_closure, batch_wrenches
 from .wrench import primitive_wrenches
 
 __all__ = [

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .force import GraspForceResult, build_grasp_force_qp, solve_grasp_force_qp
-from .spec import GraspSpec
 from .quality import closure_and_hull
+from .spec import GraspSpec
 
 
 @dataclass(frozen=True)
@@ -62,12 +62,16 @@ def analyze_grasp(spec: GraspSpec) -> GraspAnalysis:
     volume are in the file's convention (:mod:`.quality`). Every part is bounded in
     the contact count (at most 200 contacts, about 3 s in all at that size).
     """
-    fc, eps, volume = closure_and_hull(spec.contacts, spec.friction_edges, spec.center,
-                                       spec.torque_length)
+    fc, eps, volume = closure_and_hull(spec.contacts, spec.friction_edges, spec.center, spec.torque_length)
     qp = build_grasp_force_qp(
-        spec.contacts, spec.external_wrench, friction_edges=spec.friction_edges,
-        center=spec.center, objective=spec.objective, min_normal_force=spec.min_normal_force,
-        max_normal_force=spec.max_normal_force, jacobian=spec.jacobian, tau_max=spec.tau_max,
+        spec.contacts,
+        spec.external_wrench,
+        friction_edges=spec.friction_edges,
+        center=spec.center,
+        objective=spec.objective,
+        min_normal_force=spec.min_normal_force,
+        max_normal_force=spec.max_normal_force,
+        jacobian=spec.jacobian,
+        tau_max=spec.tau_max,
     )
-    return GraspAnalysis(fc.is_force_closure, eps, fc.rank, fc.margin, volume,
-                         solve_grasp_force_qp(qp))
+    return GraspAnalysis(fc.is_force_closure, eps, fc.rank, fc.margin, volume, solve_grasp_force_qp(qp))

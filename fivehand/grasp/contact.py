@@ -25,8 +25,9 @@ the units and the placement of the grasp (see :mod:`.wrench`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -45,8 +46,7 @@ from .._util.input_limits import MAX_CONTACTS, MAX_COORDINATE, MAX_GAMMA, MAX_MU
 
 def as_vector(name: str, value: Any, sizes: Sequence[int] = (2, 3)) -> np.ndarray:
     """``value`` as a finite float vector whose length is one of ``sizes``, else raise."""
-    if (type(value) is np.ndarray and value.ndim == 1 and value.dtype.kind in "fiu"
-            and value.shape[0] in sizes):
+    if type(value) is np.ndarray and value.ndim == 1 and value.dtype.kind in "fiu" and value.shape[0] in sizes:
         v = value.astype(float)  # a copy
         if np.logical_and.reduce(np.isfinite(v)):
             return v
@@ -55,9 +55,7 @@ def as_vector(name: str, value: Any, sizes: Sequence[int] = (2, 3)) -> np.ndarra
         raise InvalidParameter(name, value, f"a list of {allowed}")
     if len(value) not in sizes:
         raise InvalidParameter(name, value, f"a list of {allowed}", f"got {len(value)}")
-    return np.array(
-        [real_number(f"{name}[{i}]", v) for i, v in enumerate(value)], dtype=float
-    )
+    return np.array([real_number(f"{name}[{i}]", v) for i, v in enumerate(value)], dtype=float)
 
 
 def unit_vector(name: str, value: Any, sizes: Sequence[int] = (2, 3)) -> np.ndarray:
@@ -105,15 +103,15 @@ class Contact:
         p = coordinates("position", self.position)
         n = unit_vector("normal", self.normal)
         if p.shape != n.shape:
-            raise InvalidParameter(
-                "normal", n.tolist(), f"{p.size} components, like position"
-            )
+            raise InvalidParameter("normal", n.tolist(), f"{p.size} components, like position")
         model = choice("model", self.model, CONTACT_MODELS)
         mu = number_in_range("mu", self.mu, 0.0, MAX_MU)
         gamma = number_in_range("gamma", self.gamma, 0.0, MAX_GAMMA, "m")
         if model == "sfc" and p.size == 2:
             raise InvalidParameter(
-                "model", model, "fpc | pcwf for a planar contact",
+                "model",
+                model,
+                "fpc | pcwf for a planar contact",
                 "a soft finger's torsion is about the normal, out of the plane",
             )
         p.setflags(write=False)
@@ -143,7 +141,7 @@ class Contact:
         """
         return self.dim + (1 if self.model == "sfc" else 0)
 
-    def moved(self, rotation: np.ndarray, translation: np.ndarray) -> "Contact":
+    def moved(self, rotation: np.ndarray, translation: np.ndarray) -> Contact:
         """The same contact after the rigid motion x -> R x + t of the whole grasp."""
         rotation = np.asarray(rotation, dtype=float)
         return Contact(
@@ -172,14 +170,12 @@ def make_contacts(
     if len(positions) > MAX_CONTACTS:
         raise InvalidParameter("positions", f"{len(positions)} contacts", f"at most {MAX_CONTACTS}")
     if len(positions) != len(normals):
-        raise InvalidParameter(
-            "normals", f"{len(normals)} normals", f"{len(positions)} (one per position)"
-        )
+        raise InvalidParameter("normals", f"{len(normals)} normals", f"{len(positions)} (one per position)")
     mus = [mu] * len(positions) if np.ndim(mu) == 0 else list(mu)
     if len(mus) != len(positions):
         raise InvalidParameter("mu", mu, f"a scalar or {len(positions)} values")
     out = []
-    for i, (p, n, m) in enumerate(zip(positions, normals, mus)):
+    for i, (p, n, m) in enumerate(zip(positions, normals, mus, strict=False)):
         p = coordinates(f"positions[{i}]", p)
         n = unit_vector(f"normals[{i}]", n)
         m = number_in_range("mu" if np.ndim(mu) == 0 else f"mu[{i}]", m, 0.0, MAX_MU)
@@ -189,7 +185,8 @@ def make_contacts(
 
 def check_contacts(contacts: Sequence[Contact]) -> tuple[Contact, ...]:
     """``contacts`` as a non-empty tuple of at most ``MAX_CONTACTS`` Contacts of one
-    dimension, else raise."""
+    dimension, else raise.
+    """
     contacts = tuple(contacts)
     if not contacts:
         raise InvalidParameter("contacts", [], "at least one Contact")
@@ -200,9 +197,7 @@ def check_contacts(contacts: Sequence[Contact]) -> tuple[Contact, ...]:
             raise InvalidParameter(f"contacts[{i}]", c, "a fivehand.grasp.Contact")
     dims = {c.dim for c in contacts}
     if len(dims) > 1:
-        raise InvalidParameter(
-            "contacts", f"dimensions {sorted(dims)}", "all planar (2-D) or all spatial (3-D)"
-        )
+        raise InvalidParameter("contacts", f"dimensions {sorted(dims)}", "all planar (2-D) or all spatial (3-D)")
     return contacts
 
 
@@ -254,8 +249,8 @@ def gather_contacts(cs: tuple[Contact, ...]) -> ContactArrays:
     else:
         fpc = np.array([md == "fpc" for md in models])
         sfc = np.array([md == "sfc" for md in models])
-        mus = [0.0 if md == "fpc" else mu for md, mu in zip(models, mus)]
-        gamma = np.array([c.gamma if md == "sfc" else 0.0 for c, md in zip(cs, models)])
+        mus = [0.0 if md == "fpc" else mu for md, mu in zip(models, mus, strict=False)]
+        gamma = np.array([c.gamma if md == "sfc" else 0.0 for c, md in zip(cs, models, strict=False)])
     return ContactArrays(
         positions=np.array([c.position for c in cs]),
         normals=np.array([c.normal for c in cs]),

@@ -33,8 +33,8 @@ largest magnitude first, so that neither verdict depends on units.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from scipy.optimize import nnls
@@ -99,11 +99,11 @@ def column_scales(W: np.ndarray) -> np.ndarray:
     return np.where(s > 0.0, s, 1.0)
 
 
-
 def solve_nnls(A: np.ndarray, b: np.ndarray, maxiter: int):
     """(μ, ‖Aμ − b‖) of min ‖Aμ − b‖ over μ >= 0 (Lawson–Hanson, at most ``maxiter``
     iterations); (None, nan) when it does not terminate. The kernel of the force-closure test
-    and of the grasp-force solver's least-distance start."""
+    and of the grasp-force solver's least-distance start.
+    """
     if _nnls_kernel is not None:
         try:
             mu, res, info = _nnls_kernel(A, b, maxiter)
@@ -136,7 +136,8 @@ def nnls_certificate(W: np.ndarray) -> tuple[bool, float, float]:
 
 def _decide(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """From projections p (N, n) of full-rank sets: (not FC certified, FC certified,
-    margin of the FC certificate λ = 1 − p), shapes (N,)."""
+    margin of the FC certificate λ = 1 − p), shapes (N,).
+    """
     lam = 1.0 - p
     low = np.minimum.reduce(lam, axis=1)
     pos = low > SEPARATION_TOL
@@ -213,8 +214,7 @@ def _lp_fallback(W: np.ndarray) -> tuple[bool, float, float]:  # pragma: no cove
     A_eq = np.vstack([np.c_[W.T, np.zeros(d)], np.r_[np.ones(n), 0.0]])
     b_eq = np.r_[np.zeros(d), 1.0]
     A_ub = np.c_[-np.eye(n), np.ones(n)]
-    r = linprog(c, A_ub=A_ub, b_ub=np.zeros(n), A_eq=A_eq, b_eq=b_eq,
-                bounds=[(None, None)] * (n + 1), method="highs")
+    r = linprog(c, A_ub=A_ub, b_ub=np.zeros(n), A_eq=A_eq, b_eq=b_eq, bounds=[(None, None)] * (n + 1), method="highs")
     t = float(r.x[-1]) if r.status == 0 else 0.0
     fc = t > RESIDUAL_TOL
     return fc, t if fc else 0.0, 0.0 if fc else 1.0
@@ -222,7 +222,8 @@ def _lp_fallback(W: np.ndarray) -> tuple[bool, float, float]:  # pragma: no cove
 
 def closure_one(W: np.ndarray) -> tuple[bool, float, int, float]:
     """:func:`closure_stack` for one set ``W`` (n, d), with scalar bookkeeping: the same
-    steps and tolerances, with one thin SVD for the rank and the projection."""
+    steps and tolerances, with one thin SVD for the rank and the projection.
+    """
     n, d = W.shape
     if n == 0:
         return False, 0.0, 0, float("nan")

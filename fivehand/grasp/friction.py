@@ -36,7 +36,8 @@ DEFAULT_EDGES = 8
 #: Smallest and largest number of pyramid edges accepted. Three is the smallest
 #: pyramid that bounds the tangent plane; 64 edges approximate the circular cone to
 #: 0.12 % (1 − cos(π/64)) while the cost of every metric grows with k.
-from .._util.input_limits import MAX_FRICTION_EDGES as MAX_EDGES, MIN_FRICTION_EDGES as MIN_EDGES  # noqa: E402
+from .._util.input_limits import MAX_FRICTION_EDGES as MAX_EDGES  # noqa: E402
+from .._util.input_limits import MIN_FRICTION_EDGES as MIN_EDGES
 
 
 def check_edges(k) -> int:
@@ -51,8 +52,9 @@ def check_edges(k) -> int:
 
 #: e_z and e_x, and the matrices K with n @ K = n × e for each (the tangent-basis rule).
 _E = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
-_K = np.array([[[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]],
-               [[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]])
+_K = np.array(
+    [[[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]], [[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]]
+)
 
 
 def contact_frames(normals: np.ndarray) -> np.ndarray:
@@ -126,14 +128,16 @@ def edge_coefficients(mu: np.ndarray, k: int, planar: bool = False) -> np.ndarra
 def face_coefficients(mu: np.ndarray, k: int, planar: bool = False) -> np.ndarray:
     """Pyramid faces in frame coordinates: rows [−μ cos(π/k), cos φ_j, sin φ_j],
     φ_j = 2π(j + ½)/k (planar: [−μ, ±1]); a force f is inside when every row times
-    S f is <= 0. Shapes as :func:`edge_coefficients`."""
+    S f is <= 0. Shapes as :func:`edge_coefficients`.
+    """
     base, per_mu = _coefficient_rows(k, "planar-faces" if planar else "faces")
     return base + np.asarray(mu, dtype=float)[..., None, None] * per_mu
 
 
 def pyramid_edges(frames: np.ndarray, mu: np.ndarray, k: int = DEFAULT_EDGES) -> np.ndarray:
     """Edges of the friction pyramids of contacts with ``frames`` (..., d, d) and
-    coefficients ``mu`` (...): shape (..., k, 3) or (..., 2, 2); μ = 0 gives k copies of n."""
+    coefficients ``mu`` (...): shape (..., k, 3) or (..., 2, 2); μ = 0 gives k copies of n.
+    """
     planar = frames.shape[-1] == 2
     return edge_coefficients(mu, k, planar) @ frames
 
@@ -146,11 +150,11 @@ def pyramid_faces(frames: np.ndarray, mu: np.ndarray, k: int = DEFAULT_EDGES) ->
 
 # --- one contact ------------------------------------------------------------------------------
 
+
 def tangent_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Tangent vectors (t1, t2), shape (3,) each, of the unit normal ``n`` (3,)."""
     S = contact_frames(np.asarray(n, dtype=float))
     return S[1], S[2]
-
 
 
 def cone_edges(n: np.ndarray, mu: float, k: int = DEFAULT_EDGES) -> np.ndarray:

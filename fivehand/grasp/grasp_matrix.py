@@ -15,7 +15,7 @@ what equilibrium G f = −w_ext needs. The blocks are the transposed
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

@@ -26,8 +26,8 @@ refused above ``MAX_MINKOWSKI_POINTS`` = 1024 summed points (about 1 s).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
@@ -53,7 +53,7 @@ def wrench_hull(W: np.ndarray) -> ConvexHull | None:
 
 
 def hull_epsilon(W: np.ndarray, Minv: np.ndarray | None = None) -> float:
-    """min over hull facets of the origin's distance to the facet; 0 if outside/flat.
+    """Min over hull facets of the origin's distance to the facet; 0 if outside/flat.
 
     With ``Minv`` (d, d) = M⁻¹, the distance is that in the image w' = M w of the hull.
     """
@@ -65,7 +65,8 @@ def hull_epsilon(W: np.ndarray, Minv: np.ndarray | None = None) -> float:
 
 def facet_epsilon(hull: ConvexHull, Minv: np.ndarray | None) -> float:
     """The smallest distance from the origin to a facet of ``hull`` (in the image w' = M w
-    when ``Minv`` = M⁻¹ is given); 0 when the origin is outside."""
+    when ``Minv`` = M⁻¹ is given); 0 when the origin is outside.
+    """
     offsets = -hull.equations[:, -1]  # qhull facet normals are unit
     if Minv is None:
         eps = float(np.min(offsets))
@@ -101,7 +102,9 @@ def check_minkowski_size(sizes: Sequence[int], max_points: int) -> None:
     total = float(np.prod(np.asarray(sizes, dtype=float)))
     if total > max_points:
         raise InvalidParameter(
-            "contacts", f"{total:.3g} Minkowski-sum points", f"at most {max_points}",
+            "contacts",
+            f"{total:.3g} Minkowski-sum points",
+            f"at most {max_points}",
             "ε L∞ is for small contact sets; use fewer contacts or friction edges",
         )
 
@@ -177,8 +180,9 @@ def grasp_quality(
     return GraspQuality(fc.is_force_closure, fc.rank, eps, volume)
 
 
-def closure_and_hull(contacts: Sequence[Contact], friction_edges: int = DEFAULT_EDGES,
-                     center=None, torque_length=None) -> tuple[ForceClosureResult, float, float]:
+def closure_and_hull(
+    contacts: Sequence[Contact], friction_edges: int = DEFAULT_EDGES, center=None, torque_length=None
+) -> tuple[ForceClosureResult, float, float]:
     """(force-closure result, ε L1, volume) from one set of normalised wrenches and one hull."""
     W, _, Minv, det = _normalized(contacts, friction_edges, center, torque_length)
     fc = ForceClosureResult(*_closure(W))

@@ -40,7 +40,7 @@ from .._util.errors import InvalidParameter
 from .contact import MAX_CONTACTS, MAX_COORDINATE, MAX_MU
 from .force_closure import closure_stack
 from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges
-from .quality import wrench_hull, facet_epsilon
+from .quality import facet_epsilon, wrench_hull
 from .wrench import (
     MAX_TORQUE_LENGTH,
     MIN_TORQUE_LENGTH,
@@ -51,7 +51,7 @@ from .wrench import (
 )
 
 #: Wrench entries (grasps × primitives × d) handled at once.
-CHUNK_ENTRIES = 2 ** 18
+CHUNK_ENTRIES = 2**18
 
 
 @dataclass(frozen=True)
@@ -88,7 +88,8 @@ class BatchClosure:
 
     def check(self) -> bool:
         """The result is self-consistent: margin > 0 and rank = d exactly where in force
-        closure, ε >= 0 and ε > 0 only there."""
+        closure, ε >= 0 and ε > 0 only there.
+        """
         fc = self.force_closure
         ok = np.array_equal(self.margin > 0.0, fc) and bool(np.all(self.rank[fc] == self.dim))
         if self.epsilon_l1 is not None:
@@ -116,7 +117,8 @@ def _array(name: str, value: Any, shape: str) -> np.ndarray:
 
 def check_arrays(positions: Any, normals: Any, mu: Any = 0.5) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Validated (positions (N, m, d), unit normals (N, m, d), μ (N, m)); raise naming the
-    first offending entry, e.g. ``normals[3, 1]``."""
+    first offending entry, e.g. ``normals[3, 1]``.
+    """
     P = _array("positions", positions, "shape (N, m, 3) or (N, m, 2)")
     if P.ndim != 3 or P.shape[2] not in (2, 3) or P.shape[1] < 1:
         raise InvalidParameter("positions", f"array of shape {P.shape}", "shape (N, m, 3) or (N, m, 2), m >= 1")
@@ -126,8 +128,11 @@ def check_arrays(positions: Any, normals: Any, mu: Any = 0.5) -> tuple[np.ndarra
     far = np.abs(P) > MAX_COORDINATE
     if far.any():
         where = np.argwhere(far)[0]
-        raise InvalidParameter(_first_bad("positions", far[..., :].any(axis=-1)), P[where[0], where[1]].tolist(),
-                               f"coordinates within ±{MAX_COORDINATE:g} m")
+        raise InvalidParameter(
+            _first_bad("positions", far[..., :].any(axis=-1)),
+            P[where[0], where[1]].tolist(),
+            f"coordinates within ±{MAX_COORDINATE:g} m",
+        )
     Nn = _array("normals", normals, f"shape {P.shape}")
     if Nn.shape != P.shape:
         raise InvalidParameter("normals", f"array of shape {Nn.shape}", f"shape {P.shape}, like positions")
@@ -150,7 +155,8 @@ def check_arrays(positions: Any, normals: Any, mu: Any = 0.5) -> tuple[np.ndarra
 
 def _convention(center: Any, torque_length: Any, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The caller's torque references (N, d) and lengths (N,), checked; defaults: the
-    origin and ρ = max ‖p_i − c‖ per grasp."""
+    origin and ρ = max ‖p_i − c‖ per grasp.
+    """
     N, m, d = P.shape
     if center is None:
         c = np.zeros((N, d))
@@ -163,8 +169,9 @@ def _convention(center: Any, torque_length: Any, P: np.ndarray) -> tuple[np.ndar
         far = np.abs(c) > MAX_COORDINATE
         if far.any():
             i = int(np.argwhere(far)[0][0])
-            raise InvalidParameter(f"center[{i}]" if c0.ndim > 1 else "center", c[i].tolist(),
-                                   f"coordinates within ±{MAX_COORDINATE:g} m")
+            raise InvalidParameter(
+                f"center[{i}]" if c0.ndim > 1 else "center", c[i].tolist(), f"coordinates within ±{MAX_COORDINATE:g} m"
+            )
     if torque_length is None:
         rho = max_distance(P - c[:, None, :]) if N else np.ones(0)
         rho = np.where(rho >= MIN_TORQUE_LENGTH, rho, 1.0)  # coinciding contacts: as torque_length()
@@ -176,15 +183,20 @@ def _convention(center: Any, torque_length: Any, P: np.ndarray) -> tuple[np.ndar
             raise InvalidParameter("torque_length", f"array of shape {r.shape}", f"a scalar or ({N},)") from None
         bad = (rho < MIN_TORQUE_LENGTH) | (rho > MAX_TORQUE_LENGTH)
         if bad.any():
-            raise InvalidParameter(_first_bad("torque_length", bad) if r.ndim else "torque_length",
-                                   float(rho[np.argmax(bad)]), f"[{MIN_TORQUE_LENGTH:g}, {MAX_TORQUE_LENGTH:g}] m")
+            raise InvalidParameter(
+                _first_bad("torque_length", bad) if r.ndim else "torque_length",
+                float(rho[np.argmax(bad)]),
+                f"[{MIN_TORQUE_LENGTH:g}, {MAX_TORQUE_LENGTH:g}] m",
+            )
     return c, rho
 
 
-def stacked_wrenches(P: np.ndarray, Nn: np.ndarray, M: np.ndarray, k: int,
-                     center: np.ndarray, rho: np.ndarray) -> np.ndarray:
+def stacked_wrenches(
+    P: np.ndarray, Nn: np.ndarray, M: np.ndarray, k: int, center: np.ndarray, rho: np.ndarray
+) -> np.ndarray:
     """Primitive wrenches of validated arrays, shape (N, m·k', D): k' = k (2 planar)
-    edges per contact, about ``center`` (N, d) with lengths ``rho`` (N,)."""
+    edges per contact, about ``center`` (N, d) with lengths ``rho`` (N,).
+    """
     N, m, d = P.shape
     E = pyramid_edges(contact_frames(Nn), M, k)  # (N, m, k', d)
     Gt = moment_blocks(P - center[:, None, :], rho[:, None])  # (N, m, d, D)
@@ -192,20 +204,34 @@ def stacked_wrenches(P: np.ndarray, Nn: np.ndarray, M: np.ndarray, k: int,
     return W.reshape(N, m * W.shape[2], W.shape[3])
 
 
-def batch_wrenches(positions: Any, normals: Any, mu: Any = 0.5, friction_edges: int = DEFAULT_EDGES,
-                   center: Any = None, torque_length: Any = None) -> np.ndarray:
+def batch_wrenches(
+    positions: Any,
+    normals: Any,
+    mu: Any = 0.5,
+    friction_edges: int = DEFAULT_EDGES,
+    center: Any = None,
+    torque_length: Any = None,
+) -> np.ndarray:
     """Primitive wrenches of N grasps, shape (N, m·k, 6) (planar: (N, 2m, 3)), in the
     caller's convention (default c = origin, ρ = max ‖p_i − c‖ per grasp); rows stacked
-    by contact as :func:`~fivehand.grasp.primitive_wrenches` stacks them."""
+    by contact as :func:`~fivehand.grasp.primitive_wrenches` stacks them.
+    """
     P, Nn, M = check_arrays(positions, normals, mu)
     k = check_edges(friction_edges)
     c, rho = _convention(center, torque_length, P)
     return stacked_wrenches(P, Nn, M, k, c, rho)
 
 
-def batch_force_closure(positions: Any, normals: Any, mu: Any = 0.5,
-                        friction_edges: int = DEFAULT_EDGES, *, epsilon: bool = False,
-                        center: Any = None, torque_length: Any = None) -> BatchClosure:
+def batch_force_closure(
+    positions: Any,
+    normals: Any,
+    mu: Any = 0.5,
+    friction_edges: int = DEFAULT_EDGES,
+    *,
+    epsilon: bool = False,
+    center: Any = None,
+    torque_length: Any = None,
+) -> BatchClosure:
     """Force closure, margin, rank and (optionally) ε L1 of N grasps at once.
 
     Args:

@@ -28,18 +28,17 @@ are mapped back to the caller's c and ρ exactly (:func:`wrench_map`).
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
-
-from .._util.validation import number_in_range
-from .contact import Contact, ContactArrays, contact_arrays, coordinates
-from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges
 
 #: Accepted range of the torque length ρ [m]: the verdicts are independent of ρ
 #: throughout (they are computed on normalised wrenches); beyond it ε and the volume
 #: would be dominated by one block of the wrench.
 from .._util.input_limits import MAX_TORQUE_LENGTH, MIN_TORQUE_LENGTH  # noqa: E402
+from .._util.validation import number_in_range
+from .contact import Contact, ContactArrays, contact_arrays, coordinates
+from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges
 
 
 def torque_reference(contacts: Sequence[Contact], center=None) -> np.ndarray:
@@ -73,7 +72,8 @@ def max_distance(r: np.ndarray) -> np.ndarray:
 
 def torque_length(contacts: Sequence[Contact], center: np.ndarray, rho=None) -> float:
     """ρ [m]: ``rho`` if given, else max ‖p_i − c‖ (1 if every contact is at c, i.e. within
-    ``MIN_TORQUE_LENGTH`` of it: so the default is always inside the accepted range)."""
+    ``MIN_TORQUE_LENGTH`` of it: so the default is always inside the accepted range).
+    """
     return _rho(contact_arrays(contacts), center, rho)
 
 
@@ -233,4 +233,3 @@ def user_convention(arr: ContactArrays, center=None, rho=None) -> tuple[np.ndarr
     """The caller's torque reference and length, checked: (c (d,), ρ)."""
     c = np.zeros(arr.dim) if center is None else coordinates("center", center, (arr.dim,))
     return c, _rho(arr, c, rho)
-

@@ -43,15 +43,15 @@ every joint; these give 1.8e-3 (MCP) to 6.8e-5 kg m^2 (DIP) on the default hand.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Mapping
 
 import numpy as np
 
+from .._util.validation import number_in_range
 from .names import FINGER_JOINTS, FINGERS, JOINTS
 from .parameters import HandParameters
-from .._util.validation import number_in_range
 
 #: Fingertip stiffness one joint gives at the neutral pose [N/m], on the
 #: reference hand (REFERENCE_HB, REFERENCE_DENSITY); other hands scale it.
@@ -117,7 +117,7 @@ def joint_levers(params: HandParameters) -> dict[str, float]:
     lengths = params.segment_lengths()
     out = {}
     for f in FINGERS:
-        for joint, first in zip(FINGER_JOINTS[f], _FIRST_DISTAL_SEGMENT[f]):
+        for joint, first in zip(FINGER_JOINTS[f], _FIRST_DISTAL_SEGMENT[f], strict=False):
             out[joint] = float(sum(lengths[f][first:]))
     return out
 
@@ -127,8 +127,9 @@ def default_tip_stiffness(params: HandParameters) -> float:
     return TIP_STIFFNESS * (params.density / REFERENCE_DENSITY) * (params.hb / REFERENCE_HB) ** 2
 
 
-def joint_gains(params: HandParameters | None = None, *, tip_stiffness: float | None = None,
-                damping_time: float = DAMPING_TIME) -> JointGains:
+def joint_gains(
+    params: HandParameters | None = None, *, tip_stiffness: float | None = None, damping_time: float = DAMPING_TIME
+) -> JointGains:
     """The position-servo gains of ``params`` 's hand (formula in the module doc).
 
     Args:
@@ -150,8 +151,15 @@ def joint_gains(params: HandParameters | None = None, *, tip_stiffness: float | 
     kv = {j: t * kp[j] for j in JOINTS}
     armature = {j: kp[j] * SERVO_TIME**2 for j in JOINTS}
     damping = {j: PASSIVE_DAMPING * kv[j] for j in JOINTS}
-    return JointGains(MappingProxyType(kp), MappingProxyType(kv), MappingProxyType(levers), k, t,
-                      MappingProxyType(armature), MappingProxyType(damping))
+    return JointGains(
+        MappingProxyType(kp),
+        MappingProxyType(kv),
+        MappingProxyType(levers),
+        k,
+        t,
+        MappingProxyType(armature),
+        MappingProxyType(damping),
+    )
 
 
 def _vector(values: Mapping[str, float], q_index: Mapping[str, int]) -> np.ndarray:

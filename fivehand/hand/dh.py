@@ -34,10 +34,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._util.errors import InvalidParameter
+from .._util.validation import choice
 from .data import hand_data
 from .names import FINGER_JOINTS, FINGERS
 from .parameters import HandParameters
-from .._util.validation import choice
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,7 @@ class FingerDH:
         if q.shape != (len(self.joints),):
             raise InvalidParameter(f"q.shape for {self.finger}", q.shape, f"({len(self.joints)},)")
         T = self.base.copy()
-        for (offset, d, a, alpha), qi in zip(self.table, q):
+        for (offset, d, a, alpha), qi in zip(self.table, q, strict=False):
             T = T @ dh_matrix(qi + offset, d, a, alpha)
         return T @ self.tool
 
@@ -74,7 +74,7 @@ class FingerDH:
         if Q.ndim != 2 or Q.shape[1] != len(self.joints):
             raise InvalidParameter(f"Q.shape for {self.finger}", Q.shape, f"(N, {len(self.joints)})")
         T = np.broadcast_to(self.base, (len(Q), 4, 4))
-        for (offset, d, a, alpha), qi in zip(self.table, Q.T):
+        for (offset, d, a, alpha), qi in zip(self.table, Q.T, strict=False):
             T = T @ dh_matrices(qi + offset, d, a, alpha)
         return (T @ self.tool)[:, :3, 3]
 

@@ -13,9 +13,9 @@ positions.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Mapping
 
 import coal
 import numpy as np
@@ -197,7 +197,8 @@ def geometry_link(geom: pin.GeometryObject) -> str:
 def rest_overlap(model: pin.Model, collision: pin.GeometryModel):
     """``overlap(a, b) -> bool`` for two links: whether their collision geometry
     overlaps at the neutral pose (coal), or they hang on the same joint (rigidly
-    joined). Placements are computed once; each pair is tested on demand."""
+    joined). Placements are computed once; each pair is tested on demand.
+    """
     data, gdata = model.createData(), pin.GeometryData(collision)
     pin.updateGeometryPlacements(model, data, collision, gdata, pin.neutral(model))
     objs = collision.geometryObjects

@@ -11,11 +11,20 @@ FINGER_JOINTS: dict[str, tuple[str, ...]] = {
     "index": ("index_mcp_abd", "index_mcp_flex", "index_pip_flex", "index_dip_flex"),
     "middle": ("middle_mcp_abd", "middle_mcp_flex", "middle_pip_flex", "middle_dip_flex"),
     "ring": (
-        "ring_cmc_abd", "ring_cmc_flex", "ring_mcp_abd", "ring_mcp_flex", "ring_pip_flex", "ring_dip_flex",
+        "ring_cmc_abd",
+        "ring_cmc_flex",
+        "ring_mcp_abd",
+        "ring_mcp_flex",
+        "ring_pip_flex",
+        "ring_dip_flex",
     ),
     "little": (
-        "little_cmc_abd", "little_cmc_flex", "little_mcp_abd", "little_mcp_flex",
-        "little_pip_flex", "little_dip_flex",
+        "little_cmc_abd",
+        "little_cmc_flex",
+        "little_mcp_abd",
+        "little_mcp_flex",
+        "little_pip_flex",
+        "little_dip_flex",
     ),
 }
 

@@ -11,9 +11,9 @@ import math
 from dataclasses import dataclass
 
 from .._util.errors import InvalidParameter
+from .._util.validation import choice, number_in_range
 from .data import hand_data
 from .names import FINGERS, PROPORTIONS, SIDES
-from .._util.validation import choice, number_in_range
 
 #: Plausible hand length HL [m]: from a small robot hand to twice a large adult hand.
 HL_RANGE: tuple[float, float] = (0.05, 0.50)
@@ -62,7 +62,9 @@ class HandParameters:
         ratio = hb / hl
         if not RATIO_RANGE[0] <= ratio <= RATIO_RANGE[1]:
             raise InvalidParameter(
-                "hb/hl", round(ratio, 6), f"[{RATIO_RANGE[0]:g}, {RATIO_RANGE[1]:g}]",
+                "hb/hl",
+                round(ratio, 6),
+                f"[{RATIO_RANGE[0]:g}, {RATIO_RANGE[1]:g}]",
                 hint=f"hl={hl:g} m, hb={hb:g} m",
             )
         object.__setattr__(self, "hl", hl)
@@ -72,9 +74,7 @@ class HandParameters:
         object.__setattr__(
             self, "radius_scale", number_in_range("radius_scale", self.radius_scale, *RADIUS_SCALE_RANGE)
         )
-        object.__setattr__(
-            self, "density", number_in_range("density", self.density, *DENSITY_RANGE, "kg/m^3")
-        )
+        object.__setattr__(self, "density", number_in_range("density", self.density, *DENSITY_RANGE, "kg/m^3"))
 
     @property
     def mirror(self) -> int:

@@ -15,8 +15,8 @@ at 0 (the flat hand). All angles lie within the default joint limits of
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Mapping
 
 import numpy as np
 
@@ -30,41 +30,77 @@ POSE_CLEARANCE = 1e-4
 
 def _fingers(mcp: float, pip: float, dip: float) -> dict[str, float]:
     return {
-        f"{f}_{j}_flex": a for f in ("index", "middle", "ring", "little")
+        f"{f}_{j}_flex": a
+        for f in ("index", "middle", "ring", "little")
         for j, a in (("mcp", mcp), ("pip", pip), ("dip", dip))
     }
 
 
 #: ``{pose name: {joint name: angle [deg]}}``.
-POSES_DEG: Mapping[str, Mapping[str, float]] = MappingProxyType({
-    "open": MappingProxyType({
-        "index_mcp_abd": 8.0, "ring_mcp_abd": 5.0, "little_mcp_abd": 12.0,
-        "thumb_tm_abd": 20.0,
-    }),
-    # Each finger's DIP is the largest (on a 0.5 deg grid) that keeps its pad
-    # off the palm slabs; the thumb tip rests on the middle finger.
-    "fist": MappingProxyType({
-        "index_mcp_flex": 90.0, "index_pip_flex": 110.0, "index_dip_flex": 37.5,
-        "middle_mcp_flex": 85.0, "middle_pip_flex": 105.0, "middle_dip_flex": 52.0,
-        "ring_cmc_flex": 10.0, "ring_mcp_flex": 85.0, "ring_pip_flex": 100.0, "ring_dip_flex": 55.0,
-        "little_cmc_flex": 20.0, "little_mcp_abd": -7.0,
-        "little_mcp_flex": 80.0, "little_pip_flex": 100.0, "little_dip_flex": 54.5,
-        "thumb_tm_abd": 50.3, "thumb_tm_flex": -17.6, "thumb_mcp_abd": 9.2, "thumb_mcp_flex": 52.3,
-        "thumb_ip_flex": 66.5,
-    }),
-    # The thumb pad meets the index pad (a gap of about 0.3 mm).
-    "pinch": MappingProxyType({
-        "index_mcp_abd": -1.0, "index_mcp_flex": 53.0, "index_pip_flex": 56.0, "index_dip_flex": 25.0,
-        **{f"{f}_mcp_flex": 20.0 for f in ("middle", "ring", "little")},
-        "thumb_tm_abd": 26.0, "thumb_tm_flex": 1.6, "thumb_mcp_abd": 8.9,
-        "thumb_mcp_flex": -7.4, "thumb_ip_flex": 49.3,
-    }),
-    "power": MappingProxyType({
-        **_fingers(55.0, 70.0, 40.0),
-        "ring_cmc_flex": 5.0, "little_cmc_flex": 10.0,
-        "thumb_tm_abd": 60.0, "thumb_tm_flex": 4.4, "thumb_mcp_flex": 26.2, "thumb_ip_flex": 28.3,
-    }),
-})
+POSES_DEG: Mapping[str, Mapping[str, float]] = MappingProxyType(
+    {
+        "open": MappingProxyType(
+            {
+                "index_mcp_abd": 8.0,
+                "ring_mcp_abd": 5.0,
+                "little_mcp_abd": 12.0,
+                "thumb_tm_abd": 20.0,
+            }
+        ),
+        # Each finger's DIP is the largest (on a 0.5 deg grid) that keeps its pad
+        # off the palm slabs; the thumb tip rests on the middle finger.
+        "fist": MappingProxyType(
+            {
+                "index_mcp_flex": 90.0,
+                "index_pip_flex": 110.0,
+                "index_dip_flex": 37.5,
+                "middle_mcp_flex": 85.0,
+                "middle_pip_flex": 105.0,
+                "middle_dip_flex": 52.0,
+                "ring_cmc_flex": 10.0,
+                "ring_mcp_flex": 85.0,
+                "ring_pip_flex": 100.0,
+                "ring_dip_flex": 55.0,
+                "little_cmc_flex": 20.0,
+                "little_mcp_abd": -7.0,
+                "little_mcp_flex": 80.0,
+                "little_pip_flex": 100.0,
+                "little_dip_flex": 54.5,
+                "thumb_tm_abd": 50.3,
+                "thumb_tm_flex": -17.6,
+                "thumb_mcp_abd": 9.2,
+                "thumb_mcp_flex": 52.3,
+                "thumb_ip_flex": 66.5,
+            }
+        ),
+        # The thumb pad meets the index pad (a gap of about 0.3 mm).
+        "pinch": MappingProxyType(
+            {
+                "index_mcp_abd": -1.0,
+                "index_mcp_flex": 53.0,
+                "index_pip_flex": 56.0,
+                "index_dip_flex": 25.0,
+                **{f"{f}_mcp_flex": 20.0 for f in ("middle", "ring", "little")},
+                "thumb_tm_abd": 26.0,
+                "thumb_tm_flex": 1.6,
+                "thumb_mcp_abd": 8.9,
+                "thumb_mcp_flex": -7.4,
+                "thumb_ip_flex": 49.3,
+            }
+        ),
+        "power": MappingProxyType(
+            {
+                **_fingers(55.0, 70.0, 40.0),
+                "ring_cmc_flex": 5.0,
+                "little_cmc_flex": 10.0,
+                "thumb_tm_abd": 60.0,
+                "thumb_tm_flex": 4.4,
+                "thumb_mcp_flex": 26.2,
+                "thumb_ip_flex": 28.3,
+            }
+        ),
+    }
+)
 
 #: Pose names, in the order the docs list them.
 POSE_NAMES: tuple[str, ...] = tuple(POSES_DEG)

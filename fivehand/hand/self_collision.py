@@ -41,8 +41,8 @@ from __future__ import annotations
 import itertools
 import xml.etree.ElementTree as ET
 from collections import deque
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
-from typing import Callable, Iterable, Mapping
 
 from .._util.errors import InvalidParameter
 from .names import FINGERS, ROOT_LINK
@@ -51,8 +51,7 @@ from .names import FINGERS, ROOT_LINK
 #: of the thumb, ring and little, and the five metacarpals (each long-finger
 #: metacarpal carries its palm slab).
 PALM_LINKS: frozenset[str] = frozenset(
-    [ROOT_LINK, "thumb_tm_knuckle", "ring_cmc_knuckle", "little_cmc_knuckle"]
-    + [f"{f}_metacarpal" for f in FINGERS]
+    [ROOT_LINK, "thumb_tm_knuckle", "ring_cmc_knuckle", "little_cmc_knuckle"] + [f"{f}_metacarpal" for f in FINGERS]
 )
 #: The links that carry the palm's boxes (its contact surface): the carpal block in the wrist and
 #: the pad under each long-finger metacarpal.
@@ -97,10 +96,11 @@ class KinematicTree:
     parent: Mapping[str, tuple[str, str]]
 
     @classmethod
-    def from_urdf(cls, urdf: str) -> "KinematicTree":
+    def from_urdf(cls, urdf: str) -> KinematicTree:
         root = ET.fromstring(urdf)
-        return cls({j.find("child").get("link"): (j.find("parent").get("link"), j.get("name"))
-                    for j in root.iter("joint")})
+        return cls(
+            {j.find("child").get("link"): (j.find("parent").get("link"), j.get("name")) for j in root.iter("joint")}
+        )
 
     @property
     def links(self) -> tuple[str, ...]:
@@ -144,8 +144,9 @@ class KinematicTree:
         return None
 
 
-def classify_pair(tree: KinematicTree, a: str, b: str, distance: int,
-                  overlap_at_rest: Callable[[str, str], bool]) -> DisabledPair | None:
+def classify_pair(
+    tree: KinematicTree, a: str, b: str, distance: int, overlap_at_rest: Callable[[str, str], bool]
+) -> DisabledPair | None:
     """The :class:`DisabledPair` for links ``a`` and ``b``, or None when the pair is checked.
 
     Args:
@@ -162,18 +163,25 @@ def classify_pair(tree: KinematicTree, a: str, b: str, distance: int,
         return DisabledPair(link1, link2, "Adjacent", f"joined by joint {joint}")
     middle = tree.between(a, b) if distance == 2 else None
     if middle is not None and middle.endswith("_knuckle"):
-        return DisabledPair(link1, link2, "Adjacent",
-                            f"meet at the centre of a 2-DoF joint, through the zero-length link {middle}")
+        return DisabledPair(
+            link1, link2, "Adjacent", f"meet at the centre of a 2-DoF joint, through the zero-length link {middle}"
+        )
     if a in PALM_LINKS and b in PALM_LINKS:
         if overlap_at_rest(a, b):
-            return DisabledPair(link1, link2, "Default",
-                                "parts of the palm that overlap at rest by design (or are rigidly joined)")
+            return DisabledPair(
+                link1, link2, "Default", "parts of the palm that overlap at rest by design (or are rigidly joined)"
+            )
         if THUMB_METACARPAL not in (a, b):
-            return DisabledPair(link1, link2, "Never",
-                                "parts of the palm, apart at rest; their CMC/TM joints cannot bring them together")
+            return DisabledPair(
+                link1,
+                link2,
+                "Never",
+                "parts of the palm, apart at rest; their CMC/TM joints cannot bring them together",
+            )
     if middle is not None and overlap_at_rest(a, b):
-        return DisabledPair(link1, link2, "Default",
-                            f"two joints apart through the segment {middle}, shorter than their radii")
+        return DisabledPair(
+            link1, link2, "Default", f"two joints apart through the segment {middle}, shorter than their radii"
+        )
     return None
 
 

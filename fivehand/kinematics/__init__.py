@@ -20,8 +20,8 @@ from .limits import (
 from .points import POINT_FRAMES, LinkPoint, link_names, link_point_from_wrist
 from .sampling import WorkspaceSampling
 from .workspace import (
-    TipDistance,
     Envelope,
+    TipDistance,
     Workspace,
     WorkspaceError,
     compute_workspace,

@@ -93,7 +93,7 @@ class FingerChain:
             v = _rotate(v, joint.axis, C[k], S[k] if joint.sign > 0 else -S[k])
             if joint.rotation is not None:
                 v = _matvec(joint.rotation, v)
-            v = [_add(vi, ti) for vi, ti in zip(v, joint.translation)]
+            v = [_add(vi, ti) for vi, ti in zip(v, joint.translation, strict=False)]
         n = C.shape[1]
         return np.stack([np.broadcast_to(0.0 if vi is None else vi, (n,)) for vi in v])
 
@@ -156,7 +156,7 @@ def _rotate(v: list, axis: int, c: np.ndarray, s: np.ndarray) -> list:
 
 
 def _lin(p, a, sign: float, r, b):
-    """p * a + sign * r * b, with None meaning zero."""
+    """P * a + sign * r * b, with None meaning zero."""
     first = None if a is None else p * a
     if b is None:
         return first
@@ -170,7 +170,7 @@ def _matvec(R: np.ndarray, v: list) -> list:
     out = []
     for row in R:
         acc = None
-        for rij, vj in zip(row, v):
+        for rij, vj in zip(row, v, strict=False):
             if vj is None or rij == 0.0:
                 continue
             term = rij * vj

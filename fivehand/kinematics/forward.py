@@ -6,7 +6,7 @@ in Pinocchio's order (see :attr:`fivehand.Hand.q_index`).
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 import pinocchio as pin

@@ -20,8 +20,8 @@ Unreachable targets are results, not exceptions; bad arguments raise
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -141,13 +141,15 @@ def solve_ik(
         weights = list(weights)
         if len(weights) != len(goals):
             raise InvalidParameter("len(weights)", len(weights), f"{len(goals)} (one per target)")
-        goals = tuple(IKTarget(t.point, t.position, w) for t, w in zip(goals, weights))
+        goals = tuple(IKTarget(t.point, t.position, w) for t, w in zip(goals, weights, strict=False))
     w_each = [number_in_range("weight", t.weight, 0.0, 1e12, lo_open=True) for t in goals]
     tolerance = number_in_range("tolerance", tolerance, 0.0, 0.1, "m", lo_open=True)
     damping = number_in_range("damping", damping, 0.0, 1e6, "1/rad^2")
     max_step = number_in_range("max_step", max_step, 0.0, np.pi, "rad", lo_open=True)
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)) or not (
-        1 <= max_iterations <= 100_000
+    if (
+        isinstance(max_iterations, bool)
+        or not isinstance(max_iterations, (int, np.integer))
+        or not (1 <= max_iterations <= 100_000)
     ):
         raise InvalidParameter("max_iterations", max_iterations, "an integer in [1, 100000]")
     if isinstance(restarts, bool) or not isinstance(restarts, (int, np.integer)) or not 0 <= restarts <= 1000:

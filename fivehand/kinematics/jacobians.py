@@ -12,7 +12,7 @@ Jacobian stacks [J_lin; J_w] (linear first, as Pinocchio does).
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 import pinocchio as pin
@@ -39,9 +39,7 @@ def point_jacobian(hand, q: np.ndarray, point, kind: str = "linear", point_frame
     return hand_jacobian(hand, q, [point], kind, point_frame)
 
 
-def hand_jacobian(
-    hand, q: np.ndarray, points: Iterable, kind: str = "linear", point_frame: str = "link"
-) -> np.ndarray:
+def hand_jacobian(hand, q: np.ndarray, points: Iterable, kind: str = "linear", point_frame: str = "link") -> np.ndarray:
     """Stacked Jacobian of k link points, shape (3k, 25) or (6k, 25), wrist axes.
 
     Block i (rows ``3i:3i+3``, or ``6i:6i+6`` for ``"spatial"``) belongs to

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._util.errors import NotWithinJointLimits
-from ..hand.names import JOINTS
 from .._util.validation import number_in_range
+from ..hand.names import JOINTS
 
 
 @dataclass(frozen=True)

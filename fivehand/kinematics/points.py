@@ -86,7 +86,8 @@ POINT_FRAMES: tuple[str, ...] = ("link", "wrist")
 def link_points_at(model: pin.Model, data: pin.Data, points, point_frame: str = "link") -> list[LinkPoint]:
     """``points`` as :class:`LinkPoint` s; with ``point_frame="wrist"`` their offsets are
     read as wrist-frame positions [m] at the configuration of ``data.oMi`` and moved
-    into the link frames."""
+    into the link frames.
+    """
     choice("point_frame", point_frame, POINT_FRAMES)
     points = [as_link_point(p) for p in points]
     if point_frame == "link":

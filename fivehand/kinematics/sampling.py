@@ -14,14 +14,14 @@ shape (dof, m), ready for :meth:`FingerChain.tip_from_trig`.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Iterator
 
 import numpy as np
 
 from .._util.errors import InvalidParameter
-from ..hand.names import FINGERS
 from .._util.validation import choice
+from ..hand.names import FINGERS
 from .finger_chain import CHUNK, FingerChain
 
 SCHEMES: tuple[str, ...] = ("grid", "uniform")
@@ -83,7 +83,9 @@ class WorkspaceSampling:
             biggest = max(dofs)
             limit = int(math.floor(MAX_POINTS ** (1.0 / biggest))) - 1
             raise InvalidParameter(
-                "grid", self.n, f"at most {limit} for a {biggest}-joint finger",
+                "grid",
+                self.n,
+                f"at most {limit} for a {biggest}-joint finger",
                 hint=f"{worst} configurations exceed {MAX_POINTS}; use --samples for large clouds",
             )
 
@@ -101,7 +103,7 @@ class WorkspaceSampling:
     def configurations(self, chain: FingerChain) -> np.ndarray:
         """All configurations as an array (N, dof) [rad] (for small samplings and tests)."""
         if self.scheme == "grid":
-            axes = [np.linspace(lo, hi, self.n + 1) for lo, hi in zip(chain.lower, chain.upper)]
+            axes = [np.linspace(lo, hi, self.n + 1) for lo, hi in zip(chain.lower, chain.upper, strict=False)]
             return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, chain.dof)
         rng = np.random.default_rng([self.seed, FINGERS.index(chain.finger)])
         parts = []

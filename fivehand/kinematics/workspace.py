@@ -24,8 +24,8 @@ evaluates the tips with the vectorised :class:`FingerChain`, and measures:
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
 
 import numpy as np
 from scipy.optimize import linprog
@@ -177,8 +177,9 @@ def hull(points: np.ndarray, name: str) -> ConvexHull:
         raise WorkspaceError(f"the {name} cloud has no 3-D convex hull ({len(points)} points): {exc}") from None
 
 
-def tip_distance(thumb: np.ndarray, thumb_hull: ConvexHull, tips: np.ndarray, tips_hull: ConvexHull,
-                 finger: str) -> TipDistance:
+def tip_distance(
+    thumb: np.ndarray, thumb_hull: ConvexHull, tips: np.ndarray, tips_hull: ConvexHull, finger: str
+) -> TipDistance:
     """Largest and smallest thumb-to-``finger`` tip distance over two clouds (N, 3)."""
     a = thumb[thumb_hull.vertices]
     b = tips[tips_hull.vertices]
@@ -214,9 +215,7 @@ def largest_inscribed_ball(h: ConvexHull) -> Envelope:
     return Envelope(2.0 * float(res.x[3]), np.asarray(res.x[:3], dtype=float))
 
 
-def compute_workspace(
-    hand, sampling: WorkspaceSampling | None = None, progress: Progress | None = None
-) -> Workspace:
+def compute_workspace(hand, sampling: WorkspaceSampling | None = None, progress: Progress | None = None) -> Workspace:
     """Sample every finger of ``hand`` and measure its workspace.
 
     Args:

@@ -22,7 +22,7 @@ class Box(RigidObject):
     half_extents: tuple[float, float, float]
 
     @classmethod
-    def from_size(cls, size: Any, **mass_or_density: Any) -> "Box":
+    def from_size(cls, size: Any, **mass_or_density: Any) -> Box:
         """Box with full side lengths ``size`` shape=(3,) [m]."""
         sides = positive_vector("size", size, 3)
         return cls(half_extents=tuple(0.5 * s for s in sides), **mass_or_density)

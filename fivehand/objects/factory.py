@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from .._util.errors import InvalidParameter, UnknownName
 from .base import RigidObject
@@ -104,7 +104,9 @@ def make_object(spec: Mapping[str, Any], base_dir: str | Path | None = None) -> 
         ObjectError: an unreadable or non-watertight mesh file.
     """
     if not isinstance(spec, Mapping):
-        raise InvalidParameter("spec", spec, "a mapping with a 'type' key, e.g. {'type': 'sphere', 'radius': 0.03, 'mass': 0.1}")
+        raise InvalidParameter(
+            "spec", spec, "a mapping with a 'type' key, e.g. {'type': 'sphere', 'radius': 0.03, 'mass': 0.1}"
+        )
     kind = spec.get("type")
     if not isinstance(kind, str) or kind not in _BUILDERS:
         raise UnknownName("object type", kind, OBJECT_TYPES)

@@ -13,8 +13,8 @@ import trimesh
 
 from .._util.errors import InvalidParameter, ObjectError
 from .._util.validation import positive_number
-from .mesh_check import inspect_mesh, repair_mesh, repairable, union_of_bodies, weld
 from .base import RigidObject, SurfaceSamples, farthest_distance, sample_count
+from .mesh_check import inspect_mesh, repair_mesh, repairable, union_of_bodies, weld
 from .polyhedron import coal_bvh, coal_convex
 from .pseudonormals import PseudoNormals
 
@@ -84,8 +84,11 @@ class MeshObject(RigidObject):
         else:
             mesh = union_of_bodies(bodies)
             if mesh is None:
-                raise ObjectError(self.source, f"the mesh is {len(bodies)} closed bodies that overlap, and their union "
-                                               "(manifold3d) failed: give it as one closed surface")
+                raise ObjectError(
+                    self.source,
+                    f"the mesh is {len(bodies)} closed bodies that overlap, and their union "
+                    "(manifold3d) failed: give it as one closed surface",
+                )
             mesh = weld(mesh.vertices, mesh.faces)
         if mesh.volume < 0.0:
             mesh.invert()
@@ -97,8 +100,11 @@ class MeshObject(RigidObject):
         object.__setattr__(self, "vertices", v)
         object.__setattr__(self, "faces", f)
         object.__setattr__(self, "_mesh", mesh)
-        object.__setattr__(self, "bodies", tuple((np.asarray(b.vertices, dtype=float), np.asarray(b.faces, dtype=np.int64))
-                                                 for b in bodies))
+        object.__setattr__(
+            self,
+            "bodies",
+            tuple((np.asarray(b.vertices, dtype=float), np.asarray(b.faces, dtype=np.int64)) for b in bodies),
+        )
         object.__setattr__(self, "repairs", repairs)
 
     def _repaired(self, mesh, check):
@@ -109,14 +115,18 @@ class MeshObject(RigidObject):
             after = inspect_mesh(fixed)
             if after.ok:
                 return fixed, after, done
-            raise ObjectError(self.source, f"{what}; the repair ({'; '.join(done) or 'nothing applicable'}) "
-                                           f"left {'; '.join(after.defects())}")
+            raise ObjectError(
+                self.source,
+                f"{what}; the repair ({'; '.join(done) or 'nothing applicable'}) left {'; '.join(after.defects())}",
+            )
         ok, done = repairable(mesh)
         if ok:
             hint = f"set repair: true in the object spec to fix it ({'; '.join(done)})"
         elif check.non_manifold:
-            hint = ("fivehand has no repair for non-manifold edges: export each part as its own closed body "
-                    "(a file of several closed bodies is one object), or remesh it")
+            hint = (
+                "fivehand has no repair for non-manifold edges: export each part as its own closed body "
+                "(a file of several closed bodies is one object), or remesh it"
+            )
         else:
             hint = "fivehand's repair (trimesh.repair) does not close it: close it in a mesh editor"
         raise ObjectError(self.source, f"{what}; {hint}")
@@ -168,8 +178,9 @@ class MeshObject(RigidObject):
         return SurfaceSamples(np.asarray(points, dtype=float), np.array(self._mesh.face_normals[face], dtype=float))
 
 
-def load_mesh(path: str | os.PathLike, *, scale: Any = 1.0, mass: Any = None, density: Any = None,
-              repair: bool = False) -> MeshObject:
+def load_mesh(
+    path: str | os.PathLike, *, scale: Any = 1.0, mass: Any = None, density: Any = None, repair: bool = False
+) -> MeshObject:
     """Read an STL, OBJ or PLY file into a :class:`MeshObject`.
 
     Args:
@@ -199,8 +210,9 @@ def load_mesh(path: str | os.PathLike, *, scale: Any = 1.0, mass: Any = None, de
         raise ObjectError(src, f"could not be read as {ext.upper()}: no triangles found")
     if repair not in (True, False):
         raise InvalidParameter("repair", repair, "true or false")
-    return MeshObject(np.asarray(mesh.vertices) * s, np.asarray(mesh.faces), src, bool(repair), mass=mass,
-                      density=density)
+    return MeshObject(
+        np.asarray(mesh.vertices) * s, np.asarray(mesh.faces), src, bool(repair), mass=mass, density=density
+    )
 
 
 __all__ = ["MESH_FORMATS", "MeshObject", "load_mesh"]

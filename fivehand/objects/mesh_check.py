@@ -83,8 +83,9 @@ class MeshCheck:
             out.append(f"{self.degenerate} degenerate (zero-area) triangles")
         if self.duplicate:
             out.append(f"{self.duplicate} duplicate triangles")
-        if not (self.non_manifold or self.holes or self.winding or self.degenerate or self.duplicate) \
-                and not all(self.closed):
+        if not (self.non_manifold or self.holes or self.winding or self.degenerate or self.duplicate) and not all(
+            self.closed
+        ):
             out.append(f"{self.closed.count(False)} of {len(self.bodies)} bodies enclose no volume")
         return out
 
@@ -100,13 +101,20 @@ def inspect_mesh(mesh: trimesh.Trimesh) -> MeshCheck:
     v = np.asarray(mesh.vertices, dtype=float)
     diag2 = float(np.sum(np.ptp(v, axis=0) ** 2)) if len(v) else 0.0
     area = np.asarray(mesh.area_faces)
-    degenerate = int(np.count_nonzero((area <= DEGENERATE_AREA * diag2) | (faces[:, 0] == faces[:, 1])
-                                      | (faces[:, 1] == faces[:, 2]) | (faces[:, 0] == faces[:, 2])))
+    degenerate = int(
+        np.count_nonzero(
+            (area <= DEGENERATE_AREA * diag2)
+            | (faces[:, 0] == faces[:, 1])
+            | (faces[:, 1] == faces[:, 2])
+            | (faces[:, 0] == faces[:, 2])
+        )
+    )
     unique_faces = np.unique(np.sort(faces, axis=1), axis=0)
     duplicate = len(faces) - len(unique_faces)
     edges = np.sort(mesh.edges, axis=1)
-    _, counts = np.unique(np.sort(unique_faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1), axis=0,
-                          return_counts=True)  # duplicates are their own defect
+    _, counts = np.unique(
+        np.sort(unique_faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1), axis=0, return_counts=True
+    )  # duplicates are their own defect
     non_manifold_edges = int(np.count_nonzero(counts > 2))
     open_edge_list = edges[trimesh.grouping.group_rows(edges, require_count=1)]
     holes = _loops(open_edge_list)
@@ -125,8 +133,18 @@ def inspect_mesh(mesh: trimesh.Trimesh) -> MeshCheck:
         closed.append(tight and good_winding and abs(vol) > 0.0)
     # edges of 3+ triangles that the split into closed bodies explains are not a defect
     explained = all(closed) and len(bodies) > 1
-    return MeshCheck(len(faces), tuple(bodies), tuple(closed), degenerate, duplicate,
-                     0 if explained else non_manifold_edges, holes, len(open_edge_list), winding, inverted)
+    return MeshCheck(
+        len(faces),
+        tuple(bodies),
+        tuple(closed),
+        degenerate,
+        duplicate,
+        0 if explained else non_manifold_edges,
+        holes,
+        len(open_edge_list),
+        winding,
+        inverted,
+    )
 
 
 def _loops(open_edges: np.ndarray) -> int:
@@ -175,7 +193,8 @@ def repair_mesh(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, tuple[str, ...]
 def _fill_holes(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     """``mesh`` with each boundary loop closed by a fan of triangles about the loop's centroid,
     wound like the triangles along it (trimesh's ``fill_holes`` closes only 3- and 4-edge holes).
-    Right for the flat or gently curved, star-shaped holes of scans and cut-off meshes."""
+    Right for the flat or gently curved, star-shaped holes of scans and cut-off meshes.
+    """
     f = np.asarray(mesh.faces, dtype=np.int64)
     v = np.asarray(mesh.vertices, dtype=float)
     directed = f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
@@ -223,8 +242,8 @@ def _disjoint(bodies: list[trimesh.Trimesh]) -> bool:
     """True when no two bodies' bounding boxes meet (then the union is the bodies side by side)."""
     boxes = np.array([b.bounds for b in bodies])
     for i in range(len(boxes)):
-        lo = np.maximum(boxes[i, 0], boxes[i + 1:, 0])
-        hi = np.minimum(boxes[i, 1], boxes[i + 1:, 1])
+        lo = np.maximum(boxes[i, 0], boxes[i + 1 :, 0])
+        hi = np.minimum(boxes[i, 1], boxes[i + 1 :, 1])
         if np.any(np.all(lo <= hi, axis=1)):
             return False
     return True

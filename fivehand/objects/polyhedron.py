@@ -50,7 +50,8 @@ def _thin_hubs(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.
     vertex of most neighbours, repeated (one hub at a time) until no vertex has
     :data:`MAX_CONVEX_NEIGHBOURS` or more (trimesh's hull, wound outward). A ring of n
     neighbours at distance r then sags by at most r (1 - cos(2 pi / n)) (a 400-section cone of
-    3 cm radius: 4 um)."""
+    3 cm radius: 4 um).
+    """
     import trimesh
 
     v, f = vertices, faces

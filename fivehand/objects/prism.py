@@ -19,7 +19,7 @@ MIN_TRIANGLE_AREA = 1e-6
 
 
 def _cross2(u: np.ndarray, v: np.ndarray) -> float:
-    """z component of the cross product of two plane vectors."""
+    """Z component of the cross product of two plane vectors."""
     return float(u[0] * v[1] - u[1] * v[0])
 
 
@@ -48,7 +48,7 @@ class TriangularPrism(RigidObject):
     length: float
 
     @classmethod
-    def from_sides(cls, sides: Any, length: Any, **mass_or_density: Any) -> "TriangularPrism":
+    def from_sides(cls, sides: Any, length: Any, **mass_or_density: Any) -> TriangularPrism:
         """Prism whose triangle has side lengths ``sides`` = (a, b, c) [m], centroid at the origin."""
         a, b, c = positive_vector("sides", sides, 3)
         if not (a < b + c and b < c + a and c < a + b):

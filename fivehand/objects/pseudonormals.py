@@ -52,7 +52,7 @@ class PseudoNormals:
     vertex_normals: np.ndarray
 
     @classmethod
-    def of_mesh(cls, vertices, faces) -> "PseudoNormals":
+    def of_mesh(cls, vertices, faces) -> PseudoNormals:
         """Pseudonormals of the closed mesh ``(vertices (k, 3), faces (f, 3))``."""
         v = np.asarray(vertices, dtype=float)
         f = np.asarray(faces, dtype=np.int64)

@@ -11,8 +11,9 @@ Names are imported on first use (matplotlib, scipy and Pinocchio load only then)
 from .._util.lazy import attach
 
 _LAZY = {
-    **dict.fromkeys(("ASSUMPTIONS", "check_paper_forces", "optimal_forces", "paper_contacts",
-                     "write_paper"), "grasp_examples"),
+    **dict.fromkeys(
+        ("ASSUMPTIONS", "check_paper_forces", "optimal_forces", "paper_contacts", "write_paper"), "grasp_examples"
+    ),
     **dict.fromkeys(("figure_hull", "figure_workspace"), "workspace_figures"),
 }
 

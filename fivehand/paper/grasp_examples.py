@@ -68,7 +68,7 @@ def paper_contacts(shape: str, mu: float = MU) -> list[Contact]:
 def paper_force_vectors(shape: str) -> np.ndarray:
     """The paper's finger forces as vectors, shape (5, 2) [N]: ``|F_i|`` at θ_i, tilted up."""
     out = []
-    for c, F, th in zip(paper_contacts(shape), PAPER_FORCES[shape], ANGLES_DEG):
+    for c, F, th in zip(paper_contacts(shape), PAPER_FORCES[shape], ANGLES_DEG, strict=False):
         t = math.radians(th)
         out.append(F * (math.cos(t) * c.normal + math.sin(t) * np.array([0.0, 1.0])))
     return np.array(out)
@@ -97,15 +97,16 @@ def check_paper_forces(shape: str) -> PaperCheck:
     cs = paper_contacts(shape)
     c = np.array(CENTROID)
     total = F.sum(axis=0) + gravity_wrench()[:2]
-    moment = sum((ct.position[0] - c[0]) * f[1] - (ct.position[1] - c[1]) * f[0] for ct, f in zip(cs, F))
-    ratios = tuple(float(abs(f @ np.array([-ct.normal[1], ct.normal[0]])) / (f @ ct.normal)) for ct, f in zip(cs, F))
+    moment = sum((ct.position[0] - c[0]) * f[1] - (ct.position[1] - c[1]) * f[0] for ct, f in zip(cs, F, strict=False))
+    ratios = tuple(
+        float(abs(f @ np.array([-ct.normal[1], ct.normal[0]])) / (f @ ct.normal)) for ct, f in zip(cs, F, strict=False)
+    )
     return PaperCheck(shape, F, total, float(moment), tuple(r <= MU + 1e-12 for r in ratios), ratios)
 
 
 def optimal_forces(shape: str, mu: float = MU, weight: float = WEIGHT) -> GraspForceResult:
     """QP-optimal (least total normal force) finger forces for the same contacts."""
-    qp = build_grasp_force_qp(paper_contacts(shape, mu), [0.0, -weight, 0.0],
-                              center=CENTROID, objective="normal")
+    qp = build_grasp_force_qp(paper_contacts(shape, mu), [0.0, -weight, 0.0], center=CENTROID, objective="normal")
     return solve_grasp_force_qp(qp)
 
 
@@ -131,8 +132,14 @@ def figure_6a(path=None):
     ax = fig.subplots()
     ax.plot(th, F_pts, "o", label=f"model: N = {N:.3f} N per face (QP)")
     ax.plot(th_c, (WEIGHT / (2 * MU)) / np.cos(np.radians(th_c)), "-", label="closed form F = N / cos θ")
-    ax.scatter(ANGLES_DEG, [N / math.cos(math.radians(a)) for a in ANGLES_DEG], marker="x", color="k", zorder=3,
-               label="paper's angles")
+    ax.scatter(
+        ANGLES_DEG,
+        [N / math.cos(math.radians(a)) for a in ANGLES_DEG],
+        marker="x",
+        color="k",
+        zorder=3,
+        label="paper's angles",
+    )
     ax.set_xlabel("incident angle θ [deg]")
     ax.set_ylabel("required finger force F [N]")
     ax.set_title("Fig. 6a: force vs incident angle\n(μ = 0.25, W = 0.98 N)")  # one line would not fit
@@ -168,13 +175,16 @@ def figure_6b(path=None):
 
 
 def _force_table(res: GraspForceResult) -> list[str]:
-    rows = ["| finger | y [m] | f_x [N] | f_y [N] | normal N_i [N] | ‖F_i‖ [N] | angle [deg] |",
-            "|---|---|---|---|---|---|---|"]
-    for i, (ct, f, n) in enumerate(zip(res.qp.contacts, res.forces, res.normal_forces)):
+    rows = [
+        "| finger | y [m] | f_x [N] | f_y [N] | normal N_i [N] | ‖F_i‖ [N] | angle [deg] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for i, (ct, f, n) in enumerate(zip(res.qp.contacts, res.forces, res.normal_forces, strict=False)):
         # A finger the optimum leaves idle has no force direction: print a dash.
         ang = f"{math.degrees(math.atan2(f[1], n)):.2f}" if n > 1e-12 else "–"
-        rows.append(f"| F{i + 1} | {ct.position[1]:.3f} | {f[0]:.4f} | {f[1]:.4f} | {n:.4f} | "
-                    f"{np.linalg.norm(f):.4f} | {ang} |")
+        rows.append(
+            f"| F{i + 1} | {ct.position[1]:.3f} | {f[0]:.4f} | {f[1]:.4f} | {n:.4f} | {np.linalg.norm(f):.4f} | {ang} |"
+        )
     return rows
 
 
@@ -184,7 +194,8 @@ def report(out_dir: Path) -> str:
         "# Seed paper, section 5, reproduced",
         "",
         f"Planar model; μ = {MU}, W = {WEIGHT} N, incident angles θ1…θ5 = "
-        + ", ".join(f"{a:g}°" for a in ANGLES_DEG) + ".",
+        + ", ".join(f"{a:g}°" for a in ANGLES_DEG)
+        + ".",
         "",
         "## Assumptions (the paper's geometry is incomplete)",
         "",
@@ -192,8 +203,7 @@ def report(out_dir: Path) -> str:
         "",
         "## Required normal force",
         "",
-        f"Closed form: 2 μ N ≥ W, so N ≥ W/(2μ) = {WEIGHT / (2 * MU):.2f} N per face, "
-        f"{WEIGHT / MU:.2f} N in all.",
+        f"Closed form: 2 μ N ≥ W, so N ≥ W/(2μ) = {WEIGHT / (2 * MU):.2f} N per face, {WEIGHT / MU:.2f} N in all.",
     ]
     total = two_face_normal_force(MU)
     lines += [f"QP (least total normal force, two faces): {total:.6f} N in all, {total / 2:.6f} N per face.", ""]

@@ -23,7 +23,9 @@ from ..hand.names import FINGERS
 from ..kinematics.workspace import Workspace
 
 #: One colour per finger (thumb, index, middle, ring, little).
-FINGER_COLOURS: dict[str, str] = dict(zip(FINGERS, ("#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd")))
+FINGER_COLOURS: dict[str, str] = dict(
+    zip(FINGERS, ("#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd"), strict=False)
+)
 CM = 100.0
 
 
@@ -94,14 +96,28 @@ def figure_hull(workspace: Workspace, hand=None) -> Figure:
     best = workspace.tip_span
     centre = best.largest_pair.mean(axis=0)[:2] * CM
     ax.add_patch(
-        Circle(centre, best.largest * CM / 2, fill=False, ls=":", lw=2, color="k",
-               label=f"tip span, thumb-{best.finger} {best.largest * CM:.1f} cm")
+        Circle(
+            centre,
+            best.largest * CM / 2,
+            fill=False,
+            ls=":",
+            lw=2,
+            color="k",
+            label=f"tip span, thumb-{best.finger} {best.largest * CM:.1f} cm",
+        )
     )
     ax.plot(*(best.largest_pair[:, :2] * CM).T, "k:", lw=1)
     env = workspace.envelope
     ax.add_patch(
-        Circle(env.centre[:2] * CM, env.diameter * CM / 2, fill=False, ls="--", lw=1.5, color="tab:blue",
-               label=f"largest enveloped ball {env.diameter * CM:.1f} cm")
+        Circle(
+            env.centre[:2] * CM,
+            env.diameter * CM / 2,
+            fill=False,
+            ls="--",
+            lw=1.5,
+            color="tab:blue",
+            label=f"largest enveloped ball {env.diameter * CM:.1f} cm",
+        )
     )
     if hand is not None:
         for line in skeleton(hand).values():

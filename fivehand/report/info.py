@@ -37,10 +37,14 @@ def hand_info(hand: Hand) -> dict[str, Any]:
             )
     return {
         "parameters": {
-            "hl": p.hl, "hb": p.hb, "side": p.side, "proportions": p.proportions,
-            "radius_scale": p.radius_scale, "density": p.density,
+            "hl": p.hl,
+            "hb": p.hb,
+            "side": p.side,
+            "proportions": p.proportions,
+            "radius_scale": p.radius_scale,
+            "density": p.density,
         },
-        "segments": {f: dict(zip(FINGER_SEGMENTS[f], lengths[f])) for f in FINGERS},
+        "segments": {f: dict(zip(FINGER_SEGMENTS[f], lengths[f], strict=False)) for f in FINGERS},
         "joints": joints,
         "dof": {f: len(FINGER_JOINTS[f]) for f in FINGERS},
         "dof_total": hand.model.nq,
@@ -53,8 +57,7 @@ def format_info(info: dict[str, Any]) -> str:
     """The dict of :func:`hand_info` as plain-text tables (lengths in mm)."""
     p = info["parameters"]
     out = [
-        f"fivehand {p['side']} hand  HL={p['hl']:g} m  HB={p['hb']:g} m  "
-        f"proportions={p['proportions']}",
+        f"fivehand {p['side']} hand  HL={p['hl']:g} m  HB={p['hb']:g} m  proportions={p['proportions']}",
         "",
         "Segment lengths [mm]",
         f"  {'finger':<8}{'metacarpal':>12}{'proximal':>10}{'middle':>9}{'distal':>9}",
@@ -76,7 +79,5 @@ def format_info(info: dict[str, Any]) -> str:
         "",
         "Fingertips at the neutral pose [mm], wrist frame",
     ]
-    out += [
-        f"  {f:<8}" + "".join(f"{c * 1e3:>9.2f}" for c in info["tips_neutral"][f]) for f in FINGERS
-    ]
+    out += [f"  {f:<8}" + "".join(f"{c * 1e3:>9.2f}" for c in info["tips_neutral"][f]) for f in FINGERS]
     return "\n".join(out) + "\n"

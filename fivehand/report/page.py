@@ -29,14 +29,14 @@ import csv
 import functools
 import html
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from .._util.atomic import OutputError, write_text_atomic
 from ..hand.hand import Hand, load_hand
-from .info import hand_info
 from ..hand.names import FINGERS
 from ..hand.poses import pose_q
+from .info import hand_info
 
 _CSS = """
 body { font-family: system-ui, sans-serif; margin: 0.8em auto; padding: 0 1em; max-width: 1100px; color: #222; }
@@ -53,9 +53,13 @@ figure { display: inline-block; margin: 0 1em 1em 0; } img { max-width: 520px; b
 
 def _table(head: list[str], rows: list[list]) -> str:
     cell = lambda v: html.escape(v if isinstance(v, str) else f"{v:.1f}")  # noqa: E731
-    return ("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"
-            + "".join("<tr>" + "".join(f"<td>{cell(v)}</td>" for v in r) + "</tr>" for r in rows)
-            + "</table>")
+    return (
+        "<table><tr>"
+        + "".join(f"<th>{html.escape(h)}</th>" for h in head)
+        + "</tr>"
+        + "".join("<tr>" + "".join(f"<td>{cell(v)}</td>" for v in r) + "</tr>" for r in rows)
+        + "</table>"
+    )
 
 
 def info_tables(info: dict) -> str:
@@ -63,8 +67,13 @@ def info_tables(info: dict) -> str:
     seg_rows = []
     for f in FINGERS:
         s = info["segments"][f]
-        seg_rows.append([f] + [s[k] * 1e3 if k in s else "–" for k in
-                               (f"{f}_metacarpal", f"{f}_proximal", f"{f}_middle", f"{f}_distal")])
+        seg_rows.append(
+            [f]
+            + [
+                s[k] * 1e3 if k in s else "–"
+                for k in (f"{f}_metacarpal", f"{f}_proximal", f"{f}_middle", f"{f}_distal")
+            ]
+        )
     joints = [[j["name"], j["lower_deg"], j["upper_deg"]] for j in info["joints"]]
     tips = [[f] + [c * 1e3 for c in info["tips_neutral"][f]] for f in FINGERS]
     p = info["parameters"]
@@ -77,7 +86,8 @@ def info_tables(info: dict) -> str:
         + _table(["finger", "metacarpal", "proximal", "middle", "distal"], seg_rows)
         + "<h3>Fingertips at the neutral pose [mm], wrist frame</h3>"
         + _table(["finger", "x", "y", "z"], tips)
-        + "<h3>Joint limits [deg]</h3>" + _table(["joint", "lower", "upper"], joints)
+        + "<h3>Joint limits [deg]</h3>"
+        + _table(["joint", "lower", "upper"], joints)
     )
 
 
@@ -121,9 +131,12 @@ def _figure_section(title: str, make, out: Path, links: list[Path]) -> str:
     except Exception as exc:  # a missing or failing part must not sink the whole report
         return f"<h2>{title}</h2><p class='note'>Skipped: {html.escape(str(exc) or type(exc).__name__)}.</p>"
     rel = lambda p: Path(p).relative_to(out).as_posix()  # noqa: E731
-    imgs = "".join(f"<figure><img src='{html.escape(rel(p))}' alt='{html.escape(Path(p).stem)}'>"
-                   f"<figcaption>{html.escape(Path(p).name)}</figcaption></figure>"
-                   for p in files if Path(p).suffix == ".png")
+    imgs = "".join(
+        f"<figure><img src='{html.escape(rel(p))}' alt='{html.escape(Path(p).stem)}'>"
+        f"<figcaption>{html.escape(Path(p).name)}</figcaption></figure>"
+        for p in files
+        if Path(p).suffix == ".png"
+    )
     links += [Path(p) for p in files if Path(p).suffix != ".png"]
     return f"<h2>{title}</h2><p>{html.escape(caption)}</p>{imgs}"
 
@@ -174,18 +187,31 @@ def _synthesis_section(results_dir: Path, hand: Hand, out: Path, links: list[Pat
     body = []
     for r in rows:
         if "rank" in r:
-            body.append(f"<tr><td>{html.escape(r['object'])}</td>" + "".join(
-                f"<td>{html.escape(v)}</td>" for v in (
-                    r["hl"], r["hb"], r["mu"], r["kind"], r["n_contacts"].split(".")[0],
-                    f"{float(r['epsilon']):.3f}", f"{float(r['total_normal_force']):.2f}",
-                    f"{float(r['score']):.3f}")) + "</tr>")
+            body.append(
+                f"<tr><td>{html.escape(r['object'])}</td>"
+                + "".join(
+                    f"<td>{html.escape(v)}</td>"
+                    for v in (
+                        r["hl"],
+                        r["hb"],
+                        r["mu"],
+                        r["kind"],
+                        r["n_contacts"].split(".")[0],
+                        f"{float(r['epsilon']):.3f}",
+                        f"{float(r['total_normal_force']):.2f}",
+                        f"{float(r['score']):.3f}",
+                    )
+                )
+                + "</tr>"
+            )
         else:
             reason = r["reason"] or "no grasp found"
-            body.append(f"<tr class='none'><td>{html.escape(r['object'])}</td><td>{html.escape(r['hl'])}</td>"
-                        f"<td>{html.escape(r['hb'])}</td><td>{html.escape(r['mu'])}</td>"
-                        f"<td colspan='5' style='text-align: left'>no grasp: {html.escape(reason)}</td></tr>")
-    table = ("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>" + "".join(body)
-             + "</table>")
+            body.append(
+                f"<tr class='none'><td>{html.escape(r['object'])}</td><td>{html.escape(r['hl'])}</td>"
+                f"<td>{html.escape(r['hb'])}</td><td>{html.escape(r['mu'])}</td>"
+                f"<td colspan='5' style='text-align: left'>no grasp: {html.escape(reason)}</td></tr>"
+            )
+    table = "<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>" + "".join(body) + "</table>"
     p = hand.params
     mine = [r for r in rows if "rank" in r and (float(r["hl"]), float(r["hb"]), r["side"]) == (p.hl, p.hb, p.side)]
     view = ""
@@ -197,14 +223,18 @@ def _synthesis_section(results_dir: Path, hand: Hand, out: Path, links: list[Pat
         scene.show_grasp(grasp)
         scene.save_html(out / "best_grasp.html")
         links.append(out / "best_grasp.html")
-        view = (f"<p>Best grasp of this hand: {html.escape(best['kind'])} grasp of "
-                f"{html.escape(best['object'])} (μ = {html.escape(best['mu'])}), "
-                f"ε = {float(best['epsilon']):.3f}.</p>"
-                "<iframe class='view' src='best_grasp.html' title='best grasp'></iframe>")
+        view = (
+            f"<p>Best grasp of this hand: {html.escape(best['kind'])} grasp of "
+            f"{html.escape(best['object'])} (μ = {html.escape(best['mu'])}), "
+            f"ε = {float(best['epsilon']):.3f}.</p>"
+            "<iframe class='view' src='best_grasp.html' title='best grasp'></iframe>"
+        )
     n_none = sum("rank" not in r for r in rows)
-    return (f"<h2>Grasp synthesis</h2><p>Every job in <code>{html.escape(str(results_dir))}</code>: its best "
-            f"verified grasp, best score first; {n_none} of {len(rows)} jobs found none (the reason is "
-            f"given).</p>{table}{view}")
+    return (
+        f"<h2>Grasp synthesis</h2><p>Every job in <code>{html.escape(str(results_dir))}</code>: its best "
+        f"verified grasp, best score first; {n_none} of {len(rows)} jobs found none (the reason is "
+        f"given).</p>{table}{view}"
+    )
 
 
 #: At most this many best grasps (one per job, best score first) in the stiffness table.
@@ -220,9 +250,9 @@ def stiffness_rows(results_dir: str | Path, limit: int = STIFFNESS_ROWS) -> list
     ``fpc`` contacts). Computed from the documents, so a folder written before
     synthesis recorded ``stiffness_min`` is reported too.
     """
+    from .._util.errors import FivehandError
     from ..compliance.document import compliance_report, grasp_compliance
     from ..document.grasp import Grasp
-    from .._util.errors import FivehandError
 
     rows = []
     for r in best_grasps(results_dir)[:limit]:
@@ -256,36 +286,60 @@ def _stiffness_section(results_dir: Path, out: Path) -> str:
     rows = stiffness_rows(results_dir)
     if not rows:
         return "<h2>Grasp stiffness</h2><p>No job found a grasp: nothing to analyse.</p>"
-    head = ["object", "HL [m]", "kind", "contacts", "k₁ [N/m]", "k₂ [N/m]", "k₃ [N/m]", "k_rot [N m/rad]",
-            "compliance [mm/N]", "σ_min(G)", "ε"]
+    head = [
+        "object",
+        "HL [m]",
+        "kind",
+        "contacts",
+        "k₁ [N/m]",
+        "k₂ [N/m]",
+        "k₃ [N/m]",
+        "k_rot [N m/rad]",
+        "compliance [mm/N]",
+        "σ_min(G)",
+        "ε",
+    ]
     body = []
     for r in rows:
         a = r["analysis"]
         cells = [r["object"], r["hl"], r["kind"], r["n_contacts"].split(".")[0]]
         if a is None:
-            body.append("<tr>" + "".join(f"<td>{html.escape(v)}</td>" for v in cells)
-                        + f"<td colspan='{len(head) - 4}' style='text-align: left'>not analysable "
-                          "(frictionless contacts)</td></tr>")
+            body.append(
+                "<tr>"
+                + "".join(f"<td>{html.escape(v)}</td>" for v in cells)
+                + f"<td colspan='{len(head) - 4}' style='text-align: left'>not analysable "
+                "(frictionless contacts)</td></tr>"
+            )
             continue
         k = a["translational_stiffness"]
         cmax = a["compliance_max"]
-        cells += [f"{k[0]:.0f}", f"{k[1]:.0f}", f"{k[2]:.0f}", f"{a['rotational_stiffness'][0]:.3g}",
-                  "–" if cmax is None else f"{1e3 * cmax:.3f}", f"{a['sigma_min_G']:.3f}",
-                  f"{float(r['epsilon']):.3f}"]
+        cells += [
+            f"{k[0]:.0f}",
+            f"{k[1]:.0f}",
+            f"{k[2]:.0f}",
+            f"{a['rotational_stiffness'][0]:.3g}",
+            "–" if cmax is None else f"{1e3 * cmax:.3f}",
+            f"{a['sigma_min_G']:.3f}",
+            f"{float(r['epsilon']):.3f}",
+        ]
         body.append("<tr>" + "".join(f"<td>{html.escape(v)}</td>" for v in cells) + "</tr>")
-    table = ("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>" + "".join(body)
-             + "</table>")
+    table = "<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>" + "".join(body) + "</table>"
     figure = ""
     points = [r for r in rows if r["analysis"] is not None]
     if points:
         _stiffness_figure(points, out / "stiffness.png")
-        figure = ("<figure><img src='stiffness.png' alt='stiffness of the best grasps'>"
-                  "<figcaption>stiffness_min against ε of each job's best grasp</figcaption></figure>")
+        figure = (
+            "<figure><img src='stiffness.png' alt='stiffness of the best grasps'>"
+            "<figcaption>stiffness_min against ε of each job's best grasp</figcaption></figure>"
+        )
     total = len(best_grasps(results_dir))
     shown = f"the {len(rows)} best of {total}" if total > len(rows) else f"all {total}"
-    return (f"<h2>Grasp stiffness</h2><p>The compliance of each job's best grasp ({shown}, best score first), "
-            f"default springs.</p>{table}<ul>"
-            + "".join(f"<li>{html.escape(d)}</li>" for d in _STIFFNESS_DEFINITIONS) + f"</ul>{figure}")
+    return (
+        f"<h2>Grasp stiffness</h2><p>The compliance of each job's best grasp ({shown}, best score first), "
+        f"default springs.</p>{table}<ul>"
+        + "".join(f"<li>{html.escape(d)}</li>" for d in _STIFFNESS_DEFINITIONS)
+        + f"</ul>{figure}"
+    )
 
 
 def _stiffness_figure(rows: list[dict], path: Path) -> None:
@@ -301,8 +355,13 @@ def _stiffness_figure(rows: list[dict], path: Path) -> None:
     for kind, marker in (("precision", "o"), ("power", "s")):
         sel = [r for r in rows if r["kind"] == kind]
         if sel:
-            ax.scatter([float(r["epsilon"]) for r in sel], [r["analysis"]["stiffness_min"] for r in sel],
-                       marker=marker, label=kind, alpha=0.8)
+            ax.scatter(
+                [float(r["epsilon"]) for r in sel],
+                [r["analysis"]["stiffness_min"] for r in sel],
+                marker=marker,
+                label=kind,
+                alpha=0.8,
+            )
     ax.set_xlabel("ε (Ferrari–Canny, L1)")
     ax.set_ylabel("stiffness_min [N/m]")
     ax.grid(alpha=0.3)
@@ -314,8 +373,12 @@ def _stiffness_figure(rows: list[dict], path: Path) -> None:
 
 
 def write_report(
-    out: str | Path, hand: Hand | None = None, figures: bool = True, synthesis: str | Path | None = None,
-    design: str | Path | None = None, full_clouds: bool = False,
+    out: str | Path,
+    hand: Hand | None = None,
+    figures: bool = True,
+    synthesis: str | Path | None = None,
+    design: str | Path | None = None,
+    full_clouds: bool = False,
 ) -> Path:
     """Write the report into directory ``out`` (created if missing); returns ``index.html``.
 
@@ -352,8 +415,16 @@ def write_report(
     scene.save_html(out / "hand.html")
 
     links = [urdf, out / "info.json", out / "hand.html"]
-    sections = [_figure_section(t, functools.partial(f, full_clouds=True) if full_clouds and f is _workspace_section
-                                else f, out, links) for t, f in SECTIONS] if figures else []
+    sections = (
+        [
+            _figure_section(
+                t, functools.partial(f, full_clouds=True) if full_clouds and f is _workspace_section else f, out, links
+            )
+            for t, f in SECTIONS
+        ]
+        if figures
+        else []
+    )
     if synthesis is not None:
         sections.append(_synthesis_section(Path(synthesis), hand, out, links))
         sections.append(_stiffness_section(Path(synthesis), out))
@@ -363,8 +434,11 @@ def write_report(
         html_text, files = report_section(design, out)
         sections.append(html_text)
         links += [p for p in files if p.suffix != ".png"]
-    link_items = "".join(f"<li><a href='{html.escape(p.relative_to(out).as_posix())}'>"
-                         f"{html.escape(p.relative_to(out).as_posix())}</a></li>" for p in links)
+    link_items = "".join(
+        f"<li><a href='{html.escape(p.relative_to(out).as_posix())}'>"
+        f"{html.escape(p.relative_to(out).as_posix())}</a></li>"
+        for p in links
+    )
     page = f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>fivehand report</title><style>{_CSS}</style></head>
 <body>
@@ -374,7 +448,7 @@ def write_report(
 <iframe class="view" src="hand.html" title="3-D view of the hand"></iframe>
 <div>{info_tables(info)}</div>
 </div>
-{''.join(sections)}
+{"".join(sections)}
 <h2>Files</h2><ul>{link_items}</ul>
 </body></html>
 """
@@ -383,8 +457,9 @@ def write_report(
     return index
 
 
-def screenshot_report(index: str | Path, png: str | Path, size: tuple[int, int] = (1000, 700),
-                      colors: int = 128) -> Path:
+def screenshot_report(
+    index: str | Path, png: str | Path, size: tuple[int, int] = (1000, 700), colors: int = 128
+) -> Path:
     """PNG of the report page, ``size`` [px], reduced to ``colors`` colours (small file)."""
     from PIL import Image
 

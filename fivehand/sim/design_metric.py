@@ -15,7 +15,8 @@ mujoco_module("the hold_rate grasp metric")  # at import: the sweep's check befo
 
 def hold_rate(grasp, job=None) -> float:
     """1.0 when :func:`fivehand.sim.hold_test` holds ``grasp`` along its gravity (along all six
-    axes when ``job.worst_axis``), else 0.0; a run's mean is the share of its grasps that hold."""
+    axes when ``job.worst_axis``), else 0.0; a run's mean is the share of its grasps that hold.
+    """
     from .protocol import hold_test
 
     result = hold_test(grasp)

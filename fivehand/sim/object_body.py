@@ -95,8 +95,9 @@ def object_geoms(obj: RigidObject) -> tuple[list[dict[str, str]], list[dict[str,
     if isinstance(obj, Cylinder):
         return [{"type": "cylinder", "size": f"{_num(obj.radius)} {_num(0.5 * obj.height)}"}], []
     if isinstance(obj, (Pyramid, TriangularPrism)):
-        return [{"type": "mesh", "mesh": "object_mesh_0"}], [{"name": "object_mesh_0", "vertex": _vec(
-            np.asarray(obj.vertices, dtype=float).ravel())}]
+        return [{"type": "mesh", "mesh": "object_mesh_0"}], [
+            {"name": "object_mesh_0", "vertex": _vec(np.asarray(obj.vertices, dtype=float).ravel())}
+        ]
     if isinstance(obj, MeshObject):
         geoms, assets = [], []
         for k, piece in enumerate(sim_model(obj).pieces):
@@ -106,10 +107,12 @@ def object_geoms(obj: RigidObject) -> tuple[list[dict[str, str]], list[dict[str,
     raise InvalidParameter("object", type(obj).__name__, "a box, sphere, cylinder, pyramid, prism or mesh")
 
 
-def add_object_body(root: ET.Element, obj: RigidObject, pose: np.ndarray, mu: float,
-                    physics: PhysicsSettings) -> ET.Element:
+def add_object_body(
+    root: ET.Element, obj: RigidObject, pose: np.ndarray, mu: float, physics: PhysicsSettings
+) -> ET.Element:
     """Append the object as a free body at ``pose`` (4, 4; object frame -> wrist = world frame) to the
-    MJCF tree ``root`` (its ``<worldbody>`` and ``<asset>``). Returns the body element."""
+    MJCF tree ``root`` (its ``<worldbody>`` and ``<asset>``). Returns the body element.
+    """
     from scipy.spatial.transform import Rotation
 
     props = object_inertia(obj)
@@ -124,8 +127,13 @@ def add_object_body(root: ET.Element, obj: RigidObject, pose: np.ndarray, mu: fl
     body = ET.SubElement(root.find("worldbody"), "body", name=BODY, pos=_vec(T[:3, 3]), quat=_vec([w, x, y, z]))
     ET.SubElement(body, "freejoint", name=BODY)
     I = props.inertia
-    ET.SubElement(body, "inertial", pos=_vec(props.com), mass=_num(props.mass),
-                  fullinertia=_vec([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]))
+    ET.SubElement(
+        body,
+        "inertial",
+        pos=_vec(props.com),
+        mass=_num(props.mass),
+        fullinertia=_vec([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]),
+    )
     contact = contact_attributes(mu, physics)
     for k, g in enumerate(geoms):
         ET.SubElement(body, "geom", {"name": f"{BODY}_geom_{k}", **g, **contact, "rgba": OBJECT_RGBA})
@@ -139,8 +147,12 @@ def add_object_body(root: ET.Element, obj: RigidObject, pose: np.ndarray, mu: fl
 
 def contact_attributes(mu: float, physics: PhysicsSettings) -> dict[str, str]:
     """MJCF contact attributes of a geom with friction ``mu`` under ``physics``."""
-    return {"friction": physics.friction(mu), "condim": str(physics.condim), "solref": _vec(physics.solref),
-            "solimp": _vec(physics.solimp)}
+    return {
+        "friction": physics.friction(mu),
+        "condim": str(physics.condim),
+        "solref": _vec(physics.solref),
+        "solimp": _vec(physics.solimp),
+    }
 
 
 def _num(x: float) -> str:

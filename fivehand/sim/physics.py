@@ -62,16 +62,20 @@ class PhysicsSettings:
     def __post_init__(self) -> None:
         number_in_range("timestep", self.timestep, *TIMESTEP_RANGE, "s")
         number_in_range("impratio", self.impratio, 1.0, 1e3)
-        if isinstance(self.noslip_iterations, bool) or not isinstance(self.noslip_iterations, int) \
-                or not 0 <= self.noslip_iterations <= 100:
+        if (
+            isinstance(self.noslip_iterations, bool)
+            or not isinstance(self.noslip_iterations, int)
+            or not 0 <= self.noslip_iterations <= 100
+        ):
             raise InvalidParameter("noslip_iterations", self.noslip_iterations, "an integer in [0, 100]")
         if self.condim not in (1, 3, 4):
             raise InvalidParameter("condim", self.condim, "1, 3 or 4")
         number_in_range("torsional_friction", self.torsional_friction, 0.0, 1.0, "m")
         if len(self.solref) != 2:
             raise InvalidParameter("solref", self.solref, "(time constant [s], damping ratio)")
-        number_in_range("solref[0]", self.solref[0], 2 * self.timestep, 1.0, "s",
-                        hint="MuJoCo needs at least two steps")
+        number_in_range(
+            "solref[0]", self.solref[0], 2 * self.timestep, 1.0, "s", hint="MuJoCo needs at least two steps"
+        )
         number_in_range("solref[1]", self.solref[1], 0.1, 10.0)
         if len(self.solimp) != 3:
             raise InvalidParameter("solimp", self.solimp, "(d0, d_width, width [m])")
@@ -82,9 +86,10 @@ class PhysicsSettings:
             raise InvalidParameter("multiccd", self.multiccd, "True or False")
 
     @classmethod
-    def dexgraspbench(cls) -> "PhysicsSettings":
+    def dexgraspbench(cls) -> PhysicsSettings:
         """DexGraspBench's contact dimensionality: condim 4, sliding plus torsional friction
-        (:attr:`torsional_friction` 0.02 m); the rest as fivehand's (module doc)."""
+        (:attr:`torsional_friction` 0.02 m); the rest as fivehand's (module doc).
+        """
         return cls(condim=4)
 
     def friction(self, mu: float) -> str:
@@ -94,11 +99,19 @@ class PhysicsSettings:
 
     def as_dict(self) -> dict:
         """Every setting, for reports and documents."""
-        return {"timestep": self.timestep, "integrator": self.integrator, "cone": self.cone,
-                "impratio": self.impratio, "noslip_iterations": self.noslip_iterations, "condim": self.condim,
-                "torsional_friction": self.torsional_friction if self.condim >= 4 else 0.0,
-                "solref": list(self.solref), "solimp": list(self.solimp), "multiccd": self.multiccd,
-                "gravity": [0.0, 0.0, 0.0]}
+        return {
+            "timestep": self.timestep,
+            "integrator": self.integrator,
+            "cone": self.cone,
+            "impratio": self.impratio,
+            "noslip_iterations": self.noslip_iterations,
+            "condim": self.condim,
+            "torsional_friction": self.torsional_friction if self.condim >= 4 else 0.0,
+            "solref": list(self.solref),
+            "solimp": list(self.solimp),
+            "multiccd": self.multiccd,
+            "gravity": [0.0, 0.0, 0.0],
+        }
 
 
 def _num(x: float) -> str:

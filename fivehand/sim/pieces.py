@@ -85,7 +85,7 @@ def surface_pieces(vertices, faces, depth: float = SHELL_DEPTH) -> tuple[ConvexP
     group_normals = np.array([normals[g[0]] for g in groups])
     thickness = _inward_thickness(mesh, centres, group_normals)
     pieces = []
-    for g, n, t in zip(groups, group_normals, thickness):
+    for g, n, t in zip(groups, group_normals, thickness, strict=False):
         d = float(min(depth, 0.5 * t))
         corners = _polygon(v, f[g], n)
         pieces.append(ConvexPiece(np.vstack([corners, corners - d * n]), n.copy(), d, tuple(int(i) for i in g)))
@@ -150,7 +150,8 @@ def _polygon(v: np.ndarray, tris: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 def _inward_thickness(mesh, origins: np.ndarray, normals: np.ndarray) -> np.ndarray:
     """Distance [m] from each surface point along minus its normal to the next surface crossing
-    (inf when the ray leaves without one, which a closed mesh does not allow)."""
+    (inf when the ray leaves without one, which a closed mesh does not allow).
+    """
     from trimesh.ray.ray_triangle import RayMeshIntersector
 
     start = origins - 1e-9 * normals
@@ -184,8 +185,15 @@ SLIVER_MERGE_GAIN = 0.1
 #: (20 iterations, 8 nodes, depth 2, 300 samples: on a 40 x 20 torus 4.5 s, 13 pieces, 95 % of the
 #: surface within 1.0 mm of a piece, no piece more than 2.2 mm outside; CoACD's defaults: 16 s, 9
 #: pieces, 1.5 and 2.2 mm.)
-COACD_SETTINGS = {"threshold": 0.05, "mcts_iterations": 20, "mcts_nodes": 8, "mcts_max_depth": 2,
-                  "resolution": 300, "preprocess_mode": "off", "seed": 0}
+COACD_SETTINGS = {
+    "threshold": 0.05,
+    "mcts_iterations": 20,
+    "mcts_nodes": 8,
+    "mcts_max_depth": 2,
+    "resolution": 300,
+    "preprocess_mode": "off",
+    "seed": 0,
+}
 #: A body whose hull's volume exceeds its own by at most this fraction is given as its hull.
 CONVEX_VOLUME_TOL = 1e-3
 #: Bump when the model's recipe changes, so that cached models are not reused.
@@ -254,8 +262,16 @@ def _digest(obj) -> str:
     import json
 
     h = hashlib.sha256()
-    recipe = [SIM_MODEL_VERSION, CONVEX_VOLUME_TOL, SIM_FACE_BUDGET, MAX_PIECES, MAX_PIECE_VERTICES, SLIVER_WIDTH, SLIVER_MERGE_GAIN,
-              sorted(COACD_SETTINGS.items())]
+    recipe = [
+        SIM_MODEL_VERSION,
+        CONVEX_VOLUME_TOL,
+        SIM_FACE_BUDGET,
+        MAX_PIECES,
+        MAX_PIECE_VERTICES,
+        SLIVER_WIDTH,
+        SLIVER_MERGE_GAIN,
+        sorted(COACD_SETTINGS.items()),
+    ]
     h.update(json.dumps(recipe).encode())
     for v, f in obj.bodies:
         h.update(np.ascontiguousarray(v, dtype="<f8").tobytes())
@@ -298,9 +314,14 @@ def _store_cached(model: SimModel) -> None:
 
     numbers = [model.faces, model.simplified, model.slivers_merged, model.slivers_dropped]
     buf = io.BytesIO()
-    np.savez(buf, digest=np.array(model.digest), method=np.array(model.method),
-             numbers=np.array(numbers, dtype=np.int64), counts=np.array([len(p) for p in model.pieces], dtype=np.int64),
-             points=np.vstack(model.pieces) if model.pieces else np.zeros((0, 3)))
+    np.savez(
+        buf,
+        digest=np.array(model.digest),
+        method=np.array(model.method),
+        numbers=np.array(numbers, dtype=np.int64),
+        counts=np.array([len(p) for p in model.pieces], dtype=np.int64),
+        points=np.vstack(model.pieces) if model.pieces else np.zeros((0, 3)),
+    )
     try:
         path = _cache_dir() / f"{model.digest[:32]}.npz"
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -330,8 +351,10 @@ def _build_model(obj, digest: str) -> SimModel:
         decomposed = True
     pieces, merged, dropped = _handle_slivers(pieces)
     if not pieces:
-        raise ObjectError(obj.source, f"cannot be modelled for simulation: every convex piece is thinner than "
-                                      f"{SLIVER_WIDTH * 1e3:g} mm")
+        raise ObjectError(
+            obj.source,
+            f"cannot be modelled for simulation: every convex piece is thinner than {SLIVER_WIDTH * 1e3:g} mm",
+        )
     pieces = _cap(pieces, MAX_PIECES)
     method = "coacd" if decomposed else ("hull" if len(obj.bodies) == 1 else "bodies")
     return SimModel(tuple(pieces), method, faces, simplified, merged, dropped, digest)
@@ -340,14 +363,16 @@ def _build_model(obj, digest: str) -> SimModel:
 def _hull_fits(body) -> bool:
     """True when the body is convex for the hold test: its hull's volume exceeds its own by at
     most :data:`CONVEX_VOLUME_TOL` (a 3 cm ball's dents of ~10 um; trimesh's ``is_convex`` is
-    strict down to round-off and coplanar faces split differently)."""
+    strict down to round-off and coplanar faces split differently).
+    """
     hull = body.convex_hull
     return bool(hull.volume - abs(body.volume) <= CONVEX_VOLUME_TOL * max(hull.volume, 1e-30))
 
 
 def _simplify(body):
     """``body`` decimated to :data:`SIM_FACE_BUDGET` faces (fast-simplification), or as it is when
-    decimation does not keep it closed."""
+    decimation does not keep it closed.
+    """
     from .._util.errors import MissingDependency
 
     try:
@@ -367,8 +392,12 @@ def _coacd(body) -> list[np.ndarray]:
     except ImportError:
         raise MissingDependency("coacd", "sim", "the convex decomposition of a non-convex mesh") from None
     coacd.set_log_level("error")
-    parts = coacd.run_coacd(coacd.Mesh(np.asarray(body.vertices, dtype=float), np.asarray(body.faces, dtype=np.int64)),
-                            max_convex_hull=MAX_PIECES, max_ch_vertex=MAX_PIECE_VERTICES, **COACD_SETTINGS)
+    parts = coacd.run_coacd(
+        coacd.Mesh(np.asarray(body.vertices, dtype=float), np.asarray(body.faces, dtype=np.int64)),
+        max_convex_hull=MAX_PIECES,
+        max_ch_vertex=MAX_PIECE_VERTICES,
+        **COACD_SETTINGS,
+    )
     return [_limit_vertices(np.asarray(v, dtype=float)) for v, _ in parts]
 
 
@@ -376,7 +405,8 @@ def _limit_vertices(points: np.ndarray) -> np.ndarray:
     """A convex point set of at most :data:`MAX_PIECE_VERTICES` vertices: its hull's vertices, or
     when they are more, that many of them by farthest-point sampling (deterministic: from the one
     farthest from their mean). Their hull lies inside the original one and, spread evenly, within
-    a small sag of it."""
+    a small sag of it.
+    """
     from scipy.spatial import ConvexHull, QhullError
 
     try:
@@ -411,9 +441,9 @@ def _hull_stats(points: np.ndarray) -> tuple[float, float]:
 def _handle_slivers(pieces: list[np.ndarray]) -> tuple[list[np.ndarray], int, int]:
     """Pieces with the slivers merged into their nearest piece or dropped (:data:`SLIVER_WIDTH`)."""
     stats = [_hull_stats(p) for p in pieces]
-    keep = [p for p, (vol, w) in zip(pieces, stats) if w >= SLIVER_WIDTH]
-    keep_vol = [vol for p, (vol, w) in zip(pieces, stats) if w >= SLIVER_WIDTH]
-    slivers = [p for p, (vol, w) in zip(pieces, stats) if w < SLIVER_WIDTH]
+    keep = [p for p, (vol, w) in zip(pieces, stats, strict=False) if w >= SLIVER_WIDTH]
+    keep_vol = [vol for p, (vol, w) in zip(pieces, stats, strict=False) if w >= SLIVER_WIDTH]
+    slivers = [p for p, (vol, w) in zip(pieces, stats, strict=False) if w < SLIVER_WIDTH]
     merged = dropped = 0
     for s in slivers:
         if not keep:
@@ -439,7 +469,8 @@ def _hull_points(points: np.ndarray) -> np.ndarray:
 
 def _cap(pieces: list[np.ndarray], limit: int) -> list[np.ndarray]:
     """At most ``limit`` pieces: of the pairs of each piece and its 3 nearest (by centroid), the
-    one whose merged hull adds the least volume is merged first, until ``limit`` remain."""
+    one whose merged hull adds the least volume is merged first, until ``limit`` remain.
+    """
     pieces = list(pieces)
     while len(pieces) > limit:
         vols = np.array([_hull_stats(p)[0] for p in pieces])
@@ -449,8 +480,9 @@ def _cap(pieces: list[np.ndarray], limit: int) -> list[np.ndarray]:
             d = np.linalg.norm(C - C[i], axis=1)
             d[i] = np.inf
             pairs.update((min(i, int(j)), max(i, int(j))) for j in np.argsort(d, kind="stable")[:3])
-        gain, i, j = min((_hull_stats(np.vstack([pieces[i], pieces[j]]))[0] - vols[i] - vols[j], i, j)
-                         for i, j in sorted(pairs))
+        gain, i, j = min(
+            (_hull_stats(np.vstack([pieces[i], pieces[j]]))[0] - vols[i] - vols[j], i, j) for i, j in sorted(pairs)
+        )
         union = _limit_vertices(_hull_points(np.vstack([pieces[i], pieces[j]])))
         pieces = [p for k, p in enumerate(pieces) if k not in (i, j)] + [union]
     return pieces

@@ -128,26 +128,39 @@ class HoldProtocol:
         if self.rest_speed is not None:
             number_in_range("rest_speed", self.rest_speed, 0.0, 1.0, "m/s", lo_open=True)
         number_in_range("rest_turn_rate", self.rest_turn_rate, 0.0, 10.0, "rad/s", lo_open=True)
-        if isinstance(self.rest_checks, bool) or not isinstance(self.rest_checks, int) or not 2 <= self.rest_checks <= 10000:
+        if (
+            isinstance(self.rest_checks, bool)
+            or not isinstance(self.rest_checks, int)
+            or not 2 <= self.rest_checks <= 10000
+        ):
             raise InvalidParameter("rest_checks", self.rest_checks, "an integer in [2, 10000]")
 
     @classmethod
-    def dexgraspbench(cls, gravity: float = STANDARD_GRAVITY) -> "HoldProtocol":
+    def dexgraspbench(cls, gravity: float = STANDARD_GRAVITY) -> HoldProtocol:
         """DexGraspBench's pull and thresholds (``config/task/eval.yaml``): a force of 10 m/s^2 x m
         (``load_factor`` ``10 / |g|`` for a grasp whose gravity is ``gravity`` [m/s^2]) for 2 s, held
-        while the object moves < 5 cm and turns < 15 deg."""
+        while the object moves < 5 cm and turns < 15 deg.
+        """
         number_in_range("gravity", gravity, 0.0, 1e3, "m/s^2", lo_open=True)
         return cls(load_factor=10.0 / gravity, thresholds=Thresholds(translation=0.05, rotation=math.radians(15.0)))
 
     def as_dict(self) -> dict:
-        return {"directions": list(AXIS_LABELS), "load_factor": self.load_factor,
-                "approach_time": self.approach_time, "approach_stages": self.approach_stages,
-                "close_time": self.close_time,
-                "close_stages": self.close_stages, "settle_time": self.settle_time, "pull_time": self.pull_time,
-                "check_every": self.check_every,
-                "max_translation": self.thresholds.translation,
-                "max_rotation_deg": math.degrees(self.thresholds.rotation),
-                "rest_speed": self.rest_speed, "rest_turn_rate": self.rest_turn_rate, "rest_checks": self.rest_checks}
+        return {
+            "directions": list(AXIS_LABELS),
+            "load_factor": self.load_factor,
+            "approach_time": self.approach_time,
+            "approach_stages": self.approach_stages,
+            "close_time": self.close_time,
+            "close_stages": self.close_stages,
+            "settle_time": self.settle_time,
+            "pull_time": self.pull_time,
+            "check_every": self.check_every,
+            "max_translation": self.thresholds.translation,
+            "max_rotation_deg": math.degrees(self.thresholds.rotation),
+            "rest_speed": self.rest_speed,
+            "rest_turn_rate": self.rest_turn_rate,
+            "rest_checks": self.rest_checks,
+        }
 
 
 def pose_change(p0, R0, p, R) -> tuple[float, float]:
@@ -158,8 +171,9 @@ def pose_change(p0, R0, p, R) -> tuple[float, float]:
     return float(np.linalg.norm(np.asarray(p) - np.asarray(p0))), float(math.atan2(sin, cos))
 
 
-def hold_test(grasp, protocol: HoldProtocol | None = None, physics: PhysicsSettings | None = None,
-              record_fps: float | None = None) -> HoldResult:
+def hold_test(
+    grasp, protocol: HoldProtocol | None = None, physics: PhysicsSettings | None = None, record_fps: float | None = None
+) -> HoldResult:
     """Run the hold test on a grasp document (see the module doc).
 
     Args:
@@ -192,13 +206,20 @@ def hold_test(grasp, protocol: HoldProtocol | None = None, physics: PhysicsSetti
         gravity = next((r for r in axes if np.allclose(d, r.direction, rtol=0.0, atol=1e-12)), None)
         if gravity is None:
             gravity = _pull(scene, settled, "gravity", tuple(float(x) for x in d), force, protocol, trajectory)
-    return HoldResult(axes, gravity, protocol.as_dict(), scene.physics.as_dict(), time.perf_counter() - t_wall,
-                      trajectory=None if trajectory is None else trajectory.frozen())
+    return HoldResult(
+        axes,
+        gravity,
+        protocol.as_dict(),
+        scene.physics.as_dict(),
+        time.perf_counter() - t_wall,
+        trajectory=None if trajectory is None else trajectory.frozen(),
+    )
 
 
 def hold_along_gravity(grasp, protocol: HoldProtocol | None = None, physics: PhysicsSettings | None = None):
     """The one run of the hold test along the grasp's gravity (:class:`~.result.DirectionHold`), or None
-    without gravity: a cheaper first check than the six (``simulate: true`` rejects on it)."""
+    without gravity: a cheaper first check than the six (``simulate: true`` rejects on it).
+    """
     protocol = HoldProtocol() if protocol is None else protocol
     scene = grasp if isinstance(grasp, HoldScene) else build_scene(grasp, physics)
     g, force = _gravity_and_pull(scene, protocol)
@@ -241,8 +262,10 @@ def _close(scene: HoldScene, protocol: HoldProtocol, fps: float | None) -> _Sett
     t0 = data.time
     every = None if fps is None else max(1, int(round(1.0 / (fps * dt))))
     frames: list = []
-    stages = ((scene.ctrl_pregrasp, scene.ctrl_grasp, protocol.approach_time, protocol.approach_stages),
-              (scene.ctrl_grasp, scene.ctrl_squeeze, protocol.close_time, protocol.close_stages))
+    stages = (
+        (scene.ctrl_pregrasp, scene.ctrl_grasp, protocol.approach_time, protocol.approach_stages),
+        (scene.ctrl_grasp, scene.ctrl_squeeze, protocol.close_time, protocol.close_stages),
+    )
     for start, end, duration, n in stages:
         steps = int(round(duration / n / dt))
         for k in range(1, n + 1):
@@ -267,8 +290,15 @@ def _advance(scene: HoldScene, data, n: int, t0: float, every: int | None, frame
         mujoco.mj_step(scene.model, data)
 
 
-def _pull(scene: HoldScene, settled: _Settled, label: str, direction, force: float, protocol: HoldProtocol,
-          trajectory: "Trajectory | None") -> DirectionHold:
+def _pull(
+    scene: HoldScene,
+    settled: _Settled,
+    label: str,
+    direction,
+    force: float,
+    protocol: HoldProtocol,
+    trajectory: Trajectory | None,
+) -> DirectionHold:
     """Step 5 from a copy of the settled state: pull along ``direction`` (unit, (3,)) with ``force`` [N]."""
     mujoco = mujoco_module()
     model = scene.model
@@ -296,8 +326,11 @@ def _pull(scene: HoldScene, settled: _Settled, label: str, direction, force: flo
             step_t, step_r = pose_change(*last, *pose)
             left = protocol.pull_time - pulled
             v, w = step_t / (check_steps * dt), step_r / (check_steps * dt)
-            if v < protocol.rest_speed and w < protocol.rest_turn_rate \
-                    and protocol.thresholds.holds(worst_t + v * left, worst_r + w * left):
+            if (
+                v < protocol.rest_speed
+                and w < protocol.rest_turn_rate
+                and protocol.thresholds.holds(worst_t + v * left, worst_r + w * left)
+            ):
                 break  # at rest: the run has held (module doc)
         last = pose
     if trajectory is not None:
@@ -305,6 +338,15 @@ def _pull(scene: HoldScene, settled: _Settled, label: str, direction, force: flo
             trajectory.add(label, t, q, T)
         trajectory.add(label, data.time - settled.t0, scene.hand_q(data), scene.object_frame(data))
     settle = settled.settle
-    return DirectionHold(label, tuple(float(x) for x in direction), float(force),
-                         protocol.thresholds.holds(worst_t, worst_r), min(worst_t, 1e9), worst_r,
-                         settle[0], settle[1], pulled, protocol.thresholds)
+    return DirectionHold(
+        label,
+        tuple(float(x) for x in direction),
+        float(force),
+        protocol.thresholds.holds(worst_t, worst_r),
+        min(worst_t, 1e9),
+        worst_r,
+        settle[0],
+        settle[1],
+        pulled,
+        protocol.thresholds,
+    )

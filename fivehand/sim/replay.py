@@ -21,7 +21,8 @@ REPLAY_FPS = 25.0
 
 def replay_scene(grasp, result: HoldResult | None = None):
     """The :class:`fivehand.viewer.Scene` of ``grasp`` (a :class:`fivehand.Grasp`), animated with
-    ``result.trajectory`` when there is one (``hold_test(..., record_fps=REPLAY_FPS)``)."""
+    ``result.trajectory`` when there is one (``hold_test(..., record_fps=REPLAY_FPS)``).
+    """
     import meshcat.animation
 
     from ..viewer import Scene
@@ -39,7 +40,7 @@ def replay_scene(grasp, result: HoldResult | None = None):
     inverse0 = np.linalg.inv(grasp.pose)
     viewer = viz.viewer
     try:
-        for i, (q, T) in enumerate(zip(trajectory.hand_q, trajectory.object_pose)):
+        for i, (q, T) in enumerate(zip(trajectory.hand_q, trajectory.object_pose, strict=False)):
             with anim.at_frame(scene.vis, i) as frame:
                 viz.viewer = frame  # Pinocchio's display() sets the transforms of frame's nodes
                 viz.display(q)

@@ -22,15 +22,20 @@ from .._util.errors import InvalidParameter
 #: The six pulling directions, in the order they are run (wrist frame).
 AXIS_LABELS: tuple[str, ...] = ("+x", "-x", "+y", "-y", "+z", "-z")
 AXES: dict[str, tuple[float, float, float]] = {
-    "+x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "+y": (0.0, 1.0, 0.0),
-    "-y": (0.0, -1.0, 0.0), "+z": (0.0, 0.0, 1.0), "-z": (0.0, 0.0, -1.0),
+    "+x": (1.0, 0.0, 0.0),
+    "-x": (-1.0, 0.0, 0.0),
+    "+y": (0.0, 1.0, 0.0),
+    "-y": (0.0, -1.0, 0.0),
+    "+z": (0.0, 0.0, 1.0),
+    "-z": (0.0, 0.0, -1.0),
 }
 
 
 @dataclass(frozen=True)
 class Thresholds:
     """When a run holds: the object moved less than ``translation`` [m] and turned less than
-    ``rotation`` [rad] from its pose in the grasp document, relative to the hand, at every check."""
+    ``rotation`` [rad] from its pose in the grasp document, relative to the hand, at every check.
+    """
 
     translation: float = 0.02
     rotation: float = math.radians(15.0)
@@ -86,14 +91,25 @@ class DirectionHold:
             if not (math.isfinite(v) and v >= 0):
                 raise InvalidParameter(name, v, "a finite number >= 0")
         if self.held != self.thresholds.holds(self.translation, self.rotation):
-            raise InvalidParameter("held", self.held, f"{not self.held} for a run that moved {self.translation:.4g} m "
-                                   f"and turned {math.degrees(self.rotation):.4g} deg")
+            raise InvalidParameter(
+                "held",
+                self.held,
+                f"{not self.held} for a run that moved {self.translation:.4g} m "
+                f"and turned {math.degrees(self.rotation):.4g} deg",
+            )
 
     def to_dict(self) -> dict[str, Any]:
-        return {"label": self.label, "direction": list(self.direction), "force": self.force, "held": self.held,
-                "translation": self.translation, "rotation_deg": math.degrees(self.rotation),
-                "settle_translation": self.settle_translation,
-                "settle_rotation_deg": math.degrees(self.settle_rotation), "seconds": self.seconds}
+        return {
+            "label": self.label,
+            "direction": list(self.direction),
+            "force": self.force,
+            "held": self.held,
+            "translation": self.translation,
+            "rotation_deg": math.degrees(self.rotation),
+            "settle_translation": self.settle_translation,
+            "settle_rotation_deg": math.degrees(self.settle_rotation),
+            "seconds": self.seconds,
+        }
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,7 +129,7 @@ class Trajectory:
     object_pose: np.ndarray
 
     @classmethod
-    def empty(cls) -> "_TrajectoryRecorder":
+    def empty(cls) -> _TrajectoryRecorder:
         """A recorder to fill with ``add`` and turn into a Trajectory with ``frozen()``."""
         return _TrajectoryRecorder()
 
@@ -135,8 +151,12 @@ class _TrajectoryRecorder:
         self.T.append(np.asarray(T, dtype=float).copy())
 
     def frozen(self) -> Trajectory:
-        return Trajectory(tuple(self.labels), np.array(self.times), np.array(self.q).reshape(-1, 25),
-                          np.array(self.T).reshape(-1, 4, 4))
+        return Trajectory(
+            tuple(self.labels),
+            np.array(self.times),
+            np.array(self.q).reshape(-1, 25),
+            np.array(self.T).reshape(-1, 4, 4),
+        )
 
 
 @dataclass(frozen=True)
@@ -165,8 +185,11 @@ class HoldResult:
             raise InvalidParameter("axes", [r.label for r in self.axes], f"the runs {', '.join(AXIS_LABELS)} in order")
         if self.gravity is not None and self.gravity.label not in (*AXIS_LABELS, "gravity"):
             raise InvalidParameter("gravity.label", self.gravity.label, "an axis label or 'gravity'")
-        if self.gravity is not None and self.gravity.label in AXIS_LABELS and \
-                self.gravity is not self.axes[AXIS_LABELS.index(self.gravity.label)]:
+        if (
+            self.gravity is not None
+            and self.gravity.label in AXIS_LABELS
+            and self.gravity is not self.axes[AXIS_LABELS.index(self.gravity.label)]
+        ):
             raise InvalidParameter("gravity", self.gravity.label, "the axis run itself when gravity is along an axis")
 
     @property
@@ -194,7 +217,12 @@ class HoldResult:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-able: the counts, every run, the protocol and the physics."""
-        return {"hold_count": self.hold_count, "held_gravity": self.held_gravity,
-                "axes": [r.to_dict() for r in self.axes],
-                "gravity": None if self.gravity is None else self.gravity.to_dict(),
-                "protocol": dict(self.protocol), "physics": dict(self.physics), "wall_seconds": self.wall_seconds}
+        return {
+            "hold_count": self.hold_count,
+            "held_gravity": self.held_gravity,
+            "axes": [r.to_dict() for r in self.axes],
+            "gravity": None if self.gravity is None else self.gravity.to_dict(),
+            "protocol": dict(self.protocol),
+            "physics": dict(self.physics),
+            "wall_seconds": self.wall_seconds,
+        }

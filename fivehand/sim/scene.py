@@ -89,7 +89,8 @@ class HoldScene:
 
     def reset(self, data) -> None:
         """Put ``data`` in the start state: hand at the pregrasp, object at its pose, at rest and held
-        there (the weld :attr:`hold` on), servos at the pregrasp, no applied force; then ``mj_forward``."""
+        there (the weld :attr:`hold` on), servos at the pregrasp, no applied force; then ``mj_forward``.
+        """
         mujoco = mujoco_module()
         mujoco.mj_resetData(self.model, data)
         data.qpos[:] = self.qpos0
@@ -99,14 +100,15 @@ class HoldScene:
 
     def object_frame(self, data) -> np.ndarray:
         """The object frame in the wrist frame (4, 4), from the free joint's ``qpos`` (the state
-        after the last step; MuJoCo's ``xpos`` lag one step behind ``mj_step``)."""
+        after the last step; MuJoCo's ``xpos`` lag one step behind ``mj_step``).
+        """
         mujoco = mujoco_module()
         adr = self.object_qpos
         R = np.zeros(9)
-        mujoco.mju_quat2Mat(R, data.qpos[adr + 3:adr + 7] / np.linalg.norm(data.qpos[adr + 3:adr + 7]))
+        mujoco.mju_quat2Mat(R, data.qpos[adr + 3 : adr + 7] / np.linalg.norm(data.qpos[adr + 3 : adr + 7]))
         T = np.eye(4)
         T[:3, :3] = R.reshape(3, 3)
-        T[:3, 3] = data.qpos[adr:adr + 3]
+        T[:3, 3] = data.qpos[adr : adr + 3]
         return T
 
     def object_pose(self, data) -> tuple[np.ndarray, np.ndarray]:
@@ -133,21 +135,26 @@ def build_scene(grasp, physics: PhysicsSettings | None = None, plan=None) -> Hol
         InvalidParameter: the grasp lacks a hand, q, an object or mu.
         MissingDependency: MuJoCo is not installed (``pip install fivehand[sim]``).
     """
-    from ..export.mjcf import MjcfOptions, build_mjcf, joint_qpos_index, to_text
-
     from ..execution.plan import ExecutionPlan
+    from ..export.mjcf import MjcfOptions, build_mjcf, joint_qpos_index, to_text
 
     mujoco = mujoco_module()
     check_simulable(grasp)
     plan = grasp.execution_plan if plan is None else plan
-    if not isinstance(plan, ExecutionPlan) or len(plan.grasp) != len(grasp.q) \
-            or not np.allclose(plan.grasp, grasp.q, rtol=0, atol=1e-9):
+    if (
+        not isinstance(plan, ExecutionPlan)
+        or len(plan.grasp) != len(grasp.q)
+        or not np.allclose(plan.grasp, grasp.q, rtol=0, atol=1e-9)
+    ):
         raise InvalidParameter("plan", type(plan).__name__, "an ExecutionPlan of this grasp (its grasp equal to q)")
     physics = PhysicsSettings() if physics is None else physics
     hand = grasp.load_hand()
     mu = float(grasp.mu)
-    root = build_mjcf(grasp.hand, MjcfOptions(tau_max=grasp.tau_max, timestep=physics.timestep,
-                                              friction=min(mu, 10.0), keyframes=False), hand=hand)
+    root = build_mjcf(
+        grasp.hand,
+        MjcfOptions(tau_max=grasp.tau_max, timestep=physics.timestep, friction=min(mu, 10.0), keyframes=False),
+        hand=hand,
+    )
     _set_physics(root, physics, mu)
     add_object_body(root, grasp.rigid_object, grasp.pose, mu, physics)
     ET.indent(root, space="  ")
@@ -156,8 +163,13 @@ def build_scene(grasp, physics: PhysicsSettings | None = None, plan=None) -> Hol
 
     qadr = joint_qpos_index(model)
     hand_qpos = np.array([qadr[j] for j in sorted(hand.q_index, key=hand.q_index.get)], dtype=int)
-    hand_ctrl = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{j}_act")
-                          for j in sorted(hand.q_index, key=hand.q_index.get)], dtype=int)
+    hand_ctrl = np.array(
+        [
+            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{j}_act")
+            for j in sorted(hand.q_index, key=hand.q_index.get)
+        ],
+        dtype=int,
+    )
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, BODY)
     joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, BODY)
     # a position servo: force = kp (ctrl - q) - kv qdot; the plan's kp
@@ -170,8 +182,22 @@ def build_scene(grasp, physics: PhysicsSettings | None = None, plan=None) -> Hol
         ctrl[name] = np.zeros(model.nu)
         ctrl[name][hand_ctrl] = getattr(plan, name)
     hold = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, HOLD)
-    return HoldScene(grasp, physics, xml, model, hand_qpos, hand_ctrl, int(model.jnt_qposadr[joint]), int(body),
-                     int(hold), plan, ctrl["pregrasp"], ctrl["grasp"], ctrl["squeeze"], qpos0)
+    return HoldScene(
+        grasp,
+        physics,
+        xml,
+        model,
+        hand_qpos,
+        hand_ctrl,
+        int(model.jnt_qposadr[joint]),
+        int(body),
+        int(hold),
+        plan,
+        ctrl["pregrasp"],
+        ctrl["grasp"],
+        ctrl["squeeze"],
+        qpos0,
+    )
 
 
 def check_simulable(grasp) -> None:
@@ -187,8 +213,11 @@ def check_simulable(grasp) -> None:
         raise InvalidParameter("grasp", type(grasp).__name__, "a fivehand.Grasp (a grasp document)")
     for name in ("hand", "q", "object", "mu"):
         if getattr(grasp, name) is None:
-            raise InvalidParameter(name, "<missing>", "a grasp document with a hand, q, an object and mu "
-                                   "(a bare-contact document cannot be simulated)")
+            raise InvalidParameter(
+                name,
+                "<missing>",
+                "a grasp document with a hand, q, an object and mu (a bare-contact document cannot be simulated)",
+            )
 
 
 def _set_physics(root: ET.Element, physics: PhysicsSettings, mu: float) -> None:

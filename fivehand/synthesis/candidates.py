@@ -80,12 +80,19 @@ def random_rotation(rng: np.random.Generator) -> np.ndarray:
     """A uniformly random rotation matrix (3, 3) (Shoemake's quaternion method)."""
     u1, u2, u3 = rng.random(3)
     a, b = np.sqrt(1 - u1), np.sqrt(u1)
-    x, y, z, w = a * np.sin(2 * np.pi * u2), a * np.cos(2 * np.pi * u2), b * np.sin(2 * np.pi * u3), b * np.cos(2 * np.pi * u3)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    x, y, z, w = (
+        a * np.sin(2 * np.pi * u2),
+        a * np.cos(2 * np.pi * u2),
+        b * np.sin(2 * np.pi * u3),
+        b * np.cos(2 * np.pi * u3),
+    )
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def object_rotation(om: ObjectModel, rng: np.random.Generator) -> np.ndarray:
@@ -102,7 +109,7 @@ def pose_matrix(R: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 
 def open_configuration(sh: SynthesisHand, fingers) -> np.ndarray:
-    """q with ``fingers`` hyperextended (flexions at their lower limits), all else 0 (clipped)."""
+    """Q with ``fingers`` hyperextended (flexions at their lower limits), all else 0 (clipped)."""
     hand = sh.hand
     q = np.clip(hand.q_neutral(), hand.lower, hand.upper)
     for f in fingers:
@@ -111,8 +118,9 @@ def open_configuration(sh: SynthesisHand, fingers) -> np.ndarray:
     return q
 
 
-def finger_ik(sh: SynthesisHand, data: pin.Data, q: np.ndarray, finger: str, target: np.ndarray,
-              iterations: int = 15) -> bool:
+def finger_ik(
+    sh: SynthesisHand, data: pin.Data, q: np.ndarray, finger: str, target: np.ndarray, iterations: int = 15
+) -> bool:
     """Damped Gauss-Newton on ``finger`` 's joints only: its pad centre to ``target`` (3,) [m].
 
     Updates ``q`` in place (within the limits); True when within :data:`IK_TOL`.
@@ -139,12 +147,14 @@ def finger_ik(sh: SynthesisHand, data: pin.Data, q: np.ndarray, finger: str, tar
 
 def _supports(om: ObjectModel, R: np.ndarray, U: np.ndarray) -> np.ndarray:
     """Support values, about the origin of the object's own frame turned by ``R``, along world
-    directions ``U`` (k, 3) -> (k,)."""
+    directions ``U`` (k, 3) -> (k,).
+    """
     return om.own_supports(U @ R)
 
 
-def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator,
-                        data: pin.Data) -> Candidate | Rejected:
+def precision_candidate(
+    sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator, data: pin.Data
+) -> Candidate | Rejected:
     """A fingertip grasp of the thumb and 2-4 neighbouring fingers (see module doc)."""
     n_fingers = int(rng.integers(2, 5))  # opposing fingers, 2..4
     start = int(rng.integers(0, len(OPPOSING) - n_fingers + 1))
@@ -184,7 +194,7 @@ def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.ran
         good = np.flatnonzero(ok)
         optional = len(chosen) >= 3  # the thumb and two fingers are needed, more are a bonus
         reached, clash = False, False
-        pending = fingers[fingers.index(f) + 1:]
+        pending = fingers[fingers.index(f) + 1 :]
         for i in rng.permutation(good)[:IK_TRIES]:
             q[list(c.q_indices)] = c.Q[j[i]]
             if finger_ik(sh, data, q, f, targets[i]):
@@ -207,7 +217,8 @@ def precision_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.ran
 def _hits_hand(sh: SynthesisHand, data: pin.Data, finger: str, ignore) -> bool:
     """True when a shape of ``finger`` at ``data.oMi`` overlaps one it may collide with
     (the hand's registered self-collision pairs), leaving out the fingers in ``ignore``
-    (not placed yet): bounding spheres first, then coal."""
+    (not placed yet): bounding spheres first, then coal.
+    """
     C = sh.shape_centres(data)
     result = coal.DistanceResult()
     for s in sh.finger_shapes(finger):
@@ -222,8 +233,12 @@ def _hits_hand(sh: SynthesisHand, data: pin.Data, finger: str, ignore) -> bool:
         for j in near:
             t = sh.shapes[j]
             result.clear()
-            if coal.distance(s.geometry, cs, t.geometry, coal_transform(sh.shape_transform(data, t)), _HAND_REQUEST,
-                             result) < 0.0:
+            if (
+                coal.distance(
+                    s.geometry, cs, t.geometry, coal_transform(sh.shape_transform(data, t)), _HAND_REQUEST, result
+                )
+                < 0.0
+            ):
                 return True
     return False
 
@@ -231,8 +246,9 @@ def _hits_hand(sh: SynthesisHand, data: pin.Data, finger: str, ignore) -> bool:
 _HAND_REQUEST = coal.DistanceRequest()
 
 
-def _preshape(sh: SynthesisHand, rng: np.random.Generator, data: pin.Data,
-              gdata: pin.GeometryData | None) -> np.ndarray | None:
+def _preshape(
+    sh: SynthesisHand, rng: np.random.Generator, data: pin.Data, gdata: pin.GeometryData | None
+) -> np.ndarray | None:
     """The open pre-shape of a power grasp: flexions at max(0, lower), the thumb's other
     joints uniform over their range, the fingers' abductions/CMC over half of theirs.
 
@@ -259,8 +275,14 @@ def _preshape(sh: SynthesisHand, rng: np.random.Generator, data: pin.Data,
     return None
 
 
-def power_candidate(sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator,
-                    data: pin.Data, gdata: pin.GeometryData | None = None) -> Candidate | Rejected:
+def power_candidate(
+    sh: SynthesisHand,
+    om: ObjectModel,
+    samples,
+    rng: np.random.Generator,
+    data: pin.Data,
+    gdata: pin.GeometryData | None = None,
+) -> Candidate | Rejected:
     """An enveloping grasp: the object on the palm, the fingers closed on it (see module doc)."""
     hand, model = sh.hand, sh.hand.model
     R = object_rotation(om, rng)

@@ -92,16 +92,25 @@ def closing_plan(sh: SynthesisHand, finger: str) -> tuple[JointPlan, ...]:
         a = np.array([k for k, s in enumerate(moving) for _ in sh.obstacle_index[sh.index[s]]], dtype=int)
         b = np.array([int(j) for s in moving for j in sh.obstacle_index[sh.index[s]]], dtype=int)
         static = tuple((j, sh.shapes[j]) for j in sorted(set(b.tolist()) - set(index.tolist())))
-        plans.append(JointPlan(i, moving, own, index, sh.bounds[index], a, b, sh.bounds[index][a] + sh.bounds[b],
-                               static))
+        plans.append(
+            JointPlan(i, moving, own, index, sh.bounds[index], a, b, sh.bounds[index][a] + sh.bounds[b], static)
+        )
     return tuple(plans)
 
 
 class _Closing:
     """Gap of one joint's moving shapes at an angle (q and data updated in place)."""
 
-    def __init__(self, sh: SynthesisHand, data: pin.Data, q: np.ndarray, plan: JointPlan, om: ObjectModel,
-                 object_pose: coal.Transform3s, object_centre: np.ndarray):
+    def __init__(
+        self,
+        sh: SynthesisHand,
+        data: pin.Data,
+        q: np.ndarray,
+        plan: JointPlan,
+        om: ObjectModel,
+        object_pose: coal.Transform3s,
+        object_centre: np.ndarray,
+    ):
         self.sh, self.data, self.q, self.plan, self.om = sh, data, q, plan, om
         self.object_pose, self.object_centre = object_pose, object_centre
         self.cores = [shape_core(s) for s in plan.moving]
@@ -119,7 +128,8 @@ class _Closing:
 
     def __call__(self, theta: float) -> tuple[float, int]:
         """(signed gap [m] to the object, position in ``moving`` of the nearest shape), or
-        (-1, -1) when the moving shapes come within :data:`OBSTACLE_GAP` of the hand."""
+        (-1, -1) when the moving shapes come within :data:`OBSTACLE_GAP` of the hand.
+        """
         plan, data = self.plan, self.data
         self.q[plan.q_index] = theta
         pin.forwardKinematics(self.model, data, self.q)
@@ -129,8 +139,11 @@ class _Closing:
         C[plan.moving_index] = [m.translation for m in M]
         if len(plan.pair_a) and self._blocked(Mc):
             return -1.0, -1
-        lower = (np.linalg.norm(C[plan.moving_index] - self.object_centre, axis=1) - plan.moving_bounds
-                 - self.om.bound_radius)
+        lower = (
+            np.linalg.norm(C[plan.moving_index] - self.object_centre, axis=1)
+            - plan.moving_bounds
+            - self.om.bound_radius
+        )
         best, arg = np.inf, -1
         result = self.result
         for k in np.argsort(lower, kind="stable"):
@@ -144,7 +157,8 @@ class _Closing:
 
     def _blocked(self, Mc) -> bool:
         """True when a moving shape (coal poses ``Mc``) is within :data:`OBSTACLE_GAP` of one
-        of its obstacles: bounding spheres first, coal for the pairs they do not clear."""
+        of its obstacles: bounding spheres first, coal for the pairs they do not clear.
+        """
         plan, C, sh = self.plan, self.centres, self.sh
         gaps = np.linalg.norm(C[plan.moving_index][plan.pair_a] - C[plan.pair_b], axis=1) - plan.pair_bounds
         result = self.result
@@ -153,17 +167,27 @@ class _Closing:
             k = self.position.get(b)
             Mb = Mc[k] if k is not None else self.poses[b]
             result.clear()
-            if coal.distance(plan.moving[a].geometry, Mc[a], sh.shapes[b].geometry, Mb, _HAND_REQ,
-                             result) < OBSTACLE_GAP:
+            if (
+                coal.distance(plan.moving[a].geometry, Mc[a], sh.shapes[b].geometry, Mb, _HAND_REQ, result)
+                < OBSTACLE_GAP
+            ):
                 return True
         return False
 
 
-def close_finger(sh: SynthesisHand, data: pin.Data, q: np.ndarray, finger: str, om: ObjectModel,
-                 object_pose: coal.Transform3s, object_centre: np.ndarray) -> None:
+def close_finger(
+    sh: SynthesisHand,
+    data: pin.Data,
+    q: np.ndarray,
+    finger: str,
+    om: ObjectModel,
+    object_pose: coal.Transform3s,
+    object_centre: np.ndarray,
+) -> None:
     """Close ``finger`` 's flexion joints in turn until its links touch the object (see the
     module doc). ``q`` (25,) and ``data`` are updated in place; ``object_centre`` (3,) [m] is
-    the object's frame origin in the wrist frame (the centre of its bounding sphere)."""
+    the object's frame origin in the wrist frame (the centre of its bounding sphere).
+    """
     upper = sh.hand.upper
     for plan in closing_plan(sh, finger):
         i = plan.q_index
@@ -211,7 +235,8 @@ def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: 
     """The stop between ``a`` (gap ``da`` > CLOSE_GAP) and ``b`` (gap ``db`` <= 0, or
     ``blocked_b`` by the hand): false position on gap - CLOSE_GAP / 2 (Illinois), bisection
     while ``b`` is blocked. Returns (angle with a gap in (0, CLOSE_GAP] or the last free
-    one, nearest shape there or -1)."""
+    one, nearest shape there or -1).
+    """
     target = 0.5 * CLOSE_GAP
     fa, fb = da - target, db - target
     side = 0
@@ -243,13 +268,20 @@ def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: 
 def obstacle_clearance(sh: SynthesisHand, data: pin.Data, moving) -> float:
     """Reference for the screened check: the distance [m] from the ``moving`` shapes to every
     shape they may collide with (registered self-collision pairs) at ``data.oMi``, by coal
-    on every pair."""
+    on every pair.
+    """
     best = np.inf
     for s in moving:
         Ms = coal_transform(sh.shape_transform(data, s))
         for t in sh.obstacles[s.link]:
-            d = coal.distance(s.geometry, Ms, t.geometry, coal_transform(sh.shape_transform(data, t)), _HAND_REQ,
-                              coal.DistanceResult())
+            d = coal.distance(
+                s.geometry,
+                Ms,
+                t.geometry,
+                coal_transform(sh.shape_transform(data, t)),
+                _HAND_REQ,
+                coal.DistanceResult(),
+            )
             best = min(best, float(d))
     return float(best)
 

@@ -35,7 +35,8 @@ from __future__ import annotations
 
 import math
 import weakref
-from typing import NamedTuple, Sequence
+from collections.abc import Sequence
+from typing import NamedTuple
 
 import coal
 import numpy as np
@@ -88,7 +89,7 @@ GJK_TOLERANCE = 1e-9
 _REQUEST = coal.DistanceRequest()
 _REQUEST.enable_signed_distance = True
 _REQUEST.gjk_tolerance = GJK_TOLERANCE
-_CORES: "weakref.WeakKeyDictionary[ContactShape, Core]" = weakref.WeakKeyDictionary()
+_CORES: weakref.WeakKeyDictionary[ContactShape, Core] = weakref.WeakKeyDictionary()
 
 
 def shape_core(shape: ContactShape) -> Core:
@@ -114,8 +115,14 @@ def shape_core(shape: ContactShape) -> Core:
     return core
 
 
-def core_distance(om: ObjectModel, object_pose: coal.Transform3s, core: coal.CollisionGeometry,
-                  core_pose: coal.Transform3s, result: coal.DistanceResult, screen: float = math.inf) -> float:
+def core_distance(
+    om: ObjectModel,
+    object_pose: coal.Transform3s,
+    core: coal.CollisionGeometry,
+    core_pose: coal.Transform3s,
+    result: coal.DistanceResult,
+    screen: float = math.inf,
+) -> float:
     """Signed distance [m] from a core to the object; ``result`` then holds the pair.
 
     Exact below ``screen``; above it a lower bound (a non-convex mesh's hull).
@@ -136,10 +143,16 @@ def core_distance(om: ObjectModel, object_pose: coal.Transform3s, core: coal.Col
     return d
 
 
-def distance_to_object(shape: ContactShape, shape_pose: coal.Transform3s, om: ObjectModel,
-                       object_pose: coal.Transform3s, screen: float = math.inf) -> ShapeDistance:
+def distance_to_object(
+    shape: ContactShape,
+    shape_pose: coal.Transform3s,
+    om: ObjectModel,
+    object_pose: coal.Transform3s,
+    screen: float = math.inf,
+) -> ShapeDistance:
     """Signed distance and closest-point pair of one shape (posed) and the object (posed),
-    both in the wrist frame (see the module doc)."""
+    both in the wrist frame (see the module doc).
+    """
     core = shape_core(shape)
     result = coal.DistanceResult()
     D = core_distance(om, object_pose, core.geometry, shape_pose, result, screen)
@@ -167,8 +180,15 @@ def distance_to_object(shape: ContactShape, shape_pose: coal.Transform3s, om: Ob
 SUPPORT_TOL = 1e-8
 
 
-def _pressed_face(shape: ContactShape, shape_pose: coal.Transform3s, om: ObjectModel, object_pose: coal.Transform3s,
-                  p: np.ndarray, c: np.ndarray, n: np.ndarray) -> tuple[float, np.ndarray] | None:
+def _pressed_face(
+    shape: ContactShape,
+    shape_pose: coal.Transform3s,
+    om: ObjectModel,
+    object_pose: coal.Transform3s,
+    p: np.ndarray,
+    c: np.ndarray,
+    n: np.ndarray,
+) -> tuple[float, np.ndarray] | None:
     """(gap [m], normal) of the box face that pushes on the object's point ``p``, or None.
 
     The rounding is a distance model; the box's faces are flat up to their edges. When the
@@ -199,17 +219,30 @@ def _pressed_face(shape: ContactShape, shape_pose: coal.Transform3s, om: ObjectM
     return best
 
 
-def shape_gap(shape: ContactShape, shape_pose: coal.Transform3s, om: ObjectModel, object_pose: coal.Transform3s,
-              result: coal.DistanceResult, screen: float = math.inf) -> float:
+def shape_gap(
+    shape: ContactShape,
+    shape_pose: coal.Transform3s,
+    om: ObjectModel,
+    object_pose: coal.Transform3s,
+    result: coal.DistanceResult,
+    screen: float = math.inf,
+) -> float:
     """:func:`distance_to_object` 's signed distance alone [m] (no pair)."""
     core = shape_core(shape)
     return core_distance(om, object_pose, core.geometry, shape_pose, result, screen) - core.radius
 
 
-def min_distance(sh: SynthesisHand, data: pin.Data, shapes: Sequence[ContactShape], om: ObjectModel,
-                 object_pose: coal.Transform3s, screen: float = math.inf) -> tuple[float, int]:
+def min_distance(
+    sh: SynthesisHand,
+    data: pin.Data,
+    shapes: Sequence[ContactShape],
+    om: ObjectModel,
+    object_pose: coal.Transform3s,
+    screen: float = math.inf,
+) -> tuple[float, int]:
     """Smallest signed distance [m] of ``shapes`` at ``data.oMi`` and the index of the nearest
-    (exact below ``screen``)."""
+    (exact below ``screen``).
+    """
     best, arg = np.inf, -1
     result = coal.DistanceResult()
     for k, s in enumerate(shapes):
@@ -219,8 +252,9 @@ def min_distance(sh: SynthesisHand, data: pin.Data, shapes: Sequence[ContactShap
     return float(best), arg
 
 
-def all_distances(sh: SynthesisHand, data: pin.Data, om: ObjectModel, object_pose,
-                  screen: float = math.inf) -> list[ShapeDistance]:
+def all_distances(
+    sh: SynthesisHand, data: pin.Data, om: ObjectModel, object_pose, screen: float = math.inf
+) -> list[ShapeDistance]:
     """:func:`distance_to_object` for every shape of ``sh`` at ``data.oMi``, in ``sh.shapes`` order."""
     T = coal_transform(object_pose)
     return [distance_to_object(s, coal_transform(sh.shape_transform(data, s)), om, T, screen) for s in sh.shapes]

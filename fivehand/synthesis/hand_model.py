@@ -74,7 +74,8 @@ class ContactShape:
     def gjk_geometry(self) -> coal.CollisionGeometry:
         """The shape for queries against a cylinder: a sphere as an equal-axes
         Ellipsoid, so that coal uses GJK/EPA rather than its sphere-cylinder
-        routine (whose depths are wrong near the caps)."""
+        routine (whose depths are wrong near the caps).
+        """
         if self.kind == "sphere":
             return coal.Ellipsoid(self.radius, self.radius, self.radius)
         return self.geometry
@@ -181,8 +182,11 @@ def _shapes(hand) -> tuple[ContactShape, ...]:
         M = pin.SE3(g.placement)
         if isinstance(geom, coal.Cylinder):
             r, h = float(geom.radius), float(geom.halfLength)
-            out.append(ContactShape(link, _finger_of(link), coal.Capsule(r, 2.0 * h), g.parentJoint, M,
-                                    "capsule", r, h, np.zeros(3)))
+            out.append(
+                ContactShape(
+                    link, _finger_of(link), coal.Capsule(r, 2.0 * h), g.parentJoint, M, "capsule", r, h, np.zeros(3)
+                )
+            )
         elif isinstance(geom, coal.Sphere):
             r = float(geom.radius)
             inside = any(
@@ -191,12 +195,26 @@ def _shapes(hand) -> tuple[ContactShape, ...]:
                 for c in capsules.get(link, [])
             )
             if not inside:
-                out.append(ContactShape(link, _finger_of(link), coal.Sphere(r), g.parentJoint, M,
-                                        "sphere", r, 0.0, np.zeros(3)))
+                out.append(
+                    ContactShape(
+                        link, _finger_of(link), coal.Sphere(r), g.parentJoint, M, "sphere", r, 0.0, np.zeros(3)
+                    )
+                )
         elif isinstance(geom, coal.Box):
             # as a Convex, not a coal.Box (see .object_model: coal's Box support depends on history)
-            out.append(ContactShape(link, _finger_of(link), box_convex(geom.halfSide), g.parentJoint, M,
-                                    "box", 0.0, 0.0, np.array(geom.halfSide, dtype=float)))
+            out.append(
+                ContactShape(
+                    link,
+                    _finger_of(link),
+                    box_convex(geom.halfSide),
+                    g.parentJoint,
+                    M,
+                    "box",
+                    0.0,
+                    0.0,
+                    np.array(geom.halfSide, dtype=float),
+                )
+            )
     return tuple(out)
 
 
@@ -212,8 +230,9 @@ def _palm_extent(hand, boxes: list[ContactShape]) -> ContactShape:
     corners = np.concatenate(corners)
     lo, hi = corners.min(axis=0), corners.max(axis=0)
     half = (hi - lo) / 2.0
-    return ContactShape(ROOT_LINK, None, box_convex(half), 0, pin.SE3(np.eye(3), (lo + hi) / 2.0),
-                        "box", 0.0, 0.0, half)
+    return ContactShape(
+        ROOT_LINK, None, box_convex(half), 0, pin.SE3(np.eye(3), (lo + hi) / 2.0), "box", 0.0, 0.0, half
+    )
 
 
 def _cloud(hand, finger: str, pad_radius: float) -> TipCloud:

@@ -15,15 +15,16 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
-from ..document.grasp import Grasp
 from .._util.errors import InvalidParameter
-from ..hand.parameters import HandParameters
 from .._util.validation import choice, number_in_range
+from ..document.grasp import Grasp
+from ..hand.parameters import HandParameters
 
 GRASP_KINDS: tuple[str, ...] = ("precision", "power", "any")
 
@@ -109,7 +110,8 @@ class SynthesisJob:
 
         ``simulate`` appears only when True, ``plan_check`` only when False and ``best_of`` only
         when set, so the ids of the jobs written before they existed (and of every job on their
-        defaults) stay what they were."""
+        defaults) stay what they were.
+        """
         d = asdict(self)
         d["gravity"] = list(self.gravity)
         if not self.simulate:
@@ -121,7 +123,7 @@ class SynthesisJob:
         return d
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "SynthesisJob":
+    def from_dict(cls, d: Mapping[str, Any]) -> SynthesisJob:
         d = dict(d)
         d["hand"] = HandParameters(**d["hand"])
         d["gravity"] = tuple(d.get("gravity", (0.0, 0.0, -9.81)))
@@ -166,15 +168,27 @@ class SynthesisResult:
             object.__setattr__(self, "n_verified", len(self.grasps))
 
     def to_dict(self) -> dict[str, Any]:
-        return {"job_id": self.job.job_id, "job": self.job.to_dict(), "grasps": [g.to_dict() for g in self.grasps],
-                "attempts": self.attempts, "seconds": self.seconds, "reason": self.reason,
-                "n_verified": self.n_verified}
+        return {
+            "job_id": self.job.job_id,
+            "job": self.job.to_dict(),
+            "grasps": [g.to_dict() for g in self.grasps],
+            "attempts": self.attempts,
+            "seconds": self.seconds,
+            "reason": self.reason,
+            "n_verified": self.n_verified,
+        }
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "SynthesisResult":
+    def from_dict(cls, d: Mapping[str, Any]) -> SynthesisResult:
         n = d.get("n_verified")
-        return cls(SynthesisJob.from_dict(d["job"]), tuple(Grasp.from_dict(g) for g in d["grasps"]),
-                   int(d["attempts"]), float(d["seconds"]), d.get("reason"), None if n is None else int(n))
+        return cls(
+            SynthesisJob.from_dict(d["job"]),
+            tuple(Grasp.from_dict(g) for g in d["grasps"]),
+            int(d["attempts"]),
+            float(d["seconds"]),
+            d.get("reason"),
+            None if n is None else int(n),
+        )
 
 
 def _count(name: str, value: Any, lo: int, hi: int) -> int:

@@ -33,19 +33,30 @@ from ..objects.polyhedron import coal_convex
 from ..objects.pseudonormals import PseudoNormals
 from .width import face_widths
 
-
 #: Corners of the unit cube [-1, 1]^3 and its 12 outward-wound triangles.
 _CUBE_CORNERS = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
-_CUBE_TRIANGLES = np.array([
-    [0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5],  # x = -1, x = +1
-    [0, 4, 5], [0, 5, 1], [2, 3, 7], [2, 7, 6],  # y = -1, y = +1
-    [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3],  # z = -1, z = +1
-])
+_CUBE_TRIANGLES = np.array(
+    [
+        [0, 1, 3],
+        [0, 3, 2],
+        [4, 6, 7],
+        [4, 7, 5],  # x = -1, x = +1
+        [0, 4, 5],
+        [0, 5, 1],
+        [2, 3, 7],
+        [2, 7, 6],  # y = -1, y = +1
+        [0, 2, 6],
+        [0, 6, 4],
+        [1, 5, 7],
+        [1, 7, 3],  # z = -1, z = +1
+    ]
+)
 
 
 def box_convex(half_sides) -> coal.Convex:
     """The box of ``half_sides`` (3,) [m], centred at its frame's origin, as a ``coal.Convex``
-    (see the module doc: coal's ``Box`` support makes distances depend on process history)."""
+    (see the module doc: coal's ``Box`` support makes distances depend on process history).
+    """
     return coal_convex(_CUBE_CORNERS * np.asarray(half_sides, dtype=float), _CUBE_TRIANGLES)
 
 
@@ -113,7 +124,8 @@ class ObjectModel:
 
     def own_pose(self, R: np.ndarray, origin: np.ndarray) -> np.ndarray:
         """The object pose (4, 4; object frame -> wrist) that puts :attr:`frame` at rotation ``R``
-        (3, 3) and position ``origin`` (3,) [m] in the wrist frame (the pose itself without a frame)."""
+        (3, 3) and position ``origin`` (3,) [m] in the wrist frame (the pose itself without a frame).
+        """
         T = np.eye(4)
         if self.frame is None:
             T[:3, :3], T[:3, 3] = R, origin
@@ -124,7 +136,8 @@ class ObjectModel:
 
     def own_supports(self, U: np.ndarray) -> np.ndarray:
         """:meth:`supports` in :attr:`frame`: max over the object of u . x for each row u of ``U``
-        (k, 3), x in the object's own frame -> (k,) [m]."""
+        (k, 3), x in the object's own frame -> (k,) [m].
+        """
         U = np.asarray(U, dtype=float)
         if self.frame is None:
             return self.supports(U)
@@ -133,8 +146,9 @@ class ObjectModel:
 
     def own_support(self, u: np.ndarray) -> float:
         """:meth:`own_supports` of one direction ``u`` (3,)."""
-        return float(self.own_supports(np.asarray(u, dtype=float)[None])[0]) if self.frame is not None \
-            else self.support(u)
+        return (
+            float(self.own_supports(np.asarray(u, dtype=float)[None])[0]) if self.frame is not None else self.support(u)
+        )
 
     @property
     def own_com(self) -> np.ndarray:
@@ -144,7 +158,7 @@ class ObjectModel:
         return self.frame[:3, :3].T @ (self.com - self.frame[:3, 3])
 
     def support(self, u: np.ndarray) -> float:
-        """max over the object of u . x [m], for a direction ``u`` (3,) in the object frame."""
+        """Max over the object of u . x [m], for a direction ``u`` (3,) in the object frame."""
         o = self.obj
         if isinstance(o, Sphere):
             return float(o.radius * np.linalg.norm(u))
@@ -168,7 +182,8 @@ class ObjectModel:
 
     def min_width(self) -> float:
         """Width [m] of the object across its thinnest face direction (exact for
-        sphere, box, cylinder; over the face normals for polyhedra)."""
+        sphere, box, cylinder; over the face normals for polyhedra).
+        """
         o = self.obj
         if isinstance(o, Sphere):
             return 2.0 * o.radius

@@ -14,7 +14,7 @@ Ties keep the order in which the grasps were found (a stable sort).
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 #: Weight of the normalised total normal force in the score.
 FORCE_WEIGHT = 1e-3

@@ -43,17 +43,17 @@ from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
-
 from threadpoolctl import threadpool_limits
-from .candidates import Candidate, power_candidate, precision_candidate
-from .hand_model import synthesis_hand
+
 from ..compliance.document import compliance_columns
 from ..document.grasp import Grasp, GraspContact
+from ..execution.plan import plan_grasp
+from .candidates import Candidate, power_candidate, precision_candidate
+from .hand_model import synthesis_hand
 from .job import SynthesisJob, SynthesisResult
 from .object_model import object_model
 from .score import grasp_score
 from .verify import CONTACT_MODEL, FRICTION_EDGES, verify_grasp
-from ..execution.plan import plan_grasp
 
 #: Object surface samples used to choose contact points.
 SURFACE_SAMPLES = 512
@@ -82,7 +82,8 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
 
 def warm_up(jobs) -> None:
     """Build the synthesis hand of every distinct hand of ``jobs`` (cached per process), so that
-    processes forked afterwards inherit them (:func:`fivehand.synthesis.batch.runner.run_jobs` calls it)."""
+    processes forked afterwards inherit them (:func:`fivehand.synthesis.batch.runner.run_jobs` calls it).
+    """
     for params in dict.fromkeys(job.hand for job in jobs):
         synthesis_hand(params)
 
@@ -93,8 +94,10 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
     sh = synthesis_hand(job.hand)
     width = om.min_width()
     if width > sh.pad_gap:
-        reason = (f"object wider than the hand's pad gap ({100 * width:.1f} cm > {100 * sh.pad_gap:.1f} cm): "
-                  "its thinnest width exceeds the largest gap between the thumb's pad and another fingertip pad")
+        reason = (
+            f"object wider than the hand's pad gap ({100 * width:.1f} cm > {100 * sh.pad_gap:.1f} cm): "
+            "its thinnest width exceeds the largest gap between the thumb's pad and another fingertip pad"
+        )
         return SynthesisResult(job, (), 0, time.perf_counter() - t0, reason)
     if job.simulate:  # a mesh the hold test cannot model: the job ends with the reason (jobs.csv)
         from ..sim.pieces import sim_model_error
@@ -121,8 +124,9 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
         if not isinstance(cand, Candidate):
             rejected[cand.reason] += 1
             continue
-        v = verify_grasp(sh, om, cand.q, cand.object_pose, job.mu, job.gravity, job.tau_max, samples,
-                         job.worst_axis, data, gdata)
+        v = verify_grasp(
+            sh, om, cand.q, cand.object_pose, job.mu, job.gravity, job.tau_max, samples, job.worst_axis, data, gdata
+        )
         if not v.ok:
             rejected[v.reason] += 1
             continue
@@ -135,16 +139,31 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
         metrics = {name: round(float(x), DECIMALS) for name, x in v.metrics.items()}
         metrics["score"] = round(grasp_score(metrics), DECIMALS)
         T = cand.object_pose  # stiffness_min, sigma_min_G about the object's COM, torques / its max radius
-        metrics.update({name: round(x, DECIMALS) for name, x in compliance_columns(
-            sh.hand, cand.q, v.contacts, T[:3, :3] @ om.com + T[:3, 3], om.max_radius, CONTACT_MODEL).items()})
+        metrics.update(
+            {
+                name: round(x, DECIMALS)
+                for name, x in compliance_columns(
+                    sh.hand, cand.q, v.contacts, T[:3, :3] @ om.com + T[:3, 3], om.max_radius, CONTACT_MODEL
+                ).items()
+            }
+        )
         contacts = tuple(GraspContact(c.link, c.position, c.normal, np.round(c.force, DECIMALS)) for c in v.contacts)
         doc = _document(job, om.mass, v.kind, cand, contacts, metrics, k, getattr(om.obj, "repairs", ()))
         planned = plan_grasp(doc, sh, om)
         if job.plan_check and not planned.prediction.holds:
             rejected["plan_not_held"] += 1
             continue
-        doc = replace(doc, plan=planned.plan, metrics={**doc.metrics, **{
-            name: (x if isinstance(x, bool) else round(float(x), DECIMALS)) for name, x in planned.metrics().items()}})
+        doc = replace(
+            doc,
+            plan=planned.plan,
+            metrics={
+                **doc.metrics,
+                **{
+                    name: (x if isinstance(x, bool) else round(float(x), DECIMALS))
+                    for name, x in planned.metrics().items()
+                },
+            },
+        )
         if job.simulate:
             held = _simulated_hold(doc, job.worst_axis)
             if held is None:
@@ -157,14 +176,16 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
     reason = None
     if len(grasps) < job.n_grasps:
         counts = ", ".join(f"{name} {n}" for name, n in sorted(rejected.items(), key=lambda e: (-e[1], e[0])))
-        reason = (f"found {len(grasps)} of {job.n_grasps} grasps in {attempts} attempts"
-                  + (f"; rejected: {counts}" if counts else ""))
+        reason = f"found {len(grasps)} of {job.n_grasps} grasps in {attempts} attempts" + (
+            f"; rejected: {counts}" if counts else ""
+        )
     return SynthesisResult(job, grasps, attempts, time.perf_counter() - t0, reason, len(found))
 
 
 def _simulated_hold(doc: Grasp, worst_axis: bool) -> dict | None:
     """The hold-test metrics of ``doc``, or None when it does not hold as the job asks (the run
-    along gravity first: most grasps that fail, fail there, for a sixth of the cost)."""
+    along gravity first: most grasps that fail, fail there, for a sixth of the cost).
+    """
     from ..sim import build_scene, hold_along_gravity, hold_test
 
     scene = build_scene(doc)
@@ -176,15 +197,33 @@ def _simulated_hold(doc: Grasp, worst_axis: bool) -> dict | None:
     return result.metrics() if ok else None
 
 
-def _document(job: SynthesisJob, mass: float, kind: str, cand: Candidate, contacts, metrics, attempt: int,
-              repairs=()) -> Grasp:
+def _document(
+    job: SynthesisJob, mass: float, kind: str, cand: Candidate, contacts, metrics, attempt: int, repairs=()
+) -> Grasp:
     """The grasp document of a verified candidate: everything the checks used, and where it came from."""
     from .. import __version__
 
-    return Grasp(contacts=contacts, hand=job.hand, q=cand.q.copy(), object=job.object_spec,
-                 object_pose=cand.object_pose, mass=mass, gravity=np.asarray(job.gravity, dtype=float), mu=job.mu,
-                 contact_model=CONTACT_MODEL, friction_edges=FRICTION_EDGES, tau_max=job.tau_max,
-                 objective="normal", kind=kind, metrics=metrics,
-                 provenance={"fivehand_version": __version__, "created_by": "fivehand.synthesis.synthesize",
-                             "job_id": job.job_id, "seed": job.seed, "attempt": attempt,
-                             **({"mesh_repairs": list(repairs)} if repairs else {})})
+    return Grasp(
+        contacts=contacts,
+        hand=job.hand,
+        q=cand.q.copy(),
+        object=job.object_spec,
+        object_pose=cand.object_pose,
+        mass=mass,
+        gravity=np.asarray(job.gravity, dtype=float),
+        mu=job.mu,
+        contact_model=CONTACT_MODEL,
+        friction_edges=FRICTION_EDGES,
+        tau_max=job.tau_max,
+        objective="normal",
+        kind=kind,
+        metrics=metrics,
+        provenance={
+            "fivehand_version": __version__,
+            "created_by": "fivehand.synthesis.synthesize",
+            "job_id": job.job_id,
+            "seed": job.seed,
+            "attempt": attempt,
+            **({"mesh_repairs": list(repairs)} if repairs else {}),
+        },
+    )

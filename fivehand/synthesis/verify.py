@@ -44,6 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from ..document.grasp import GraspContact
 from ..grasp import (
     Contact,
     build_grasp_force_qp,
@@ -55,7 +56,6 @@ from ..grasp import (
 from ..kinematics import hand_jacobian
 from .distances import ShapeDistance, all_distances
 from .hand_model import ContactShape, SynthesisHand
-from ..document.grasp import GraspContact
 from .object_model import ObjectModel
 
 #: Largest gap and largest penetration [m] of a contact.
@@ -74,7 +74,12 @@ FRICTION_EDGES = 8
 CONTACT_MODEL = "pcwf"
 
 REASONS: tuple[str, ...] = (
-    "joint_limits", "self_collision", "penetration", "too_few_contacts", "not_force_closure", "force_infeasible",
+    "joint_limits",
+    "self_collision",
+    "penetration",
+    "too_few_contacts",
+    "not_force_closure",
+    "force_infeasible",
 )
 
 #: Link preference when merging contacts (most distal first).
@@ -107,8 +112,9 @@ def _link_rank(link: str) -> int:
     return len(_RANK)
 
 
-def _palm_patch(box: ContactShape, M: pin.SE3, T: np.ndarray, samples,
-                touch: ShapeDistance) -> list[tuple[np.ndarray, np.ndarray, float]]:
+def _palm_patch(
+    box: ContactShape, M: pin.SE3, T: np.ndarray, samples, touch: ShapeDistance
+) -> list[tuple[np.ndarray, np.ndarray, float]]:
     """(point, inward normal, gap) of the corners of the object's contact patch on a face of
     the palm box ``box`` posed at ``M`` (wrist frame), or [] (then its closest-point pair
     ``touch`` is its contact).
@@ -153,7 +159,7 @@ def _palm_patch(box: ContactShape, M: pin.SE3, T: np.ndarray, samples,
 def collect_contacts(sh: SynthesisHand, data: pin.Data, T: np.ndarray, distances: list[ShapeDistance], samples):
     """(link, point, inward normal, gap) of every touching shape, merged per finger (see the module doc)."""
     raw = []
-    for s, d in zip(sh.shapes, distances):
+    for s, d in zip(sh.shapes, distances, strict=False):
         if d.distance > CONTACT_TOL:
             continue
         points = _palm_patch(s, sh.shape_transform(data, s), T, samples, d) if s.kind == "box" else []
@@ -178,9 +184,19 @@ def collect_contacts(sh: SynthesisHand, data: pin.Data, T: np.ndarray, distances
     return [(s.link, p, n, g) for s, p, n, g in kept]
 
 
-def verify_grasp(sh: SynthesisHand, om: ObjectModel, q: np.ndarray, object_pose: np.ndarray, mu: float,
-                 gravity, tau_max: float, samples, worst_axis: bool = False,
-                 data: pin.Data | None = None, geometry_data: pin.GeometryData | None = None) -> Verification:
+def verify_grasp(
+    sh: SynthesisHand,
+    om: ObjectModel,
+    q: np.ndarray,
+    object_pose: np.ndarray,
+    mu: float,
+    gravity,
+    tau_max: float,
+    samples,
+    worst_axis: bool = False,
+    data: pin.Data | None = None,
+    geometry_data: pin.GeometryData | None = None,
+) -> Verification:
     """Check a grasp from scratch (see module doc). ``samples``: object surface samples (object frame)."""
     hand = sh.hand
     model = hand.model
@@ -209,9 +225,18 @@ def verify_grasp(sh: SynthesisHand, om: ObjectModel, q: np.ndarray, object_pose:
     J = hand_jacobian(hand, q, [(link, p) for link, p, _, _ in found], point_frame="wrist")
     g = np.asarray(gravity, dtype=float)
     weight_wrench = np.r_[om.mass * g, np.zeros(3)]
-    res = solve_grasp_force_qp(build_grasp_force_qp(contacts, weight_wrench, friction_edges=FRICTION_EDGES,
-                                                    center=com, objective="normal", jacobian=J, tau_max=tau_max),
-                               repeatable=True)  # the same bits in every process
+    res = solve_grasp_force_qp(
+        build_grasp_force_qp(
+            contacts,
+            weight_wrench,
+            friction_edges=FRICTION_EDGES,
+            center=com,
+            objective="normal",
+            jacobian=J,
+            tau_max=tau_max,
+        ),
+        repeatable=True,
+    )  # the same bits in every process
     if not res.solved:
         return Verification(False, "force_infeasible", kind)
     tau = J.T @ res.x
@@ -233,15 +258,26 @@ def verify_grasp(sh: SynthesisHand, om: ObjectModel, q: np.ndarray, object_pose:
             for sign in (1.0, -1.0):
                 w = np.zeros(6)
                 w[axis] = sign * om.mass * magnitude
-                r = solve_grasp_force_qp(build_grasp_force_qp(contacts, w, friction_edges=FRICTION_EDGES, center=com,
-                                                              objective="normal", jacobian=J, tau_max=tau_max),
-                                         repeatable=True)
+                r = solve_grasp_force_qp(
+                    build_grasp_force_qp(
+                        contacts,
+                        w,
+                        friction_edges=FRICTION_EDGES,
+                        center=com,
+                        objective="normal",
+                        jacobian=J,
+                        tau_max=tau_max,
+                    ),
+                    repeatable=True,
+                )
                 if r.solved:
                     worst = max(worst, float(r.total_normal_force))
                 else:
                     bad += 1
         metrics["worst_axis_total_normal_force"] = worst
         metrics["worst_axis_infeasible"] = float(bad)
-    grasp_contacts = tuple(GraspContact(link, np.array(p), np.array(n), np.array(f))
-                           for (link, p, n, _), f in zip(found, res.forces))
+    grasp_contacts = tuple(
+        GraspContact(link, np.array(p), np.array(n), np.array(f))
+        for (link, p, n, _), f in zip(found, res.forces, strict=False)
+    )
     return Verification(True, "", kind, grasp_contacts, metrics)

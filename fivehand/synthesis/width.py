@@ -34,7 +34,7 @@ def _neighbours(n_vertices: int, faces: np.ndarray):
 
 
 def lowest(vertices: np.ndarray, faces: np.ndarray, directions: np.ndarray, graph=None) -> np.ndarray:
-    """min over the vertices v of d.v for each row d of ``directions``, exactly, by graph walks.
+    """Min over the vertices v of d.v for each row d of ``directions``, exactly, by graph walks.
 
     Args:
         vertices: (k, 3) [m] and faces: (f, 3) indices: a closed convex polyhedron

@@ -9,12 +9,23 @@
 >>> scene.save_html("fist.html")  # doctest: +SKIP
 """
 
-from .camera import VIEWS as CAMERA_VIEWS, CameraPose
+from .camera import VIEWS as CAMERA_VIEWS
+from .camera import CameraPose
 from .ellipsoids import EllipsoidMarker, compliance_ellipsoid, show_compliance
 from .scene import FINGER_COLORS, Scene
 from .window import OfflineWindow, ServerError, offline_visualizer, serve, start_bridge
 
 __all__ = [
-    "CAMERA_VIEWS", "CameraPose", "EllipsoidMarker", "FINGER_COLORS", "OfflineWindow", "Scene", "ServerError",
-    "compliance_ellipsoid", "offline_visualizer", "serve", "show_compliance", "start_bridge",
+    "CAMERA_VIEWS",
+    "CameraPose",
+    "EllipsoidMarker",
+    "FINGER_COLORS",
+    "OfflineWindow",
+    "Scene",
+    "ServerError",
+    "compliance_ellipsoid",
+    "offline_visualizer",
+    "serve",
+    "show_compliance",
+    "start_bridge",
 ]

@@ -22,10 +22,17 @@ from .._util.errors import FivehandError
 CHROMIUM = "/usr/bin/chromium"
 
 FLAGS = (
-    "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-    "--host-resolver-rules=MAP * ~NOTFOUND", "--hide-scrollbars",
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--host-resolver-rules=MAP * ~NOTFOUND",
+    "--hide-scrollbars",
 )
 
 
@@ -39,8 +46,13 @@ def chromium_path() -> str | None:
     return path if os.access(path, os.X_OK) else None
 
 
-def screenshot(page: str | os.PathLike, png: str | os.PathLike, size: tuple[int, int] = (800, 600),
-               budget_ms: int = 3000, timeout: float = 60.0) -> Path:
+def screenshot(
+    page: str | os.PathLike,
+    png: str | os.PathLike,
+    size: tuple[int, int] = (800, 600),
+    budget_ms: int = 3000,
+    timeout: float = 60.0,
+) -> Path:
     """Render the local HTML file ``page`` and save a ``size`` [px] PNG to ``png``.
 
     ``budget_ms`` is Chromium's virtual-time budget: how long the page may run
@@ -53,11 +65,16 @@ def screenshot(page: str | os.PathLike, png: str | os.PathLike, size: tuple[int,
     if png.exists():
         png.unlink()
     profile = tempfile.mkdtemp(prefix="fivehand-chromium-")
-    args = [exe, *FLAGS, f"--user-data-dir={profile}", f"--screenshot={png}",
-            f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={int(budget_ms)}",
-            page.as_uri()]
-    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            start_new_session=True)
+    args = [
+        exe,
+        *FLAGS,
+        f"--user-data-dir={profile}",
+        f"--screenshot={png}",
+        f"--window-size={size[0]},{size[1]}",
+        f"--virtual-time-budget={int(budget_ms)}",
+        page.as_uri(),
+    ]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
     try:
         _, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:

@@ -106,8 +106,14 @@ def view_rotation(view: str, left: bool = False) -> np.ndarray:
     return look_rotation(mirror * direction, mirror * up)
 
 
-def fit_distance(rotation: np.ndarray, target: np.ndarray, points: np.ndarray,
-                 fov_deg: float = FIELD_OF_VIEW_DEG, aspect: float = ASPECT, margin: float = MARGIN) -> float:
+def fit_distance(
+    rotation: np.ndarray,
+    target: np.ndarray,
+    points: np.ndarray,
+    fov_deg: float = FIELD_OF_VIEW_DEG,
+    aspect: float = ASPECT,
+    margin: float = MARGIN,
+) -> float:
     """The camera distance [m] at which every point (N, 3) lies inside the view, with ``margin``.
 
     A point at screen coordinates (a toward the camera, b right, v up) relative
@@ -125,8 +131,7 @@ def fit_distance(rotation: np.ndarray, target: np.ndarray, points: np.ndarray,
 def box_corners(lo, hi) -> np.ndarray:
     """The 8 corners (8, 3) of the axis-aligned box [lo, hi]."""
     lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
-    return np.array([[(lo, hi)[i][0], (lo, hi)[j][1], (lo, hi)[k][2]]
-                     for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+    return np.array([[(lo, hi)[i][0], (lo, hi)[j][1], (lo, hi)[k][2]] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
 
 
 def frame_box(lo, hi, view: str = DEFAULT_VIEW, left: bool = False, **fit) -> CameraPose:

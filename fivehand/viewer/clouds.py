@@ -14,7 +14,8 @@ from ..hand.names import FINGERS
 
 def sample_tip_clouds(hand, n: int = 1500, seed: int = 0) -> dict[str, np.ndarray]:
     """``{finger: (n, 3)}`` fingertip positions [m], wrist frame, of ``n`` random
-    configurations drawn uniformly within the joint limits (seeded, deterministic)."""
+    configurations drawn uniformly within the joint limits (seeded, deterministic).
+    """
     rng = np.random.default_rng(seed)
     qs = rng.uniform(hand.lower, hand.upper, size=(int(n), hand.nq))
     data = hand.model.createData()

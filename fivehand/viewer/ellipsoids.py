@@ -68,8 +68,9 @@ def _stiffness(analysis):
     return getattr(analysis, "stiffness", analysis)
 
 
-def compliance_ellipsoid(analysis, force: float = 1.0, magnification: float | None = None,
-                         size: float | None = None) -> EllipsoidMarker:
+def compliance_ellipsoid(
+    analysis, force: float = 1.0, magnification: float | None = None, size: float | None = None
+) -> EllipsoidMarker:
     """The compliance ellipsoid of a :class:`~fivehand.compliance.ComplianceAnalysis`.
 
     Args:
@@ -98,8 +99,7 @@ def compliance_ellipsoid(analysis, force: float = 1.0, magnification: float | No
     return EllipsoidMarker(center, V, semi, ellipsoid_transform(center, V, semi), float(magnification), force)
 
 
-def internal_force_arrows(analysis, count: int = 3, length: float | None = None
-                          ) -> list[tuple[np.ndarray, np.ndarray]]:
+def internal_force_arrows(analysis, count: int = 3, length: float | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
     """The first ``count`` controllable internal forces as arrows at the contacts.
 
     Returns one ``(points (m, 3), vectors (m, 3))`` per column of E: each
@@ -121,14 +121,21 @@ def internal_force_arrows(analysis, count: int = 3, length: float | None = None
 
 
 def _draw(node, seg: markers.Segment, material) -> None:
-    node.set_object(mg.Cylinder(seg.length, radiusTop=seg.radius_top, radiusBottom=seg.radius_bottom),
-                    material)
+    node.set_object(mg.Cylinder(seg.length, radiusTop=seg.radius_top, radiusBottom=seg.radius_bottom), material)
     node.set_transform(seg.transform)
 
 
-def show_compliance(scene, analysis, *, force: float = 1.0, magnification: float | None = None,
-                    size: float | None = None, internal_forces: int = 3, opacity: float = 0.45,
-                    name: str = "compliance") -> EllipsoidMarker:
+def show_compliance(
+    scene,
+    analysis,
+    *,
+    force: float = 1.0,
+    magnification: float | None = None,
+    size: float | None = None,
+    internal_forces: int = 3,
+    opacity: float = 0.45,
+    name: str = "compliance",
+) -> EllipsoidMarker:
     """Draw the compliance ellipsoid, its principal directions and internal forces.
 
     Args:
@@ -152,7 +159,8 @@ def show_compliance(scene, analysis, *, force: float = 1.0, magnification: float
     layer = scene.root[name]
     layer.delete()
     layer["ellipsoid"].set_object(
-        mg.Sphere(1.0), mg.MeshPhongMaterial(color=ELLIPSOID_COLOR, transparent=opacity < 1, opacity=opacity))
+        mg.Sphere(1.0), mg.MeshPhongMaterial(color=ELLIPSOID_COLOR, transparent=opacity < 1, opacity=opacity)
+    )
     layer["ellipsoid"].set_transform(marker.transform)
     radius = max(float(marker.semi_axes[0]) / 40.0, 1e-4)
     for i in range(3):
@@ -161,14 +169,14 @@ def show_compliance(scene, analysis, *, force: float = 1.0, magnification: float
             continue
         vec = a * marker.axes[:, i]
         material = mg.MeshPhongMaterial(color=AXIS_COLORS[i])
-        for part, seg in zip(("shaft", "head"), markers.arrow(marker.center + vec, vec, radius)):
+        for part, seg in zip(("shaft", "head"), markers.arrow(marker.center + vec, vec, radius), strict=False):
             _draw(layer[f"axes/{i}/{part}"], seg, material)
     for k, (points, vectors) in enumerate(internal_force_arrows(analysis, internal_forces)):
         material = mg.MeshPhongMaterial(color=INTERNAL_COLORS[k % len(INTERNAL_COLORS)])
-        for j, (p, v) in enumerate(zip(points, vectors)):
+        for j, (p, v) in enumerate(zip(points, vectors, strict=False)):
             if np.linalg.norm(v) < 1e-9:
                 continue
-            for part, seg in zip(("shaft", "head"), markers.arrow(p, v, radius)):
+            for part, seg in zip(("shaft", "head"), markers.arrow(p, v, radius), strict=False):
                 _draw(layer[f"internal/{k}/{j}/{part}"], seg, material)
     return marker
 
@@ -177,8 +185,9 @@ def show_compliance(scene, analysis, *, force: float = 1.0, magnification: float
 OBJECT_OPACITY = 0.25
 
 
-def show_grasp_compliance(scene, grasp, analysis, *, object_opacity: float = OBJECT_OPACITY,
-                          **options) -> EllipsoidMarker:
+def show_grasp_compliance(
+    scene, grasp, analysis, *, object_opacity: float = OBJECT_OPACITY, **options
+) -> EllipsoidMarker:
     """Draw a grasp document with its compliance: the hand at ``grasp.q``, the object (faint), the
     contacts, and :func:`show_compliance` of ``analysis`` (e.g.
     :func:`fivehand.compliance.document.grasp_compliance` of ``grasp``); ``options`` go to it.
@@ -189,8 +198,9 @@ def show_grasp_compliance(scene, grasp, analysis, *, object_opacity: float = OBJ
     Raises:
         SingularGrasp: a force through the centre is not resisted (no compliance ellipsoid).
     """
-    compliance_ellipsoid(analysis, options.get("force", 1.0), options.get("magnification"),
-                         options.get("size"))  # raises before anything is drawn
+    compliance_ellipsoid(
+        analysis, options.get("force", 1.0), options.get("magnification"), options.get("size")
+    )  # raises before anything is drawn
     scene.show_hand(grasp.load_hand(), grasp.q)
     marker = show_compliance(scene, analysis, **options)
     if grasp.object is not None:  # after the ellipsoid: see show_compliance

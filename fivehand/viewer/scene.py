@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import html
 import os
-from typing import Mapping
+from collections.abc import Mapping
 
 import meshcat
 import meshcat.geometry as mg
@@ -28,15 +28,19 @@ import numpy as np
 from pinocchio.visualize import MeshcatVisualizer
 
 from .._util.errors import InvalidParameter, UnknownName
-from ..hand.names import FINGERS
 from .._util.validation import choice, positive_number
+from ..hand.names import FINGERS
 from . import camera as cam
 from . import markers
 from .window import offline_visualizer
 
 #: Colours (0xRRGGBB) of the workspace clouds, per finger.
 FINGER_COLORS: Mapping[str, int] = {
-    "thumb": 0xD62728, "index": 0x1F77B4, "middle": 0x2CA02C, "ring": 0xFF7F0E, "little": 0x9467BD,
+    "thumb": 0xD62728,
+    "index": 0x1F77B4,
+    "middle": 0x2CA02C,
+    "ring": 0xFF7F0E,
+    "little": 0x9467BD,
 }
 CONTACT_COLOR = 0xE41A1C
 FORCE_COLOR = 0x1B9E77
@@ -67,8 +71,9 @@ class Scene:
         camera: The current :class:`~.camera.CameraPose` (None before anything is drawn).
     """
 
-    def __init__(self, visualizer: meshcat.Visualizer | None = None, *, plain: bool = True,
-                 camera: str = cam.DEFAULT_VIEW) -> None:
+    def __init__(
+        self, visualizer: meshcat.Visualizer | None = None, *, plain: bool = True, camera: str = cam.DEFAULT_VIEW
+    ) -> None:
         self.vis = offline_visualizer() if visualizer is None else visualizer
         self.root = self.vis["fivehand"]
         self.hand_viz: MeshcatVisualizer | None = None
@@ -213,8 +218,7 @@ class Scene:
             layer[str(i)].set_transform(tf.translation_matrix(p))
         self._drawn(name, np.concatenate([points - radius, points + radius]))
 
-    def show_forces(self, points, forces, scale: float = 0.01, radius: float = 0.0015,
-                    name: str = "forces") -> None:
+    def show_forces(self, points, forces, scale: float = 0.01, radius: float = 0.0015, name: str = "forces") -> None:
         """Draw each force as an arrow ending at its contact point.
 
         Args:
@@ -230,15 +234,14 @@ class Scene:
         layer.delete()
         material = mg.MeshPhongMaterial(color=FORCE_COLOR)
         drawn = np.abs(forces).sum(axis=1) * scale >= 1e-9
-        for i, (p, f) in enumerate(zip(points, forces)):
+        for i, (p, f) in enumerate(zip(points, forces, strict=False)):
             if np.linalg.norm(f) * scale < 1e-9:
                 continue
-            for part, seg in zip(("shaft", "head"), markers.arrow(p, scale * f, radius)):
+            for part, seg in zip(("shaft", "head"), markers.arrow(p, scale * f, radius), strict=False):
                 self._segment(layer[f"{i}/{part}"], seg, material)
         self._drawn(name, np.concatenate([points[drawn], points[drawn] - scale * forces[drawn]]))
 
-    def show_friction_cones(self, points, normals, mu, height: float = 0.02,
-                            name: str = "cones") -> None:
+    def show_friction_cones(self, points, normals, mu, height: float = 0.02, name: str = "cones") -> None:
         """Draw a translucent friction cone at each contact (see :mod:`.markers`).
 
         Args:
@@ -253,16 +256,17 @@ class Scene:
         layer = self.root[name]
         layer.delete()
         material = mg.MeshPhongMaterial(color=CONE_COLOR, transparent=True, opacity=0.35)
-        for i, (p, n, m) in enumerate(zip(points, normals, mus)):
+        for i, (p, n, m) in enumerate(zip(points, normals, mus, strict=False)):
             self._segment(layer[str(i)], markers.friction_cone(p, n, m, height), material)
         units = normals / np.linalg.norm(normals, axis=1, keepdims=True)
-        rims = (points - height * units)[:, None, :] + (height * mus)[:, None, None] * np.vstack([np.eye(3), -np.eye(3)])
+        rims = (points - height * units)[:, None, :] + (height * mus)[:, None, None] * np.vstack(
+            [np.eye(3), -np.eye(3)]
+        )
         self._drawn(name, np.concatenate([points, rims.reshape(-1, 3)]))
 
     @staticmethod
     def _segment(node, seg: markers.Segment, material) -> None:
-        node.set_object(mg.Cylinder(seg.length, radiusTop=seg.radius_top,
-                                    radiusBottom=seg.radius_bottom), material)
+        node.set_object(mg.Cylinder(seg.length, radiusTop=seg.radius_top, radiusBottom=seg.radius_bottom), material)
         node.set_transform(seg.transform)
 
     def show_grasp(self, grasp, force_scale: float = 0.01, *, forces: bool = True, cones: bool = True) -> None:
@@ -287,12 +291,12 @@ class Scene:
             arrows = [np.zeros(3) if c.force is None else c.force for c in grasp.contacts]
             self.show_forces(points, arrows, force_scale)
         if cones:
-            self.show_friction_cones(points, [c.normal for c in grasp.contacts],
-                                     [grasp.mu if c.mu is None else c.mu for c in grasp.contacts])
+            self.show_friction_cones(
+                points, [c.normal for c in grasp.contacts], [grasp.mu if c.mu is None else c.mu for c in grasp.contacts]
+            )
 
     # -- workspace ---------------------------------------------------------------
-    def show_workspace(self, clouds: Mapping[str, np.ndarray], size: float = 0.003,
-                       name: str = "workspace") -> None:
+    def show_workspace(self, clouds: Mapping[str, np.ndarray], size: float = 0.003, name: str = "workspace") -> None:
         """Draw fingertip clouds ``{finger: (N, 3)}`` [m], one colour per finger.
 
         ``size`` is the point size [m]; colours are :data:`FINGER_COLORS`.
@@ -306,8 +310,7 @@ class Scene:
                 raise UnknownName("finger", finger, FINGERS)
             pts = markers.points_array(f"workspace[{finger}]", pts)
             color = np.tile(_rgb(FINGER_COLORS[finger])[:, None], (1, len(pts)))
-            layer[finger].set_object(mg.PointCloud(pts.T.astype(np.float32), color.astype(np.float32),
-                                                   size=size))
+            layer[finger].set_object(mg.PointCloud(pts.T.astype(np.float32), color.astype(np.float32), size=size))
             drawn.append(pts)
         self._drawn(name, np.concatenate(drawn) if drawn else [])
 
@@ -324,10 +327,12 @@ class Scene:
 
     def iframe(self, height: int = 480) -> str:
         """HTML of an ``<iframe srcdoc>`` holding the page, ``height`` [px]."""
-        return (f'<iframe srcdoc="{html.escape(self.static_html(), quote=True)}" '
-                f'style="width: 100%; height: {int(height)}px; border: none"></iframe>')
+        return (
+            f'<iframe srcdoc="{html.escape(self.static_html(), quote=True)}" '
+            f'style="width: 100%; height: {int(height)}px; border: none"></iframe>'
+        )
 
-    def display(self, height: int = 480) -> "SceneView":
+    def display(self, height: int = 480) -> SceneView:
         """The scene inline in a notebook: the cell's value, or ``IPython.display.display(...)`` it.
 
         Jupyter shows the interactive page (``text/html``); the output carries

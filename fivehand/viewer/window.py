@@ -45,7 +45,7 @@ class OfflineWindow:
 
     # The bridge calls self.zmq_socket.send(reply) and forwards to websockets.
     @property
-    def zmq_socket(self) -> "OfflineWindow":
+    def zmq_socket(self) -> OfflineWindow:
         return self
 
     def forward_to_websockets(self, frames) -> None:
@@ -62,9 +62,7 @@ class OfflineWindow:
             self._reply = command
             return
         data = command.lower()
-        reply = self._handle([
-            data["type"].encode("utf-8"), data["path"].encode("utf-8"), umsgpack.packb(data)
-        ])
+        reply = self._handle([data["type"].encode("utf-8"), data["path"].encode("utf-8"), umsgpack.packb(data)])
         if reply != b"ok":
             raise FivehandError(f"meshcat rejected {data['type']} {data['path']}: {reply!r}")
         if data["type"] == "set_property":
@@ -75,8 +73,7 @@ class OfflineWindow:
         node = find_node(self.tree, [p for p in data["path"].split("/") if p])
         latest = node.properties[-1]
         node.properties = [
-            packed for packed in node.properties[:-1]
-            if umsgpack.unpackb(packed).get("property") != data["property"]
+            packed for packed in node.properties[:-1] if umsgpack.unpackb(packed).get("property") != data["property"]
         ] + [latest]
 
     def get_scene(self) -> str:
@@ -122,19 +119,25 @@ def check_host(host: str) -> None:
         ServerError: ``host`` does not resolve, or no interface of this machine has its address.
     """
     if not isinstance(host, str) or not host or any(ord(c) < 33 or ord(c) == 127 for c in host):
-        raise ServerError(f"--host {brief(host)} is not a host: give an address of this machine, e.g. 127.0.0.1 "
-                          "(this machine only) or 0.0.0.0 (every interface)")
+        raise ServerError(
+            f"--host {brief(host)} is not a host: give an address of this machine, e.g. 127.0.0.1 "
+            "(this machine only) or 0.0.0.0 (every interface)"
+        )
     try:
         family, kind, proto, _, address = socket.getaddrinfo(host, None, type=socket.SOCK_STREAM)[0]
     except (OSError, UnicodeError, ValueError) as exc:
-        raise ServerError(f"--host {brief(host)} is not a known host ({getattr(exc, 'strerror', None) or exc}): "
-                          "give an address of this machine, e.g. 127.0.0.1") from None
+        raise ServerError(
+            f"--host {brief(host)} is not a known host ({getattr(exc, 'strerror', None) or exc}): "
+            "give an address of this machine, e.g. 127.0.0.1"
+        ) from None
     with socket.socket(family, kind, proto) as probe:
         try:
             probe.bind((address[0], 0))
         except OSError as exc:
-            raise ServerError(f"--host {brief(host)} is not an address of this machine ({exc.strerror}): give one "
-                              "of its addresses, e.g. 127.0.0.1 or 0.0.0.0") from None
+            raise ServerError(
+                f"--host {brief(host)} is not an address of this machine ({exc.strerror}): give one "
+                "of its addresses, e.g. 127.0.0.1 or 0.0.0.0"
+            ) from None
 
 
 def start_bridge(tree: SceneTree, host: str = "127.0.0.1", port: int | None = None) -> ZMQWebSocketBridge:

@@ -42,9 +42,9 @@ round-off of the forces.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Sequence
 
 import numpy as np
 
@@ -148,7 +148,8 @@ def uniform_slices(m: int, nv: int) -> tuple[slice, ...]:
 @dataclass(frozen=True)
 class _Layout:
     """Where every coefficient of the QP goes, for one structure of contacts (dimension,
-    models, k); built once per structure and reused (:func:`_layout`)."""
+    models, k); built once per structure and reused (:func:`_layout`).
+    """
 
     n: int
     slices: tuple[slice, ...]
@@ -191,9 +192,14 @@ def _layout(dim: int, frictionless: bytes, soft: bytes, k: int) -> _Layout:
     for a in arrays + [nr, ncol]:
         a.setflags(write=False)
     return _Layout(
-        n=int(off[-1]), slices=tuple(slice(int(a), int(b)) for a, b in zip(off[:-1], off[1:])),
-        n_cone=row, face_at=(arrays[0], arrays[1]), torsion_at=(arrays[2], arrays[3]),
-        normal_at=(nr, ncol), tangent_at=(arrays[4], arrays[5]), n_tangent=tan_row,
+        n=int(off[-1]),
+        slices=tuple(slice(int(a), int(b)) for a, b in zip(off[:-1], off[1:], strict=False)),
+        n_cone=row,
+        face_at=(arrays[0], arrays[1]),
+        torsion_at=(arrays[2], arrays[3]),
+        normal_at=(nr, ncol),
+        tangent_at=(arrays[4], arrays[5]),
+        n_tangent=tan_row,
     )
 
 
@@ -205,10 +211,14 @@ def _torque_bounds(jacobian, tau_max, n: int):
     if not np.all(np.isfinite(J)):
         raise InvalidParameter("jacobian", "non-finite entries", "finite numbers")
     if tau_max is None:
-        raise InvalidParameter("tau_max", None, "a positive scalar or (nv,) array [N·m]",
-                               "a Jacobian needs torque limits")
-    t = np.broadcast_to(np.asarray(tau_max, dtype=float), (J.shape[1],)) if np.ndim(tau_max) == 0 \
+        raise InvalidParameter(
+            "tau_max", None, "a positive scalar or (nv,) array [N·m]", "a Jacobian needs torque limits"
+        )
+    t = (
+        np.broadcast_to(np.asarray(tau_max, dtype=float), (J.shape[1],))
+        if np.ndim(tau_max) == 0
         else np.asarray(tau_max, dtype=float)
+    )
     if t.shape != (J.shape[1],) or not np.all(np.isfinite(t)) or np.any(t <= 0):
         raise InvalidParameter("tau_max", tau_max, f"a positive scalar or ({J.shape[1]},) array [N·m]")
     return J.T, np.array(t)
@@ -242,8 +252,20 @@ def build_grasp_force_qp(
         jacobian: hand Jacobian J, shape (n, nv), rows stacked like x; optional.
         tau_max: joint-torque limits [N·m], scalar or (nv,); needed with ``jacobian``.
     """
-    fast = _build_plain(contacts, external_wrench, friction_edges, center, objective, regularization,
-                        min_normal_force, max_normal_force) if jacobian is None else None
+    fast = (
+        _build_plain(
+            contacts,
+            external_wrench,
+            friction_edges,
+            center,
+            objective,
+            regularization,
+            min_normal_force,
+            max_normal_force,
+        )
+        if jacobian is None
+        else None
+    )
     if fast is not None:
         return fast
     contacts = check_contacts(contacts)
@@ -256,8 +278,11 @@ def build_grasp_force_qp(
     w = np.zeros(d) if external_wrench is None else as_vector("external_wrench", external_wrench, (d,))
     if np.maximum.reduce(np.abs(w)) > MAX_FORCE:
         raise InvalidParameter("external_wrench", w.tolist(), f"components within ±{MAX_FORCE:g} N, N·m")
-    f_min = min_normal_force if type(min_normal_force) is float and 0.0 <= min_normal_force <= MAX_FORCE \
+    f_min = (
+        min_normal_force
+        if type(min_normal_force) is float and 0.0 <= min_normal_force <= MAX_FORCE
         else number_in_range("min_normal_force", min_normal_force, 0.0, MAX_FORCE, "N")
+    )
     f_max = math.inf
     if max_normal_force is not None:
         f_max = number_in_range("max_normal_force", max_normal_force, f_min, MAX_FORCE, "N")
@@ -333,18 +358,38 @@ def build_grasp_force_qp(
         r = number_in_range("regularization", regularization, 0.0, math.inf, lo_open=True)
         H, g = r * np.eye(n), np.add.reduce(normals, axis=0)
     return GraspForceQP(
-        H=H, g=g, A=A, b=b, C=C, l=l, u=u,
-        contacts=contacts, slices=lay.slices, normals=normals.copy(), blocks=blocks,
-        G=G, external_wrench=w, friction_edges=k, objective=objective,
-        reference=c_bar, length=size, kept_rows=kept,
-        force_scale=max(1.0, float(np.maximum.reduce(np.abs(b))), f_min,
-                        f_max if f_max < math.inf else 0.0, float(np.max(t)) if n_tau else 0.0),
+        H=H,
+        g=g,
+        A=A,
+        b=b,
+        C=C,
+        l=l,
+        u=u,
+        contacts=contacts,
+        slices=lay.slices,
+        normals=normals.copy(),
+        blocks=blocks,
+        G=G,
+        external_wrench=w,
+        friction_edges=k,
+        objective=objective,
+        reference=c_bar,
+        length=size,
+        kept_rows=kept,
+        force_scale=max(
+            1.0,
+            float(np.maximum.reduce(np.abs(b))),
+            f_min,
+            f_max if f_max < math.inf else 0.0,
+            float(np.max(t)) if n_tau else 0.0,
+        ),
     )
 
 
 def _moved_wrench(w: np.ndarray, dlt: np.ndarray, size: float) -> np.ndarray:
     """The wrench w (about c) about c̄ = c − dlt with torques divided by ``size``:
-    [f; (τ + dlt × f) / size] (planar: τ + dlt_x f_y − dlt_y f_x)."""
+    [f; (τ + dlt × f) / size] (planar: τ + dlt_x f_y − dlt_y f_x).
+    """
     out = w.copy()
     if w.size == 3:
         out[2] = (w[2] + dlt[0] * w[1] - dlt[1] * w[0]) / size
@@ -400,10 +445,10 @@ def _plan(m: int, k: int) -> _Plan:
     M = np.zeros((18, nz))
     eye3 = np.eye(3)
     for j in range(k):  # face j: −μ cos(π/k) n + cos φ_j t1 + sin φ_j t2
-        M[0:3, 3 * j:3 * j + 3] = -np.cos(np.pi / k) * eye3
-        M[3:6, 3 * j:3 * j + 3] = np.cos(phi[j]) * eye3
-        M[6:9, 3 * j:3 * j + 3] = np.sin(phi[j]) * eye3
-    M[9:12, 3 * k:3 * k + 3] = eye3  # the normal-force row
+        M[0:3, 3 * j : 3 * j + 3] = -np.cos(np.pi / k) * eye3
+        M[3:6, 3 * j : 3 * j + 3] = np.cos(phi[j]) * eye3
+        M[6:9, 3 * j : 3 * j + 3] = np.sin(phi[j]) * eye3
+    M[9:12, 3 * k : 3 * k + 3] = eye3  # the normal-force row
     for b in range(3):  # torque rows of A (from q) and of G (from r): coefficient of f_a in τ_b
         for a in range(3):
             M[12:15, 3 * k + 3 + 3 * b + a] = _EPS3[b, :, a]
@@ -414,33 +459,50 @@ def _plan(m: int, k: int) -> _Plan:
         cols = 3 * i + np.arange(3)
         cone = (_C0 + k * i + np.arange(k))[:, None] * n + cols[None, :]
         tau = np.arange(3)[:, None] * n + cols[None, :]
-        at[i] = np.concatenate([cone.ravel(), (_C0 + n_cone + i) * n + cols,
-                                ((_A0 + 3) * n + tau).ravel(), ((_G0 + 3) * n + tau).ravel()])
+        at[i] = np.concatenate(
+            [cone.ravel(), (_C0 + n_cone + i) * n + cols, ((_A0 + 3) * n + tau).ravel(), ((_G0 + 3) * n + tau).ravel()]
+        )
     template = np.zeros((rows, n))
     for i in range(m):
-        template[_A0:_A0 + 3, 3 * i:3 * i + 3] = eye3
-        template[_G0:_G0 + 3, 3 * i:3 * i + 3] = eye3
+        template[_A0 : _A0 + 3, 3 * i : 3 * i + 3] = eye3
+        template[_G0 : _G0 + 3, 3 * i : 3 * i + 3] = eye3
     u_cone = np.zeros(n_cone + m)
     u_cone[n_cone:] = np.inf
     l_cone = np.full(n_cone + m, -np.inf)
     l_cone[n_cone:] = 0.0
-    out = _Plan(n=n, n_cone=n_cone, M=M, at=at, template=template, u_cone=u_cone, l_cone=l_cone,
-                eye=np.eye(n), slices=uniform_slices(m, 3),
-                kept_cone=np.arange(n_cone), kept_all=np.arange(n_cone + m))
+    out = _Plan(
+        n=n,
+        n_cone=n_cone,
+        M=M,
+        at=at,
+        template=template,
+        u_cone=u_cone,
+        l_cone=l_cone,
+        eye=np.eye(n),
+        slices=uniform_slices(m, 3),
+        kept_cone=np.arange(n_cone),
+        kept_all=np.arange(n_cone + m),
+    )
     for a in (M, at, template, u_cone, l_cone, out.eye, out.kept_cone, out.kept_all):
         a.setflags(write=False)
     return out
 
 
-def _build_plain(contacts, external_wrench, friction_edges, center, objective, regularization,
-                 min_normal_force, max_normal_force) -> GraspForceQP | None:
+def _build_plain(
+    contacts, external_wrench, friction_edges, center, objective, regularization, min_normal_force, max_normal_force
+) -> GraspForceQP | None:
     """:func:`build_grasp_force_qp` for plain spatial contacts without joint torques, or None
     (the general path then builds, and raises for bad input: every check here either passes
-    or defers to it)."""
+    or defers to it).
+    """
     cs = contacts if type(contacts) is tuple else tuple(contacts)
     m = len(cs)
-    if not 0 < m <= MAX_CONTACTS or type(friction_edges) is not int or not (
-            MIN_EDGES <= friction_edges <= MAX_EDGES) or objective not in OBJECTIVES:
+    if (
+        not 0 < m <= MAX_CONTACTS
+        or type(friction_edges) is not int
+        or not (MIN_EDGES <= friction_edges <= MAX_EDGES)
+        or objective not in OBJECTIVES
+    ):
         return None
     for c in cs:
         if type(c) is not Contact or c.model != "pcwf" or not c.mu > 0.0 or c.position.shape != (3,):
@@ -458,14 +520,20 @@ def _build_plain(contacts, external_wrench, friction_edges, center, objective, r
     wl = w.tolist()
     if max(map(abs, wl)) > MAX_FORCE:
         return None
-    f_min = min_normal_force if type(min_normal_force) is float and 0.0 <= min_normal_force <= MAX_FORCE \
+    f_min = (
+        min_normal_force
+        if type(min_normal_force) is float and 0.0 <= min_normal_force <= MAX_FORCE
         else number_in_range("min_normal_force", min_normal_force, 0.0, MAX_FORCE, "N")
+    )
     f_max = math.inf
     if max_normal_force is not None:
         f_max = number_in_range("max_normal_force", max_normal_force, f_min, MAX_FORCE, "N")
     if objective == "normal":
-        r = regularization if type(regularization) is float and 0.0 < regularization < math.inf \
+        r = (
+            regularization
+            if type(regularization) is float and 0.0 < regularization < math.inf
             else number_in_range("regularization", regularization, 0.0, math.inf, lo_open=True)
+        )
 
     pl = _plan(m, k)
     n, n_cone = pl.n, pl.n_cone
@@ -506,12 +574,11 @@ def _build_plain(contacts, external_wrench, friction_edges, center, objective, r
         np.subtract(P, c, out=F[:, 15:18])
     buf = pl.template.copy()
     buf.reshape(-1)[pl.at] = F @ pl.M
-    A, G, C = buf[_A0:_A0 + 6], buf[_G0:_G0 + 6], buf[_C0:]
+    A, G, C = buf[_A0 : _A0 + 6], buf[_G0 : _G0 + 6], buf[_C0:]
     # b = −[f; (τ + (c − c̄) × f) / L], the load about c̄ with torques divided by L
     f0, f1, f2, t0, t1, t2 = wl
     x, y, z = (c_bar if c is None else c_bar - c).tolist()  # c − c̄ = −(this)
-    bl = [-f0, -f1, -f2, -(t0 - y * f2 + z * f1) / size, -(t1 - z * f0 + x * f2) / size,
-          -(t2 - x * f1 + y * f0) / size]
+    bl = [-f0, -f1, -f2, -(t0 - y * f2 + z * f1) / size, -(t1 - z * f0 + x * f2) / size, -(t2 - x * f1 + y * f0) / size]
     b = np.array(bl)
     l, u = pl.l_cone.copy(), pl.u_cone.copy()
     implied = f_min == 0.0 and f_max == math.inf  # the face rows imply n·f >= 0
@@ -524,12 +591,23 @@ def _build_plain(contacts, external_wrench, friction_edges, center, objective, r
     else:
         H, g = pl.eye * r, np.add.reduce(normals, axis=0)
     return GraspForceQP(
-        H=H, g=g, A=A, b=b, C=C, l=l, u=u, contacts=cs, slices=pl.slices, normals=normals.copy(),
-        blocks={"cone": slice(0, n_cone), "normal": slice(n_cone, n_cone + m),
-                "torque": slice(n_cone + m, n_cone + m)},
-        G=G, external_wrench=w, friction_edges=k, objective=objective, reference=c_bar, length=size,
+        H=H,
+        g=g,
+        A=A,
+        b=b,
+        C=C,
+        l=l,
+        u=u,
+        contacts=cs,
+        slices=pl.slices,
+        normals=normals.copy(),
+        blocks={"cone": slice(0, n_cone), "normal": slice(n_cone, n_cone + m), "torque": slice(n_cone + m, n_cone + m)},
+        G=G,
+        external_wrench=w,
+        friction_edges=k,
+        objective=objective,
+        reference=c_bar,
+        length=size,
         kept_rows=pl.kept_cone if implied else pl.kept_all,
         force_scale=max(1.0, max(map(abs, bl)), f_min, f_max if f_max < math.inf else 0.0),
     )
-
-

@@ -19,8 +19,8 @@ saying which budget and how much was used.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import proxsuite
@@ -29,7 +29,6 @@ from ..._util.validation import number_in_range, positive_number
 from .problem import MAX_FORCE, GraspForceQP
 from .reduce import ReducedQP
 from .starts import LDP_MU, ProjectedStart
-
 
 #: Default absolute tolerance handed to ProxQP.
 EPS_ABS = 1e-10
@@ -102,38 +101,51 @@ def configure(settings, eps_abs: float = EPS_ABS, max_iter: int = 1000) -> None:
     settings.verbose = False
 
 
-def setup_reduced(red: ReducedQP, eps_abs: float, max_iter: int, *,
-                  precondition: bool = False, mu: float | None = None):
+def setup_reduced(
+    red: ReducedQP, eps_abs: float, max_iter: int, *, precondition: bool = False, mu: float | None = None
+):
     """A ProxQP dense solver object (PrimalDualLDLT) initialised on a reduced QP."""
     n, n_in = red.H.shape[0], red.C.shape[0]
     solver = _DENSE_QP(n, 0, n_in, False, _DENSE, DENSE_BACKEND)
     configure(solver.settings, eps_abs, max_iter)
-    solver.init(red.H, red.g, None, None, red.C, red.l, red.u,
-                compute_preconditioner=precondition, mu_eq=mu, mu_in=mu)
+    solver.init(red.H, red.g, None, None, red.C, red.l, red.u, compute_preconditioner=precondition, mu_eq=mu, mu_in=mu)
     return solver
 
 
-def setup_sparse(qp: GraspForceQP, eps_abs: float, max_iter: int, *,
-                  precondition: bool = False, mu: float | None = None):
+def setup_sparse(
+    qp: GraspForceQP, eps_abs: float, max_iter: int, *, precondition: bool = False, mu: float | None = None
+):
     """A ProxQP sparse solver object on the full problem (equalities kept)."""
     import scipy.sparse as sp
 
     solver = proxsuite.proxqp.sparse.QP(qp.n, qp.A.shape[0], qp.C.shape[0])
     configure(solver.settings, eps_abs, max_iter)
-    solver.init(sp.csc_matrix(qp.H), qp.g, sp.csc_matrix(qp.A), qp.b, sp.csc_matrix(qp.C),
-                qp.l, qp.u, compute_preconditioner=precondition, mu_eq=mu, mu_in=mu)
+    solver.init(
+        sp.csc_matrix(qp.H),
+        qp.g,
+        sp.csc_matrix(qp.A),
+        qp.b,
+        sp.csc_matrix(qp.C),
+        qp.l,
+        qp.u,
+        compute_preconditioner=precondition,
+        mu_eq=mu,
+        mu_in=mu,
+    )
     return solver
 
 
 def setup_full(qp: GraspForceQP, start: ProjectedStart, eps_abs: float, max_iter: int):
     """A ProxQP dense solver (PrimalDualLDLT) on the full problem with its equalities, its
-    inequality rows those of ``start``, set to start at ``start`` with μ = ``LDP_MU``."""
+    inequality rows those of ``start``, set to start at ``start`` with μ = ``LDP_MU``.
+    """
     n, d, k = qp.n, qp.A.shape[0], start.C.shape[0]
     solver = _DENSE_QP(n, d, k, False, _DENSE, DENSE_BACKEND)
     configure(solver.settings, eps_abs, max_iter)
     solver.settings.initial_guess = WARM_START
-    solver.init(qp.H, qp.g, qp.A, qp.b, start.C, start.l, start.u, compute_preconditioner=False,
-                mu_eq=LDP_MU, mu_in=LDP_MU)
+    solver.init(
+        qp.H, qp.g, qp.A, qp.b, start.C, start.l, start.u, compute_preconditioner=False, mu_eq=LDP_MU, mu_in=LDP_MU
+    )
     return solver
 
 
@@ -165,7 +177,8 @@ def run_of(results) -> Run:
 def run_chunked(solver, max_iter: int, deadline: float, start=None, continued: bool = False) -> Run:
     """Run ``solver`` for at most ``max_iter`` iterations, in chunks of ``CHUNK``, and
     stop between chunks once ``deadline`` (perf_counter) has passed. ``continued``:
-    go on from the solver's previous result instead of starting."""
+    go on from the solver's previous result instead of starting.
+    """
     st = solver.settings
     st.max_iter = min(CHUNK, max_iter)
     if continued:
@@ -183,8 +196,7 @@ def run_chunked(solver, max_iter: int, deadline: float, start=None, continued: b
         st.max_iter = min(CHUNK, max_iter - run.outer)
         solver.solve()
         info = solver.results.info
-        run = Run(STATUS.get(info.status, "not_run"), run.inner + int(info.iter),
-                   run.outer + int(info.iter_ext))
+        run = Run(STATUS.get(info.status, "not_run"), run.inner + int(info.iter), run.outer + int(info.iter_ext))
     return run
 
 
@@ -211,13 +223,13 @@ def make_budget(qp: GraspForceQP, eps_abs, max_iter, time_limit, t0, repeatable=
         max_iter = int(number_in_range("max_iter", max_iter, 1, 10**7))
     if not (type(time_limit) is float and 0.0 < time_limit < np.inf):
         time_limit = positive_number("time_limit", time_limit, "s")
-    return Budget(eps_abs * max(1.0, force_scale(qp) / ABSOLUTE_UP_TO), max_iter, time_limit, t0,
-                   bool(repeatable))
+    return Budget(eps_abs * max(1.0, force_scale(qp) / ABSOLUTE_UP_TO), max_iter, time_limit, t0, bool(repeatable))
 
 
 def force_scale(qp: GraspForceQP) -> float:
     """The size of the forces the problem asks for [N]: max(1, |b|, finite |l|, |u|);
-    ProxQP's absolute tolerances are taken relative to it."""
+    ProxQP's absolute tolerances are taken relative to it.
+    """
     if qp.force_scale is not None:  # found by the builder
         return qp.force_scale
     v = np.abs(np.concatenate([qp.b, qp.l, qp.u]))
@@ -227,13 +239,20 @@ def force_scale(qp: GraspForceQP) -> float:
 
 def feasible_within_cap(qp: GraspForceQP, cap: float = MAX_FORCE) -> bool:
     """Exact check (HiGHS LP) that some x with |x_i| <= ``cap`` satisfies A x = b and
-    l <= C x <= u."""
+    l <= C x <= u.
+    """
     from scipy.optimize import linprog
 
     fu, fl = np.isfinite(qp.u), np.isfinite(qp.l)
     A_ub = np.vstack([qp.C[fu], -qp.C[fl]])
     b_ub = np.r_[qp.u[fu], -qp.l[fl]]
-    r = linprog(np.zeros(qp.n), A_ub=A_ub if len(A_ub) else None, b_ub=b_ub if len(b_ub) else None,
-                A_eq=qp.A if qp.A.size else None, b_eq=qp.b if qp.b.size else None,
-                bounds=[(-cap, cap)] * qp.n, method="highs")
+    r = linprog(
+        np.zeros(qp.n),
+        A_ub=A_ub if len(A_ub) else None,
+        b_ub=b_ub if len(b_ub) else None,
+        A_eq=qp.A if qp.A.size else None,
+        b_eq=qp.b if qp.b.size else None,
+        bounds=[(-cap, cap)] * qp.n,
+        method="highs",
+    )
     return r.status == 0

@@ -57,12 +57,13 @@ class ReducedQP:
 
 def full_duals(z: np.ndarray, rows: np.ndarray | None, n_in: int) -> np.ndarray:
     """Multipliers of all ``n_in`` inequality rows from those ``z`` of the rows ``rows`` (None:
-    all rows), 0 elsewhere."""
+    all rows), 0 elsewhere.
+    """
     if rows is None:
         return np.array(z)
     out = np.zeros(n_in)
     if leading_block(rows):
-        out[:len(rows)] = z
+        out[: len(rows)] = z
     else:
         out[rows] = z
     return out
@@ -75,7 +76,8 @@ QR_PIVOT_RATIO = 1e-6
 
 def _null_space_qr(A: np.ndarray):
     """(P, Z) from a Householder QR of Aᵀ = Q R: P = Q₁ R⁻ᵀ, Z = Q₂; None when A is close
-    to rank deficient (:data:`QR_PIVOT_RATIO`)."""
+    to rank deficient (:data:`QR_PIVOT_RATIO`).
+    """
     qr = full_row_rank_qr(A, pivot_ratio=QR_PIVOT_RATIO)
     if qr is None:
         return None
@@ -86,7 +88,8 @@ def _null_space_qr(A: np.ndarray):
 
 def _null_space_svd(A: np.ndarray):
     """(P, Z) from one SVD of A = U S Vᵀ, the rank r decided at 1e-10 relative:
-    P = V_r S_r⁻¹ U_rᵀ (the pseudo-inverse), Z = the last n − r columns of V."""
+    P = V_r S_r⁻¹ U_rᵀ (the pseudo-inverse), Z = the last n − r columns of V.
+    """
     U, s, Vt = np.linalg.svd(A)
     r = int(np.sum(s > 1e-10 * max(1.0, s[0]))) if s.size else 0
     return Vt[:r].T @ (U[:, :r].T / s[:r, None]), np.ascontiguousarray(Vt[r:].T)
@@ -105,7 +108,8 @@ _NULL_SPACES_LOCK = threading.Lock()
 
 def _null_space(A: np.ndarray):
     """(P, Z) with x0 = P b the minimum-norm solution of A x = b and Z an orthonormal
-    null-space basis (both read-only, shared between calls with the same A)."""
+    null-space basis (both read-only, shared between calls with the same A).
+    """
     key = (A.shape, A.tobytes())
     hit = _NULL_SPACES.get(key)
     if hit is not None:
@@ -122,7 +126,8 @@ def _null_space(A: np.ndarray):
 
 def kept_rows(qp: GraspForceQP) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
     """``rows, C, l, u``: the indices ``_implied_rows`` keeps (None: all) and those inequality
-    rows (a leading block is sliced, not gathered)."""
+    rows (a leading block is sliced, not gathered).
+    """
     rows = _implied_rows(qp)
     if rows is None:
         return rows, qp.C, qp.l, qp.u
@@ -135,7 +140,8 @@ def kept_rows(qp: GraspForceQP) -> tuple[np.ndarray | None, np.ndarray, np.ndarr
 def _implied_rows(qp: GraspForceQP) -> np.ndarray | None:
     """Indices of the inequality rows to keep: all but the normal-force rows n·f >= 0
     that the friction rows imply (f_min = 0, no f_max, a contact with cone rows and
-    μ > 0, where the face rows sum to −k μ cos(π/k) n·f <= 0). None when all are kept."""
+    μ > 0, where the face rows sum to −k μ cos(π/k) n·f <= 0). None when all are kept.
+    """
     if qp.kept_rows is not None:  # found by the builder
         return qp.kept_rows if len(qp.kept_rows) < qp.C.shape[0] else None
     nb = qp.blocks["normal"]
@@ -148,12 +154,12 @@ def _implied_rows(qp: GraspForceQP) -> np.ndarray | None:
     if not any(implied):
         return None
     keep = np.ones(qp.C.shape[0], dtype=bool)
-    keep[nb.start:nb.stop] = ~np.array(implied)
+    keep[nb.start : nb.stop] = ~np.array(implied)
     return np.flatnonzero(keep)
 
 
 def multiple_of_identity(H: np.ndarray) -> float | None:
-    """h when H = h·I exactly with h > 0, else None."""
+    """H when H = h·I exactly with h > 0, else None."""
     n = H.shape[0]
     h = float(H[0, 0]) if n else 0.0
     if not h > 0.0:
@@ -179,7 +185,8 @@ def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
     space of an A seen before is reused. Implied normal-force rows are dropped.
 
     With H = h·I (every objective the builder makes) the reduced Hessian is h·I and
-    the reduced gradient Zᵀg exactly: x0 lies in the range of Aᵀ, orthogonal to Z."""
+    the reduced gradient Zᵀg exactly: x0 lies in the range of Aᵀ, orthogonal to Z.
+    """
     A, b = qp.A, qp.b
     P, Z = _null_space(A)
     x0 = P @ b
@@ -193,8 +200,7 @@ def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
         gr = Z.T @ g if g.any() else np.zeros(Z.shape[1])
     else:
         Hr, gr = Z.T @ (H @ Z), Z.T @ (H @ x0 + g)
-    return ReducedQP(x0=x0, Z=Z, H=Hr, g=gr, C=C @ Z, l=l - shift, u=u - shift, eq_gap=eq_gap,
-                     rows=rows, h=h)
+    return ReducedQP(x0=x0, Z=Z, H=Hr, g=gr, C=C @ Z, l=l - shift, u=u - shift, eq_gap=eq_gap, rows=rows, h=h)
 
 
 #: A row of C y within this of its bound (relative to 1 + |bound|) is active when polishing.

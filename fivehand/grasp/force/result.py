@@ -14,7 +14,6 @@ import numpy as np
 
 from .problem import MAX_FORCE, GraspForceQP, uniform_slices
 
-
 #: Tolerance of :meth:`GraspForceResult.check` on residuals and violations.
 CHECK_TOL = 1e-8
 
@@ -64,10 +63,7 @@ class GraspForceResult:
         """Re-check x against the QP: equalities and inequalities hold to ``tol``."""
         if not np.all(np.isfinite(self.x)):
             return False
-        return (
-            self.qp.equality_residual(self.x) <= tol
-            and self.qp.inequality_violation(self.x) <= tol
-        )
+        return self.qp.equality_residual(self.x) <= tol and self.qp.inequality_violation(self.x) <= tol
 
 
 def _split(qp: GraspForceQP, x: np.ndarray):
@@ -83,8 +79,16 @@ def _split(qp: GraspForceQP, x: np.ndarray):
     return forces, torsion
 
 
-def make_result(qp: GraspForceQP, x, status: str, reason: str, iterations: int,
-                solve_time: float, tol: float = CHECK_TOL, duals=None) -> GraspForceResult:
+def make_result(
+    qp: GraspForceQP,
+    x,
+    status: str,
+    reason: str,
+    iterations: int,
+    solve_time: float,
+    tol: float = CHECK_TOL,
+    duals=None,
+) -> GraspForceResult:
     """Assemble a :class:`GraspForceResult` from a candidate ``x`` (or None).
 
     One product each with A, G, C and N gives every reported residual and the
@@ -93,9 +97,22 @@ def make_result(qp: GraspForceQP, x, status: str, reason: str, iterations: int,
     if x is None:
         m, d = len(qp.contacts), qp.contacts[0].dim
         nan = np.full(qp.n, np.nan)
-        return GraspForceResult(status, reason, nan, np.full((m, d), np.nan), np.full(m, np.nan),
-                                np.full(m, np.nan), float("nan"), float("nan"), float("nan"),
-                                float("nan"), iterations, solve_time, qp, duals)
+        return GraspForceResult(
+            status,
+            reason,
+            nan,
+            np.full((m, d), np.nan),
+            np.full(m, np.nan),
+            np.full(m, np.nan),
+            float("nan"),
+            float("nan"),
+            float("nan"),
+            float("nan"),
+            iterations,
+            solve_time,
+            qp,
+            duals,
+        )
     x = np.asarray(x, dtype=float)
     forces, torsion = _split(qp, x)
     normal = qp.normals @ x
@@ -123,8 +140,22 @@ def make_result(qp: GraspForceQP, x, status: str, reason: str, iterations: int,
     if status == "solved" and not (eq_res <= tol and viol <= tol and (b.size or np.isfinite(x).all())):
         status = "inaccurate"
         reason = f"solver reported success but a constraint is off by {max(eq_res, viol):.2e}"
-    return GraspForceResult(status, reason, x, forces, torsion, normal, float(np.add.reduce(normal)),
-                            equilibrium, margin, objective, iterations, solve_time, qp, duals)
+    return GraspForceResult(
+        status,
+        reason,
+        x,
+        forces,
+        torsion,
+        normal,
+        float(np.add.reduce(normal)),
+        equilibrium,
+        margin,
+        objective,
+        iterations,
+        solve_time,
+        qp,
+        duals,
+    )
 
 
 INFEASIBLE_REASON = (

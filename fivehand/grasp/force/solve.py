@@ -22,8 +22,8 @@ one shape and updates it in place. Every solve is bounded (:mod:`.proxqp`, "Budg
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import proxsuite
@@ -40,7 +40,6 @@ from .proxqp import (
     Budget,
     Run,
     feasible_within_cap,
-    force_scale,
     make_budget,
     run_chunked,
     run_of,
@@ -51,7 +50,6 @@ from .proxqp import (
 from .reduce import ReducedQP, full_duals, polish, reduce_equalities
 from .result import CHECK_TOL, GraspForceResult, infeasible_reason, make_result, with_time
 from .starts import INCONSISTENT, LDP_MU, WARM_MU, free_optimum, warm_point
-
 
 #: Problems with more force coordinates go to ProxQP sparse without elimination.
 DENSE_MAX_VARS = 45
@@ -82,7 +80,8 @@ class Route:
 def route(qp: GraspForceQP, ldp: bool = True) -> Route:
     """The one decision of how ``qp`` is solved, shared by :func:`solve_grasp_force_qp`,
     :class:`GraspForceSolver` and :func:`solve_batch` (module docs). ``ldp``: compute the
-    least-distance start (a warm-started solve brings its own)."""
+    least-distance start (a warm-started solve brings its own).
+    """
     if qp.n > DENSE_MAX_VARS:
         return Route("sparse")
     red = reduce_equalities(qp)
@@ -101,11 +100,15 @@ def route(qp: GraspForceQP, ldp: bool = True) -> Route:
     return Route("iterate", red, start=start)
 
 
-def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
-                         max_iter: int = 1000,
-                         warm_start: GraspForceResult | None = None,
-                         time_limit: float = TIME_LIMIT,
-                         repeatable: bool = False) -> GraspForceResult:
+def solve_grasp_force_qp(
+    qp: GraspForceQP,
+    *,
+    eps_abs: float = EPS_ABS,
+    max_iter: int = 1000,
+    warm_start: GraspForceResult | None = None,
+    time_limit: float = TIME_LIMIT,
+    repeatable: bool = False,
+) -> GraspForceResult:
     """Solve ``qp`` with ProxQP, within the budget of the module docs.
 
     Args:
@@ -136,9 +139,12 @@ def solve_grasp_force_qp(qp: GraspForceQP, *, eps_abs: float = EPS_ABS,
     red = way.reduced
     if way.path == "outside_span":
         return make_result(
-            qp, None, "infeasible",
+            qp,
+            None,
+            "infeasible",
             "the contact forces cannot balance the external wrench at all: it is outside "
-            f"the span of the grasp matrix (gap {red.eq_gap:.2e})", 0,
+            f"the span of the grasp matrix (gap {red.eq_gap:.2e})",
+            0,
             time.perf_counter() - t0,
         )
     if way.path == "free":  # no inequality binds: the equality optimum is the answer
@@ -177,13 +183,11 @@ def _solve_from_projected_ldp(qp: GraspForceQP, bud: Budget) -> GraspForceResult
     if STATUS.get(info.status) != "solved":
         return None
     duals = full_duals(r.z, start.rows, qp.C.shape[0])
-    res = make_result(qp, np.array(r.x), "solved", "", int(info.iter), time.perf_counter() - bud.t0,
-                      duals=duals)
+    res = make_result(qp, np.array(r.x), "solved", "", int(info.iter), time.perf_counter() - bud.t0, duals=duals)
     return res if res.status == "solved" else None
 
 
-def _probe_and_finish(qp: GraspForceQP, red: ReducedQP | None, solver, bud: Budget,
-                      start=None) -> GraspForceResult:
+def _probe_and_finish(qp: GraspForceQP, red: ReducedQP | None, solver, bud: Budget, start=None) -> GraspForceResult:
     """Run the first attempt with the LP probe of the module docs, then finish."""
     n_in = qp.C.shape[0]
     run = run_chunked(solver, min(proxqp.PROBE_ITER, bud.max_iter), bud.deadline, start)
@@ -191,8 +195,7 @@ def _probe_and_finish(qp: GraspForceQP, red: ReducedQP | None, solver, bud: Budg
     if run.status != "solved" and run.outer < bud.max_iter:
         known = feasible_within_cap(qp)
         if not known:
-            return make_result(qp, None, "infeasible", infeasible_reason(qp), run.inner,
-                               time.perf_counter() - bud.t0)
+            return make_result(qp, None, "infeasible", infeasible_reason(qp), run.inner, time.perf_counter() - bud.t0)
         more = run_chunked(solver, bud.max_iter - run.outer, bud.deadline, continued=True)
         run = Run(more.status, run.inner + more.inner, run.outer + more.outer)
     y, z = np.array(solver.results.x), np.array(solver.results.z)
@@ -204,7 +207,9 @@ def _probe_and_finish(qp: GraspForceQP, red: ReducedQP | None, solver, bud: Budg
 def _retry(qp: GraspForceQP, red: ReducedQP | None, first: Run, bud: Budget):
     """The second attempt after a failed solve of a feasible QP: preconditioned,
     ``RETRY_FACTOR`` times the iterations, larger starting penalties, from scratch
-    (``red`` None: on the sparse path)."""
+    (``red`` None: on the sparse path).
+    """
+
     def retry() -> GraspForceResult:
         if red is None:
             again = setup_sparse(qp, bud.eps_abs, bud.max_iter, precondition=True, mu=1e-2)
@@ -213,23 +218,35 @@ def _retry(qp: GraspForceQP, red: ReducedQP | None, first: Run, bud: Budget):
         run = run_chunked(again, RETRY_FACTOR * bud.max_iter, bud.deadline)
         both = Run(run.status, first.inner + run.inner, first.outer + run.outer)
         z = again.results.z
-        return _finish(qp, red, np.array(again.results.x), run.status, both, bud,
-                       duals=np.array(z) if red is None else red.full_duals(z, qp.C.shape[0]),
-                       feasible=True)
+        return _finish(
+            qp,
+            red,
+            np.array(again.results.x),
+            run.status,
+            both,
+            bud,
+            duals=np.array(z) if red is None else red.full_duals(z, qp.C.shape[0]),
+            feasible=True,
+        )
+
     return retry
 
 
 def _stopped_reason(run: Run, bud: Budget, elapsed: float) -> str:
     which = "time" if elapsed >= bud.time_limit else "iteration"
-    return (f"ProxQP stopped at its {which} budget ({run.outer} iterations, {run.inner} inner "
-            f"steps, {elapsed:.2f} s; budget {bud.max_iter} + {RETRY_FACTOR * bud.max_iter} "
-            f"iterations, {bud.time_limit:g} s) before reaching its tolerance {bud.eps_abs:.1e}")
+    return (
+        f"ProxQP stopped at its {which} budget ({run.outer} iterations, {run.inner} inner "
+        f"steps, {elapsed:.2f} s; budget {bud.max_iter} + {RETRY_FACTOR * bud.max_iter} "
+        f"iterations, {bud.time_limit:g} s) before reaching its tolerance {bud.eps_abs:.1e}"
+    )
 
 
-def _finish(qp, red, y, status, run: Run, bud: Budget, retry=None, duals=None,
-            feasible: bool | None = None) -> GraspForceResult:
+def _finish(
+    qp, red, y, status, run: Run, bud: Budget, retry=None, duals=None, feasible: bool | None = None
+) -> GraspForceResult:
     """Turn ProxQP's answer into a result; confirm infeasibility before reporting it
-    (``feasible``: already known from the LP)."""
+    (``feasible``: already known from the LP).
+    """
     if status == "solved" and bud.repeatable and red is not None:
         y = polish(red, y)
     x = y if red is None else red.x0 + red.Z @ y  # red is None on the sparse path
@@ -240,25 +257,31 @@ def _finish(qp, red, y, status, run: Run, bud: Budget, retry=None, duals=None,
     if retry is not None and time.perf_counter() < bud.deadline:  # feasible after all
         return retry()
     elapsed = time.perf_counter() - bud.t0
-    reason = _stopped_reason(run, bud, elapsed) if status == "max_iter" else \
-        f"ProxQP stopped with status {status}"
-    return make_result(qp, x, status if status != "not_run" else "max_iter", reason, run.inner,
-                       elapsed, duals=duals)
+    reason = _stopped_reason(run, bud, elapsed) if status == "max_iter" else f"ProxQP stopped with status {status}"
+    return make_result(qp, x, status if status != "not_run" else "max_iter", reason, run.inner, elapsed, duals=duals)
 
 
 def _finish_reduced(qp: GraspForceQP, red: ReducedQP, results, bud: Budget) -> tuple[GraspForceResult, Run]:
     """The result of a dense solve that ran on ``red`` (ProxQP's ``results``), retried on failure,
-    and what that solve did."""
+    and what that solve did.
+    """
     run = run_of(results)
-    res = _finish(qp, red, results.x, run.status, run, bud, _retry(qp, red, run, bud),
-                  duals=red.full_duals(results.z, qp.C.shape[0]))
+    res = _finish(
+        qp,
+        red,
+        results.x,
+        run.status,
+        run,
+        bud,
+        _retry(qp, red, run, bud),
+        duals=red.full_duals(results.z, qp.C.shape[0]),
+    )
     return res, run
 
 
 def _solve_sparse(qp: GraspForceQP, bud: Budget) -> GraspForceResult:
     """ProxQP sparse on the full problem, for grasps too large for the dense reduction."""
     return _probe_and_finish(qp, None, setup_sparse(qp, bud.eps_abs, bud.max_iter), bud)
-
 
 
 class GraspForceSolver:
@@ -274,8 +297,7 @@ class GraspForceSolver:
     :func:`solve_grasp_force_qp`.
     """
 
-    def __init__(self, *, eps_abs: float = EPS_ABS, max_iter: int = 1000,
-                 time_limit: float = TIME_LIMIT) -> None:
+    def __init__(self, *, eps_abs: float = EPS_ABS, max_iter: int = 1000, time_limit: float = TIME_LIMIT) -> None:
         self.eps_abs = positive_number("eps_abs", eps_abs)
         self.max_iter = int(number_in_range("max_iter", max_iter, 1, 10**7))
         self.time_limit = positive_number("time_limit", time_limit, "s")
@@ -299,8 +321,15 @@ class GraspForceSolver:
         else:
             s.settings.eps_abs = bud.eps_abs
             s.settings.eps_duality_gap_abs = 1e1 * bud.eps_abs
-            s.update(H=red.H, g=red.g, C=red.C, l=red.l, u=red.u, update_preconditioner=False,
-                     mu_in=None if start is None else LDP_MU)
+            s.update(
+                H=red.H,
+                g=red.g,
+                C=red.C,
+                l=red.l,
+                u=red.u,
+                update_preconditioner=False,
+                mu_in=None if start is None else LDP_MU,
+            )
         if start is not None:  # the least-distance optimum, as in solve_grasp_force_qp
             s.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
             s.solve(start[0], None, start[1])
@@ -315,9 +344,14 @@ class GraspForceSolver:
         return res
 
 
-def solve_batch(qps: Sequence[GraspForceQP], num_threads: int = 1, *,
-                eps_abs: float = EPS_ABS, max_iter: int = 1000,
-                time_limit: float = TIME_LIMIT) -> list[GraspForceResult]:
+def solve_batch(
+    qps: Sequence[GraspForceQP],
+    num_threads: int = 1,
+    *,
+    eps_abs: float = EPS_ABS,
+    max_iter: int = 1000,
+    time_limit: float = TIME_LIMIT,
+) -> list[GraspForceResult]:
     """Solve many QPs at once with ``proxsuite.proxqp.dense.solve_in_parallel``.
 
     Each solver starts at its least-distance point as in :func:`solve_grasp_force_qp`
@@ -340,7 +374,7 @@ def solve_batch(qps: Sequence[GraspForceQP], num_threads: int = 1, *,
             live.append(i)
             begins.append(way.start)
     solvers = []
-    for i, start in zip(live, begins):
+    for i, start in zip(live, begins, strict=False):
         s = setup_reduced(reds[i], buds[i].eps_abs, max_iter, mu=None if start is None else LDP_MU)
         if start is not None:  # solve_in_parallel takes no start: it goes in the results
             s.results.x[:] = start[0]
@@ -352,7 +386,7 @@ def solve_batch(qps: Sequence[GraspForceQP], num_threads: int = 1, *,
         proxsuite.proxqp.dense.solve_in_parallel(num_threads=num_threads, qps=vec)
     slot = {i: j for j, i in enumerate(live)}
     out = []
-    for i, (qp, red) in enumerate(zip(qps, reds)):
+    for i, (qp, red) in enumerate(zip(qps, reds, strict=False)):
         if i not in slot:  # nothing for ProxQP to do here: the single-problem path decides
             out.append(solve_grasp_force_qp(qp, **kw))
             continue

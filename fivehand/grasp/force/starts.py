@@ -23,7 +23,6 @@ from .problem import GraspForceQP
 from .reduce import ReducedQP, kept_rows, multiple_of_identity
 from .result import CHECK_TOL, GraspForceResult
 
-
 #: Returned by :func:`ldp_start` when the inequalities are inconsistent.
 INCONSISTENT = object()
 
@@ -115,7 +114,8 @@ PROJECTED_PIVOT_RATIO = 1e-3
 class ProjectedStart:
     """The exact optimum of a QP (equalities kept) and its multipliers, from
     :func:`projected_ldp_start`: x (n,), y (n_eq,) of A x = b, z (k,) of the rows ``rows``
-    of C (C, l, u: those rows)."""
+    of C (C, l, u: those rows).
+    """
 
     x: np.ndarray
     y: np.ndarray
@@ -166,8 +166,18 @@ def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
     shift = C @ x0
     if not gnz and np.maximum.reduce(shift - u) <= CHECK_TOL and np.minimum.reduce(shift - l) >= -CHECK_TOL:
         return None  # the equality optimum satisfies every row: the elimination path returns it as is
-    proj = ReducedQP(x0=x0, Z=N, H=eye(n) if h == 1.0 else eye(n) * h, g=(N @ g) if gnz else np.zeros(n),
-                     C=C @ N, l=l - shift, u=u - shift, eq_gap=0.0, rows=rows, h=h)
+    proj = ReducedQP(
+        x0=x0,
+        Z=N,
+        H=eye(n) if h == 1.0 else eye(n) * h,
+        g=(N @ g) if gnz else np.zeros(n),
+        C=C @ N,
+        l=l - shift,
+        u=u - shift,
+        eq_gap=0.0,
+        rows=rows,
+        h=h,
+    )
     start = ldp_start(proj)
     if start is None or start is INCONSISTENT:
         return None
@@ -189,20 +199,22 @@ WARM_MU = 1e-3
 
 def warm_point(qp: GraspForceQP, red: ReducedQP, warm: GraspForceResult):
     """(y0, z0) in the reduced coordinates of ``qp`` from a previous result, checked;
-    None when that result is not a solved one (the solve then starts cold)."""
+    None when that result is not a solved one (the solve then starts cold).
+    """
     n_in = qp.C.shape[0]
     if not isinstance(warm, GraspForceResult):
         raise InvalidParameter("warm_start", type(warm).__name__, "a GraspForceResult or None")
     if not warm.solved:
         return None
     x, z = warm.x, warm.duals
-    if (x.shape != (qp.n,) or z is None
-            or z.shape != (n_in,) or not (np.all(np.isfinite(x)) and np.all(np.isfinite(z)))):
-        got = (f"a result with {getattr(x, 'shape', '?')} forces and "
-               f"{'no' if z is None else getattr(z, 'shape', '?')} duals")
-        raise InvalidParameter("warm_start", got,
-                               f"a solved GraspForceResult of a QP with {qp.n} variables "
-                               f"and {n_in} inequality rows")
+    if x.shape != (qp.n,) or z is None or z.shape != (n_in,) or not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
+        got = (
+            f"a result with {getattr(x, 'shape', '?')} forces and "
+            f"{'no' if z is None else getattr(z, 'shape', '?')} duals"
+        )
+        raise InvalidParameter(
+            "warm_start", got, f"a solved GraspForceResult of a QP with {qp.n} variables and {n_in} inequality rows"
+        )
     return red.Z.T @ (x - red.x0), (z if red.rows is None else z[red.rows])
 
 
@@ -210,11 +222,13 @@ def free_optimum(qp: GraspForceQP, red: ReducedQP) -> np.ndarray | None:
     """The minimiser y of the reduced objective alone when it satisfies every inequality
     (to ``CHECK_TOL``), else None. Tried for the ``"l2"`` objective, whose free optimum
     is x0 itself, the minimum-norm equilibrium (then g = Zᵀx0 = 0 and y = 0), and
-    whenever nothing is left to optimise."""
+    whenever nothing is left to optimise.
+    """
     g = red.g
     if red.Z.shape[1] and not (qp.objective == "l2" and (not g.any() or np.maximum.reduce(np.abs(g)) < 1e-12)):
         return None
-    if not red.u.size or (np.minimum.reduce(red.u) >= -CHECK_TOL
-                          and np.maximum.reduce(red.l) <= CHECK_TOL):  # C y = 0 at y = 0
+    if not red.u.size or (
+        np.minimum.reduce(red.u) >= -CHECK_TOL and np.maximum.reduce(red.l) <= CHECK_TOL
+    ):  # C y = 0 at y = 0
         return np.zeros(red.Z.shape[1])
     return None

@@ -44,9 +44,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ...document.read import DocumentError, read_value
 from ..._util.errors import FivehandError, InvalidParameter
 from ..._util.input_limits import MAX_JOBS
+from ...document.read import DocumentError, read_value
 from ...hand.parameters import HandParameters
 from ..job import SynthesisJob
 
@@ -83,12 +83,12 @@ class JobList:
     def __len__(self) -> int:
         return len(self.jobs)
 
-    def with_simulate(self) -> "JobList":
+    def with_simulate(self) -> JobList:
         """The same jobs with ``simulate=True`` (``fivehand synthesize --simulate``)."""
         from dataclasses import replace
 
         jobs = tuple(replace(j, simulate=True) for j in self.jobs)
-        names = {new.job_id: self.names[old.job_id] for old, new in zip(self.jobs, jobs)}
+        names = {new.job_id: self.names[old.job_id] for old, new in zip(self.jobs, jobs, strict=False)}
         return JobList(self.path, jobs, names)
 
 
@@ -122,21 +122,35 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
 
     path = Path(path).expanduser().absolute()
     if not isinstance(data, Mapping):
-        raise JobFileError(path, "", "a job file must be a mapping with at least 'objects' and 'mu' "
-                                     f"(got {type(data).__name__})")
+        raise JobFileError(
+            path, "", f"a job file must be a mapping with at least 'objects' and 'mu' (got {type(data).__name__})"
+        )
     model = validate_file(JobFileModel, data, path, "job file", JobFileError)
 
-    n_jobs = len(model.objects) * len(model.hands) * (len(model.mu) if isinstance(model.mu, list) else 1) * \
-        (len(model.grasps) if isinstance(model.grasps, list) else 1)
+    n_jobs = (
+        len(model.objects)
+        * len(model.hands)
+        * (len(model.mu) if isinstance(model.mu, list) else 1)
+        * (len(model.grasps) if isinstance(model.grasps, list) else 1)
+    )
     if n_jobs > MAX_JOBS:
-        raise JobFileError(path, "", f"{n_jobs} jobs (objects x hands x mu x grasps), more than {MAX_JOBS}: "
-                                     "split it into several job files")
+        raise JobFileError(
+            path,
+            "",
+            f"{n_jobs} jobs (objects x hands x mu x grasps), more than {MAX_JOBS}: split it into several job files",
+        )
     objects = read_objects(data["objects"], path)
     hands = _hands([h.model_dump() for h in model.hands], path)
     mus = model.mu if isinstance(model.mu, list) else [model.mu]
     grasps = model.grasps if isinstance(model.grasps, list) else [model.grasps]
-    common = {"seed": model.seed, "gravity": tuple(model.gravity), "worst_axis": model.worst_axis,
-              "simulate": model.simulate, "plan_check": model.plan_check, "tau_max": model.tau_max}
+    common = {
+        "seed": model.seed,
+        "gravity": tuple(model.gravity),
+        "worst_axis": model.worst_axis,
+        "simulate": model.simulate,
+        "plan_check": model.plan_check,
+        "tau_max": model.tau_max,
+    }
     jobs: list[SynthesisJob] = []
     names: dict[str, str] = {}
     for name, spec in objects:
@@ -144,15 +158,25 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
             for i, mu in enumerate(mus):
                 for g, want in enumerate(grasps):
                     try:
-                        job = SynthesisJob(hand=hand, object_spec=spec, mu=mu, kind=want.kind,
-                                           n_grasps=want.count, max_attempts=want.max_attempts,
-                                           best_of=want.best_of, **common)
+                        job = SynthesisJob(
+                            hand=hand,
+                            object_spec=spec,
+                            mu=mu,
+                            kind=want.kind,
+                            n_grasps=want.count,
+                            max_attempts=want.max_attempts,
+                            best_of=want.best_of,
+                            **common,
+                        )
                     except FivehandError as exc:  # gravity beyond SynthesisJob's bound
                         raise JobFileError(path, "", str(exc)) from None
                     if job.job_id in names:
-                        raise JobFileError(path, f"object {name!r} x hands[{h}] x mu[{i}] x grasps[{g}]",
-                                           f"repeats a job of object {names[job.job_id]!r} (same object, hand, mu "
-                                           "and grasps): remove the duplicate")
+                        raise JobFileError(
+                            path,
+                            f"object {name!r} x hands[{h}] x mu[{i}] x grasps[{g}]",
+                            f"repeats a job of object {names[job.job_id]!r} (same object, hand, mu "
+                            "and grasps): remove the duplicate",
+                        )
                     names[job.job_id] = name
                     jobs.append(job)
     return JobList(path, tuple(jobs), names)
@@ -173,8 +197,9 @@ def validate_file(model, data: Mapping, path: Path, root: str, error: type[JobFi
         if m is None:
             raise error(path, "", exc.head, exc.hint) from None
         i, rest = int(m.group(1)), m.group(2)
-        raise error(path, f"objects[{i}] ({_name(data['objects'][i], i)})",
-                    exc.renamed(rest or "object").head, exc.hint) from None
+        raise error(
+            path, f"objects[{i}] ({_name(data['objects'][i], i)})", exc.renamed(rest or "object").head, exc.hint
+        ) from None
 
 
 def _name(entry: Any, i: int) -> str:

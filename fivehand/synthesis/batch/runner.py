@@ -173,8 +173,9 @@ def check_workers(workers: int | None, scheduler: str | None) -> None:
         raise InvalidParameter("scheduler", scheduler, "a Dask scheduler address such as tcp://HOST:PORT")
 
 
-def run_tasks(fn: Callable, tasks: Sequence, record: "Record", workers: int | None = None, client=None,
-              name: str = "task") -> None:
+def run_tasks(
+    fn: Callable, tasks: Sequence, record: Record, workers: int | None = None, client=None, name: str = "task"
+) -> None:
     """Run ``fn(task)`` for every task on local processes (``workers``, default all cores) or on the Dask
     ``client`` (from :func:`dask_client`), calling ``record(task, result, error)`` in this process as each
     one finishes, in any order. The machinery of :func:`run_jobs` for other work (e.g. a design sweep):
@@ -206,8 +207,9 @@ def _run_local(fn, pending: Sequence[SynthesisJob], workers: int, record: Record
 
     if fn is synthesize and workers > 1 and multiprocessing.get_start_method() == "fork":
         warm_up(pending)  # built once here, inherited by every forked worker instead of built in each
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)), initializer=_worker_init,
-                               initargs=(os.getpid(),))
+    pool = ProcessPoolExecutor(
+        max_workers=min(workers, len(pending)), initializer=_worker_init, initargs=(os.getpid(),)
+    )
     try:
         futures = {pool.submit(fn, job): job for job in pending}
         for fut in as_completed(futures):

@@ -35,16 +35,26 @@ from pathlib import Path
 from typing import Any
 
 from ..._util.atomic import OutputError, write_text_atomic
-from ...document.grasp import Grasp
-from ...document.read import DocumentError
 from ..._util.errors import InvalidParameter
 from ..._util.progress import ProgressBar
+from ...document.grasp import Grasp
+from ...document.read import DocumentError
 from .runner import check_workers, dask_client, run_tasks
 from .store import SIM_DIR, SIM_SUMMARY_CSV, ResultStore, sim_columns
 
 #: Columns of ``sim_summary.csv``.
-SUMMARY_COLUMNS: tuple[str, ...] = ("object", "kind", "grasps", "tested", "held_gravity", "gravity_rate",
-                                    "directions_held", "direction_rate", "held_all_6", "all_6_rate")
+SUMMARY_COLUMNS: tuple[str, ...] = (
+    "object",
+    "kind",
+    "grasps",
+    "tested",
+    "held_gravity",
+    "gravity_rate",
+    "directions_held",
+    "direction_rate",
+    "held_all_6",
+    "all_6_rate",
+)
 
 
 @dataclass(frozen=True)
@@ -89,9 +99,14 @@ class SimSummary:
     seconds: float = 0.0
 
 
-def run_simulations(out_dir: str | os.PathLike, workers: int | None = None, scheduler: str | None = None,
-                    resume: bool = False, progress: bool = True,
-                    test_fn: Callable[[SimTask], Mapping[str, Any]] | None = None) -> SimSummary:
+def run_simulations(
+    out_dir: str | os.PathLike,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    test_fn: Callable[[SimTask], Mapping[str, Any]] | None = None,
+) -> SimSummary:
     """Hold-test every grasp of the results folder ``out_dir`` (see the module doc).
 
     Args:
@@ -122,12 +137,17 @@ def run_simulations(out_dir: str | os.PathLike, workers: int | None = None, sche
         if not resume and any(store.load_sim(t.job_id, t.rank) is not None for t in tasks):
             raise OutputError(
                 f"{str(store.root)!r} already holds hold tests of its grasps: pass --resume to finish that run, "
-                f"or delete {str(store.root / SIM_DIR)!r} to test every grasp again")
+                f"or delete {str(store.root / SIM_DIR)!r} to test every grasp again"
+            )
         store.prepare()  # restores a grasp file a finished job lists but the folder lacks, loads the hold tests
         digests = {(t.job_id, t.rank): store.grasp_digest(t.job_id, t.rank) for t in tasks}
         pending = [t for t in tasks if (t.job_id, t.rank) not in store.sims]
-        summary = SimSummary(store.root, len(store.jobs), len(store.jobs) - len(store.results),
-                             total=sum(len(r.grasps) for r in store.results.values()))
+        summary = SimSummary(
+            store.root,
+            len(store.jobs),
+            len(store.jobs) - len(store.results),
+            total=sum(len(r.grasps) for r in store.results.values()),
+        )
         summary.skipped = summary.total - len(pending)
         left = {job_id: 0 for job_id in store.results}
         for t in pending:
@@ -153,8 +173,12 @@ def run_simulations(out_dir: str | os.PathLike, workers: int | None = None, sche
                 bar.update(1, summary.total)
 
         try:
-            if pending and client is None and (workers or os.cpu_count() or 1) > 1 and \
-                    multiprocessing.get_start_method() == "fork":
+            if (
+                pending
+                and client is None
+                and (workers or os.cpu_count() or 1) > 1
+                and multiprocessing.get_start_method() == "fork"
+            ):
                 for task in {t.grasp.hand: t for t in pending}.values():
                     task.grasp.load_hand()  # built once here, inherited by the forked workers
             run_tasks(test_fn, pending, record, workers=workers, client=client, name="simulate")
@@ -202,7 +226,8 @@ def hold_rates(store: ResultStore) -> list[dict[str, Any]]:
     test; ``held_gravity`` / ``gravity_rate``: held along the job's gravity, of those tested with gravity;
     ``directions_held`` / ``direction_rate``: axis directions held, of 6 x tested; ``held_all_6`` /
     ``all_6_rate``: grasps held in all six. A rate is empty when nothing was tested, else rounded to 4
-    decimals; nothing in it depends on timing, so two runs give the same file."""
+    decimals; nothing in it depends on timing, so two runs give the same file.
+    """
     entries = []  # (object, kind, columns or None)
     for job in store.jobs:
         result = store.results.get(job.job_id)
@@ -210,8 +235,12 @@ def hold_rates(store: ResultStore) -> list[dict[str, Any]]:
             entries.append((store.names[job.job_id], grasp.kind, store.sims.get((job.job_id, rank))))
     objects = list(dict.fromkeys(e[0] for e in entries))
     kinds = sorted({e[1] for e in entries}, key=lambda k: ({"precision": 0, "power": 1}.get(k, 2), k))
-    groups = [(o, k) for o in objects for k in kinds] + [(o, "all") for o in objects] + \
-        [("all", k) for k in kinds] + [("all", "all")]
+    groups = (
+        [(o, k) for o in objects for k in kinds]
+        + [(o, "all") for o in objects]
+        + [("all", k) for k in kinds]
+        + [("all", "all")]
+    )
     rows = []
     for obj, kind in groups:
         sel = [c for o, k, c in entries if obj in ("all", o) and kind in ("all", k)]
@@ -221,10 +250,20 @@ def hold_rates(store: ResultStore) -> list[dict[str, Any]]:
         along = [c["sim_hold_gravity"] for c in tested if "sim_hold_gravity" in c]
         dirs = sum(c["sim_hold_6"] for c in tested)
         all6 = sum(c["sim_hold_6"] == 6 for c in tested)
-        rows.append({"object": obj, "kind": kind, "grasps": len(sel), "tested": len(tested),
-                     "held_gravity": sum(along), "gravity_rate": _rate(sum(along), len(along)),
-                     "directions_held": dirs, "direction_rate": _rate(dirs, 6 * len(tested)),
-                     "held_all_6": all6, "all_6_rate": _rate(all6, len(tested))})
+        rows.append(
+            {
+                "object": obj,
+                "kind": kind,
+                "grasps": len(sel),
+                "tested": len(tested),
+                "held_gravity": sum(along),
+                "gravity_rate": _rate(sum(along), len(along)),
+                "directions_held": dirs,
+                "direction_rate": _rate(dirs, 6 * len(tested)),
+                "held_all_6": all6,
+                "all_6_rate": _rate(all6, len(tested)),
+            }
+        )
     return rows
 
 
@@ -243,15 +282,27 @@ def rates_csv(rows: Sequence[Mapping[str, Any]]) -> str:
 
 def rates_table(rows: Sequence[Mapping[str, Any]]) -> str:
     """A readable table of :func:`hold_rates` rows (what ``fivehand simulate DIR`` prints)."""
+
     def pct(v) -> str:
         return "-" if v == "" else f"{100 * v:.0f} %"
 
     lines = [f"{'object':<14} {'kind':<10} {'tested':>9} {'gravity':>8} {'6 dir':>6} {'all 6':>6}"]
     for r in rows:
-        lines.append(f"{str(r['object'])[:14]:<14} {r['kind']:<10} {r['tested']:>4}/{r['grasps']:<4} "
-                     f"{pct(r['gravity_rate']):>8} {pct(r['direction_rate']):>6} {pct(r['all_6_rate']):>6}")
+        lines.append(
+            f"{str(r['object'])[:14]:<14} {r['kind']:<10} {r['tested']:>4}/{r['grasps']:<4} "
+            f"{pct(r['gravity_rate']):>8} {pct(r['direction_rate']):>6} {pct(r['all_6_rate']):>6}"
+        )
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["SUMMARY_COLUMNS", "SimSummary", "SimTask", "hold_rates", "rates_csv", "rates_table", "run_simulations",
-           "sim_columns", "simulate_task"]
+__all__ = [
+    "SUMMARY_COLUMNS",
+    "SimSummary",
+    "SimTask",
+    "hold_rates",
+    "rates_csv",
+    "rates_table",
+    "run_simulations",
+    "sim_columns",
+    "simulate_task",
+]

@@ -60,9 +60,9 @@ from pathlib import Path
 from typing import Any
 
 from ..._util.atomic import OutputError, write_text_atomic
+from ..._util.input_limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
 from ...document.grasp import Grasp
 from ...document.read import DocumentError, read_value
-from ..._util.input_limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
 from ...sim.result import AXIS_LABELS
 from ..job import SynthesisJob, SynthesisResult
 
@@ -84,12 +84,41 @@ SIM_COLUMNS: tuple[str, ...] = ("sim_hold_gravity", "sim_hold_6", *HELD_COLUMNS.
 #: Results-folder formats that are refused, with how to re-run them.
 OLD_FORMATS: tuple[str, ...] = ("fivehand-batch/1",)
 #: Metrics every grasp carries (see :class:`fivehand.synthesis.job.Grasp`), first in the table.
-CORE_METRICS: tuple[str, ...] = ("score", "epsilon", "force_closure", "total_normal_force", "equilibrium_residual",
-                                 "max_gap", "max_penetration", "max_torque_ratio", "n_contacts")
+CORE_METRICS: tuple[str, ...] = (
+    "score",
+    "epsilon",
+    "force_closure",
+    "total_normal_force",
+    "equilibrium_residual",
+    "max_gap",
+    "max_penetration",
+    "max_torque_ratio",
+    "n_contacts",
+)
 #: Job columns of both tables, in order.
-JOB_COLUMNS: tuple[str, ...] = ("job_id", "object", "object_type", "object_spec", "hl", "hb", "side", "proportions",
-                                "radius_scale", "hand_density", "mu", "kind_wanted", "n_grasps", "seed", "gravity_x",
-                                "gravity_y", "gravity_z", "worst_axis", "simulate", "tau_max", "max_attempts")
+JOB_COLUMNS: tuple[str, ...] = (
+    "job_id",
+    "object",
+    "object_type",
+    "object_spec",
+    "hl",
+    "hb",
+    "side",
+    "proportions",
+    "radius_scale",
+    "hand_density",
+    "mu",
+    "kind_wanted",
+    "n_grasps",
+    "seed",
+    "gravity_x",
+    "gravity_y",
+    "gravity_z",
+    "worst_axis",
+    "simulate",
+    "tau_max",
+    "max_attempts",
+)
 
 
 class FolderInUse(OutputError):
@@ -111,8 +140,9 @@ class ResultStore:
             file (``sim/``) loads and matches the grasp file (see the module doc).
     """
 
-    def __init__(self, root: Path, jobs: Sequence[SynthesisJob], names: Mapping[str, str],
-                 job_file: str | None = None) -> None:
+    def __init__(
+        self, root: Path, jobs: Sequence[SynthesisJob], names: Mapping[str, str], job_file: str | None = None
+    ) -> None:
         self.root = Path(root)
         self.jobs = tuple(jobs)
         self.names = {j.job_id: names.get(j.job_id, j.object_spec["type"]) for j in self.jobs}
@@ -127,8 +157,14 @@ class ResultStore:
     # -- opening -----------------------------------------------------------------------------------------------
 
     @classmethod
-    def open(cls, root: str | Path, jobs: Sequence[SynthesisJob], names: Mapping[str, str] | None = None,
-             job_file: str | None = None, resume: bool = False) -> "ResultStore":
+    def open(
+        cls,
+        root: str | Path,
+        jobs: Sequence[SynthesisJob],
+        names: Mapping[str, str] | None = None,
+        job_file: str | None = None,
+        resume: bool = False,
+    ) -> ResultStore:
         """Check that ``root`` may take these jobs; writes nothing.
 
         Raises:
@@ -141,7 +177,7 @@ class ResultStore:
         return store
 
     @classmethod
-    def existing(cls, root: str | Path) -> "ResultStore":
+    def existing(cls, root: str | Path) -> ResultStore:
         """The results folder ``root`` as its manifest describes it (its jobs, names and job file), opened to
         resume; writes nothing. ``fivehand simulate DIR`` opens its folder so.
 
@@ -158,11 +194,11 @@ class ResultStore:
             data = read_value(path, max_bytes=MAX_RESULT_BYTES, max_values=MAX_RESULT_VALUES)
             entries = data["jobs"]
             jobs = [SynthesisJob.from_dict(e["job"]) for e in entries]
-            names = {j.job_id: str(e["object"]) for j, e in zip(jobs, entries)}
+            names = {j.job_id: str(e["object"]) for j, e in zip(jobs, entries, strict=False)}
             job_file = data.get("job_file")
         except (DocumentError, KeyError, TypeError, ValueError, AttributeError):
             raise OutputError(f"{str(path)!r} is not a fivehand batch manifest (it does not list its jobs)") from None
-        if any(str(e.get("job_id")) != j.job_id for j, e in zip(jobs, entries)):
+        if any(str(e.get("job_id")) != j.job_id for j, e in zip(jobs, entries, strict=False)):
             raise OutputError(f"{str(path)!r} lists jobs whose ids do not match them: the folder was edited")
         return cls.open(root, jobs, names, job_file if isinstance(job_file, str) else None, resume=True)
 
@@ -177,13 +213,15 @@ class ResultStore:
         if (old_ids is not None or found) and not self.resume:
             raise OutputError(
                 f"--out {str(root)!r} already holds the results of a run ({len(found)} finished jobs): pass --resume "
-                "to finish that run, or choose another --out")
+                "to finish that run, or choose another --out"
+            )
         mine = {j.job_id for j in self.jobs}
         foreign = sorted((set(old_ids or ()) | {p.stem for p in found}) - mine)
         if foreign or (old_ids is not None and set(old_ids) != mine):
             raise OutputError(
                 f"--out {str(root)!r} holds the results of another job file ({len(foreign)} of its jobs are not in "
-                "this one): choose another --out, or resume with the job file that made it")
+                "this one): choose another --out, or resume with the job file that made it"
+            )
 
     # -- the lock ----------------------------------------------------------------------------------------------
 
@@ -214,7 +252,8 @@ class ResultStore:
             os.close(fd)
             raise FolderInUse(
                 f"--out {str(self.root)!r} is in use by another fivehand run (pid {holder}): wait for it to finish, "
-                "or choose another --out") from None
+                "or choose another --out"
+            ) from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
         self._lock_fd = fd
@@ -246,9 +285,11 @@ class ResultStore:
         for folder in (self.root, self.root / "jobs", self.root / "grasps", self.root / SIM_DIR):
             for tmp in folder.glob(".*.tmp"):  # left by a kill during an atomic write
                 tmp.unlink(missing_ok=True)
-        manifest = {"format": FORMAT, "job_file": self.job_file,
-                    "jobs": [{"job_id": j.job_id, "object": self.names[j.job_id], "job": j.to_dict()}
-                             for j in self.jobs]}
+        manifest = {
+            "format": FORMAT,
+            "job_file": self.job_file,
+            "jobs": [{"job_id": j.job_id, "object": self.names[j.job_id], "job": j.to_dict()} for j in self.jobs],
+        }
         write_text_atomic(self.root / MANIFEST, json.dumps(manifest, indent=2) + "\n")
         self._rows.clear()
         self._lines.clear()
@@ -321,8 +362,13 @@ class ResultStore:
         if job_id not in self.results or not 1 <= rank <= len(self.results[job_id].grasps):
             raise OutputError(f"hold test for grasp {job_id}-{rank}, which is not a finished grasp of this folder")
         columns = sim_columns(result)
-        record = {"format": SIM_FORMAT, "grasp_file": self._grasp_file(job_id, rank), "grasp_sha256": digest,
-                  "columns": columns, "result": json_safe(result)}
+        record = {
+            "format": SIM_FORMAT,
+            "grasp_file": self._grasp_file(job_id, rank),
+            "grasp_sha256": digest,
+            "columns": columns,
+            "result": json_safe(result),
+        }
         (self.root / SIM_DIR).mkdir(exist_ok=True)
         write_text_atomic(self.sim_path(job_id, rank), json.dumps(record, indent=2, allow_nan=False) + "\n")
         self.sims[(job_id, rank)] = columns
@@ -333,15 +379,19 @@ class ResultStore:
     def load_sim(self, job_id: str, rank: int, digest: str | None = None) -> dict[str, int] | None:
         """The results.csv columns of grasp ``(job_id, rank)``'s hold-test file, or None when the file is
         missing, does not load, is not a hold test, or records another SHA-256 than ``digest`` (default: the
-        grasp file's own now)."""
+        grasp file's own now).
+        """
         digest = self.grasp_digest(job_id, rank) if digest is None else digest
         path = self.sim_path(job_id, rank)
         if digest is None or not path.is_file():
             return None
         try:
             data = read_value(path, max_bytes=MAX_RESULT_BYTES, max_values=MAX_RESULT_VALUES)
-            if data["format"] != SIM_FORMAT or data["grasp_file"] != self._grasp_file(job_id, rank) \
-                    or data["grasp_sha256"] != digest:
+            if (
+                data["format"] != SIM_FORMAT
+                or data["grasp_file"] != self._grasp_file(job_id, rank)
+                or data["grasp_sha256"] != digest
+            ):
                 return None
             return sim_columns(data["result"])
         except (DocumentError, KeyError, TypeError, ValueError):
@@ -372,7 +422,8 @@ class ResultStore:
 
         Each finished job's CSV lines are rendered once (:meth:`_table_lines`, again only when a new
         metric adds a column); a rebuild joins them, so a run's tables cost linear time in its job
-        count."""
+        count.
+        """
         done = [j.job_id for j in self.jobs if j.job_id in self.results]
         present = {k for job_id in done for g in self.results[job_id].grasps for k in g.metrics}
         present |= {k for columns in self.sims.values() for k in columns}
@@ -389,8 +440,13 @@ class ResultStore:
         cached = self._lines.get(job_id)
         if cached is None or cached[0] != metrics:
             job_row, grasps = self._table_rows(job_id)
-            grasp_rows = [{**{k: v for k, v in g.items() if k != "metrics"},
-                           **{m: _cell(g["metrics"].get(m, "")) for m in metrics}} for g in grasps]
+            grasp_rows = [
+                {
+                    **{k: v for k, v in g.items() if k != "metrics"},
+                    **{m: _cell(g["metrics"].get(m, "")) for m in metrics},
+                }
+                for g in grasps
+            ]
             grasp_cols = [*JOB_COLUMNS, "attempts", "rank", "kind", "links", "grasp_file", *metrics]
             job_cols = [*JOB_COLUMNS, "n_found", "attempts", "seconds", "reason"]
             cached = (metrics, _csv(job_cols, [job_row], header=False), _csv(grasp_cols, grasp_rows, header=False))
@@ -405,35 +461,69 @@ class ResultStore:
         if cached is None:
             result = self.results[job_id]
             fields = self._job_fields(result.job)
-            job_row = {**fields, "n_found": len(result.grasps), "attempts": result.attempts,
-                       "seconds": result.seconds, "reason": result.reason or ""}
-            grasps = [{**fields, "attempts": result.attempts, **self._grasp_fields(result, rank, grasp),
-                       "metrics": {**grasp.metrics, **self.sims.get((job_id, rank), {})}}
-                      for rank, grasp in enumerate(result.grasps, start=1)]
+            job_row = {
+                **fields,
+                "n_found": len(result.grasps),
+                "attempts": result.attempts,
+                "seconds": result.seconds,
+                "reason": result.reason or "",
+            }
+            grasps = [
+                {
+                    **fields,
+                    "attempts": result.attempts,
+                    **self._grasp_fields(result, rank, grasp),
+                    "metrics": {**grasp.metrics, **self.sims.get((job_id, rank), {})},
+                }
+                for rank, grasp in enumerate(result.grasps, start=1)
+            ]
             cached = self._rows[job_id] = (job_row, grasps)
         return cached
 
     def _job_fields(self, job: SynthesisJob) -> dict[str, Any]:
         h = job.hand
-        return {"job_id": job.job_id, "object": self.names[job.job_id], "object_type": job.object_spec["type"],
-                "object_spec": json.dumps(job.object_spec, sort_keys=True), "hl": h.hl, "hb": h.hb, "side": h.side,
-                "proportions": h.proportions, "radius_scale": h.radius_scale, "hand_density": h.density, "mu": job.mu,
-                "kind_wanted": job.kind, "n_grasps": job.n_grasps, "seed": job.seed, "gravity_x": job.gravity[0],
-                "gravity_y": job.gravity[1], "gravity_z": job.gravity[2], "worst_axis": int(job.worst_axis),
-                "simulate": int(job.simulate), "tau_max": job.tau_max, "max_attempts": job.max_attempts}
+        return {
+            "job_id": job.job_id,
+            "object": self.names[job.job_id],
+            "object_type": job.object_spec["type"],
+            "object_spec": json.dumps(job.object_spec, sort_keys=True),
+            "hl": h.hl,
+            "hb": h.hb,
+            "side": h.side,
+            "proportions": h.proportions,
+            "radius_scale": h.radius_scale,
+            "hand_density": h.density,
+            "mu": job.mu,
+            "kind_wanted": job.kind,
+            "n_grasps": job.n_grasps,
+            "seed": job.seed,
+            "gravity_x": job.gravity[0],
+            "gravity_y": job.gravity[1],
+            "gravity_z": job.gravity[2],
+            "worst_axis": int(job.worst_axis),
+            "simulate": int(job.simulate),
+            "tau_max": job.tau_max,
+            "max_attempts": job.max_attempts,
+        }
 
     def _grasp_fields(self, result: SynthesisResult, rank: int, grasp: Grasp) -> dict[str, Any]:
         path = self.grasp_path(result.job.job_id, rank).relative_to(self.root)
-        return {"rank": rank, "kind": grasp.kind, "links": ";".join(c.link for c in grasp.contacts),
-                "grasp_file": path.as_posix()}
+        return {
+            "rank": rank,
+            "kind": grasp.kind,
+            "links": ";".join(c.link for c in grasp.contacts),
+            "grasp_file": path.as_posix(),
+        }
 
     def _manifest_ids(self) -> list[str] | None:
         path = self.root / MANIFEST
         if not path.exists():
             return None
         try:
-            return [str(j["job_id"]) for j in read_value(path, max_bytes=MAX_RESULT_BYTES,
-                                                         max_values=MAX_RESULT_VALUES)["jobs"]]
+            return [
+                str(j["job_id"])
+                for j in read_value(path, max_bytes=MAX_RESULT_BYTES, max_values=MAX_RESULT_VALUES)["jobs"]
+            ]
         except (DocumentError, KeyError, TypeError):
             raise OutputError(f"{str(path)!r} is not a fivehand batch manifest: choose another --out") from None
 
@@ -461,15 +551,17 @@ def check_results_folder(root: str | Path, missing_ok: bool = False) -> None:
     if fmt == FORMAT:
         return
     if isinstance(fmt, str) and fmt.startswith("fivehand-design/"):
-        raise OutputError(f"{str(root)!r} is a design study, not a fivehand synthesize results folder (its "
-                          f"synthesis runs are in {str(Path(root) / 'synthesis')!r})")
+        raise OutputError(
+            f"{str(root)!r} is a design study, not a fivehand synthesize results folder (its "
+            f"synthesis runs are in {str(Path(root) / 'synthesis')!r})"
+        )
     job_file = data.get("job_file") if isinstance(data, dict) else None
     rerun = f"fivehand synthesize {job_file or 'JOBFILE'} --out NEWDIR"
     if fmt in OLD_FORMATS:
-        raise OutputError(
-            f"{str(root)!r} was written by an older fivehand (format {fmt}): re-run it with `{rerun}`")
-    raise OutputError(f"{str(path)!r} has format {fmt!r}, not {FORMAT!r}: choose another --out, or re-run with "
-                      f"`{rerun}`")
+        raise OutputError(f"{str(root)!r} was written by an older fivehand (format {fmt}): re-run it with `{rerun}`")
+    raise OutputError(
+        f"{str(path)!r} has format {fmt!r}, not {FORMAT!r}: choose another --out, or re-run with `{rerun}`"
+    )
 
 
 def sim_columns(result: Mapping[str, Any]) -> dict[str, int]:
@@ -488,12 +580,14 @@ def sim_columns(result: Mapping[str, Any]) -> dict[str, int]:
     except (KeyError, TypeError) as exc:
         raise ValueError(f"not a hold test's result (missing {exc})") from None
     if labels != list(AXIS_LABELS) or not all(isinstance(h, bool) for h in held):
-        raise ValueError(f"not a hold test's result: runs {labels!r}, expected {list(AXIS_LABELS)} with held true/false")
+        raise ValueError(
+            f"not a hold test's result: runs {labels!r}, expected {list(AXIS_LABELS)} with held true/false"
+        )
     if count != sum(held) or not (along is None or isinstance(along, bool)):
         raise ValueError(f"a hold test's counts disagree with its runs (hold_count {count!r}, held {held})")
     columns = {} if along is None else {"sim_hold_gravity": int(along)}
     columns["sim_hold_6"] = int(count)
-    columns.update({HELD_COLUMNS[lab]: int(h) for lab, h in zip(labels, held)})
+    columns.update({HELD_COLUMNS[lab]: int(h) for lab, h in zip(labels, held, strict=False)})
     return columns
 
 

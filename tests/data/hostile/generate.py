@@ -53,14 +53,18 @@ def main() -> None:
     grasp("refuse_contacts_1000", setter(contacts=many))
     grasp("refuse_mu_401_digits", text=json.dumps(BASE).replace('"mu": 0.5', '"mu": 1' + "0" * 400))
     grasp("refuse_mu_5000_digits", text=json.dumps(BASE).replace('"mu": 0.5', '"mu": 1' + "0" * 4999))
-    grasp("refuse_hl_401_digits", text=json.dumps({**BASE, "hand": {"hl": 0}}).replace('"hl": 0', '"hl": 1' + "0" * 400))
+    grasp(
+        "refuse_hl_401_digits", text=json.dumps({**BASE, "hand": {"hl": 0}}).replace('"hl": 0', '"hl": 1' + "0" * 400)
+    )
     sphere = {"type": "sphere", "radius": 0.03, "mass": 0.1}
     grasp("refuse_sphere_radius_1e300", setter(object={**sphere, "radius": 1e300}))
     grasp("refuse_sphere_radius_1e-300", setter(object={**sphere, "radius": 1e-300}))
     grasp("ok_sphere_object", setter(object=sphere, external_wrench=None, center=None))
     grasp("refuse_deep_nesting", text="[" * 20_000 + "]" * 20_000)
-    grasp("refuse_positions_1e306", lambda d: [c.update(position=[x * 1e306 for x in c["position"]])
-                                              for c in d["contacts"]])
+    grasp(
+        "refuse_positions_1e306",
+        lambda d: [c.update(position=[x * 1e306 for x in c["position"]]) for c in d["contacts"]],
+    )
     grasp("ok_normals_1e300", lambda d: [c.update(normal=[x * 1e300 for x in c["normal"]]) for c in d["contacts"]])
     grasp("ok_normals_1e-300", lambda d: [c.update(normal=[x * 1e-300 for x in c["normal"]]) for c in d["contacts"]])
     grasp("refuse_normal_zero", lambda d: d["contacts"][0].update(normal=[0.0, 0.0, 0.0]))
@@ -77,7 +81,10 @@ def main() -> None:
     (HERE / "grasp_refuse_not_utf8.json").write_bytes(b'{"mu": "\xff"}')
     grasp("ok_fpc_no_wrench", setter(contact_model="fpc", external_wrench=None))
 
-    job("refuse_alias_bomb_objects", f"objects: {bomb('{name: ball, type: sphere, radius: 0.03, mass: 0.1}')}\nmu: 0.5\n")
+    job(
+        "refuse_alias_bomb_objects",
+        f"objects: {bomb('{name: ball, type: sphere, radius: 0.03, mass: 0.1}')}\nmu: 0.5\n",
+    )
     job("refuse_alias_bomb_name", JOB.replace("name: ball", f"name: {bomb()}"))
     job("refuse_alias_bomb_radius", JOB.replace("radius: 0.03", f"radius: {bomb('0.03')}"))
     job("refuse_alias_bomb_hands", JOB + f"hands: {bomb('{hl: 0.19, hb: 0.09}')}\n")
@@ -94,8 +101,13 @@ def main() -> None:
     job("refuse_python_object_tag", JOB + "seed: !!python/object/apply:os.system ['echo pwned']\n")
     job("refuse_unknown_key", JOB + "sede: 3\n")
     job("refuse_key_newline", JOB + '"seed\\nTraceback (most recent call last):": 1\n')
-    job("refuse_mesh_nul_path", JOB.replace("{name: ball, type: sphere, radius: 0.03, mass: 0.1}",
-                                            '{name: part, type: mesh, path: "meshes/\\0part.stl", mass: 0.1}'))
+    job(
+        "refuse_mesh_nul_path",
+        JOB.replace(
+            "{name: ball, type: sphere, radius: 0.03, mass: 0.1}",
+            '{name: part, type: mesh, path: "meshes/\\0part.stl", mass: 0.1}',
+        ),
+    )
     hands = ", ".join(f"{{hl: {0.15 + i * 0.0003:.4f}, hb: 0.07}}" for i in range(101))
     mus = ", ".join(f"{0.01 * i:.2f}" for i in range(100))
     job("refuse_too_many_jobs", JOB.replace("mu: 0.5", f"mu: [{mus}]") + f"hands: [{hands}]\n")
