@@ -67,6 +67,47 @@ def test_the_scan_catches_each_pattern():
     assert not any(p.search("docs/hand-model.md and fivehand/work/x.py") for p in OUTSIDE)
 
 
+#: The binary files a clone may hold: images and meshes. Anything else binary (a profiler dump, an
+#: archive, a compiled file) is a mistake to commit.
+BINARY_ALLOWED = {".png", ".jpg", ".jpeg", ".gif", ".stl", ".obj", ".glb", ".ply", ".dae"}
+#: ... and the hostile-input corpus, whose files are meant not to be valid text.
+BINARY_ALLOWED_DIRS = ("tests/data/hostile/",)
+
+
+def is_binary(data: bytes) -> bool:
+    """True for bytes with a NUL in their first 8 KiB or that are not UTF-8 text."""
+    if b"\0" in data[:8192]:
+        return True
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError:
+        return True
+    return False
+
+
+def test_committed_binary_files_are_images_or_meshes():
+    files = tracked_files()
+    binary = [p for p in files if is_binary(p.read_bytes())]
+    assert any(p.suffix == ".png" for p in binary)  # the scan really sees the figures
+    bad = [
+        rel
+        for rel in (p.relative_to(ROOT).as_posix() for p in binary)
+        if Path(rel).suffix.lower() not in BINARY_ALLOWED and not rel.startswith(BINARY_ALLOWED_DIRS)
+    ]
+    assert bad == [], f"binary files outside the allow-list {sorted(BINARY_ALLOWED)}: {bad}"
+
+
+def test_the_binary_check_catches_a_profiler_dump(tmp_path):
+    import cProfile
+    import pstats
+
+    dump = tmp_path / "pp.out"
+    cProfile.run("sum(range(10))", str(dump))
+    assert pstats.Stats(str(dump)).total_calls > 0
+    assert is_binary(dump.read_bytes()) and dump.suffix not in BINARY_ALLOWED
+    assert not is_binary("a text file, UTF-8: μ ≤ 1\n".encode())
+
+
 MD_LINK = re.compile(r"\]\(([^)\s]+)\)")
 DOC_PATH = re.compile(r"\bdocs/[\w.-]+\.md\b")
 
