@@ -31,7 +31,7 @@ def synthesize_box_grasp(attempts: int) -> fivehand.Grasp:
         BOX,
         mu=0.8,
         kind="precision",
-        n_grasps=1,
+        count=1,
         seed=0,
         max_attempts=attempts,
     )

@@ -29,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
 
     ball = {"type": "sphere", "radius": args.radius, "mass": args.mass}
     job = fivehand.SynthesisJob(
-        fivehand.HandParameters(), ball, mu=args.mu, kind="power", n_grasps=1, seed=args.seed, max_attempts=100
+        fivehand.HandParameters(), ball, mu=args.mu, kind="power", count=1, seed=args.seed, max_attempts=100
     )
     result = fivehand.synthesize(job)
     if not result.grasps:

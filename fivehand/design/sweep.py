@@ -152,7 +152,7 @@ class Sweep:
             object_spec=spec,
             mu=mu,
             kind=self.kind,
-            n_grasps=self.count,
+            count=self.count,
             seed=seed,
             gravity=self.gravity,
             worst_axis=self.worst_axis,

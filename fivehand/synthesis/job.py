@@ -31,7 +31,7 @@ GRASP_KINDS: tuple[str, ...] = ("precision", "power", "any")
 
 @dataclass(frozen=True)
 class SynthesisJob:
-    """Find up to ``n_grasps`` verified grasps of one object by one hand.
+    """Find up to ``count`` verified grasps of one object by one hand.
 
     Attributes:
         hand: The hand's parameters.
@@ -40,7 +40,8 @@ class SynthesisJob:
         mu: Friction coefficient hand-object, >= 0.
         kind: ``"precision"`` (2-5 fingertips), ``"power"`` (inner links and
             palm) or ``"any"``.
-        n_grasps: How many grasps are wanted, >= 1.
+        count: How many grasps are wanted, >= 1 (a job file's ``grasps.count``). ``n_grasps``, its
+            former name, still works as a keyword and an attribute; files and tables keep it.
         seed: Seed of every random choice: same job, same grasps.
         gravity: Gravity in the wrist frame [m/s^2], shape (3,).
         worst_axis: Also report the worst of the six axis directions of gravity.
@@ -54,17 +55,17 @@ class SynthesisJob:
             (:mod:`fivehand.execution`) predicts that it holds under every test load;
             False keeps every verified grasp (their documents still carry the plan
             and its predicted margins), e.g. to measure the check against simulation.
-        best_of: How many verified grasps to find before keeping the best ``n_grasps`` of them
-            (by score), in [n_grasps, 10^7]; ``None`` (the default) stops at ``n_grasps``, the
+        best_of: How many verified grasps to find before keeping the best ``count`` of them
+            (by score), in [count, 10^7]; ``None`` (the default) stops at ``count``, the
             fastest. The search ends at ``best_of`` grasps or ``max_attempts`` attempts, whichever
-            comes first: ``best_of=max_attempts`` returns the best ``n_grasps`` of the whole budget.
+            comes first: ``best_of=max_attempts`` returns the best ``count`` of the whole budget.
     """
 
     hand: HandParameters
     object_spec: Mapping[str, Any]
     mu: float
     kind: str = "any"
-    n_grasps: int = 5
+    count: int = 5
     seed: int = 0
     gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)
     worst_axis: bool = False
@@ -82,7 +83,7 @@ class SynthesisJob:
         object.__setattr__(self, "object_spec", dict(self.object_spec))
         object.__setattr__(self, "mu", number_in_range("mu", self.mu, 0.0, 10.0))
         object.__setattr__(self, "kind", choice("kind", self.kind, GRASP_KINDS))
-        object.__setattr__(self, "n_grasps", _count("n_grasps", self.n_grasps, 1, 10_000))
+        object.__setattr__(self, "count", _count("count", self.count, 1, 10_000))
         object.__setattr__(self, "seed", _count("seed", self.seed, 0, 2**63 - 1))
         g = tuple(number_in_range(f"gravity[{i}]", v, -1e3, 1e3) for i, v in enumerate(self.gravity))
         if len(g) != 3:
@@ -98,21 +99,26 @@ class SynthesisJob:
         object.__setattr__(self, "tau_max", number_in_range("tau_max", self.tau_max, 0.0, 1e3, "N m", lo_open=True))
         object.__setattr__(self, "max_attempts", _count("max_attempts", self.max_attempts, 1, 10**7))
         if self.best_of is not None:
-            object.__setattr__(self, "best_of", _count("best_of", self.best_of, self.n_grasps, 10**7))
+            object.__setattr__(self, "best_of", _count("best_of", self.best_of, self.count, 10**7))
 
     @property
     def search_count(self) -> int:
-        """Verified grasps the search looks for before it stops: ``best_of``, else ``n_grasps``."""
-        return self.n_grasps if self.best_of is None else self.best_of
+        """Verified grasps the search looks for before it stops: ``best_of``, else ``count``."""
+        return self.count if self.best_of is None else self.best_of
+
+    @property
+    def n_grasps(self) -> int:
+        """The former name of :attr:`count`."""
+        return self.count
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-able description; ``SynthesisJob.from_dict(job.to_dict()) == job``.
 
         ``simulate`` appears only when True, ``plan_check`` only when False and ``best_of`` only
         when set, so the ids of the jobs written before they existed (and of every job on their
-        defaults) stay what they were.
+        defaults) stay what they were; for the same reason ``count`` is written ``n_grasps``.
         """
-        d = asdict(self)
+        d = {_FILE_KEYS.get(k, k): v for k, v in asdict(self).items()}
         d["gravity"] = list(self.gravity)
         if not self.simulate:
             del d["simulate"]
@@ -125,6 +131,8 @@ class SynthesisJob:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SynthesisJob:
         d = dict(d)
+        if "n_grasps" in d:
+            d["count"] = d.pop("n_grasps")
         d["hand"] = HandParameters(**d["hand"])
         d["gravity"] = tuple(d.get("gravity", (0.0, 0.0, -9.81)))
         return cls(**d)
@@ -140,6 +148,30 @@ class SynthesisJob:
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+_FILE_KEYS = {"count": "n_grasps"}  # field -> key in job dicts (hashed into job_id) and tables
+_dataclass_init = SynthesisJob.__init__
+
+
+@functools.wraps(_dataclass_init)
+def _init_with_alias(self: SynthesisJob, *args: Any, n_grasps: int | None = None, **kwargs: Any) -> None:
+    """Make ``SynthesisJob(..., n_grasps=n)``, the former spelling, mean ``count=n``.
+
+    Args:
+        self: The job being built.
+        *args: The dataclass's positional arguments.
+        n_grasps: The former name of ``count``; give one of the two.
+        **kwargs: The dataclass's keyword arguments.
+    """
+    if n_grasps is not None:
+        if "count" in kwargs or len(args) > 4:
+            raise TypeError("SynthesisJob() takes count or n_grasps (its former name), not both")
+        kwargs["count"] = n_grasps
+    _dataclass_init(self, *args, **kwargs)
+
+
+SynthesisJob.__init__ = _init_with_alias  # type: ignore[method-assign]
+
+
 @dataclass(frozen=True)
 class SynthesisResult:
     """What one job produced.
@@ -149,10 +181,10 @@ class SynthesisResult:
         grasps: Verified grasps (documents), best first (by ``metrics["score"]``).
         attempts: Candidates tried.
         seconds: Wall time spent [s].
-        reason: Why fewer than ``job.n_grasps`` grasps were found (``None``
+        reason: Why fewer than ``job.count`` grasps were found (``None``
             when all were), e.g. "object wider than the hand's pad gap".
         n_verified: Verified grasps found in ``attempts`` attempts, before the best
-            ``job.n_grasps`` were kept (more than ``len(grasps)`` only with ``job.best_of``;
+            ``job.count`` were kept (more than ``len(grasps)`` only with ``job.best_of``;
             ``None`` given means ``len(grasps)``, as in results written before it existed).
     """
 

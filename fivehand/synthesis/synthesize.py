@@ -1,8 +1,8 @@
 """``synthesize(job)``: verified, ranked grasps of one object by one hand.
 
 For attempt k = 0, 1, … (up to ``job.max_attempts``, stopping at
-``job.n_grasps`` grasps, or at ``job.best_of`` when set, of which the best
-``job.n_grasps`` are kept) a generator of :mod:`.candidates` proposes
+``job.count`` grasps, or at ``job.best_of`` when set, of which the best
+``job.count`` are kept) a generator of :mod:`.candidates` proposes
 ``(q, object pose)`` from the random stream ``default_rng([job.seed, k])``:
 precision for ``kind="precision"``, power for ``"power"``, alternating for
 ``"any"``. :func:`.verify.verify_grasp` checks it from scratch; a grasp is
@@ -172,11 +172,11 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
             doc = replace(doc, metrics={**doc.metrics, **held})
         found.append((metrics["score"], k, doc))
     found.sort(key=lambda e: (-e[0], e[1]))
-    grasps = tuple(g for _, _, g in found[: job.n_grasps])
+    grasps = tuple(g for _, _, g in found[: job.count])
     reason = None
-    if len(grasps) < job.n_grasps:
+    if len(grasps) < job.count:
         counts = ", ".join(f"{name} {n}" for name, n in sorted(rejected.items(), key=lambda e: (-e[1], e[0])))
-        reason = f"found {len(grasps)} of {job.n_grasps} grasps in {attempts} attempts" + (
+        reason = f"found {len(grasps)} of {job.count} grasps in {attempts} attempts" + (
             f"; rejected: {counts}" if counts else ""
         )
     return SynthesisResult(job, grasps, attempts, time.perf_counter() - t0, reason, len(found))

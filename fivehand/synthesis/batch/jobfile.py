@@ -163,7 +163,7 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
                             object_spec=spec,
                             mu=mu,
                             kind=want.kind,
-                            n_grasps=want.count,
+                            count=want.count,
                             max_attempts=want.max_attempts,
                             best_of=want.best_of,
                             **common,

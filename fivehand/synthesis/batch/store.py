@@ -495,7 +495,7 @@ class ResultStore:
             "hand_density": h.density,
             "mu": job.mu,
             "kind_wanted": job.kind,
-            "n_grasps": job.n_grasps,
+            "n_grasps": job.count,
             "seed": job.seed,
             "gravity_x": job.gravity[0],
             "gravity_y": job.gravity[1],
