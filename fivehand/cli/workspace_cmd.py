@@ -1,7 +1,7 @@
 """``fivehand workspace``: the paper's Fig. 2 and Fig. 3 with their numbers.
 
 Samples every finger (the paper's grid by default, or seeded uniform
-samples), and writes into ``--out DIR``:
+samples), and writes into ``--out DIR`` (:mod:`fivehand.paper.workspace_outputs`):
 
 * ``fig2_workspace.png`` - the fingertip clouds and the neutral hand;
 * ``fig3_hull.png`` - the whole-hand hull on the palm plane, tip-span circle;
@@ -18,15 +18,12 @@ Definitions of the tip span and the envelope: docs/hand-model.md.
 from __future__ import annotations
 
 import argparse
-import io
-import json
 import time
 from pathlib import Path
 
-from .._util.atomic import write_bytes_atomic
 from .._util.errors import InvalidParameter
 from .._util.progress import ProgressBar
-from .common import OutputError, add_hand_arguments, add_quiet_argument, hand_parameters, write_text_atomic, wrote
+from .common import OutputError, add_hand_arguments, add_quiet_argument, hand_parameters, wrote
 
 DEFAULT_GRID = 8
 DEFAULT_SAMPLES_SEED = 0
@@ -65,18 +62,6 @@ def _cloud_points(value: str) -> int:
     return int(n)
 
 
-def subsample(cloud, n: int | None, seed: int = 0):
-    """At most ``n`` rows of the (N, 3) ``cloud`` (all with ``n`` None): a uniform random subset
-    without replacement from ``default_rng(seed)``, in their original order.
-    """
-    import numpy as np
-
-    if n is None or len(cloud) <= n:
-        return cloud
-    rows = np.sort(np.random.default_rng(seed).choice(len(cloud), size=n, replace=False))
-    return cloud[rows]
-
-
 def sampling_from_args(args: argparse.Namespace):
     """The :class:`WorkspaceSampling` named by ``--grid`` / ``--samples`` / ``--seed``."""
     from ..kinematics import WorkspaceSampling
@@ -97,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
 
     from ..hand.hand import load_hand
     from ..kinematics import compute_workspace, hand_chains
-    from ..paper.workspace_figures import figure_hull, figure_workspace
+    from ..paper.workspace_outputs import write_workspace_outputs
 
     hand = load_hand(params)
     dofs = [c.dof for c in hand_chains(hand).values()]
@@ -111,22 +96,7 @@ def run(args: argparse.Namespace) -> int:
         if bar is not None:
             bar.close()
 
-    write_bytes_atomic(out / "fig2_workspace.png", _png(figure_workspace(ws, hand)))
-    write_bytes_atomic(out / "fig3_hull.png", _png(figure_hull(ws, hand)))
-    buf = io.BytesIO()
-    import numpy as np
-
-    kept = {f: subsample(c, cloud_points, sampling.seed) for f, c in ws.clouds.items()}
-    np.savez_compressed(buf, **kept)
-    write_bytes_atomic(out / "clouds.npz", buf.getvalue())
-    summary = {
-        "hand": {"hl": params.hl, "hb": params.hb, "side": params.side, "proportions": params.proportions},
-        **ws.summary(),
-        "seconds_sampling_and_hulls": ws.seconds,
-        "cloud_points_written": {f: len(c) for f, c in kept.items()},
-    }
-    summary["seconds"] = time.perf_counter() - t0
-    write_text_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    summary = write_workspace_outputs(out, ws, hand, cloud_points, started=t0)
     env = ws.envelope
     wrote(
         args,
@@ -145,9 +115,3 @@ def _output_dir(path: str) -> Path:
     except OSError as exc:
         raise OutputError(f"cannot create --out {path!r}: {exc.strerror}") from None
     return out
-
-
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    return buf.getvalue()

@@ -34,6 +34,7 @@ from .manipulability import (
 )
 from .problem import ComplianceProblem, build_compliance_problem, contact_jacobians, problem_from_jacobians
 from .quasistatic import QuasistaticMaps, QuasistaticResponse, quasistatic_maps
+from .report_table import compliance_table
 from .stiffness import (
     ContactStiffness,
     PadModel,
@@ -70,6 +71,7 @@ __all__ = [
     "build_compliance_problem",
     "compliance_metrics",
     "compliance_report",
+    "compliance_table",
     "contact_jacobians",
     "contact_stiffness",
     "default_joint_stiffness",
