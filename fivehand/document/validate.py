@@ -150,9 +150,18 @@ def _range(metadata: list[Any], value: Any) -> tuple[str, str] | None:
     return allowed, hint
 
 
-def _leaf_metadata(model: type[BaseModel], data: Any, keys: list[Any]) -> list[Any]:
-    """The Field metadata (``FieldInfo``s, ``annotated_types`` bounds) of the value at ``keys``
-    inside ``data`` validated by ``model``; [] when the path cannot be followed.
+def _follow(model: type[BaseModel], data: Any, keys: list[Any]) -> tuple[Any, Any, list[Any]] | None:
+    """Walk ``keys`` down ``data`` validated by ``model``.
+
+    Args:
+        model: The pydantic model of ``data``.
+        data: The parsed file.
+        keys: The path, field names and list indices.
+
+    Returns:
+        ``(type, value, metadata)`` at the end of the path: the annotated type there, the value
+        of ``data`` there and the ``FieldInfo`` of the last field (``[]`` after a list index);
+        ``None`` when the path cannot be followed.
     """
     tp: Any = model
     node = data
@@ -162,18 +171,29 @@ def _leaf_metadata(model: type[BaseModel], data: Any, keys: list[Any]) -> list[A
         try:
             child = node[key]
         except (KeyError, IndexError, TypeError):
-            return []
+            return None
         if isinstance(key, int):
             if typing.get_origin(tp) not in (list, tuple) or not typing.get_args(tp):
-                return []
+                return None
             tp, meta = typing.get_args(tp)[0], []
         else:
             cls = _model_of(tp, node)
             field = cls.model_fields.get(key) if cls is not None else None
             if field is None:
-                return []
+                return None
             tp, meta = field.annotation, [field]
         node = child
+    return tp, node, meta
+
+
+def _leaf_metadata(model: type[BaseModel], data: Any, keys: list[Any]) -> list[Any]:
+    """The Field metadata (``FieldInfo``s, ``annotated_types`` bounds) of the value at ``keys``
+    inside ``data`` validated by ``model``; [] when the path cannot be followed.
+    """
+    found = _follow(model, data, keys)
+    if found is None:
+        return []
+    tp, node, meta = found
     return meta + _unwrap(tp, node)[1]
 
 
@@ -266,25 +286,10 @@ def _allowed(kind: str, ctx: dict, msg: str) -> str:
 
 def _field_names(model: type[BaseModel], data: Any, keys: list[Any]) -> list[str]:
     """Keys allowed at ``keys`` inside ``data`` validated by ``model`` ([] when unknown)."""
-    tp: Any = model
-    node = data
-    for key in keys:
-        tp, _ = _unwrap(tp, node)
-        try:
-            child = node[key]
-        except (KeyError, IndexError, TypeError):
-            return []
-        if isinstance(key, int):
-            if typing.get_origin(tp) not in (list, tuple) or not typing.get_args(tp):
-                return []
-            tp = typing.get_args(tp)[0]
-        else:
-            cls = _model_of(tp, node)
-            field = cls.model_fields.get(key) if cls is not None else None
-            if field is None:
-                return []
-            tp = field.annotation
-        node = child
+    found = _follow(model, data, keys)
+    if found is None:
+        return []
+    tp, node, _ = found
     cls = _model_of(_unwrap(tp, node)[0], node)
     return list(cls.model_fields) if cls is not None else []
 
