@@ -20,11 +20,11 @@ import functools
 import os
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass
 from pathlib import Path
 
 from ..hand.parameters import HandParameters
-from ..synthesis.batch.runner import check_workers, dask_client, run_tasks
+from ..synthesis.batch.runner import RunCounts, check_workers, dask_client, run_tasks
 from ..synthesis.batch.store import ResultStore
 from ..synthesis.job import SynthesisResult
 from .grasp_metrics import GraspMetric, design_synthesize
@@ -42,7 +42,7 @@ class HandTask:
 
 
 @dataclass
-class DesignSummary:
+class DesignSummary(RunCounts):
     """What a design run did.
 
     Attributes:
@@ -58,10 +58,7 @@ class DesignSummary:
     out_dir: Path
     hands: int
     runs: int
-    skipped: int = 0
-    done: int = 0
-    failed: dict[str, str] = field(default_factory=dict)
-    seconds: float = 0.0
+    _: KW_ONLY
     table: object = None
 
 
@@ -143,7 +140,7 @@ def run_design(
                     error = TypeError(f"the task returned {type(result).__name__}, not its result")
             if error is not None:
                 key = f"hand {hand.label}" if isinstance(task, HandTask) else f"job {task.job_id}"
-                summary.failed[key] = f"{type(error).__name__}: {error}"
+                summary.fail(key, error)
             else:
                 if isinstance(task, HandTask):
                     store.add(hand, result)

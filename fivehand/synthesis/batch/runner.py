@@ -32,7 +32,7 @@ import sys
 import time
 import uuid
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 from pathlib import Path
 
 from ..._util.errors import FivehandError, InvalidParameter, MissingDependency
@@ -49,8 +49,34 @@ class SchedulerError(FivehandError):
     """The Dask scheduler cannot be reached."""
 
 
+@dataclass(kw_only=True)
+class RunCounts:
+    """The counters of a resumable run of tasks on :func:`run_tasks`, shared by the runs' summaries.
+
+    Attributes:
+        skipped: Tasks finished before (resume), not run again.
+        done: Tasks finished by this run.
+        failed: ``key -> "ErrorType: message"`` of the tasks that raised.
+        seconds: Wall time [s].
+    """
+
+    skipped: int = 0
+    done: int = 0
+    failed: dict[str, str] = field(default_factory=dict)
+    seconds: float = 0.0
+
+    def fail(self, key: str, error: BaseException) -> None:
+        """Record that the task ``key`` raised ``error``.
+
+        Args:
+            key: The task's key in :attr:`failed`.
+            error: What it raised.
+        """
+        self.failed[key] = f"{type(error).__name__}: {error}"
+
+
 @dataclass
-class BatchSummary:
+class BatchSummary(RunCounts):
     """What a batch run did.
 
     Attributes:
@@ -65,11 +91,8 @@ class BatchSummary:
 
     out_dir: Path
     total: int
-    skipped: int = 0
-    done: int = 0
-    failed: dict[str, str] = field(default_factory=dict)
+    _: KW_ONLY
     grasps: int = 0
-    seconds: float = 0.0
 
 
 def run_jobs(
@@ -135,7 +158,7 @@ def run_jobs(
             if error is None and not (isinstance(result, SynthesisResult) and result.job.job_id == job.job_id):
                 error = TypeError(f"synthesize returned {type(result).__name__}, not the SynthesisResult of this job")
             if error is not None:
-                summary.failed[job.job_id] = f"{type(error).__name__}: {error}"
+                summary.fail(job.job_id, error)
             else:
                 store.add(result)
                 summary.done += 1

@@ -30,7 +30,7 @@ import multiprocessing
 import os
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +39,7 @@ from ..._util.errors import InvalidParameter
 from ..._util.progress import ProgressBar
 from ...document.grasp import Grasp
 from ...document.read import DocumentError
-from .runner import check_workers, dask_client, run_tasks
+from .runner import RunCounts, check_workers, dask_client, run_tasks
 from .store import SIM_DIR, SIM_SUMMARY_CSV, ResultStore, sim_columns
 
 #: Columns of ``sim_summary.csv``.
@@ -74,7 +74,7 @@ def simulate_task(task: SimTask) -> dict[str, Any]:
 
 
 @dataclass
-class SimSummary:
+class SimSummary(RunCounts):
     """What a ``simulate DIR`` run did.
 
     Attributes:
@@ -92,11 +92,8 @@ class SimSummary:
     jobs: int
     unfinished: int
     total: int
-    skipped: int = 0
-    done: int = 0
-    failed: dict[str, str] = field(default_factory=dict)
+    _: KW_ONLY
     rates: list[dict[str, Any]] = field(default_factory=list)
-    seconds: float = 0.0
 
 
 def run_simulations(
@@ -165,7 +162,7 @@ def run_simulations(
                 except (ValueError, TypeError) as exc:  # not a hold test's result
                     error = exc
             if error is not None:
-                summary.failed[key] = f"{type(error).__name__}: {error}"
+                summary.fail(key, error)
             left[task.job_id] -= 1
             if left[task.job_id] == 0:
                 store.write_tables()  # a job's grasps all tested: its rows complete
