@@ -1,7 +1,7 @@
 """``fivehand workspace``: the paper's Fig. 2 and Fig. 3 with their numbers.
 
 Samples every finger (the paper's grid by default, or seeded uniform
-samples), and writes into ``--out DIR`` (:mod:`fivehand.paper.workspace_outputs`):
+samples), and writes into ``--out DIR``:
 
 * ``fig2_workspace.png`` - the fingertip clouds and the neutral hand;
 * ``fig3_hull.png`` - the whole-hand hull on the palm plane, tip-span circle;
