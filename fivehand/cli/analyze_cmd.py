@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from .common import add_force_argument, add_quiet_argument, check_output, emit
+from .common import add_output_arguments, check_output, emit
 
 
 def register(subparsers) -> None:
@@ -18,9 +18,7 @@ def register(subparsers) -> None:
     )
     p.add_argument("grasp", metavar="DOC.json", help="grasp document")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    p.add_argument("-o", "--output", default=None, help="write to this file (atomically) instead of stdout")
-    add_force_argument(p)
-    add_quiet_argument(p)
+    add_output_arguments(p, "write to this file (atomically) instead of stdout")
     p.set_defaults(func=run)
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Mapping
 
 from .._util.atomic import OutputError, check_target, write_text_atomic
 
@@ -18,11 +19,14 @@ __all__ = [
     "add_batch_arguments",
     "add_force_argument",
     "add_hand_arguments",
+    "add_output_arguments",
     "add_quiet_argument",
     "add_runner_arguments",
     "check_output",
     "emit",
     "hand_parameters",
+    "interrupted",
+    "report_failures",
     "workers_count",
     "wrote",
     "write_text_atomic",
@@ -113,6 +117,24 @@ def check_output(output: str | None, force: bool = False) -> None:
         check_target(output, force)
 
 
+def add_output_arguments(
+    parser: argparse.ArgumentParser, help_text: str = "output file (default: stdout)", required: bool = False
+) -> None:
+    """Add the flags of a command that writes one file: ``-o/--output``, ``--force`` and ``--quiet``.
+
+    Args:
+        parser: The command's parser.
+        help_text: The help of ``-o/--output``.
+        required: Whether ``-o/--output`` must be given (else the output goes to stdout).
+    """
+    if required:
+        parser.add_argument("-o", "--output", required=True, help=help_text)
+    else:
+        parser.add_argument("-o", "--output", default=None, help=help_text)
+    add_force_argument(parser)
+    add_quiet_argument(parser)
+
+
 def add_quiet_argument(parser: argparse.ArgumentParser, progress: bool = False) -> None:
     """Add ``--quiet``: no ``wrote PATH`` lines on stderr (and no progress bar, with ``progress``)."""
     parser.add_argument(
@@ -140,3 +162,43 @@ def emit(text: str, output: str | None, force: bool = False, args: argparse.Name
         write_text_atomic(output, text, force)
         if args is not None:
             wrote(args, output)
+
+
+#: Failures listed one by one at the end of a batch command, at most.
+FAILED_LISTED = 5
+
+
+def interrupted(command: str, what: str, folder: object) -> int:
+    """Say on stderr that a resumable run was stopped by Ctrl-C, and what it kept.
+
+    Args:
+        command: The sub-command, e.g. ``"synthesize"``.
+        what: What was kept, the words before ``kept in``, e.g. ``"3 of 8 jobs finished and"``.
+        folder: The results folder.
+
+    Returns:
+        The exit status of an interrupted run, 130.
+    """
+    print(f"fivehand {command}: interrupted: {what} kept in {folder} (rerun with --resume to finish)", file=sys.stderr)
+    return 130
+
+
+def report_failures(command: str, failed: Mapping[str, str], what: str, item: str = "") -> int:
+    """List the first :data:`FAILED_LISTED` failures of a batch run and their count on stderr.
+
+    Args:
+        command: The sub-command, e.g. ``"synthesize"``.
+        failed: ``key -> error`` of the tasks that raised (a summary's ``failed``).
+        what: The count's noun phrase, e.g. ``"of 8 jobs"`` (after the number of failures).
+        item: The word before each key, with its space, e.g. ``"job "``; ``""`` when the keys say it.
+
+    Returns:
+        The exit status of a run with failures, 1.
+    """
+    for key, error in list(failed.items())[:FAILED_LISTED]:
+        print(f"fivehand {command}: {item}{key} failed: {error}", file=sys.stderr)
+    print(
+        f"fivehand {command}: {len(failed)} {what} failed; the others are kept (rerun with --resume to retry)",
+        file=sys.stderr,
+    )
+    return 1

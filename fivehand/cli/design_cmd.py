@@ -25,9 +25,8 @@ which finishes the same sweep, skipping finished work. Exit codes: 0 done,
 from __future__ import annotations
 
 import argparse
-import sys
 
-from .common import add_batch_arguments, add_quiet_argument, workers_count, wrote
+from .common import add_batch_arguments, add_quiet_argument, interrupted, report_failures, workers_count, wrote
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -60,11 +59,7 @@ def run(args: argparse.Namespace) -> int:
             return _optimize(args, sweep, workers)
         return _sweep(args, sweep, workers)
     except KeyboardInterrupt:
-        print(
-            f"fivehand design: interrupted: finished work is kept in {args.out} (rerun with --resume to finish)",
-            file=sys.stderr,
-        )
-        return 130
+        return interrupted("design", "finished work is", args.out)
 
 
 def _sweep(args, sweep, workers: int | None) -> int:
@@ -88,13 +83,7 @@ def _sweep(args, sweep, workers: int | None) -> int:
         f"({summary.seconds:.1f} s)",
     )
     if summary.failed:
-        for key, error in list(summary.failed.items())[:5]:
-            print(f"fivehand design: {key} failed: {error}", file=sys.stderr)
-        print(
-            f"fivehand design: {len(summary.failed)} tasks failed; the others are kept (rerun with --resume to retry)",
-            file=sys.stderr,
-        )
-        return 1
+        return report_failures("design", summary.failed, "tasks")
     return 0
 
 

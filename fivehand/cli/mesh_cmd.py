@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_force_argument, add_hand_arguments, add_quiet_argument, check_output, hand_parameters, wrote
+from .common import add_hand_arguments, add_output_arguments, check_output, hand_parameters, wrote
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -12,9 +12,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_hand_arguments(p)
     p.add_argument("--format", default=None, help="stl | glb | obj (default: from the output's suffix)")
     p.add_argument("--pose", default=None, help="open | fist | pinch | power (default: the flat hand)")
-    p.add_argument("-o", "--output", required=True, help="output file")
-    add_force_argument(p)
-    add_quiet_argument(p)
+    add_output_arguments(p, "output file", required=True)
     p.set_defaults(func=run)
 
 

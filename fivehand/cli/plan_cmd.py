@@ -15,7 +15,7 @@ import argparse
 import sys
 from dataclasses import replace
 
-from .common import add_force_argument, add_quiet_argument, check_output, emit
+from .common import add_output_arguments, check_output, emit
 
 
 def register(subparsers) -> None:
@@ -25,9 +25,7 @@ def register(subparsers) -> None:
         description=__doc__.split("\n\n", 1)[1],
     )
     p.add_argument("grasp", metavar="DOC.json", help="grasp document with a hand, q, an object and mu")
-    p.add_argument("-o", "--output", default=None, help="output document (default: stdout)")
-    add_force_argument(p)
-    add_quiet_argument(p)
+    add_output_arguments(p, "output document (default: stdout)")
     p.set_defaults(func=run)
 
 

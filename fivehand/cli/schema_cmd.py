@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from .common import add_force_argument, add_quiet_argument, check_output, emit
+from .common import add_output_arguments, check_output, emit
 
 
 def register(subparsers) -> None:
@@ -16,9 +16,7 @@ def register(subparsers) -> None:
         "object spec or a design sweep file.",
     )
     p.add_argument("name", metavar="FORMAT", help="grasp | job | object | design")
-    p.add_argument("-o", "--output", default=None, help="write to this file (atomically) instead of stdout")
-    add_force_argument(p)
-    add_quiet_argument(p)
+    add_output_arguments(p, "write to this file (atomically) instead of stdout")
     p.set_defaults(func=run)
 
 

@@ -35,12 +35,18 @@ import json
 import sys
 from pathlib import Path
 
-from .common import add_force_argument, add_runner_arguments, check_output, emit, workers_count
+from .common import (
+    add_force_argument,
+    add_runner_arguments,
+    check_output,
+    emit,
+    interrupted,
+    report_failures,
+    workers_count,
+)
 
 #: The hold-test settings ``--preset`` chooses from.
 PRESETS = ("fivehand", "dexgraspbench")
-#: Failed grasps listed by name at most.
-FAILED_LISTED = 5
 
 
 def register(subparsers) -> None:
@@ -177,12 +183,7 @@ def run_folder(args: argparse.Namespace) -> int:
         )
     except KeyboardInterrupt:
         kept = len(list((Path(args.grasp) / "sim").glob("*.json")))
-        print(
-            f"fivehand simulate: interrupted: {kept} grasps tested and kept in {args.grasp} "
-            "(rerun with --resume to finish)",
-            file=sys.stderr,
-        )
-        return 130
+        return interrupted("simulate", f"{kept} grasps tested and", args.grasp)
     if not args.quiet:
         sys.stdout.write(rates_table(summary.rates))
         skipped = f", {summary.skipped} tested before" if summary.skipped else ""
@@ -198,12 +199,5 @@ def run_folder(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     if summary.failed:
-        for key, error in list(summary.failed.items())[:FAILED_LISTED]:
-            print(f"fivehand simulate: grasp {key} failed: {error}", file=sys.stderr)
-        print(
-            f"fivehand simulate: {len(summary.failed)} of {summary.total} grasps failed; the others are kept "
-            "(rerun with --resume to retry)",
-            file=sys.stderr,
-        )
-        return 1
+        return report_failures("simulate", summary.failed, f"of {summary.total} grasps", "grasp ")
     return 0

@@ -4,15 +4,13 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_force_argument, add_hand_arguments, add_quiet_argument, check_output, emit, hand_parameters
+from .common import add_hand_arguments, add_output_arguments, check_output, emit, hand_parameters
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("srdf", help="write the SRDF of a hand (MoveIt, Pinocchio)", description=__doc__)
     add_hand_arguments(p)
-    p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
-    add_force_argument(p)
-    add_quiet_argument(p)
+    add_output_arguments(p)
     p.set_defaults(func=run)
 
 

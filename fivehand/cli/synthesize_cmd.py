@@ -17,10 +17,9 @@ which finishes the same job file's run, skipping finished jobs. Exit codes:
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
-from .common import add_batch_arguments, add_quiet_argument, workers_count, wrote
+from .common import add_batch_arguments, add_quiet_argument, interrupted, report_failures, workers_count, wrote
 
 #: Jobs listed in the closing table at most.
 TABLE_ROWS = 20
@@ -62,12 +61,7 @@ def run(args: argparse.Namespace) -> int:
         )
     except KeyboardInterrupt:
         kept = len(list((Path(args.out) / "jobs").glob("*.json")))
-        print(
-            f"fivehand synthesize: interrupted: {kept} of {len(job_list)} jobs finished and kept in {args.out} "
-            "(rerun with --resume to finish)",
-            file=sys.stderr,
-        )
-        return 130
+        return interrupted("synthesize", f"{kept} of {len(job_list)} jobs finished and", args.out)
     _print_table(summary.out_dir)
     skipped = f", {summary.skipped} finished before" if summary.skipped else ""
     wrote(
@@ -76,14 +70,7 @@ def run(args: argparse.Namespace) -> int:
         f"results.csv, jobs.csv, grasps/ ({summary.seconds:.1f} s)",
     )
     if summary.failed:
-        for job_id, error in list(summary.failed.items())[:5]:
-            print(f"fivehand synthesize: job {job_id} failed: {error}", file=sys.stderr)
-        print(
-            f"fivehand synthesize: {len(summary.failed)} of {summary.total} jobs failed; the others are kept "
-            "(rerun with --resume to retry)",
-            file=sys.stderr,
-        )
-        return 1
+        return report_failures("synthesize", summary.failed, f"of {summary.total} jobs", "job ")
     return 0
 
 
