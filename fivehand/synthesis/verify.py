@@ -47,6 +47,7 @@ import pinocchio as pin
 from ..document.grasp import GraspContact
 from ..grasp import (
     Contact,
+    GraspForceResult,
     build_grasp_force_qp,
     epsilon_l1,
     force_closure,
@@ -225,18 +226,15 @@ def verify_grasp(
     J = hand_jacobian(hand, q, [(link, p) for link, p, _, _ in found], point_frame="wrist")
     g = np.asarray(gravity, dtype=float)
     weight_wrench = np.r_[om.mass * g, np.zeros(3)]
-    res = solve_grasp_force_qp(
-        build_grasp_force_qp(
-            contacts,
-            weight_wrench,
-            friction_edges=FRICTION_EDGES,
-            center=com,
-            objective="normal",
-            jacobian=J,
-            tau_max=tau_max,
-        ),
-        repeatable=True,
-    )  # the same bits in every process
+
+    def hold(wrench: np.ndarray) -> GraspForceResult:
+        """The least normal forces that hold the object against ``wrench``, the same bits in every process."""
+        qp = build_grasp_force_qp(
+            contacts, wrench, friction_edges=FRICTION_EDGES, center=com, objective="normal", jacobian=J, tau_max=tau_max
+        )
+        return solve_grasp_force_qp(qp, repeatable=True)
+
+    res = hold(weight_wrench)
     if not res.solved:
         return Verification(False, "force_infeasible", kind)
     tau = J.T @ res.x
@@ -258,18 +256,7 @@ def verify_grasp(
             for sign in (1.0, -1.0):
                 w = np.zeros(6)
                 w[axis] = sign * om.mass * magnitude
-                r = solve_grasp_force_qp(
-                    build_grasp_force_qp(
-                        contacts,
-                        w,
-                        friction_edges=FRICTION_EDGES,
-                        center=com,
-                        objective="normal",
-                        jacobian=J,
-                        tau_max=tau_max,
-                    ),
-                    repeatable=True,
-                )
+                r = hold(w)
                 if r.solved:
                     worst = max(worst, float(r.total_normal_force))
                 else:
