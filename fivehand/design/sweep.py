@@ -221,13 +221,7 @@ def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:
     from ..document.sweep import SweepFileModel
 
     path = Path(path).expanduser().absolute()
-    if not isinstance(data, Mapping):
-        raise SweepFileError(
-            path,
-            "",
-            f"a sweep file must be a mapping with at least 'hands', 'objects' and 'mu' (got {type(data).__name__})",
-        )
-    model = validate_file(SweepFileModel, data, path, "sweep file", SweepFileError)
+    model = validate_file(SweepFileModel, data, path, "sweep file", SweepFileError, needs="'hands', 'objects' and 'mu'")
     try:
         objects = tuple(read_objects(list(data["objects"]), path))
     except JobFileError as exc:

@@ -121,11 +121,7 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
     from ...document.job import JobFileModel
 
     path = Path(path).expanduser().absolute()
-    if not isinstance(data, Mapping):
-        raise JobFileError(
-            path, "", f"a job file must be a mapping with at least 'objects' and 'mu' (got {type(data).__name__})"
-        )
-    model = validate_file(JobFileModel, data, path, "job file", JobFileError)
+    model = validate_file(JobFileModel, data, path, "job file", JobFileError, needs="'objects' and 'mu'")
 
     n_jobs = (
         len(model.objects)
@@ -182,14 +178,19 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
     return JobList(path, tuple(jobs), names)
 
 
-def validate_file(model, data: Mapping, path: Path, root: str, error: type[JobFileError] = JobFileError):
+def validate_file(
+    model, data: Any, path: Path, root: str, error: type[JobFileError] = JobFileError, needs: str | None = None
+):
     """``data`` checked against the pydantic ``model``; a bad field raises ``error(path, field, reason)``.
 
     A field inside ``objects[i]`` is named by the object's name, e.g. ``objects[1] (block): mass=-1 ...``
-    (job files and design sweep files share this).
+    (job files and design sweep files share this). With ``needs`` (the keys a file must have at
+    least, e.g. ``"'objects' and 'mu'"``), ``data`` that is no mapping raises ``error`` saying so.
     """
     from ...document.validate import validate
 
+    if needs is not None and not isinstance(data, Mapping):
+        raise error(path, "", f"a {root} must be a mapping with at least {needs} (got {type(data).__name__})")
     try:
         return validate(model, data, root=root)
     except InvalidParameter as exc:
