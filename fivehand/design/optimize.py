@@ -151,7 +151,9 @@ class OptimizeResult:
             "evaluations": [_evaluation(e) for e in self.evaluations],
             "method": "successive grid refinement; best and reference re-evaluated on fresh seeds, paired t interval",
         }
-        return _clean(d)
+        from .outputs import finite_json
+
+        return finite_json(d)
 
 
 def _mean(values) -> float:
@@ -364,13 +366,3 @@ def _figure(result: OptimizeResult) -> bytes:
     )
     ax.legend(fontsize=8, loc="best")
     return png_bytes(fig)
-
-
-def _clean(value: Any) -> Any:
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    return value

@@ -63,7 +63,7 @@ def write_outputs(sweep, store, synth, figures: bool = True) -> DesignTable:
     """The tables, ``summary.json`` and (``figures``) the PNGs; returns the table."""
     table = write_tables(sweep, store, synth)
     summary = summarize(table)
-    write_text_atomic(store.root / SUMMARY, json.dumps(_clean(summary), indent=2) + "\n")
+    write_text_atomic(store.root / SUMMARY, json.dumps(finite_json(summary), indent=2) + "\n")
     if figures:
         for name in [*table.grasp_metric_names, *KINEMATIC_MAPS]:
             write_bytes_atomic(store.root / "figures" / f"heatmap-{name}.png", heatmap_png(table, name))
@@ -342,14 +342,21 @@ def _csv(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] | None = None
     return buf.getvalue()
 
 
-def _clean(value: Any) -> Any:
-    """JSON without NaN: NaN and infinities become null."""
+def finite_json(value: Any) -> Any:
+    """A JSON-able value without NaN: NaN and infinities become null (``None``).
+
+    Args:
+        value: Floats, mappings, lists and tuples of them, anything else kept as it is.
+
+    Returns:
+        The same structure, mappings as dicts and tuples as lists.
+    """
     if isinstance(value, float):
         return value if math.isfinite(value) else None
     if isinstance(value, Mapping):
-        return {k: _clean(v) for k, v in value.items()}
+        return {k: finite_json(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
+        return [finite_json(v) for v in value]
     return value
 
 
