@@ -484,6 +484,24 @@ class Grasp:
         """A copy whose provenance has ``fields`` added or replaced."""
         return replace(self, provenance={**self.provenance, **fields})
 
+    def require_physical(self, without: str) -> None:
+        """Check that the document has what a physical use needs: a hand, q, an object and mu.
+
+        Args:
+            without: What a bare-contact document cannot do, e.g. ``"cannot be simulated"``,
+                said in the message.
+
+        Raises:
+            InvalidParameter: naming the first of the four fields the document lacks.
+        """
+        for name in ("hand", "q", "object", "mu"):
+            if getattr(self, name) is None:
+                raise InvalidParameter(
+                    name,
+                    "<missing>",
+                    f"a grasp document with a hand, q, an object and mu (a bare-contact document {without})",
+                )
+
 
 # -- checks --------------------------------------------------------------------------------------------------------
 

@@ -146,13 +146,7 @@ def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
     from .servo_model import ServoContactModel, contact_forces
     from .squeeze import gap_motion, normal_motion, squeeze_press
 
-    for name in ("hand", "q", "object", "mu"):
-        if getattr(grasp, name) is None:
-            raise InvalidParameter(
-                name,
-                "<missing>",
-                "a grasp document with a hand, q, an object and mu (a bare-contact document has no execution plan)",
-            )
+    grasp.require_physical("has no execution plan")
     hand = grasp.load_hand()
     sh = make_synthesis_hand(grasp.hand) if synthesis_hand is None else synthesis_hand
     om = make_object_model(dict(grasp.object)) if object_model is None else object_model

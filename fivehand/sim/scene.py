@@ -211,13 +211,7 @@ def check_simulable(grasp) -> None:
 
     if not isinstance(grasp, Grasp):
         raise InvalidParameter("grasp", type(grasp).__name__, "a fivehand.Grasp (a grasp document)")
-    for name in ("hand", "q", "object", "mu"):
-        if getattr(grasp, name) is None:
-            raise InvalidParameter(
-                name,
-                "<missing>",
-                "a grasp document with a hand, q, an object and mu (a bare-contact document cannot be simulated)",
-            )
+    grasp.require_physical("cannot be simulated")
 
 
 def _set_physics(root: ET.Element, physics: PhysicsSettings, mu: float) -> None:
