@@ -32,6 +32,18 @@ _KINDS = (
 )
 
 
+def file_kind(mode: int) -> str:
+    """What a file that is not regular is called in messages.
+
+    Args:
+        mode: Its ``st_mode`` (from ``os.stat``).
+
+    Returns:
+        E.g. ``"a directory"`` or ``"a FIFO"``; ``"not a regular file"`` for any other kind.
+    """
+    return next((k for test, k in _KINDS if test(mode)), "not a regular file")
+
+
 class OutputError(FivehandError):
     """An output path cannot be written."""
 
@@ -62,7 +74,7 @@ def check_target(path: str | os.PathLike, force: bool = False) -> Path:
                     f"{name} is a symbolic link: not replaced (pass --force to replace the link itself by the file)"
                 )
         else:
-            kind = next((k for test, k in _KINDS if test(st.st_mode)), "not a regular file")
+            kind = file_kind(st.st_mode)
             hint = "give a file name inside it" if kind == "a directory" else "write to stdout and redirect instead"
             raise OutputError(f"{name} is {kind}, not a regular file: not replaced ({hint})")
     parent = path.parent if str(path.parent) else Path(".")

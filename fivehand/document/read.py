@@ -28,6 +28,7 @@ import stat
 from pathlib import Path
 from typing import Any
 
+from .._util.atomic import file_kind
 from .._util.errors import FivehandError, escape, hint_suffix, shorten
 from .._util.input_limits import MAX_DEPTH, MAX_DOCUMENT_BYTES, MAX_INT_DIGITS, MAX_VALUES, MiB
 
@@ -69,15 +70,6 @@ class HugeInteger:
         return f"<an integer of {self.digits} digits>"
 
 
-_KINDS = (
-    (stat.S_ISCHR, "a character device"),
-    (stat.S_ISBLK, "a block device"),
-    (stat.S_ISFIFO, "a FIFO"),
-    (stat.S_ISSOCK, "a socket"),
-    (stat.S_ISDIR, "a directory"),
-)
-
-
 def _megabytes(n: int) -> str:
     return f"{n / MiB:g} MB"
 
@@ -107,7 +99,7 @@ def read_bytes(path: str | Path, max_bytes: int = MAX_DOCUMENT_BYTES, what: str 
     try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
-            kind = next((k for test, k in _KINDS if test(st.st_mode)), "not a regular file")
+            kind = file_kind(st.st_mode)
             raise DocumentError(path, f"cannot read: {kind}, not a regular {what}")
         if st.st_size > max_bytes:
             raise DocumentError(path, f"{what} too large: {st.st_size} bytes (at most {_megabytes(max_bytes)})")
