@@ -242,7 +242,7 @@ def synthesis_share(hand) -> None:
         for seed in range(3):
             t = time.perf_counter()
             res = synthesize(
-                SynthesisJob(HandParameters(), box, mu=0.8, kind=kind, n_grasps=3, seed=seed, max_attempts=40)
+                SynthesisJob(HandParameters(), box, mu=0.8, kind=kind, count=3, seed=seed, max_attempts=40)
             )
             seconds += time.perf_counter() - t
             found += list(res.grasps)

@@ -89,9 +89,7 @@ def bench_read(repeats: int = 200) -> None:
     from fivehand.synthesis.job import SynthesisJob
     from fivehand.synthesis.synthesize import synthesize
 
-    job = SynthesisJob(
-        HandParameters(), {"type": "sphere", "radius": 0.03, "mass": 0.1}, 0.5, n_grasps=1, max_attempts=40
-    )
+    job = SynthesisJob(HandParameters(), {"type": "sphere", "radius": 0.03, "mass": 0.1}, 0.5, count=1, max_attempts=40)
     grasp = synthesize(job).grasps[0]
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "g.json"

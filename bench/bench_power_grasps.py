@@ -33,7 +33,7 @@ def main() -> None:
         valid = tried = with_palm = palm_contacts = 0
         for seed in range(args.repeats):
             r = synthesize(
-                SynthesisJob(HandParameters(), spec, mu=0.6, kind="power", n_grasps=10, seed=seed, max_attempts=100)
+                SynthesisJob(HandParameters(), spec, mu=0.6, kind="power", count=10, seed=seed, max_attempts=100)
             )
             valid += len(r.grasps)
             tried += r.attempts

@@ -50,7 +50,7 @@ KINDS = ("precision", "power")
 
 def jobs(repeats: int) -> list[SynthesisJob]:
     return [
-        SynthesisJob(HandParameters(), spec, mu=0.6, kind=kind, n_grasps=10, seed=seed, max_attempts=100)
+        SynthesisJob(HandParameters(), spec, mu=0.6, kind=kind, count=10, seed=seed, max_attempts=100)
         for seed in range(repeats)
         for spec in OBJECTS.values()
         for kind in KINDS
@@ -58,7 +58,7 @@ def jobs(repeats: int) -> list[SynthesisJob]:
 
 
 def warm(_=None) -> None:
-    synthesize(SynthesisJob(HandParameters(), OBJECTS["sphere r 3 cm"], mu=0.6, n_grasps=1, seed=99))
+    synthesize(SynthesisJob(HandParameters(), OBJECTS["sphere r 3 cm"], mu=0.6, count=1, seed=99))
 
 
 def run(job: SynthesisJob) -> tuple[str, str, int, int, float]:
