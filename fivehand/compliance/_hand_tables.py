@@ -8,7 +8,7 @@ from __future__ import annotations
 import weakref
 from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -16,22 +16,25 @@ import pinocchio as pin
 from .._util.errors import UnknownName
 from ..hand.actuators import joint_gains
 
+if TYPE_CHECKING:
+    from ..hand import Hand
+
 _TABLES: weakref.WeakKeyDictionary[Any, dict] = weakref.WeakKeyDictionary()
 
 
-def _tables(hand) -> dict:
+def _tables(hand: Hand) -> dict:
     t = _TABLES.get(hand)
     if t is None:
         t = _TABLES[hand] = {}
     return t
 
 
-def hand_table(hand, name: str) -> dict:
+def hand_table(hand: Hand, name: str) -> dict:
     """A mutable per-hand cache dict ``name`` (for immutable values only)."""
     return _tables(hand).setdefault(name, {})
 
 
-def link_joints(hand) -> Mapping[str, int]:
+def link_joints(hand: Hand) -> Mapping[str, int]:
     """``{link: Pinocchio id of its parent joint}`` (0 for the wrist) for every link."""
     t = _tables(hand)
     if "joints" not in t:
@@ -41,7 +44,7 @@ def link_joints(hand) -> Mapping[str, int]:
     return t["joints"]
 
 
-def parent_joint(hand, link: str) -> int:
+def parent_joint(hand: Hand, link: str) -> int:
     """The parent joint id of ``link``; UnknownName listing the links."""
     joints = link_joints(hand)
     try:
@@ -50,7 +53,7 @@ def parent_joint(hand, link: str) -> int:
         raise UnknownName("link", link, tuple(joints)) from None
 
 
-def link_supports(hand) -> Mapping[str, np.ndarray]:
+def link_supports(hand: Hand) -> Mapping[str, np.ndarray]:
     """``{link: mask (nv,)}``, 1.0 on the joints that move the link (its support), else 0."""
     t = _tables(hand)
     if "supports" not in t:
@@ -67,7 +70,7 @@ def link_supports(hand) -> Mapping[str, np.ndarray]:
     return t["supports"]
 
 
-def link_pad_radii(hand) -> Mapping[str, float | None]:
+def link_pad_radii(hand: Hand) -> Mapping[str, float | None]:
     """``{link: radius [m]}`` of each link's largest round collision geometry (None if none)."""
     t = _tables(hand)
     if "radii" not in t:
@@ -82,7 +85,7 @@ def link_pad_radii(hand) -> Mapping[str, float | None]:
     return t["radii"]
 
 
-def default_joint_stiffness(hand) -> np.ndarray:
+def default_joint_stiffness(hand: Hand) -> np.ndarray:
     """``joint_gains(hand.params).kp`` as a read-only array (25,) [N m/rad], q order."""
     t = _tables(hand)
     if "kq" not in t:

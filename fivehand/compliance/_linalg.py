@@ -12,6 +12,8 @@ full-row-rank matrix and the cross-product matrix shared with other packages are
 
 from __future__ import annotations
 
+from typing import SupportsFloat
+
 import numpy as np
 from scipy.linalg import lapack
 
@@ -41,9 +43,10 @@ def singular_values(A: np.ndarray) -> np.ndarray:
 
 
 def rank_of(s: np.ndarray, rtol: float = RANK_RTOL, scale: float | None = None) -> int:
-    """Numerical rank from singular values ``s`` (descending): those above ``rtol`` times
-    ``scale`` (default the largest; pass the size of the terms a matrix was computed
-    from when it may be rounding noise only).
+    """Numerical rank from singular values ``s`` (descending).
+
+    The rank counts those above ``rtol`` times ``scale`` (default the largest; pass the
+    size of the terms a matrix was computed from when it may be rounding noise only).
     """
     top = (float(s[0]) if s.size else 0.0) if scale is None else float(scale)
     if s.size == 0 or not top > 0.0:
@@ -51,9 +54,12 @@ def rank_of(s: np.ndarray, rtol: float = RANK_RTOL, scale: float | None = None) 
     return int(np.count_nonzero(s > rtol * top))
 
 
-def range_and_null(A: np.ndarray, rtol: float = RANK_RTOL, scale: float | None = None):
-    """Orthonormal bases of range(A) (m, r), null(A) (n, n - r), null(Aᵀ) (m, m - r), and r
-    (``scale`` as in :func:`rank_of`).
+def range_and_null(
+    A: np.ndarray, rtol: float = RANK_RTOL, scale: float | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Orthonormal bases of range(A), null(A), null(Aᵀ), and the rank r.
+
+    The bases are (m, r), (n, n - r) and (m, m - r); ``scale`` as in :func:`rank_of`.
     """
     u, s, vt = svd(A, full=True)
     r = rank_of(s, rtol, scale)
@@ -99,7 +105,7 @@ def sym_eigvals(A: np.ndarray) -> np.ndarray:
     return w
 
 
-def relative(residual: float, *scales: float) -> float:
+def relative(residual: SupportsFloat, *scales: SupportsFloat) -> float:
     """``residual`` divided by the largest of ``scales`` (1 if all are ~0)."""
     scale = max((float(s) for s in scales), default=0.0)
     return float(residual) / scale if scale > 1e-300 else float(residual)

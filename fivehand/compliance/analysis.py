@@ -12,9 +12,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.validation import positive_number
 from .errors import SingularGrasp
@@ -25,6 +26,9 @@ from .problem import ComplianceProblem, build_compliance_problem
 from .quasistatic import QuasistaticMaps, QuasistaticResponse, quasistatic_maps
 from .stiffness import ContactStiffness, PadModel
 from .subspaces import GraspSubspaces, grasp_subspaces
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,7 +89,9 @@ class ComplianceAnalysis:
         s = grasp_singular_values(self.problem, self.torque_length)
         return {"stiffness_min": self.stiffness_min, "sigma_min_G": float(s[5]) if s.size >= 6 else 0.0}
 
-    def respond(self, reference=None, wrench=None) -> QuasistaticResponse:
+    def respond(
+        self, reference: npt.ArrayLike | None = None, wrench: npt.ArrayLike | None = None
+    ) -> QuasistaticResponse:
         """The quasi-static response to a reference change (nr,) [rad] and a wrench (6,) [N; N m]."""
         return self.maps.respond(reference, wrench)
 
@@ -147,7 +153,7 @@ class ComplianceAnalysis:
         return {k: _clean(v) for k, v in out.items()}
 
 
-def _clean(v):
+def _clean(v: object) -> object:
     if isinstance(v, float):
         return v if np.isfinite(v) else None
     if isinstance(v, list):
@@ -156,7 +162,7 @@ def _clean(v):
 
 
 def analyze_compliance(
-    hand,
+    hand: Hand,
     q: Any,
     contacts: Sequence[Any],
     *,

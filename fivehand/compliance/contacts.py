@@ -152,7 +152,7 @@ def _one(i: int, c: Any, model: str | None) -> HandContact:
         raise exc.renamed(f"contacts[{i}].{exc.name}") from None
 
 
-def _models(contacts: Sequence[Any], contact_model) -> list:
+def _models(contacts: Sequence[Any], contact_model: str | Sequence[str] | None) -> list:
     if isinstance(contacts, (str, bytes, Mapping)) or not hasattr(contacts, "__iter__"):
         raise InvalidParameter("contacts", contacts, "a sequence of contacts")
     if len(contacts) == 0:
@@ -167,7 +167,9 @@ def _models(contacts: Sequence[Any], contact_model) -> list:
     return models
 
 
-def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] | None = None):
+def contact_arrays(
+    contacts: Sequence[Any], contact_model: str | Sequence[str] | None = None
+) -> tuple[tuple[str, ...], np.ndarray, np.ndarray, tuple[str, ...]]:
     """``(links, positions (m, 3), unit normals (m, 3), models)`` of ``contacts``, validated.
 
     Accepts what :func:`as_hand_contacts` does, with the same errors; this is
@@ -186,6 +188,8 @@ def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] |
     fields = [_fields(i, c, m) for i, (c, m) in enumerate(zip(contacts, models_in, strict=False))]
     links = tuple(f[0] for f in fields)
     models = tuple(f[3] for f in fields)
+    P: np.ndarray | None
+    N: np.ndarray | None
     try:
         P = np.array([f[1] for f in fields], dtype=float)
         N = np.array([f[2] for f in fields], dtype=float)
@@ -194,6 +198,7 @@ def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] |
     m = len(fields)
     ok = (
         P is not None
+        and N is not None
         and P.shape == (m, 3)
         and N.shape == (m, 3)
         and np.isfinite(P).all()
@@ -201,18 +206,22 @@ def contact_arrays(contacts: Sequence[Any], contact_model: str | Sequence[str] |
         and all(isinstance(x, str) and x for x in links)
         and all(x in HAND_CONTACT_MODELS for x in models)
     )
-    if ok:
+    if ok and N is not None:  # ok implies N is not None (for the type checker)
         norm = np.sqrt(np.einsum("ij,ij->i", N, N))
         ok = bool((norm > 1e-12).all())
     if not ok:  # name the first offending contact and field
         as_hand_contacts(contacts, contact_model)
         raise InvalidParameter("contacts", contacts, "contacts of link, point and normal")  # pragma: no cover
+    assert P is not None and N is not None  # ok
     return links, P, N / norm[:, None], models
 
 
-def _tuple_arrays(contacts, model: str):
-    """:func:`contact_arrays` of (link, point, normal) tuples with one model, or None to let the
-    general path validate (and name what is wrong).
+def _tuple_arrays(
+    contacts: Sequence[Any], model: str
+) -> tuple[tuple[str, ...], np.ndarray, np.ndarray, tuple[str, ...]] | None:
+    """:func:`contact_arrays` of (link, point, normal) tuples with one model.
+
+    None lets the general path validate (and name what is wrong).
     """
     if model not in HAND_CONTACT_MODELS:
         return None

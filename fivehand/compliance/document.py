@@ -33,9 +33,11 @@ the JSON-able dict the command prints.
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 from ..hand.names import JOINTS
@@ -43,11 +45,15 @@ from .analysis import ComplianceAnalysis
 from .problem import build_compliance_problem
 from .stiffness import ContactStiffness, PadModel, contact_stiffness
 
+if TYPE_CHECKING:
+    from ..document.grasp import Grasp
+    from ..hand import Hand
+
 #: The metrics a synthesised document and ``results.csv`` carry (see :func:`compliance_metrics`).
 METRICS: tuple[str, ...] = ("stiffness_min", "sigma_min_G")
 
 
-def check_document(grasp) -> None:
+def check_document(grasp: Grasp) -> None:
     """Raise :class:`InvalidParameter` unless ``grasp`` can be analysed (module doc): hand, q, links, pcwf | sfc."""
     if grasp.planar:
         raise InvalidParameter(
@@ -73,7 +79,12 @@ def check_document(grasp) -> None:
         )
 
 
-def analysed_contacts(grasp, loaded_only: bool = False) -> list[int]:
+def _document_hand(grasp: Grasp, hand: Hand | None) -> Hand:
+    """``hand``, else the document's (``grasp.load_hand()``; a checked document has one)."""
+    return cast("Hand", grasp.load_hand()) if hand is None else hand
+
+
+def analysed_contacts(grasp: Grasp, loaded_only: bool = False) -> list[int]:
     """Indices of the document's contacts that are analysed: all, or the loaded ones.
 
     A contact without a stored force counts as loaded (nothing says it is not).
@@ -87,9 +98,9 @@ def analysed_contacts(grasp, loaded_only: bool = False) -> list[int]:
 
 
 def grasp_compliance(
-    grasp,
+    grasp: Grasp,
     *,
-    hand=None,
+    hand: Hand | None = None,
     contact_model: str | None = None,
     ks: ContactStiffness | PadModel | None = None,
     kq: Any = None,
@@ -117,7 +128,7 @@ def grasp_compliance(
         raise InvalidParameter(
             "contact_model", "fpc", "pcwf | sfc", "a frictionless contact has no tangential stiffness"
         )
-    hand = grasp.load_hand() if hand is None else hand
+    hand = _document_hand(grasp, hand)
     keep = analysed_contacts(grasp, loaded_only)
     contacts = [grasp.contacts[i] for i in keep]
     if isinstance(ks, ContactStiffness):
@@ -133,20 +144,27 @@ def grasp_compliance(
     return ComplianceAnalysis(problem, problem.length if rho is None else rho)
 
 
-def default_springs(grasp, pad: PadModel | None = None, hand=None) -> ContactStiffness:
+def default_springs(grasp: Grasp, pad: PadModel | None = None, hand: Hand | None = None) -> ContactStiffness:
     """The pad model's springs of every contact of ``grasp`` (by link), to edit and pass as ``ks``."""
     check_document(grasp)
-    hand = grasp.load_hand() if hand is None else hand
-    return contact_stiffness(hand, [c.link for c in grasp.contacts], pad)
+    hand = _document_hand(grasp, hand)
+    links = [cast(str, c.link) for c in grasp.contacts]  # check_document: every contact has its link
+    return contact_stiffness(hand, links, pad)
 
 
 def compliance_columns(
-    hand, q, contacts, center, torque_length: float | None = None, contact_model: str = "pcwf"
+    hand: Hand,
+    q: npt.ArrayLike,
+    contacts: Sequence[Any],
+    center: npt.ArrayLike,
+    torque_length: float | None = None,
+    contact_model: str = "pcwf",
 ) -> dict[str, float]:
     """``{"stiffness_min": [N/m], "sigma_min_G": ...}`` of a grasp given as pieces, default springs.
 
     Args:
-        hand: A :class:`fivehand.Hand`; ``q`` (25,) [rad], Pinocchio's order.
+        hand: A :class:`fivehand.Hand`.
+        q: The configuration (25,) [rad], Pinocchio's order.
         contacts: Every contact (link, position, normal; wrist frame), loaded or not.
         center: The object's centre of mass at its pose [m] (K's and σ(G)'s reference).
         torque_length: ρ [m] of σ(G) (the object's max radius); ``None``: the largest
@@ -161,7 +179,7 @@ def compliance_columns(
     return {k: float(v) for k, v in cols.items()}
 
 
-def compliance_metrics(grasp, hand=None) -> dict[str, float]:
+def compliance_metrics(grasp: Grasp, hand: Hand | None = None) -> dict[str, float]:
     """``{"stiffness_min": [N/m], "sigma_min_G": ...}`` of a document with the default springs.
 
     What synthesis records per grasp and ``fivehand analyze`` recomputes
@@ -174,8 +192,8 @@ def compliance_metrics(grasp, hand=None) -> dict[str, float]:
     except InvalidParameter:
         return {}
     return compliance_columns(
-        grasp.load_hand() if hand is None else hand,
-        grasp.q,
+        _document_hand(grasp, hand),
+        cast(np.ndarray, grasp.q),  # check_document: q is given
         grasp.contacts,
         grasp.analysis_center(),
         grasp.analysis_torque_length(),
@@ -184,15 +202,18 @@ def compliance_metrics(grasp, hand=None) -> dict[str, float]:
 
 
 def _directions(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Ascending eigenvalues and unit eigenvectors (columns) of the symmetric 3 x 3 ``M``,
-    each vector's largest component made positive (a sign convention for printing).
+    """Ascending eigenvalues and unit eigenvectors (columns) of the symmetric 3 x 3 ``M``.
+
+    Each vector's largest component is made positive (a sign convention for printing).
     """
     w, V = np.linalg.eigh(0.5 * (M + M.T))
     signs = np.sign(V[np.argmax(np.abs(V), axis=0), np.arange(3)])
     return w, V * np.where(signs == 0, 1.0, signs)
 
 
-def compliance_report(analysis: ComplianceAnalysis, grasp, *, hand=None, wrench: Any = None) -> dict[str, Any]:
+def compliance_report(
+    analysis: ComplianceAnalysis, grasp: Grasp, *, hand: Hand | None = None, wrench: Any = None
+) -> dict[str, Any]:
     """The JSON-able report of ``fivehand stiffness`` on ``grasp`` 's ``analysis``.
 
     Top-level keys: everything of :meth:`ComplianceAnalysis.summary`, plus
@@ -216,7 +237,7 @@ def compliance_report(analysis: ComplianceAnalysis, grasp, *, hand=None, wrench:
         fivehand.compliance.SingularGrasp: ``wrench`` has a component the grasp does not resist.
     """
     p, st = analysis.problem, analysis.stiffness
-    hand = grasp.load_hand() if hand is None else hand
+    hand = _document_hand(grasp, hand)
     keep = analysed_contacts(grasp, p.n_contacts < len(grasp.contacts))
     if len(keep) != p.n_contacts:
         raise InvalidParameter(
@@ -226,14 +247,15 @@ def compliance_report(analysis: ComplianceAnalysis, grasp, *, hand=None, wrench:
             f"{len(analysed_contacts(grasp, True))} loaded)",
         )
 
-    def by_joint(values) -> dict[str, float | None]:
+    def by_joint(values: np.ndarray) -> dict[str, float | None]:
         return {j: (float(values[hand.q_index[j]]) if np.isfinite(values[hand.q_index[j]]) else None) for j in JOINTS}
 
+    links = cast("tuple[str, ...]", p.links)  # the analysis of a document has its contacts' links
     out: dict[str, Any] = dict(analysis.summary())
     out["contacts"] = [
         {
             "index": k,
-            "link": p.links[i],
+            "link": links[i],
             "loaded": grasp.contacts[k].loaded,
             "k_n": float(p.stiffness.normal[i]),
             "k_t": float(p.stiffness.tangential[i]),

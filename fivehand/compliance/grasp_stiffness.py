@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 from ._linalg import RANK_RTOL, cholesky_inverse_factor, relative, sym_eig, sym_eigvals
@@ -93,7 +94,7 @@ class GraspStiffness:
     def _scale(self) -> np.ndarray:
         return rotation_scale(self.length)
 
-    def displacement(self, wrench) -> np.ndarray:
+    def displacement(self, wrench: npt.ArrayLike) -> np.ndarray:
         """The object's twist Δu (6,) [m; rad] under the external wrench Δw (6,) [N; N m].
 
         Solves K Δu = Δw. If K is rank deficient the part of Δu along
@@ -184,7 +185,7 @@ def rotation_scale(length: float) -> np.ndarray:
     return np.array([1.0, 1.0, 1.0, r, r, r])
 
 
-def wrench_vector(name: str, value) -> np.ndarray:
+def wrench_vector(name: str, value: object) -> np.ndarray:
     """``value`` as a finite wrench (6,) [N, N m]; :class:`~fivehand.InvalidParameter` naming ``name`` otherwise."""
     try:
         w = np.array(value, dtype=float)

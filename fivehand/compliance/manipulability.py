@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -59,7 +60,7 @@ class Ellipsoid:
         """The map M (d, k) of the unit ball onto the ellipsoid: directions · diag(semi-axes)."""
         return self.directions * self.semi_axes
 
-    def project(self, rows=slice(0, 3)) -> Ellipsoid:
+    def project(self, rows: slice | Sequence[int] | np.ndarray = slice(0, 3)) -> Ellipsoid:
         """The ellipsoid's shadow on the coordinates ``rows`` (default the translation)."""
         finite = np.isfinite(self.semi_axes)
         M = self.directions[rows][:, finite] * self.semi_axes[finite]
@@ -108,8 +109,10 @@ def _right_axes(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def image_ellipsoid(M: np.ndarray, scale: float | None = None) -> Ellipsoid:
-    """{M x : ‖x‖ <= 1} for ``M`` (d, n): semi-axes the singular values of M (those above
-    :data:`ELLIPSOID_RTOL` times ``scale``, default the largest), descending.
+    """{M x : ‖x‖ <= 1} for ``M`` (d, n).
+
+    The semi-axes are the singular values of M (those above :data:`ELLIPSOID_RTOL`
+    times ``scale``, default the largest), descending.
     """
     if M.size == 0:
         return Ellipsoid(np.zeros((M.shape[0], 0)), np.zeros(0))

@@ -37,7 +37,7 @@ import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 import pinocchio as pin
@@ -49,6 +49,9 @@ from ._linalg import svd
 from .contacts import HandContact, as_hand_contacts, contact_arrays, vector3
 from .stiffness import ContactStiffness, PadModel, contact_stiffness, joint_stiffness, stiffness_vector
 from .synergies import Synergies
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 #: Smallest characteristic length [m] (a grasp whose contacts all sit at its centre).
 MIN_LENGTH = 1e-3
@@ -252,6 +255,7 @@ def _stacked_jacobian(
         return J_lin
     J = np.zeros((nc, J_lin.shape[1]))
     J[trans.ravel()] = J_lin
+    assert J_ang is not None, "soft-finger contacts need J_ang"  # validated by the callers
     Ja = J_ang.reshape(len(normals), 3, -1)[soft]
     J[tors[soft]] = np.einsum("ki,kij->kj", normals[soft], Ja)
     return J
@@ -259,9 +263,11 @@ def _stacked_jacobian(
 
 @functools.lru_cache(maxsize=64)
 def _hard_templates(m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For m hard fingers: G's template [I … I; 0] (6, 3m), the map K (3m, 9m) with
-    (d.ravel() @ K) = the torque rows [[d_1]x … [d_m]x].ravel(), and the flat positions of
-    the contacts' 3 x 3 blocks in a (3m, 3m) matrix.
+    """For m hard fingers: G's template, the torque-row map and the contacts' block positions.
+
+    G's template is [I … I; 0] (6, 3m); the map K (3m, 9m) has (d.ravel() @ K) = the
+    torque rows [[d_1]x … [d_m]x].ravel(); the flat positions are those of the contacts'
+    3 x 3 blocks in a (3m, 3m) matrix.
     """
     G0 = np.zeros((6, 3 * m))
     G0[0:3] = np.tile(np.eye(3), m)
@@ -345,7 +351,7 @@ def assemble_problem(
     nv = J.shape[1]
     syn = _as_synergies(synergies, nv)
     S = eye(nv) if syn is None else syn.matrix  # read-only, shared
-    cz = _zeros(nv) if syn is None else 1.0 / syn.kz
+    cz = _zeros(nv) if syn is None else 1.0 / cast(np.ndarray, syn.kz)  # Synergies makes kz an array (s,)
     for a in (G, J, Cs, c, positions, normals):
         a.setflags(write=False)
     problem = ComplianceProblem(
@@ -385,7 +391,8 @@ def problem_from_jacobians(
     """The model of any hand given by its contact Jacobians (no Pinocchio model needed).
 
     Args:
-        positions, normals: shape (m, 3), contact points [m] and normals into the object.
+        positions: shape (m, 3), contact points [m].
+        normals: shape (m, 3) (or broadcast to it), contact normals into the object.
         J_lin: shape (3m, nv), contact-point velocity Jacobians [m/rad].
         J_ang: shape (3m, nv), the links' angular-velocity Jacobians; needed for ``sfc``.
         contact_model: ``"pcwf"`` | ``"sfc"``, for all or one per contact.
@@ -428,7 +435,7 @@ def problem_from_jacobians(
 _LOCAL = threading.local()
 
 
-def pinocchio_data(hand) -> pin.Data:
+def pinocchio_data(hand: Hand) -> pin.Data:
     """A Pinocchio ``Data`` of ``hand``'s model, one per hand and thread, kept for reuse."""
     cache = getattr(_LOCAL, "data", None)
     if cache is None:
@@ -439,7 +446,9 @@ def pinocchio_data(hand) -> pin.Data:
     return data
 
 
-def contact_jacobians(hand, q: np.ndarray, contacts: Sequence[HandContact]):
+def contact_jacobians(
+    hand: Hand, q: np.ndarray, contacts: Sequence[HandContact]
+) -> tuple[np.ndarray, np.ndarray | None]:
     """Jacobians of contact points fixed on their links, wrist axes, at ``q`` (25,).
 
     ``contacts``: :class:`HandContact` s (or anything with ``link`` and ``position``).
@@ -455,7 +464,7 @@ def contact_jacobians(hand, q: np.ndarray, contacts: Sequence[HandContact]):
     return link_point_jacobians(hand, q, links, np.array([c.position for c in contacts], dtype=float))
 
 
-def _row_masks(hand, links: tuple[str, ...]) -> np.ndarray:
+def _row_masks(hand: Hand, links: tuple[str, ...]) -> np.ndarray:
     """(3m, nv): 1 where joint j moves the link of the contact of row k (each mask thrice)."""
     cache = hand_table(hand, "row_masks")
     rows = cache.get(links)
@@ -471,9 +480,9 @@ def _row_masks(hand, links: tuple[str, ...]) -> np.ndarray:
 @functools.lru_cache(maxsize=64)
 def _point_velocity_map(m: int) -> tuple[np.ndarray, np.ndarray]:
     """(A0 (18m,), K (3m, 18m)) with (P.ravel() @ K + A0).reshape(m, 3, 6) = [I, −[p_i]x]."""
-    A0 = np.zeros((m, 3, 6))
+    A0: np.ndarray = np.zeros((m, 3, 6))
     A0[:, :, :3] = _EYE3
-    K = np.zeros((m, 3, m, 3, 6))
+    K: np.ndarray = np.zeros((m, 3, m, 3, 6))
     skew = SKEW_MAP.reshape(3, 3, 3)
     for i in range(m):
         K[i, :, i, :, 3:] = -skew
@@ -483,7 +492,9 @@ def _point_velocity_map(m: int) -> tuple[np.ndarray, np.ndarray]:
     return A0, K
 
 
-def link_point_jacobians(hand, q: np.ndarray, links: Sequence[str], P: np.ndarray, angular: bool = True):
+def link_point_jacobians(
+    hand: Hand, q: np.ndarray, links: Sequence[str], P: np.ndarray, angular: bool = True
+) -> tuple[np.ndarray, np.ndarray | None]:
     """:func:`contact_jacobians` of points ``P`` (m, 3) [m] fixed on ``links`` (unchecked).
 
     With ``angular=False`` the second result is ``None`` (hard fingers do not need it).
@@ -505,7 +516,7 @@ def link_point_jacobians(hand, q: np.ndarray, links: Sequence[str], P: np.ndarra
 
 
 def build_compliance_problem(
-    hand,
+    hand: Hand,
     q: Any,
     contacts: Sequence[Any],
     *,

@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 from ._linalg import relative
@@ -61,7 +62,9 @@ class QuasistaticMaps:
         """The model the maps describe."""
         return self.stiffness.problem
 
-    def respond(self, reference=None, wrench=None) -> QuasistaticResponse:
+    def respond(
+        self, reference: npt.ArrayLike | None = None, wrench: npt.ArrayLike | None = None
+    ) -> QuasistaticResponse:
         """The response to the reference change Δr (nr,) [rad] and the wrench Δw (6,) [N; N m].
 
         Either may be omitted (zero). A wrench the grasp cannot resist (rank
@@ -75,7 +78,7 @@ class QuasistaticMaps:
         if w.any():
             self.stiffness.displacement(w)  # raises if w is not resisted
 
-        def apply(maps):
+        def apply(maps: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
             return maps[0] @ r + maps[1] @ w
 
         syn = p.synergies is not None
@@ -159,7 +162,7 @@ class QuasistaticResponse:
         return max(self.residuals().values()) <= tol
 
 
-def _vector(name: str, value, n: int) -> np.ndarray:
+def _vector(name: str, value: object, n: int) -> np.ndarray:
     try:
         v = np.array(value, dtype=float)
     except (TypeError, ValueError):

@@ -36,7 +36,7 @@ import functools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -44,6 +44,9 @@ from .._util.errors import InvalidParameter, UnknownName
 from .._util.validation import number_in_range
 from ..hand.names import JOINTS
 from ._hand_tables import default_joint_stiffness, hand_table, link_pad_radii, parent_joint
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 #: Allowed ranges of the pad model's parameters.
 MODULUS_RANGE = (1e3, 1e12)  # Pa: from soft gels to steel
@@ -152,14 +155,14 @@ class ContactStiffness:
         return self.normal[i] * nn + self.tangential[i] * (np.eye(3) - nn)
 
 
-def pad_radius(hand, link: str, pad: PadModel | None = None) -> float:
+def pad_radius(hand: Hand, link: str, pad: PadModel | None = None) -> float:
     """The pad radius R [m] of ``link``: its round collision radius, else ``pad.flat_radius``."""
     parent_joint(hand, link)  # UnknownName listing the links
     r = link_pad_radii(hand)[link]
     return (pad or DEFAULT_PAD).flat_radius if r is None else r
 
 
-def contact_stiffness(hand, links: Sequence[str], pad: PadModel | None = None) -> ContactStiffness:
+def contact_stiffness(hand: Hand, links: Sequence[str], pad: PadModel | None = None) -> ContactStiffness:
     """Default contact springs of contacts on ``links`` from the pad model ``pad``."""
     pad = DEFAULT_PAD if pad is None else pad
     cache = hand_table(hand, "contact_stiffness")
@@ -178,10 +181,11 @@ def _pad_springs(pad: PadModel, radius: float) -> tuple[float, float, float]:
     return pad.stiffness(radius)
 
 
-def joint_stiffness(hand, kq: Any = None) -> np.ndarray:
+def joint_stiffness(hand: Hand, kq: Any = None) -> np.ndarray:
     """Joint stiffness Kq (25,) [N m/rad], Pinocchio's q order.
 
     Args:
+        hand: A :class:`fivehand.Hand`.
         kq: ``None``: :func:`default_joint_stiffness`; a number for every joint;
             an array (25,) in q order; or ``{joint name: value}`` overriding the
             default for the named joints. Values > 0; ``inf`` makes a joint rigid.

@@ -112,7 +112,7 @@ class GraspSubspaces:
         out = {
             "G null(G) = 0": relative(n(p.G @ A), nG),
             "G E = 0": relative(n(p.G @ E), nG),
-            "E ⊆ null(G)": n(E - A @ (A.T @ E)),
+            "E ⊆ null(G)": float(n(E - A @ (A.T @ E))),
             "J null(J) = 0": relative(n(p.J @ self.internal_motions), nJ),
             "Jᵀ null(Jᵀ) = 0": relative(n(p.J.T @ self.structural_forces), nJ),
         }
@@ -122,7 +122,7 @@ class GraspSubspaces:
             ("null(J)", self.internal_motions),
             ("null(Jᵀ)", self.structural_forces),
         ):
-            out[f"{name} orthonormal"] = n(B.T @ B - np.eye(B.shape[1]))
+            out[f"{name} orthonormal"] = float(n(B.T @ B - np.eye(B.shape[1])))
         out.update(self.rigid_body_motions.residuals(self.maps))
         return out
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -24,6 +24,9 @@ from ._hand_tables import link_supports, parent_joint
 from .contacts import HAND_CONTACT_MODELS
 from .problem import coordinate_indices, pinocchio_data
 from .stiffness import ContactStiffness, PadModel, contact_stiffness, joint_stiffness
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,7 +67,7 @@ def _array(name: str, value: Any, shape: tuple) -> np.ndarray:
 
 
 def stiffness_batch(
-    hand,
+    hand: Hand,
     q: Any,
     links: Sequence[str],
     positions: Any,
@@ -85,7 +88,8 @@ def stiffness_batch(
         positions: shape (B, m, 3), contact points, wrist frame [m].
         normals: shape (B, m, 3), normals into the object (normalised here).
         contact_model: ``"pcwf"`` | ``"sfc"`` for every contact.
-        ks, kq: as in :func:`~fivehand.compliance.analyze_compliance` (shared by all grasps).
+        ks: contact springs, as in :func:`~fivehand.compliance.analyze_compliance` (shared by all grasps).
+        kq: joint stiffness, as in :func:`~fivehand.compliance.analyze_compliance` (shared by all grasps).
         center: shape (B, 3) or (3,), the centres [m]; default each grasp's contact centroid.
         torque_length: ρ [m] for ``sigma_min_G`` and ``isotropy``.
     """
