@@ -1,5 +1,7 @@
-"""fivehand's file formats, one module per concept, each a pydantic model that
-validates a file and publishes its JSON Schema (``fivehand schema``):
+"""fivehand's file formats, one module per concept.
+
+Each is a pydantic model that validates a file and publishes its JSON Schema
+(``fivehand schema``):
 
 - :mod:`.grasp`: the grasp document ``fivehand-grasp/1`` and :class:`Grasp`;
 - :mod:`.object`: the one object schema (job files, grasp documents, viewer);

@@ -18,7 +18,7 @@ not part of tau.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -26,6 +26,9 @@ from ..grasp.analysis import GraspAnalysis, analyze_grasp
 from ..grasp.spec import GraspSpec
 from ..hand.names import JOINTS
 from .grasp import Grasp
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 #: A torque within ``tau_max * (1 + TAU_RTOL)`` is within the bound (the QP's tolerance).
 TAU_RTOL = 1e-6
@@ -85,7 +88,7 @@ class DocumentAnalysis:
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready: the analysis fields, then the joint torques by name [N m] and their check."""
         d = self.analysis.as_dict()
-        hand = self.grasp.load_hand()
+        hand = cast("Hand", self.grasp.load_hand())  # used only with torques, which need the hand
         d["joint_torques"] = None if self.torques is None else {j: float(self.torques[hand.q_index[j]]) for j in JOINTS}
         d["max_abs_torque"] = self.max_torque
         d["tau_max"] = self.grasp.tau_max
@@ -119,7 +122,10 @@ def contact_jacobian(grasp: Grasp) -> np.ndarray | None:
     from ..kinematics import hand_jacobian
 
     return hand_jacobian(
-        grasp.load_hand(), grasp.q, [(c.link, c.position) for c in grasp.contacts], point_frame="wrist"
+        cast("Hand", grasp.load_hand()),
+        cast(np.ndarray, grasp.q),  # q comes with hand (checked)
+        [(c.link, c.position) for c in grasp.contacts],
+        point_frame="wrist",
     )
 
 

@@ -16,16 +16,20 @@ object itself. In code a configuration is the (25,) vector in Pinocchio's order
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter, UnknownName
 from .._util.validation import number_in_range, real_number
 from ..hand.names import JOINTS
 from .read import DocumentError, read_value
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 #: The allowed forms, for messages.
 FORMS = '{joint: angle [rad]}, or a list beside "order": [joint names]'
@@ -66,7 +70,7 @@ def angles_from(q: Any, order: Any = None, prefix: str = "q") -> dict[str, float
     return angles
 
 
-def q_vector(hand, angles: Mapping[str, float], prefix: str = "q") -> np.ndarray:
+def q_vector(hand: Hand, angles: Mapping[str, float], prefix: str = "q") -> np.ndarray:
     """Configuration (25,) [rad], Pinocchio order, of ``angles``; each within ``hand``'s limits."""
     lower, upper = hand.lower, hand.upper
     for joint, a in angles.items():
@@ -82,14 +86,14 @@ def q_vector(hand, angles: Mapping[str, float], prefix: str = "q") -> np.ndarray
     return hand.q_from_angles(dict(angles))
 
 
-def angles_dict(hand_or_index, q: Sequence[float]) -> dict[str, float]:
+def angles_dict(hand_or_index: Hand | Mapping[str, int], q: npt.ArrayLike) -> dict[str, float]:
     """The file form ``{joint: angle}`` of a (25,) configuration in Pinocchio order, in JOINTS order."""
-    index = getattr(hand_or_index, "q_index", hand_or_index)
+    index = cast("Mapping[str, int]", getattr(hand_or_index, "q_index", hand_or_index))  # a Hand's or the index
     q = np.asarray(q, dtype=float)
     return {j: float(q[index[j]]) for j in JOINTS}
 
 
-def load_configuration(hand, path: str | Path) -> np.ndarray:
+def load_configuration(hand: Hand, path: str | Path) -> np.ndarray:
     """The configuration of a ``--q`` file (see module doc) for ``hand``, shape (25,) [rad].
 
     Raises:

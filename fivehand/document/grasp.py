@@ -52,9 +52,10 @@ import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal, cast
 
 import numpy as np
+import numpy.typing as npt
 from pydantic import Field
 
 from .._util.errors import InvalidParameter, UnknownName
@@ -81,6 +82,12 @@ from .plan import PlanModel, plan_dict, plan_from
 from .pose import PoseModel, pose_dict, pose_matrix
 from .read import DocumentError, read_value
 from .validate import Coordinate, FileModel, ForceComponent, Gamma, Mu, Name, Text, validate
+
+if TYPE_CHECKING:
+    from ..execution.plan import ExecutionPlan
+    from ..grasp.contact import Contact
+    from ..hand import Hand
+    from ..objects import RigidObject
 
 #: The ``format`` of the documents this module writes.
 FORMAT = "fivehand-grasp/2"
@@ -227,6 +234,7 @@ class GraspContact:
         return None if self.force is None else bool(np.linalg.norm(self.force) > LOAD_TOL)
 
     def to_dict(self) -> dict[str, Any]:
+        """The contact's file form: ``link`` (if any), ``position``, ``normal``, ``force`` and ``loaded``."""
         d: dict[str, Any] = {} if self.link is None else {"link": self.link}
         d["position"] = _floats(self.position)
         d["normal"] = _floats(self.normal)
@@ -322,10 +330,13 @@ class Grasp:
             d["frame"] = "wrist"
         if self.hand is not None:
             d["hand"] = hand_dict(self.hand)
-            d["q"] = angles_dict(_hand(self.hand), self.q)
+            d["q"] = angles_dict(_hand(self.hand), cast(np.ndarray, self.q))  # q comes with hand (checked)
         if self.object is not None:
             d["object"] = dict(self.object)
-            d["object_pose"] = {"position": _floats(self.pose[:3, 3]), "quaternion_xyzw": _floats(self.quaternion_xyzw)}
+            d["object_pose"] = {
+                "position": _floats(self.pose[:3, 3]),
+                "quaternion_xyzw": _floats(cast(np.ndarray, self.quaternion_xyzw)),  # set with object
+            }
         for key in ("mass", "gravity", "mu"):
             if getattr(self, key) is not None:
                 d[key] = _plain(getattr(self, key))
@@ -370,8 +381,8 @@ class Grasp:
         elif m.order is not None:
             raise InvalidParameter("order", m.order, "absent without q")
         contacts = []
-        for i, (c, rc) in enumerate(zip(m.contacts, raw["contacts"], strict=False)):
-            contact = GraspContact(c.link, c.position, c.normal, c.force, c.mu, c.gamma)
+        for i, (c, _rc) in enumerate(zip(m.contacts, raw["contacts"], strict=False)):
+            contact = GraspContact(c.link, c.position, c.normal, c.force, c.mu, c.gamma)  # type: ignore[arg-type]  # lists: GraspContact makes them arrays
             if c.loaded is not None and c.loaded != contact.loaded:
                 allowed = (
                     "absent without a force"
@@ -386,18 +397,18 @@ class Grasp:
             q=q,
             object=None if m.object is None else object_spec(raw["object"]),
             object_pose=None if m.object_pose is None else pose_matrix(m.object_pose),
-            quaternion_xyzw=None if m.object_pose is None else m.object_pose.quaternion_xyzw,
+            quaternion_xyzw=None if m.object_pose is None else m.object_pose.quaternion_xyzw,  # type: ignore[arg-type]  # lists: _check makes them arrays
             mass=m.mass,
-            gravity=m.gravity,
+            gravity=m.gravity,  # type: ignore[arg-type]
             mu=m.mu,
             contact_model=m.contact_model,
             friction_edges=m.friction_edges,
             gamma=m.gamma,
             tau_max=m.tau_max,
             planar=m.planar,
-            center=m.center,
+            center=m.center,  # type: ignore[arg-type]
             torque_length=m.torque_length,
-            external_wrench=m.external_wrench,
+            external_wrench=m.external_wrench,  # type: ignore[arg-type]
             min_normal_force=m.min_normal_force,
             max_normal_force=m.max_normal_force,
             objective=m.objective,
@@ -411,9 +422,10 @@ class Grasp:
     # -- derived values ----------------------------------------------------------------------------------------
 
     @functools.cached_property
-    def execution_plan(self):
-        """The :class:`fivehand.execution.ExecutionPlan`: :attr:`plan`, else computed from the document
-        (:func:`fivehand.execution.plan_grasp`, a second or two).
+    def execution_plan(self) -> ExecutionPlan:
+        """The :class:`fivehand.execution.ExecutionPlan`: :attr:`plan`, else computed from the document.
+
+        Computed by :func:`fivehand.execution.plan_grasp`.
 
         Raises:
             InvalidParameter: a document without a hand, q, an object or mu.
@@ -435,11 +447,11 @@ class Grasp:
         return np.eye(4) if self.object_pose is None else self.object_pose
 
     @functools.cached_property
-    def rigid_object(self):
+    def rigid_object(self) -> RigidObject | None:
         """The :class:`~fivehand.objects.RigidObject` of ``object`` (object frame), or None."""
         return None if self.object is None else build_object(dict(self.object), self.base_dir)
 
-    def load_hand(self):
+    def load_hand(self) -> Hand | None:
         """The :class:`~fivehand.Hand` of ``hand`` (cached), or None."""
         return None if self.hand is None else _hand(self.hand)
 
@@ -448,14 +460,14 @@ class Grasp:
         if self.center is not None:
             return self.center
         if self.object is not None:
-            return self.pose[:3, :3] @ self.rigid_object.com + self.pose[:3, 3]
+            return self.pose[:3, :3] @ cast("RigidObject", self.rigid_object).com + self.pose[:3, 3]
         return np.zeros(2 if self.planar else 3)
 
     def analysis_torque_length(self) -> float | None:
         """``torque_length``, else the object's max radius, else None (``max |p_i - c|``)."""
         if self.torque_length is not None:
             return self.torque_length
-        return None if self.object is None else float(self.rigid_object.max_radius)
+        return None if self.object is None else float(cast("RigidObject", self.rigid_object).max_radius)
 
     def analysis_wrench(self) -> np.ndarray | None:
         """``external_wrench``, else the weight ``[mass * gravity, 0, 0, 0]`` when both are known."""
@@ -465,7 +477,7 @@ class Grasp:
             return np.r_[self.mass * self.gravity, np.zeros(3)]
         return None
 
-    def analysis_contacts(self):
+    def analysis_contacts(self) -> tuple[Contact, ...]:
         """The contacts as :class:`fivehand.grasp.Contact` (their mu, model and gamma)."""
         from ..grasp.contact import Contact
 
@@ -473,7 +485,7 @@ class Grasp:
             Contact(
                 c.position,
                 c.normal,
-                self.mu if c.mu is None else c.mu,
+                self.mu if c.mu is None else c.mu,  # type: ignore[arg-type]  # no mu: Contact raises InvalidParameter
                 self.contact_model,
                 self.gamma if c.gamma is None else c.gamma,
             )
@@ -491,7 +503,7 @@ class Grasp:
 def _check(g: Grasp) -> None:
     """Every rule of the document on a grasp built in code or from a file (see module doc)."""
 
-    def setattr_(name, value):
+    def setattr_(name: str, value: Any) -> None:
         object.__setattr__(g, name, value)
 
     if not isinstance(g.planar, bool):
@@ -568,11 +580,12 @@ def _check(g: Grasp) -> None:
 
     if g.object is not None:
         setattr_("object", object_spec(dict(g.object)) if isinstance(g.object, Mapping) else object_spec(g.object))
-        obj = g.rigid_object
+        obj = cast("RigidObject", g.rigid_object)  # g.object is given
+        obj_mass = cast(float, obj.mass)  # a RigidObject resolves its mass on construction
         if g.mass is None:
-            setattr_("mass", float(obj.mass))
-        elif abs(g.mass - obj.mass) > 1e-9 * obj.mass:
-            raise InvalidParameter("mass", g.mass, f"the object's mass, {obj.mass:.12g} kg")
+            setattr_("mass", float(obj_mass))
+        elif abs(g.mass - obj_mass) > 1e-9 * obj_mass:
+            raise InvalidParameter("mass", g.mass, f"the object's mass, {obj_mass:.12g} kg")
     elif g.object_pose is not None:
         raise InvalidParameter("object_pose", "<given>", "absent without an object")
     if g.object is not None:
@@ -617,9 +630,11 @@ def _check(g: Grasp) -> None:
     setattr_("provenance", dict(g.provenance))
 
 
-def _check_plan(g: Grasp, hand) -> None:
-    """The plan belongs to this document: its grasp is q, its tau_max the document's, one force per
-    contact, its targets within the joint limits.
+def _check_plan(g: Grasp, hand: Hand | None) -> None:
+    """The plan belongs to this document.
+
+    Its grasp is q, its tau_max the document's, one force per contact, its targets within
+    the joint limits.
     """
     from ..execution.plan import ExecutionPlan
 
@@ -628,7 +643,7 @@ def _check_plan(g: Grasp, hand) -> None:
         raise InvalidParameter("plan", type(plan).__name__, "a fivehand.execution.ExecutionPlan")
     if hand is None or g.object is None:
         raise InvalidParameter("plan", "<given>", "absent without a hand and an object")
-    if len(plan.grasp) != hand.model.nq or not np.allclose(plan.grasp, g.q, rtol=0, atol=1e-9):
+    if len(plan.grasp) != hand.model.nq or not np.allclose(plan.grasp, cast(np.ndarray, g.q), rtol=0, atol=1e-9):
         raise InvalidParameter(
             "plan.grasp",
             "<differs from q>",
@@ -638,7 +653,7 @@ def _check_plan(g: Grasp, hand) -> None:
     if len(plan.forces) != len(g.contacts):
         raise InvalidParameter("plan.forces", f"<{len(plan.forces)} forces>", f"one per contact ({len(g.contacts)})")
     if (plan.tau_max is None) != (g.tau_max is None) or (
-        plan.tau_max is not None and abs(plan.tau_max - g.tau_max) > 1e-12 * g.tau_max
+        plan.tau_max is not None and abs(plan.tau_max - cast(float, g.tau_max)) > 1e-12 * cast(float, g.tau_max)
     ):
         raise InvalidParameter("plan.tau_max", plan.tau_max, f"the document's tau_max ({g.tau_max})")
     for key in ("pregrasp", "squeeze"):
@@ -689,7 +704,7 @@ def _refuse_old_formats(data: Any) -> None:
 
 
 @functools.lru_cache(maxsize=16)
-def _hand(params: HandParameters):
+def _hand(params: HandParameters) -> Hand:
     from ..hand.hand import load_hand
 
     return load_hand(params)
@@ -710,7 +725,7 @@ def _vector(name: str, value: Any, n: int, bound: float = np.inf, unit: str = ""
     return a
 
 
-def _floats(a) -> list[float]:
+def _floats(a: npt.ArrayLike) -> list[float]:
     return [float(x) for x in np.asarray(a, dtype=float).ravel()]
 
 

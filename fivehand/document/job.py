@@ -21,7 +21,7 @@ _NAMED = tuple(
     create_model(
         f"Named{cls.__name__}",
         __base__=cls,
-        name=(
+        name=(  # type: ignore[arg-type]  # an Annotated field type, which pydantic's stubs do not accept
             Annotated[
                 str | None, Field(min_length=1, max_length=MAX_NAME_CHARS, description="label; default type + index")
             ],

@@ -28,7 +28,7 @@ from __future__ import annotations
 import functools
 import os
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal, cast
 
 import numpy as np
 from pydantic import Field
@@ -47,6 +47,10 @@ from .._util.input_limits import (
 )
 from .read import DocumentError, check_file
 from .validate import Coordinate, FileModel, validate
+
+if TYPE_CHECKING:
+    from ..objects import RigidObject
+    from ..objects.mesh import MeshObject
 
 Length = Annotated[float, Field(ge=MIN_OBJECT_LENGTH, le=MAX_COORDINATE, description="[m]")]
 Lengths3 = Annotated[list[Length], Field(min_length=3, max_length=3)]
@@ -169,7 +173,7 @@ def object_spec(data: Any, prefix: str = "object") -> dict[str, Any]:
     return {key: dump[key] for key in data if key in dump}  # the keys given, in the order given
 
 
-def build_object(spec: dict[str, Any], base_dir: str | Path | None = None, prefix: str = "object"):
+def build_object(spec: dict[str, Any], base_dir: str | Path | None = None, prefix: str = "object") -> RigidObject:
     """:func:`fivehand.objects.make_object` of a validated spec, errors named ``prefix.field``.
 
     Returns the :class:`~fivehand.objects.RigidObject`; mesh errors stay
@@ -189,7 +193,7 @@ def build_object(spec: dict[str, Any], base_dir: str | Path | None = None, prefi
 
 
 @functools.lru_cache(maxsize=32)
-def _build(spec_json: str, base_dir: str | None):
+def _build(spec_json: str, base_dir: str | None) -> RigidObject:
     """make_object once per spec (objects are immutable; a mesh file is read once per process).
 
     A mesh file must be a regular file of at most MAX_MESH_BYTES (checked before it is
@@ -209,7 +213,7 @@ def _build(spec_json: str, base_dir: str | None):
         check_file(path, MAX_MESH_BYTES, "mesh file")
     except DocumentError as exc:
         raise ObjectError(str(path), exc.reason) from None
-    obj = make_object(spec, base_dir)
+    obj = cast("MeshObject", make_object(spec, base_dir))  # a mesh spec makes a MeshObject
     if len(obj.faces) > MAX_MESH_FACES:
         raise ObjectError(
             str(path),

@@ -20,7 +20,7 @@ Joints not named in ``pregrasp``, ``grasp`` or ``squeeze`` are at 0 rad, as in
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, cast
 
 import numpy as np
 from pydantic import Field
@@ -29,6 +29,10 @@ from .._util.errors import InvalidParameter
 from .._util.input_limits import MAX_TAU
 from .configuration import angles_dict, angles_from
 from .validate import FileModel, ForceComponent, Name
+
+if TYPE_CHECKING:
+    from ..execution.plan import ExecutionPlan
+    from ..hand import Hand
 
 Angles = Annotated[dict[Name, float], Field(max_length=64, description="{joint: angle [rad]}")]
 Gains = Annotated[
@@ -52,7 +56,7 @@ class PlanModel(FileModel):
     ]
 
 
-def plan_dict(hand, plan) -> dict[str, Any]:
+def plan_dict(hand: Hand, plan: ExecutionPlan) -> dict[str, Any]:
     """The file form of an :class:`~fivehand.execution.ExecutionPlan` of ``hand``."""
     return {
         "pregrasp": angles_dict(hand, plan.pregrasp),
@@ -65,9 +69,10 @@ def plan_dict(hand, plan) -> dict[str, Any]:
     }
 
 
-def plan_from(hand, raw: dict, m: PlanModel):
-    """The :class:`~fivehand.execution.ExecutionPlan` of a checked ``plan`` (``raw`` its decoded
-    JSON) for ``hand``.
+def plan_from(hand: Hand, raw: dict, m: PlanModel) -> ExecutionPlan:
+    """The :class:`~fivehand.execution.ExecutionPlan` of a checked ``plan`` for ``hand``.
+
+    ``raw`` is the plan's decoded JSON.
 
     Raises:
         InvalidParameter: an unknown joint, or a ``kp`` that does not name every joint.
@@ -96,7 +101,7 @@ def plan_from(hand, raw: dict, m: PlanModel):
         vectors["kp"],
         m.tau_max,
         np.array(m.forces, dtype=float).reshape(-1, 3),
-        tuple(m.contact_stiffness),
+        cast("tuple[float, float]", tuple(m.contact_stiffness)),  # PlanModel: exactly two
     )
 
 

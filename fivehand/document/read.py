@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 import os
 import stat
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -53,8 +54,9 @@ class DocumentError(FivehandError, ValueError):
 
 
 class HugeInteger:
-    """Stands for an integer literal of more than :data:`~fivehand._util.input_limits.MAX_INT_DIGITS`
-    digits (which no schema accepts); never converted, so it costs nothing.
+    """Stands for an integer literal of more than :data:`~fivehand._util.input_limits.MAX_INT_DIGITS` digits.
+
+    No schema accepts one; it is never converted, so it costs nothing.
 
     Attributes:
         digits: How many digits it had.
@@ -165,8 +167,9 @@ def read_value(
 
 
 def check_structure(path: str | Path, value: Any, max_values: int = MAX_VALUES, max_depth: int = MAX_DEPTH) -> int:
-    """The number of values in ``value`` with shared lists/objects (YAML aliases) counted
-    each time they appear, computed once per shared node (no expansion). Returns it.
+    """The number of values in ``value``, shared lists/objects (YAML aliases) counted each time.
+
+    Computed once per shared node (no expansion). Returns it.
 
     Raises:
         DocumentError: deeper than ``max_depth``, more than ``max_values`` values, or a cycle.
@@ -210,7 +213,7 @@ def check_structure(path: str | Path, value: Any, max_values: int = MAX_VALUES, 
 _END = object()
 
 
-def _children(node: Any):
+def _children(node: Any) -> Iterator[Any]:
     if isinstance(node, dict):
         return iter([*node.keys(), *node.values()])
     return iter(node)
@@ -220,8 +223,10 @@ _STRING = None
 
 
 def _json(path: Path, text: str, max_values: int) -> Any:
-    """json.loads after two linear scans: at most one value per comma or bracket, and the
-    bracket depth outside strings (so a deep or huge input is refused before it is built).
+    """json.loads after two linear scans: the number of values and the bracket depth.
+
+    At most one value per comma or bracket, and the bracket depth outside strings (so a
+    deep or huge input is refused before it is built).
     """
     global _STRING
     import re
@@ -250,24 +255,24 @@ def _json_int(text: str) -> int | HugeInteger:
 _LOADER = None
 
 
-def _yaml_loader():
+def _yaml_loader() -> type:
     """A safe YAML loader (libyaml's when installed) whose integers and merge keys are bounded."""
     global _LOADER
     if _LOADER is not None:
         return _LOADER
-    import yaml
+    import yaml  # type: ignore[import-untyped]  # PyYAML has no inline types (types-PyYAML is no dependency)
 
     base = getattr(yaml, "CSafeLoader", None) or yaml.SafeLoader
 
-    class Loader(base):  # type: ignore[misc, valid-type]
-        def construct_yaml_int(self, node):
+    class Loader(base):  # type: ignore[misc, valid-type]  # the base is chosen at run time (libyaml's or not)
+        def construct_yaml_int(self, node: yaml.ScalarNode) -> int | HugeInteger:
             text = str(node.value).replace("_", "")
             digits = len(text.lstrip("+-"))
             if digits > MAX_INT_DIGITS:
                 return HugeInteger(digits)
             return super().construct_yaml_int(node)
 
-        def flatten_mapping(self, node):
+        def flatten_mapping(self, node: yaml.MappingNode) -> None:
             super().flatten_mapping(node)
             self.merged = getattr(self, "merged", 0) + len(node.value)  # a merge key copies entries: count them
             if self.merged > MAX_VALUES:
@@ -281,8 +286,10 @@ def _yaml_loader():
 
 
 def _yaml(path: Path, text: str, max_values: int) -> Any:
-    """yaml.load after a streaming pass over the parser's events that stops at the first
-    level beyond MAX_DEPTH or value beyond ``max_values`` (aliases counted once here).
+    """yaml.load after a streaming pass over the parser's events.
+
+    The pass stops at the first level beyond MAX_DEPTH or value beyond ``max_values``
+    (aliases counted once here).
     """
     import yaml
 

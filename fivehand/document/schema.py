@@ -30,19 +30,19 @@ def json_schema(name: str) -> dict[str, Any]:
 
     choice("schema", name, SCHEMAS)
     if name == "grasp":
-        from .grasp import GraspModel as model
+        from .grasp import GraspModel
 
-        schema = model.model_json_schema()
+        schema = GraspModel.model_json_schema()
     elif name == "job":
-        from .job import JobFileModel as model
+        from .job import JobFileModel
 
-        schema = model.model_json_schema()
+        schema = JobFileModel.model_json_schema()
     elif name == "design":
-        from .sweep import SweepFileModel as model
+        from .sweep import SweepFileModel
 
-        schema = model.model_json_schema()
+        schema = SweepFileModel.model_json_schema()
     else:
         from .object import ObjectSpec
 
-        schema = TypeAdapter(ObjectSpec).json_schema()
+        schema = TypeAdapter(ObjectSpec).json_schema()  # type: ignore[arg-type]  # an Annotated union, which pydantic's stubs do not type
     return {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": _TITLES[name], **schema}

@@ -118,9 +118,11 @@ _UNIT = re.compile(r"\[([A-Za-z][A-Za-z0-9/^ ]{0,7})\]")
 
 
 def _range(metadata: list[Any], value: Any) -> tuple[str, str] | None:
-    """``(allowed, hint)`` of a number out of its bounds: both bounds and the unit, e.g.
-    ``"[0.05, 0.5] m"``; for a length that is in range once divided by 1000 (millimetres
-    given for metres) the hint ``"did you mean 0.19 m?"``. None without two bounds.
+    """``(allowed, hint)`` of a number out of its bounds, or None without two bounds.
+
+    ``allowed`` is both bounds and the unit, e.g. ``"[0.05, 0.5] m"``; for a length that is
+    in range once divided by 1000 (millimetres given for metres) the hint is
+    ``"did you mean 0.19 m?"``.
     """
     lo = hi = None
     lo_open = hi_open = False
@@ -151,8 +153,10 @@ def _range(metadata: list[Any], value: Any) -> tuple[str, str] | None:
 
 
 def _leaf_metadata(model: type[BaseModel], data: Any, keys: list[Any]) -> list[Any]:
-    """The Field metadata (``FieldInfo``s, ``annotated_types`` bounds) of the value at ``keys``
-    inside ``data`` validated by ``model``; [] when the path cannot be followed.
+    """The Field metadata of the value at ``keys`` inside ``data`` validated by ``model``.
+
+    The metadata are ``FieldInfo``s and ``annotated_types`` bounds; [] when the path
+    cannot be followed.
     """
     tp: Any = model
     node = data
@@ -178,8 +182,9 @@ def _leaf_metadata(model: type[BaseModel], data: Any, keys: list[Any]) -> list[A
 
 
 def _unwrap(tp: Any, node: Any) -> tuple[Any, list[Any]]:
-    """``tp`` without its Annotated layers and, for a union, the member that fits ``node``
-    (a list for a list, a number for a number), with the metadata of the layers removed.
+    """``tp`` without its Annotated layers, with the metadata of the layers removed.
+
+    For a union, the member that fits ``node`` (a list for a list, a number for a number).
     """
     meta: list[Any] = []
     for _ in range(8):
@@ -290,8 +295,10 @@ def _field_names(model: type[BaseModel], data: Any, keys: list[Any]) -> list[str
 
 
 def _model_of(tp: Any, node: Any) -> Any:
-    """The BaseModel class ``tp`` stands for at ``node`` (unwrapping Optional, unions by
-    ``type``), or None when it is no model (a list, a number) or cannot be told.
+    """The BaseModel class ``tp`` stands for at ``node``, or None.
+
+    Optional and unions (by ``type``) are unwrapped; None when it is no model (a list, a
+    number) or cannot be told.
     """
     if isinstance(tp, type) and issubclass(tp, BaseModel):
         return tp
