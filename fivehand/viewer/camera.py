@@ -30,6 +30,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.validation import choice
 
@@ -87,7 +88,7 @@ class CameraPose:
         return self.target + self.distance * self.direction
 
 
-def look_rotation(direction, up) -> np.ndarray:
+def look_rotation(direction: npt.ArrayLike, up: npt.ArrayLike) -> np.ndarray:
     """Rotation (3, 3) taking ``direction`` to +x (toward the camera) and ``up`` (made normal to it) to +z."""
     d = np.asarray(direction, dtype=float)
     d = d / np.linalg.norm(d)
@@ -128,13 +129,15 @@ def fit_distance(
     return max(MIN_DISTANCE, float(need.max()))
 
 
-def box_corners(lo, hi) -> np.ndarray:
+def box_corners(lo: npt.ArrayLike, hi: npt.ArrayLike) -> np.ndarray:
     """The 8 corners (8, 3) of the axis-aligned box [lo, hi]."""
     lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
     return np.array([[(lo, hi)[i][0], (lo, hi)[j][1], (lo, hi)[k][2]] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
 
 
-def frame_box(lo, hi, view: str = DEFAULT_VIEW, left: bool = False, **fit) -> CameraPose:
+def frame_box(
+    lo: npt.ArrayLike, hi: npt.ArrayLike, view: str = DEFAULT_VIEW, left: bool = False, **fit: float
+) -> CameraPose:
     """The camera that shows the box [lo, hi] (3,) [m] whole from ``view``, centred.
 
     ``fit`` goes to :func:`fit_distance` (``fov_deg``, ``aspect``, ``margin``).
@@ -144,7 +147,7 @@ def frame_box(lo, hi, view: str = DEFAULT_VIEW, left: bool = False, **fit) -> Ca
     return CameraPose(R, centre, fit_distance(R, centre, box_corners(lo, hi), **fit))
 
 
-def orbit(target, eye_offset) -> CameraPose:
+def orbit(target: npt.ArrayLike, eye_offset: npt.ArrayLike) -> CameraPose:
     """The camera at ``target + eye_offset`` (3,) [m], the wrist frame's z up the screen."""
     target = np.asarray(target, dtype=float)
     offset = np.asarray(eye_offset, dtype=float)

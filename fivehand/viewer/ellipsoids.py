@@ -22,13 +22,23 @@ Coordinates: the wrist frame [m].
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, cast
 
+import meshcat
 import meshcat.geometry as mg
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 from .._util.validation import number_in_range, positive_number
 from . import markers
+
+if TYPE_CHECKING:
+    from ..compliance import ComplianceAnalysis, GraspStiffness
+    from ..document.grasp import Grasp
+    from ..hand import Hand
+    from ..objects import RigidObject
+    from .scene import Scene
 
 ELLIPSOID_COLOR = 0xFDB462
 AXIS_COLORS = (0xE7298A, 0x66A61E, 0x7570B3)  # softest, middle, stiffest axis
@@ -56,7 +66,7 @@ class EllipsoidMarker:
     force: float
 
 
-def ellipsoid_transform(center, axes, semi_axes) -> np.ndarray:
+def ellipsoid_transform(center: npt.ArrayLike, axes: npt.ArrayLike, semi_axes: npt.ArrayLike) -> np.ndarray:
     """4x4 transform taking the unit sphere to the ellipsoid (``axes`` (3, 3) columns)."""
     T = np.eye(4)
     T[:3, :3] = np.asarray(axes, dtype=float) * np.asarray(semi_axes, dtype=float)
@@ -64,12 +74,15 @@ def ellipsoid_transform(center, axes, semi_axes) -> np.ndarray:
     return T
 
 
-def _stiffness(analysis):
-    return getattr(analysis, "stiffness", analysis)
+def _stiffness(analysis: ComplianceAnalysis | GraspStiffness) -> GraspStiffness:
+    return cast("GraspStiffness", getattr(analysis, "stiffness", analysis))  # an analysis's, or itself
 
 
 def compliance_ellipsoid(
-    analysis, force: float = 1.0, magnification: float | None = None, size: float | None = None
+    analysis: ComplianceAnalysis | GraspStiffness,
+    force: float = 1.0,
+    magnification: float | None = None,
+    size: float | None = None,
 ) -> EllipsoidMarker:
     """The compliance ellipsoid of a :class:`~fivehand.compliance.ComplianceAnalysis`.
 
@@ -99,7 +112,9 @@ def compliance_ellipsoid(
     return EllipsoidMarker(center, V, semi, ellipsoid_transform(center, V, semi), float(magnification), force)
 
 
-def internal_force_arrows(analysis, count: int = 3, length: float | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
+def internal_force_arrows(
+    analysis: ComplianceAnalysis, count: int = 3, length: float | None = None
+) -> list[tuple[np.ndarray, np.ndarray]]:
     """The first ``count`` controllable internal forces as arrows at the contacts.
 
     Returns one ``(points (m, 3), vectors (m, 3))`` per column of E: each
@@ -120,14 +135,14 @@ def internal_force_arrows(analysis, count: int = 3, length: float | None = None)
     return out
 
 
-def _draw(node, seg: markers.Segment, material) -> None:
+def _draw(node: meshcat.Visualizer, seg: markers.Segment, material: mg.Material) -> None:
     node.set_object(mg.Cylinder(seg.length, radiusTop=seg.radius_top, radiusBottom=seg.radius_bottom), material)
     node.set_transform(seg.transform)
 
 
 def show_compliance(
-    scene,
-    analysis,
+    scene: Scene,
+    analysis: ComplianceAnalysis,
     *,
     force: float = 1.0,
     magnification: float | None = None,
@@ -141,7 +156,9 @@ def show_compliance(
     Args:
         scene: a :class:`~fivehand.viewer.Scene`.
         analysis: a :class:`~fivehand.compliance.ComplianceAnalysis`.
-        force, magnification, size: as in :func:`compliance_ellipsoid`.
+        force: as in :func:`compliance_ellipsoid`.
+        magnification: as in :func:`compliance_ellipsoid`.
+        size: as in :func:`compliance_ellipsoid`.
         internal_forces: how many columns of E to draw (0: none).
         opacity: of the ellipsoid, in (0, 1].
         name: the layer under the scene's root (redrawn on each call).
@@ -186,10 +203,12 @@ OBJECT_OPACITY = 0.25
 
 
 def show_grasp_compliance(
-    scene, grasp, analysis, *, object_opacity: float = OBJECT_OPACITY, **options
+    scene: Scene, grasp: Grasp, analysis: ComplianceAnalysis, *, object_opacity: float = OBJECT_OPACITY, **options: Any
 ) -> EllipsoidMarker:
-    """Draw a grasp document with its compliance: the hand at ``grasp.q``, the object (faint), the
-    contacts, and :func:`show_compliance` of ``analysis`` (e.g.
+    """Draw a grasp document with its compliance.
+
+    That is the hand at ``grasp.q``, the object (faint), the contacts, and
+    :func:`show_compliance` of ``analysis`` (e.g.
     :func:`fivehand.compliance.document.grasp_compliance` of ``grasp``); ``options`` go to it.
 
     Returns:
@@ -201,9 +220,9 @@ def show_grasp_compliance(
     compliance_ellipsoid(
         analysis, options.get("force", 1.0), options.get("magnification"), options.get("size")
     )  # raises before anything is drawn
-    scene.show_hand(grasp.load_hand(), grasp.q)
+    scene.show_hand(cast("Hand", grasp.load_hand()), grasp.q)  # a document to view has a hand
     marker = show_compliance(scene, analysis, **options)
     if grasp.object is not None:  # after the ellipsoid: see show_compliance
-        scene.show_object(grasp.rigid_object, grasp.pose, opacity=object_opacity)
+        scene.show_object(cast("RigidObject", grasp.rigid_object), grasp.pose, opacity=object_opacity)
     scene.show_contacts(np.array([c.position for c in grasp.contacts]))
     return marker

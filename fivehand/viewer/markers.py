@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 from .._util.validation import number_in_range, positive_number
@@ -27,7 +28,7 @@ from .._util.validation import number_in_range, positive_number
 HEAD_FRACTION = 0.25
 
 
-def points_array(name: str, value, n: int | None = None) -> np.ndarray:
+def points_array(name: str, value: npt.ArrayLike, n: int | None = None) -> np.ndarray:
     """``value`` as a finite float array of shape (N, 3) (N = ``n`` if given)."""
     a = np.asarray(value, dtype=float)
     if a.ndim == 1 and a.shape == (3,):
@@ -95,8 +96,10 @@ def friction_cone(apex: np.ndarray, normal: np.ndarray, mu: float, height: float
     """Friction cone at ``apex`` (3,), opening along ``-normal``, ``height`` [m] deep.
 
     Args:
+        apex: The cone's apex, the contact point (3,) [m].
         normal: Contact normal into the object, shape (3,), any length > 0.
         mu: Coulomb friction coefficient, in [0, 10]; radius = ``mu * height``.
+        height: The cone's depth [m], > 0.
     """
     mu = number_in_range("mu", mu, 0.0, 10.0)
     height = positive_number("cone height", height, "m")

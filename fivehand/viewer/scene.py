@@ -20,11 +20,13 @@ from __future__ import annotations
 import html
 import os
 from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, cast
 
 import meshcat
 import meshcat.geometry as mg
 import meshcat.transformations as tf
 import numpy as np
+import numpy.typing as npt
 from pinocchio.visualize import MeshcatVisualizer
 
 from .._util.errors import InvalidParameter, UnknownName
@@ -33,6 +35,16 @@ from ..hand.names import FINGERS
 from . import camera as cam
 from . import markers
 from .window import offline_visualizer
+
+if TYPE_CHECKING:
+    import pinocchio as pin
+
+    from ..document.grasp import Grasp
+    from ..hand import Hand
+    from ..objects import RigidObject
+    from ..objects.mesh import MeshObject
+    from ..objects.prism import TriangularPrism
+    from ..objects.pyramid import Pyramid
 
 #: Colours (0xRRGGBB) of the workspace clouds, per finger.
 FINGER_COLORS: Mapping[str, int] = {
@@ -101,7 +113,7 @@ class Scene:
         self._frame()
         return self.camera
 
-    def look_at(self, target, eye_offset=DEFAULT_EYE) -> None:
+    def look_at(self, target: npt.ArrayLike, eye_offset: npt.ArrayLike = DEFAULT_EYE) -> None:
         """Orbit the camera round ``target`` (3,) from ``eye_offset`` (3,) [m], wrist frame, z up.
 
         Fixes the camera: later ``show_*`` calls no longer re-frame it (:meth:`set_camera` does).
@@ -120,7 +132,7 @@ class Scene:
         boxes = np.array(list(self._extents.values()))
         return np.array([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
 
-    def _drawn(self, layer: str, points) -> None:
+    def _drawn(self, layer: str, points: npt.ArrayLike) -> None:
         """Record the extent of ``layer`` (points (N, 3) [m]; none: the layer is empty) and re-frame."""
         points = np.asarray(points, dtype=float).reshape(-1, 3)
         if len(points):
@@ -148,10 +160,12 @@ class Scene:
         node.set_property("fov", cam.FIELD_OF_VIEW_DEG)
 
     # -- hand -----------------------------------------------------------------
-    def show_hand(self, hand, q=None, geometry: str = "visual") -> MeshcatVisualizer:
+    def show_hand(self, hand: Hand, q: np.ndarray | None = None, geometry: str = "visual") -> MeshcatVisualizer:
         """Draw ``hand`` at ``q`` (25,) [rad] (default neutral), and aim the camera at it.
 
         Args:
+            hand: The :class:`fivehand.Hand` to draw.
+            q: Its configuration (25,) [rad], Pinocchio's order; default neutral.
             geometry: ``"visual"`` or ``"collision"`` (drawn light blue).
 
         Returns:
@@ -172,7 +186,13 @@ class Scene:
         return viz
 
     # -- object ---------------------------------------------------------------
-    def show_object(self, obj, pose=None, opacity: float = 0.6, name: str = "object") -> None:
+    def show_object(
+        self,
+        obj: RigidObject | Mapping[str, Any],
+        pose: npt.ArrayLike | None = None,
+        opacity: float = 0.6,
+        name: str = "object",
+    ) -> None:
         """Draw an object at ``pose`` (4, 4), object frame -> wrist frame (default identity).
 
         Args:
@@ -180,6 +200,9 @@ class Scene:
                 object schema, :mod:`fivehand.document.object`: the dicts job files use).
                 Boxes, spheres and cylinders are drawn as primitives; pyramids,
                 prisms and meshes as their exact triangles.
+            pose: The (4, 4) transform, object frame -> wrist frame; default identity.
+            opacity: Of the object, in [0, 1].
+            name: The layer under the scene's root (redrawn on each call).
         """
         from ..document.object import build_object, object_spec
         from ..document.pose import pose_dict
@@ -199,14 +222,15 @@ class Scene:
             geom = mg.Cylinder(obj.height, obj.radius)
             intrinsic = tf.rotation_matrix(np.pi / 2, [1, 0, 0])  # meshcat y axis -> object z
         else:  # pyramid, prism, mesh: their own triangles, in the object frame
-            geom = mg.TriangularMeshGeometry(np.asarray(obj.vertices, dtype=float), np.asarray(obj.faces))
+            tri = cast("MeshObject | Pyramid | TriangularPrism", obj)  # the objects drawn as triangles
+            geom = mg.TriangularMeshGeometry(np.asarray(tri.vertices, dtype=float), np.asarray(tri.faces))
         node = self.root[name]
         node.set_object(geom, material)
         node.set_transform(T @ intrinsic)
         self._drawn(name, _object_corners(obj, T))
 
     # -- contacts, forces, cones ------------------------------------------------
-    def show_contacts(self, points, radius: float = 0.004, name: str = "contacts") -> None:
+    def show_contacts(self, points: npt.ArrayLike, radius: float = 0.004, name: str = "contacts") -> None:
         """Draw a red sphere of ``radius`` [m] at each contact point, ``points`` (N, 3) [m]."""
         points = markers.points_array("contact points", points)
         radius = positive_number("radius", radius, "m")
@@ -218,7 +242,14 @@ class Scene:
             layer[str(i)].set_transform(tf.translation_matrix(p))
         self._drawn(name, np.concatenate([points - radius, points + radius]))
 
-    def show_forces(self, points, forces, scale: float = 0.01, radius: float = 0.0015, name: str = "forces") -> None:
+    def show_forces(
+        self,
+        points: npt.ArrayLike,
+        forces: npt.ArrayLike,
+        scale: float = 0.01,
+        radius: float = 0.0015,
+        name: str = "forces",
+    ) -> None:
         """Draw each force as an arrow ending at its contact point.
 
         Args:
@@ -226,6 +257,7 @@ class Scene:
             forces: Forces the fingers apply (N, 3) [N]; zero forces draw nothing.
             scale: Arrow length per newton [m/N].
             radius: Shaft radius [m].
+            name: The layer under the scene's root (redrawn on each call).
         """
         points = markers.points_array("contact points", points)
         forces = markers.points_array("forces", forces, len(points))
@@ -241,7 +273,14 @@ class Scene:
                 self._segment(layer[f"{i}/{part}"], seg, material)
         self._drawn(name, np.concatenate([points[drawn], points[drawn] - scale * forces[drawn]]))
 
-    def show_friction_cones(self, points, normals, mu, height: float = 0.02, name: str = "cones") -> None:
+    def show_friction_cones(
+        self,
+        points: npt.ArrayLike,
+        normals: npt.ArrayLike,
+        mu: npt.ArrayLike,
+        height: float = 0.02,
+        name: str = "cones",
+    ) -> None:
         """Draw a translucent friction cone at each contact (see :mod:`.markers`).
 
         Args:
@@ -249,6 +288,7 @@ class Scene:
             normals: Contact normals into the object (N, 3).
             mu: Friction coefficient, one for all or one per contact (N,).
             height: Cone height [m].
+            name: The layer under the scene's root (redrawn on each call).
         """
         points = markers.points_array("contact points", points)
         normals = markers.points_array("normals", normals, len(points))
@@ -265,16 +305,17 @@ class Scene:
         self._drawn(name, np.concatenate([points, rims.reshape(-1, 3)]))
 
     @staticmethod
-    def _segment(node, seg: markers.Segment, material) -> None:
+    def _segment(node: meshcat.Visualizer, seg: markers.Segment, material: mg.Material) -> None:
         node.set_object(mg.Cylinder(seg.length, radiusTop=seg.radius_top, radiusBottom=seg.radius_bottom), material)
         node.set_transform(seg.transform)
 
-    def show_grasp(self, grasp, force_scale: float = 0.01, *, forces: bool = True, cones: bool = True) -> None:
+    def show_grasp(self, grasp: Grasp, force_scale: float = 0.01, *, forces: bool = True, cones: bool = True) -> None:
         """Draw a :class:`fivehand.Grasp` 's object at its pose, contacts, forces and friction cones.
 
         The hand is drawn by :meth:`show_hand` (``grasp.load_hand()`` at ``grasp.q``).
 
         Args:
+            grasp: The grasp document to draw (spatial).
             force_scale: Arrow length per newton [m/N].
             forces: Draw the force arrows (when the grasp has forces).
             cones: Draw the friction cones; they can hide the object.
@@ -282,7 +323,7 @@ class Scene:
         if grasp.planar:
             raise InvalidParameter("planar", True, "a spatial grasp (the viewer draws 3-D scenes)")
         if grasp.object is not None:
-            self.show_object(grasp.rigid_object, grasp.pose)
+            self.show_object(cast("RigidObject", grasp.rigid_object), grasp.pose)  # grasp.object is given
         if not grasp.contacts:
             return
         points = np.array([c.position for c in grasp.contacts])
@@ -292,7 +333,9 @@ class Scene:
             self.show_forces(points, arrows, force_scale)
         if cones:
             self.show_friction_cones(
-                points, [c.normal for c in grasp.contacts], [grasp.mu if c.mu is None else c.mu for c in grasp.contacts]
+                points,
+                [c.normal for c in grasp.contacts],
+                [grasp.mu if c.mu is None else c.mu for c in grasp.contacts],  # type: ignore[arg-type]  # a missing mu raises
             )
 
     # -- workspace ---------------------------------------------------------------
@@ -345,7 +388,7 @@ class Scene:
         return self.iframe()
 
 
-def _geometry_corners(hand, geom, q) -> np.ndarray:
+def _geometry_corners(hand: Hand, geom: pin.GeometryModel, q: np.ndarray) -> np.ndarray:
     """Corners (8 G, 3) [m], wrist frame, of the local bounding boxes of ``geom``'s objects at ``q``."""
     import pinocchio as pin
 
@@ -360,7 +403,7 @@ def _geometry_corners(hand, geom, q) -> np.ndarray:
     return np.concatenate(out) if out else np.zeros((0, 3))
 
 
-def _object_corners(obj, pose: np.ndarray) -> np.ndarray:
+def _object_corners(obj: RigidObject, pose: np.ndarray) -> np.ndarray:
     """Points (N, 3) [m], wrist frame, whose box bounds ``obj`` (a RigidObject) drawn at ``pose``."""
     from ..objects import Box, Cylinder, Sphere
 
@@ -373,7 +416,7 @@ def _object_corners(obj, pose: np.ndarray) -> np.ndarray:
         r, h = obj.radius, obj.height
         local = cam.box_corners([-r, -r, -h / 2], [r, r, h / 2])
     else:
-        local = np.asarray(obj.vertices, dtype=float)
+        local = np.asarray(cast("MeshObject | Pyramid | TriangularPrism", obj).vertices, dtype=float)
     return local @ pose[:3, :3].T + pose[:3, 3]
 
 
@@ -391,7 +434,9 @@ class SceneView:
     def __init__(self, html: str, height: int) -> None:
         self.html, self.height = html, height
 
-    def _repr_mimebundle_(self, include=None, exclude=None):
+    def _repr_mimebundle_(
+        self, include: object = None, exclude: object = None
+    ) -> tuple[dict[str, str], dict[str, dict[str, int]]]:
         data = {
             "text/html": f"<div>{self.html}</div>",  # bare iframes make IPython warn
             "text/plain": "<fivehand 3-D scene: interactive in Jupyter>",

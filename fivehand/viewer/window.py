@@ -15,6 +15,7 @@ import io
 import ipaddress
 import socket
 import sys
+from typing import TYPE_CHECKING, Any, TextIO
 
 import meshcat
 import umsgpack
@@ -22,6 +23,9 @@ from meshcat.servers.tree import SceneTree, find_node
 from meshcat.servers.zmqserver import ZMQWebSocketBridge
 
 from .._util.errors import FivehandError, brief
+
+if TYPE_CHECKING:
+    import tornado.web
 
 
 class ServerError(FivehandError):
@@ -46,18 +50,23 @@ class OfflineWindow:
     # The bridge calls self.zmq_socket.send(reply) and forwards to websockets.
     @property
     def zmq_socket(self) -> OfflineWindow:
+        """The window itself: the bridge's replies come back to :meth:`send`."""
         return self
 
-    def forward_to_websockets(self, frames) -> None:
-        pass
+    def forward_to_websockets(self, frames: list[bytes]) -> None:
+        """Do nothing: an offline window has no browser to forward to."""
 
     def _handle(self, frames: list[bytes]) -> bytes:
         self._reply = b""
         ZMQWebSocketBridge.handle_zmq(self, frames)  # duck-typed self
         return self._reply
 
-    def send(self, command) -> None:
-        """Apply one meshcat command (``SetObject``, ``SetTransform``, ...)."""
+    def send(self, command: Any) -> None:
+        """Apply one meshcat command (``SetObject``, ``SetTransform``, ...).
+
+        ``command`` is any of meshcat's command classes (they share no base), or the
+        bridge's reply (bytes).
+        """
         if isinstance(command, bytes):  # the bridge's reply
             self._reply = command
             return
@@ -96,7 +105,7 @@ class _HostBridge(ZMQWebSocketBridge):
     listens on every interface; this passes ``address=host`` through.
     """
 
-    def make_app(self):
+    def make_app(self) -> tornado.web.Application:
         app = super().make_app()
         listen = app.listen
         app.listen = lambda port, **kw: listen(port, address=self.host, **kw)
@@ -109,7 +118,7 @@ def is_loopback(host: str) -> bool:
         infos = socket.getaddrinfo(host, None, type=socket.SOCK_STREAM)
     except (OSError, UnicodeError, ValueError):
         return False
-    return bool(infos) and all(ipaddress.ip_address(info[4][0].split("%")[0]).is_loopback for info in infos)
+    return bool(infos) and all(ipaddress.ip_address(str(info[4][0]).split("%")[0]).is_loopback for info in infos)
 
 
 def check_host(host: str) -> None:
@@ -163,7 +172,7 @@ def start_bridge(tree: SceneTree, host: str = "127.0.0.1", port: int | None = No
     return bridge
 
 
-def serve(window: OfflineWindow, host: str = "127.0.0.1", port: int | None = None, out=sys.stdout) -> None:
+def serve(window: OfflineWindow, host: str = "127.0.0.1", port: int | None = None, out: TextIO = sys.stdout) -> None:
     """Serve the recorded scene until Ctrl-C (blocks); prints the URL to ``out``."""
     bridge = start_bridge(window.tree, host, port)
     print(f"open {bridge.web_url} in a browser (Ctrl-C to stop)", file=out, flush=True)
