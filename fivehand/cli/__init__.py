@@ -134,8 +134,10 @@ def _dispatch(argv: Sequence[str] | None) -> int:
 
 
 def _keep_hint(exc: FivehandError) -> FivehandError:
-    """A file's error re-raised from one with advice (``raise DocumentError(path, str(err)) from None``,
-    as ``Grasp.load`` does) cuts the advice with the reason: rebuild it with the advice as its hint.
+    """Rebuild a file's error that lost its cause's advice, with the advice as its hint.
+
+    A file's error re-raised from one with advice (``raise DocumentError(path, str(err)) from None``,
+    as ``Grasp.load`` does) cuts the advice with the reason.
     """
     from .._util.errors import hint_suffix
     from ..document.read import DocumentError

@@ -8,7 +8,8 @@ import json
 from .common import add_force_argument, add_quiet_argument, check_output, emit
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``fivehand analyze`` to the subcommands ``subparsers``."""
     p = subparsers.add_parser(
         "analyze",
         help="force closure, Ferrari-Canny epsilon, optimal forces and joint torques of a grasp document",
@@ -24,7 +25,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _num(value, fmt: str, unit: str = "") -> str:
+def _num(value: float | None, fmt: str, unit: str = "") -> str:
     """``value`` formatted, or "n/a" when it is None (e.g. no cone margin for frictionless contacts)."""
     return "n/a" if value is None else f"{value:{fmt}}{unit}"
 
@@ -63,6 +64,7 @@ def table(d: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand analyze`` with the parsed ``args``; returns the exit code."""
     from ..document.analyze import analyze_document
     from ..document.grasp import Grasp
 

@@ -10,8 +10,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 from .._util.atomic import OutputError, check_target, write_text_atomic
+
+if TYPE_CHECKING:
+    from ..hand.parameters import HandParameters
 
 __all__ = [
     "OutputError",
@@ -47,7 +51,7 @@ def add_hand_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def hand_parameters(args: argparse.Namespace):
+def hand_parameters(args: argparse.Namespace) -> HandParameters:
     """The validated :class:`~fivehand.HandParameters` named by the hand arguments."""
     from ..hand.parameters import HandParameters
 
@@ -62,7 +66,8 @@ def hand_parameters(args: argparse.Namespace):
 
 
 def add_batch_arguments(parser: argparse.ArgumentParser, unit: str = "jobs") -> None:
-    """Add the batch runner's flags ``--out --workers --scheduler --resume`` (``synthesize``, ``design``);
+    """Add the batch runner's flags ``--out --workers --scheduler --resume`` (``synthesize``, ``design``).
+
     ``unit`` names what ``--resume`` skips.
     """
     parser.add_argument("--out", required=True, help="results folder (created if missing)")
@@ -70,8 +75,10 @@ def add_batch_arguments(parser: argparse.ArgumentParser, unit: str = "jobs") -> 
 
 
 def add_runner_arguments(parser: argparse.ArgumentParser, unit: str = "jobs", where: str = "--out") -> None:
-    """Add ``--workers --scheduler --resume`` (the batch runner's flags but ``--out``; ``simulate DIR``
-    writes into DIR); ``unit`` names what ``--resume`` skips, ``where`` the folder it finishes.
+    """Add ``--workers --scheduler --resume``: the batch runner's flags but ``--out``.
+
+    ``simulate DIR`` writes into DIR; ``unit`` names what ``--resume`` skips, ``where`` the
+    folder it finishes.
     """
     parser.add_argument("--workers", default=None, help="local worker processes (default: all cores)")
     parser.add_argument(
@@ -109,7 +116,7 @@ def add_force_argument(parser: argparse.ArgumentParser) -> None:
 
 def check_output(output: str | None, force: bool = False) -> None:
     """Refuse, before any work, an output that may not be written (:func:`fivehand._util.atomic.check_target`)."""
-    if output not in (None, "-"):
+    if output is not None and output != "-":
         check_target(output, force)
 
 
@@ -129,10 +136,11 @@ def wrote(args: argparse.Namespace, what: object) -> None:
 
 
 def emit(text: str, output: str | None, force: bool = False, args: argparse.Namespace | None = None) -> None:
-    """Write ``text`` to ``output`` atomically, or to stdout when ``output`` is None or '-';
-    a file written is reported with :func:`wrote` when ``args`` are given.
+    """Write ``text`` to ``output`` atomically, or to stdout when ``output`` is None or '-'.
+
+    A file written is reported with :func:`wrote` when ``args`` are given.
     """
-    if output in (None, "-"):
+    if output is None or output == "-":
         sys.stdout.write(text)
         if not text.endswith("\n"):
             sys.stdout.write("\n")

@@ -26,11 +26,17 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 from .common import add_batch_arguments, add_quiet_argument, workers_count, wrote
 
+if TYPE_CHECKING:
+    from ..design.sweep import Sweep
+    from ..design.table import DesignTable
+
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``fivehand design`` to the subcommands ``sub``."""
     p = sub.add_parser(
         "design",
         help="design study: hand sizes x objects x mu x seeds, or --optimize a metric",
@@ -51,6 +57,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand design`` with the parsed ``args``; returns the exit code."""
     from ..design.sweep import load_sweep
 
     sweep = load_sweep(args.sweep)
@@ -67,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         return 130
 
 
-def _sweep(args, sweep, workers: int | None) -> int:
+def _sweep(args: argparse.Namespace, sweep: Sweep, workers: int | None) -> int:
     from ..design.runner import run_design
 
     summary = run_design(
@@ -98,7 +105,7 @@ def _sweep(args, sweep, workers: int | None) -> int:
     return 0
 
 
-def _optimize(args, sweep, workers: int | None) -> int:
+def _optimize(args: argparse.Namespace, sweep: Sweep, workers: int | None) -> int:
     from ..design.optimize import optimize_design
 
     result = optimize_design(
@@ -115,7 +122,7 @@ def _optimize(args, sweep, workers: int | None) -> int:
     return 0
 
 
-def _print_table(table) -> None:
+def _print_table(table: DesignTable | None) -> None:
     """Per hand: the kinematic headline numbers and each grasp metric's mean ± std over seeds and objects."""
     if table is None:
         return

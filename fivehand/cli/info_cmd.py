@@ -9,6 +9,7 @@ from .common import add_hand_arguments, hand_parameters
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``fivehand info`` to the subcommands ``sub``."""
     p = sub.add_parser("info", help="print a hand's dimensions and joints", description=__doc__)
     add_hand_arguments(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
@@ -16,6 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand info`` with the parsed ``args``; returns the exit code."""
     from ..hand.hand import load_hand
     from ..report.info import format_info, hand_info
 

@@ -8,6 +8,7 @@ from .common import add_force_argument, add_hand_arguments, add_quiet_argument, 
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``fivehand mesh`` to the subcommands ``sub``."""
     p = sub.add_parser("mesh", help="write the hand as a mesh (STL, GLB, OBJ)", description=__doc__)
     add_hand_arguments(p)
     p.add_argument("--format", default=None, help="stl | glb | obj (default: from the output's suffix)")
@@ -19,6 +20,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand mesh`` with the parsed ``args``; returns the exit code."""
     from ..export.mesh import export_mesh, format_of
     from ..hand.hand import load_hand
     from ..hand.poses import fitted_pose_angles, pose_angles

@@ -9,6 +9,7 @@ from .common import add_force_argument, add_hand_arguments, add_quiet_argument, 
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``fivehand mjcf`` to the subcommands ``sub``."""
     p = sub.add_parser("mjcf", help="write the hand as a MuJoCo model (MJCF)", description=__doc__)
     add_hand_arguments(p)
     p.add_argument("--tau-max", default=None, help="actuator force limit in N m (default: the URDF effort, 1)")
@@ -27,6 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand mjcf`` with the parsed ``args``; returns the exit code."""
     from .._util.errors import InvalidParameter
     from ..export.mjcf import MjcfOptions, build_mjcf, scene_string, to_text
 

@@ -8,7 +8,8 @@ from pathlib import Path
 from .common import OutputError, add_quiet_argument, wrote
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``fivehand paper`` to the subcommands ``subparsers``."""
     p = subparsers.add_parser(
         "paper",
         help="reproduce the paper's force-closure examples (report.md, Fig. 6a/6b PNGs)",
@@ -20,6 +21,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand paper`` with the parsed ``args``; returns the exit code."""
     from ..paper.grasp_examples import write_paper
 
     out = Path(args.out)

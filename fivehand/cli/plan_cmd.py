@@ -18,7 +18,8 @@ from dataclasses import replace
 from .common import add_force_argument, add_quiet_argument, check_output, emit
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``fivehand plan`` to the subcommands ``subparsers``."""
     p = subparsers.add_parser(
         "plan",
         help="execution plan of a grasp document (pregrasp, grasp, squeeze) and its check",
@@ -32,6 +33,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand plan`` with the parsed ``args``; returns the exit code."""
     from .._util.errors import InvalidParameter
     from ..document.grasp import Grasp
     from ..document.read import DocumentError

@@ -8,7 +8,8 @@ import sys
 from .common import add_hand_arguments, add_quiet_argument, hand_parameters, wrote
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``fivehand report`` to the subcommands ``subparsers``."""
     p = subparsers.add_parser(
         "report",
         help="write an HTML report: 3-D view, info table, figures, files",
@@ -32,6 +33,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand report`` with the parsed ``args``; returns the exit code."""
     from ..hand.hand import load_hand
     from ..report.page import screenshot_report, write_report
     from ..viewer.browser import BrowserError

@@ -8,7 +8,8 @@ import json
 from .common import add_force_argument, add_quiet_argument, check_output, emit
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``fivehand schema`` to the subcommands ``subparsers``."""
     p = subparsers.add_parser(
         "schema",
         help="print the JSON Schema of a file format: grasp | job | object | design",
@@ -23,6 +24,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand schema`` with the parsed ``args``; returns the exit code."""
     from ..document.schema import json_schema
 
     check_output(args.output, args.force)

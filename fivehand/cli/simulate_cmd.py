@@ -1,6 +1,7 @@
-"""``fivehand simulate DOC [--json] [--html OUT] [--preset NAME] [--quiet]`` or ``fivehand simulate DIR [--workers N]
-[--scheduler tcp://HOST:PORT] [--resume] [--quiet]``: the MuJoCo hold test of a grasp document, or of
-every grasp document of a results folder.
+"""``fivehand simulate``: the MuJoCo hold test of a grasp document, or of every grasp document of a results folder.
+
+``fivehand simulate DOC [--json] [--html OUT] [--preset NAME] [--quiet]`` or ``fivehand simulate DIR [--workers N]
+[--scheduler tcp://HOST:PORT] [--resume] [--quiet]``.
 
 The document's hand is fixed in the world and its servos execute the
 document's plan (pregrasp, grasp, squeeze; computed first for a document
@@ -43,11 +44,12 @@ PRESETS = ("fivehand", "dexgraspbench")
 FAILED_LISTED = 5
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``fivehand simulate`` to the subcommands ``subparsers``."""
     p = subparsers.add_parser(
         "simulate",
         help="MuJoCo hold test of a grasp document (pulled along +-x, +-y, +-z)",
-        description=__doc__.split("\n\n", 1)[1],
+        description=__doc__.split("\n\n", 2)[2],  # the text after the summary and the synopsis
     )
     p.add_argument(
         "grasp",
@@ -97,6 +99,7 @@ def _direction(run: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand simulate`` with the parsed ``args``; returns the exit code."""
     from .._util.errors import InvalidParameter
     from ..document.grasp import Grasp
     from ..document.read import DocumentError

@@ -24,15 +24,25 @@ import argparse
 import json
 import math
 import re
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, cast
 
 from .._util.errors import InvalidParameter
 from .common import add_force_argument, add_quiet_argument, check_output, emit, wrote
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ..compliance import ComplianceAnalysis, ContactStiffness
+    from ..document.grasp import Grasp
+    from ..hand import Hand
 
 _KS = "KN[,KT[,KTHETA]] for every contact, or CONTACT=KN[,KT[,KTHETA]] (CONTACT: an index from 0 or a link)"
 _KQ = "a number [N m/rad] for every joint and/or joint=value pairs, comma-separated (inf: rigid)"
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``fivehand stiffness`` to the subcommands ``subparsers``."""
     p = subparsers.add_parser(
         "stiffness",
         help="grasp stiffness, compliance ellipsoid and response to a load of a grasp document",
@@ -116,7 +126,7 @@ def parse_wrench(text: str) -> list[float]:
     return w
 
 
-def parse_kq(hand, text: str):
+def parse_kq(hand: Hand, text: str) -> np.ndarray:
     """``--kq`` as an array (25,) in q order [N m/rad] (see the module doc)."""
     from ..compliance import joint_stiffness
 
@@ -140,15 +150,16 @@ def parse_kq(hand, text: str):
 _TARGET = re.compile(r"^\s*([^=]+?)\s*=(.*)$")
 
 
-def parse_ks(grasp, specs, base):
+def parse_ks(grasp: Grasp, specs: Sequence[str], base: ContactStiffness) -> ContactStiffness:
     """``--ks`` flags applied in order to the pad model's springs ``base`` of every document contact."""
     from ..compliance import ContactStiffness
 
     values = [list(base.normal), list(base.tangential), list(base.torsional)]
-    links = [c.link for c in grasp.contacts]
+    links = [cast(str, c.link) for c in grasp.contacts]  # a document checked for compliance has every link
     for spec in specs:
         m = _TARGET.match(spec)
         target, rest = (m.group(1), m.group(2)) if m else (None, spec)
+        which: Sequence[int]
         if target is None:
             which = range(len(links))
         elif target.isdigit():
@@ -167,17 +178,17 @@ def parse_ks(grasp, specs, base):
                 v = _number(f"--ks {['KN', 'KT', 'KTHETA'][k]}", s.strip())
                 for i in which:
                     values[k][i] = v
-    return ContactStiffness(*values)
+    return ContactStiffness(*values)  # type: ignore[arg-type]  # lists: ContactStiffness makes them arrays
 
 
 # -- output ----------------------------------------------------------------------------------------------------
 
 
-def _vec(v, scale: float = 1.0, fmt: str = "8.3f") -> str:
+def _vec(v: Iterable[float], scale: float = 1.0, fmt: str = "8.3f") -> str:
     return "[" + ", ".join(f"{scale * x:{fmt}}" for x in v) + "]"
 
 
-def _g(v, fmt: str = ".4g", unit: str = "") -> str:
+def _g(v: float | None, fmt: str = ".4g", unit: str = "") -> str:
     return "n/a" if v is None else f"{v:{fmt}}{unit}"
 
 
@@ -243,6 +254,7 @@ def table(d: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand stiffness`` with the parsed ``args``; returns the exit code."""
     from .._util.validation import choice
     from ..compliance import PadModel
     from ..compliance.document import check_document, compliance_report, default_springs, grasp_compliance
@@ -265,7 +277,7 @@ def run(args: argparse.Namespace) -> int:
             if value is not None
         }
     )
-    hand = grasp.load_hand()
+    hand = cast("Hand", grasp.load_hand())  # check_document: the document has a hand
     kq = None if args.kq is None else parse_kq(hand, args.kq)
     ks = parse_ks(grasp, args.ks, default_springs(grasp, pad, hand)) if args.ks else pad
     analysis = grasp_compliance(
@@ -280,7 +292,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def write_html(path: str, grasp, analysis, force: bool = False) -> None:
+def write_html(path: str, grasp: Grasp, analysis: ComplianceAnalysis, force: bool = False) -> None:
     """One self-contained meshcat page (:func:`fivehand.viewer.ellipsoids.show_grasp_compliance`)."""
     from ..viewer import Scene
     from ..viewer.ellipsoids import show_grasp_compliance

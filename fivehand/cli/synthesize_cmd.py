@@ -27,6 +27,7 @@ TABLE_ROWS = 20
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``fivehand synthesize`` to the subcommands ``sub``."""
     p = sub.add_parser(
         "synthesize",
         help="batch grasp synthesis from a job file (local cores or a Dask cluster)",
@@ -45,6 +46,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand synthesize`` with the parsed ``args``; returns the exit code."""
     from ..synthesis.batch import load_job_file
     from ..synthesis.batch.runner import run_jobs
 
@@ -94,7 +96,7 @@ def _print_table(out: Path) -> None:
     with open(out / "jobs.csv", newline="", encoding="utf-8") as fh:
         jobs = list(csv.DictReader(fh))
     with open(out / "results.csv", newline="", encoding="utf-8") as fh:
-        best = {}
+        best: dict[str, dict[str, str]] = {}
         for row in csv.DictReader(fh):
             best.setdefault(row["job_id"], row)
     print(f"{'object':<14} {'HL':>6} {'HB':>6} {'mu':>5} {'kind':<9} {'found':>5} {'best score':>10} {'epsilon':>8}")

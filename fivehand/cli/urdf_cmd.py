@@ -8,6 +8,7 @@ from .common import add_force_argument, add_hand_arguments, add_quiet_argument, 
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``fivehand urdf`` to the subcommands ``sub``."""
     p = sub.add_parser("urdf", help="write the URDF of a hand", description=__doc__)
     add_hand_arguments(p)
     p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
@@ -17,6 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand urdf`` with the parsed ``args``; returns the exit code."""
     from ..hand.render import render_urdf
 
     check_output(args.output, args.force)

@@ -12,12 +12,19 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import asdict, fields
+from dataclasses import Field, asdict, fields
+from typing import TYPE_CHECKING, Any
 
 from .common import add_force_argument, add_hand_arguments, add_quiet_argument, check_output, wrote
 
+if TYPE_CHECKING:
+    from ..document.grasp import Grasp
+    from ..hand.parameters import HandParameters
+    from ..viewer import Scene
 
-def register(subparsers) -> None:
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``fivehand view`` to the subcommands ``subparsers``."""
     p = subparsers.add_parser(
         "view",
         help="show the hand in a 3-D meshcat viewer (server or HTML file)",
@@ -48,13 +55,13 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _hand_fields():
+def _hand_fields() -> tuple[Field[Any], ...]:
     from ..hand.parameters import HandParameters
 
     return fields(HandParameters)
 
 
-def view_hand_parameters(args: argparse.Namespace, grasp=None):
+def view_hand_parameters(args: argparse.Namespace, grasp: Grasp | None = None) -> HandParameters:
     """The hand to draw: the document's, with explicit hand flags that must agree with it.
 
     Raises:
@@ -80,7 +87,7 @@ def view_hand_parameters(args: argparse.Namespace, grasp=None):
     return grasp.hand
 
 
-def build_scene(args: argparse.Namespace):
+def build_scene(args: argparse.Namespace) -> Scene:
     """The :class:`~fivehand.viewer.Scene` the arguments describe."""
     from .._util.errors import InvalidParameter
     from ..document.configuration import load_configuration
@@ -112,6 +119,7 @@ def build_scene(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand view`` with the parsed ``args``; returns the exit code."""
     from .._util.atomic import write_text_atomic
     from ..viewer import serve
     from ..viewer.window import check_host, is_loopback

@@ -22,11 +22,18 @@ import io
 import json
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .._util.atomic import write_bytes_atomic
 from .._util.errors import InvalidParameter
 from .._util.progress import ProgressBar
 from .common import OutputError, add_hand_arguments, add_quiet_argument, hand_parameters, write_text_atomic, wrote
+
+if TYPE_CHECKING:
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from ..kinematics import WorkspaceSampling
 
 DEFAULT_GRID = 8
 DEFAULT_SAMPLES_SEED = 0
@@ -35,6 +42,7 @@ PROGRESS_THRESHOLD = 200_000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``fivehand workspace`` to the subcommands ``sub``."""
     p = sub.add_parser(
         "workspace",
         help="fingertip workspace, hulls, tip span, envelope (paper Fig. 2, 3)",
@@ -65,9 +73,10 @@ def _cloud_points(value: str) -> int:
     return int(n)
 
 
-def subsample(cloud, n: int | None, seed: int = 0):
-    """At most ``n`` rows of the (N, 3) ``cloud`` (all with ``n`` None): a uniform random subset
-    without replacement from ``default_rng(seed)``, in their original order.
+def subsample(cloud: np.ndarray, n: int | None, seed: int = 0) -> np.ndarray:
+    """At most ``n`` rows of the (N, 3) ``cloud`` (all with ``n`` None).
+
+    A uniform random subset without replacement from ``default_rng(seed)``, in their original order.
     """
     import numpy as np
 
@@ -77,7 +86,7 @@ def subsample(cloud, n: int | None, seed: int = 0):
     return cloud[rows]
 
 
-def sampling_from_args(args: argparse.Namespace):
+def sampling_from_args(args: argparse.Namespace) -> WorkspaceSampling:
     """The :class:`WorkspaceSampling` named by ``--grid`` / ``--samples`` / ``--seed``."""
     from ..kinematics import WorkspaceSampling
 
@@ -89,6 +98,7 @@ def sampling_from_args(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand workspace`` with the parsed ``args``; returns the exit code."""
     t0 = time.perf_counter()
     params = hand_parameters(args)
     sampling = sampling_from_args(args)
@@ -117,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     kept = {f: subsample(c, cloud_points, sampling.seed) for f, c in ws.clouds.items()}
-    np.savez_compressed(buf, **kept)
+    np.savez_compressed(buf, **kept)  # type: ignore[arg-type]  # numpy's stubs type **kwds as allow_pickle
     write_bytes_atomic(out / "clouds.npz", buf.getvalue())
     summary = {
         "hand": {"hl": params.hl, "hb": params.hb, "side": params.side, "proportions": params.proportions},
@@ -147,7 +157,7 @@ def _output_dir(path: str) -> Path:
     return out
 
 
-def _png(fig) -> bytes:
+def _png(fig: Figure) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     return buf.getvalue()
