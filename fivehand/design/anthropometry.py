@@ -20,6 +20,7 @@ for.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .._util.errors import InvalidParameter
@@ -81,6 +82,6 @@ def percentile_hand(sex: str, percentile: int) -> PercentileHand:
     return PercentileHand(sex, int(percentile), hl / 1000.0, hb / 1000.0)
 
 
-def percentile_hands(sexes=SEXES, levels=LEVELS) -> tuple[PercentileHand, ...]:
+def percentile_hands(sexes: Sequence[str] = SEXES, levels: Sequence[int] = LEVELS) -> tuple[PercentileHand, ...]:
     """Every (sex, percentile) hand, sexes outermost."""
     return tuple(percentile_hand(s, p) for s in sexes for p in levels)

@@ -43,7 +43,7 @@ import importlib
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -126,23 +126,28 @@ def _epsilons(r: SynthesisResult) -> list[float]:
 
 
 def success_rate(r: SynthesisResult) -> float:
-    return r.n_verified / r.attempts if r.attempts else 0.0
+    """Verified grasps per attempt (0 without attempts)."""
+    return cast(int, r.n_verified) / r.attempts if r.attempts else 0.0  # SynthesisResult sets n_verified
 
 
 def n_grasps(r: SynthesisResult) -> float:
+    """The number of grasps the run kept."""
     return float(len(r.grasps))
 
 
 def best_epsilon(r: SynthesisResult) -> float:
+    """The largest epsilon quality of the run's grasps (0 without grasps)."""
     return max(_epsilons(r), default=0.0)
 
 
 def median_epsilon(r: SynthesisResult) -> float:
+    """The median epsilon quality of the run's grasps (0 without grasps)."""
     e = _epsilons(r)
     return float(np.median(e)) if e else 0.0
 
 
 def force_ratio(r: SynthesisResult) -> float:
+    """The smallest total normal force over weight of the run's grasps (NaN when none has a weight)."""
     ratios = [
         float(g.metrics["total_normal_force"]) / float(g.metrics["weight"])
         for g in r.grasps
@@ -152,10 +157,12 @@ def force_ratio(r: SynthesisResult) -> float:
 
 
 def best_torque_nm(r: SynthesisResult) -> float:
+    """The best grasp's largest joint torque [N m] (NaN without grasps)."""
     return float(r.grasps[0].metrics["max_torque_ratio"]) * r.job.tau_max if r.grasps else math.nan
 
 
 def stiffness_min(r: SynthesisResult) -> float:
+    """The best grasp's ``stiffness_min`` [N/m] (NaN without grasps)."""
     # NaN for a grasp that does not record it (a document written before synthesis did)
     return float(r.grasps[0].metrics.get("stiffness_min", math.nan)) if r.grasps else math.nan
 
@@ -246,7 +253,13 @@ def _reduce(values: list[float], how: str) -> float:
         return math.nan
     if how == "best":
         return values[0]  # grasps are best first
-    return float({"mean": np.mean, "median": np.median, "max": np.max, "min": np.min}[how](values))
+    reducers: dict[str, Callable[[list[float]], Any]] = {
+        "mean": np.mean,
+        "median": np.median,
+        "max": np.max,
+        "min": np.min,
+    }
+    return float(reducers[how](values))
 
 
 def spread(values: Sequence[float]) -> dict[str, float]:

@@ -28,10 +28,14 @@ import math
 import time
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..hand.names import FINGERS
 from ..hand.parameters import HandParameters
+
+if TYPE_CHECKING:
+    from ..kinematics import Workspace
+    from ..synthesis.hand_model import SynthesisHand
 
 OPPOSED: tuple[str, ...] = tuple(f for f in FINGERS if f != "thumb")
 
@@ -116,6 +120,7 @@ class KinematicMetrics:
         return cols
 
     def to_dict(self) -> dict[str, Any]:
+        """The JSON-able form (the hand as its parameters' dict); :meth:`from_dict` reads it back."""
         d = asdict(self)
         d["hand"] = asdict(self.hand)
         d["hull_cm3"], d["opposition_cm3"] = dict(self.hull_cm3), dict(self.opposition_cm3)
@@ -123,6 +128,7 @@ class KinematicMetrics:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> KinematicMetrics:
+        """The metrics of a :meth:`to_dict` dict."""
         d = dict(d)
         d["hand"] = HandParameters(**d["hand"])
         return cls(**d)
@@ -157,11 +163,11 @@ def kinematic_metrics(params: HandParameters, grid: int = 6) -> KinematicMetrics
     )
 
 
-def tip_span(workspace) -> float:
+def tip_span(workspace: Workspace) -> float:
     """The workspace's tip span [m]: its largest thumb tip to fingertip distance (``Workspace.tip_span``)."""
     return float(workspace.tip_span.largest)
 
 
-def pad_gap(hand) -> float:
+def pad_gap(hand: SynthesisHand) -> float:
     """The synthesis hand's pad gap [m] (``SynthesisHand.pad_gap``)."""
     return float(hand.pad_gap)

@@ -40,6 +40,7 @@ kinematics. Self-collision on the way is not checked (a kinematic reach test).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -50,6 +51,10 @@ from .._util.errors import FivehandError
 from .._util.linalg import skew
 from ..hand.names import FINGERS, ROOT_LINK
 from ..kinematics.finger_chain import hand_chains
+
+if TYPE_CHECKING:
+    from ..hand import Hand
+    from ..kinematics import Workspace
 
 M3_TO_CM3 = 1e6
 #: Half-angle [rad] of the pad cones (thumb pulp and fingertip pulp): 60 degrees.
@@ -105,7 +110,7 @@ def hull_intersection_volume(a: ConvexHull, b: ConvexHull) -> float:
         raise OppositionError(f"the hull intersection failed in Qhull: {exc}") from None
 
 
-def opposition_volumes(workspace) -> dict[str, float]:
+def opposition_volumes(workspace: Workspace) -> dict[str, float]:
     """``{finger: cm^3}``: thumb-tip hull ∩ fingertip hull, for index, middle, ring, little.
 
     ``workspace`` is a :class:`fivehand.kinematics.workspace.Workspace`.
@@ -158,14 +163,14 @@ class _Capsule:
         return self.start + s * (self.end - self.start)
 
 
-def _geometry(hand, link: str):
+def _geometry(hand: Hand, link: str) -> list[pin.GeometryObject]:
     objs = [g for g in hand.collision_model.geometryObjects if g.name.rsplit("_", 1)[0] == link]
     if not objs:
         raise OppositionError(f"link {link!r} has no collision geometry")
     return objs
 
 
-def _capsule(hand, link: str) -> _Capsule:
+def _capsule(hand: Hand, link: str) -> _Capsule:
     import coal
 
     cyl = [g for g in _geometry(hand, link) if isinstance(g.geometry, coal.Cylinder)]
@@ -178,7 +183,7 @@ def _capsule(hand, link: str) -> _Capsule:
     return _Capsule(link, int(g.parentJoint), start.copy(), end.copy(), float(g.geometry.radius))
 
 
-def _joint_axes(hand) -> dict[int, np.ndarray]:
+def _joint_axes(hand: Hand) -> dict[int, np.ndarray]:
     """``{joint id: unit axis in its own frame}`` for every finger joint."""
     out = {}
     for f, chain in hand_chains(hand).items():
@@ -201,7 +206,7 @@ def _volar(axes: dict[int, np.ndarray], joint: int, point: np.ndarray) -> np.nda
     return _unit(np.cross(axes[joint], point))
 
 
-def _pad(hand, finger: str) -> tuple[int, np.ndarray, float]:
+def _pad(hand: Hand, finger: str) -> tuple[int, np.ndarray, float]:
     """``(joint, centre in its frame, radius)`` of ``finger`` 's pad sphere (the ``{finger}_tip`` link)."""
     import coal
 
@@ -212,7 +217,7 @@ def _pad(hand, finger: str) -> tuple[int, np.ndarray, float]:
     return int(frame.parentJoint), frame.placement.translation.copy(), float(spheres[0].geometry.radius)
 
 
-def kapandji_targets(hand) -> tuple[KapandjiTarget, ...]:
+def kapandji_targets(hand: Hand) -> tuple[KapandjiTarget, ...]:
     """The ten Kapandji targets of ``hand`` (a :class:`fivehand.Hand`), stage 1 first.
 
     Directions that depend on the pose (the radial side) are taken at the
@@ -252,7 +257,7 @@ def kapandji_targets(hand) -> tuple[KapandjiTarget, ...]:
     return tuple(targets)
 
 
-def _palm_target(hand, data: pin.Data) -> KapandjiTarget:
+def _palm_target(hand: Hand, data: pin.Data) -> KapandjiTarget:
     """Stage 10: the palm's palmar face, under the little metacarpal 3/4 of the way to its MCP."""
     import coal
 
@@ -309,14 +314,17 @@ class KapandjiResult:
 
     @property
     def pattern(self) -> str:
-        """The targets as ten characters, stage 1 first, ``+`` reached and ``-`` not: ``"++++++----"``
-        (not digits, so that a table reader keeps it a string).
+        """The targets as ten characters, stage 1 first, ``+`` reached and ``-`` not: ``"++++++----"``.
+
+        Not digits, so that a table reader keeps it a string.
         """
         return "".join("+" if r else "-" for r in self.reached)
 
-    def residual(self, hand) -> float:
-        """Recheck every reached target by forward kinematics: the largest error [m] or cone excess
-        (times :data:`_CONE_SCALE` HL) over them (0.0 when none is reached).
+    def residual(self, hand: Hand) -> float:
+        """Recheck every reached target by forward kinematics: the largest error over them.
+
+        The error is the pad-centre error [m] or the cone excess (times :data:`_CONE_SCALE` HL);
+        0.0 when none is reached.
         """
         worst = 0.0
         problem = _Problem(hand)
@@ -336,7 +344,7 @@ class _Problem:
     (Pinocchio's joint Jacobians, points and directions carried by joints).
     """
 
-    def __init__(self, hand) -> None:
+    def __init__(self, hand: Hand) -> None:
         self.hand = hand
         self.model = hand.model
         self.data = hand.model.createData()
@@ -352,9 +360,10 @@ class _Problem:
             idx += list(self.hand.finger_q_indices(target.finger))
         return idx
 
-    def _place(self, target: KapandjiTarget, q: np.ndarray, jacobians: bool = False):
-        """Thumb pad centre c, thumb pulp u, target point o and normal n in the wrist frame (and their
-        Jacobians over all of q: (3, nv) each, when asked).
+    def _place(self, target: KapandjiTarget, q: np.ndarray, jacobians: bool = False) -> tuple[np.ndarray, ...]:
+        """Thumb pad centre c, thumb pulp u, target point o and normal n in the wrist frame.
+
+        With ``jacobians`` also their Jacobians over all of q, (3, nv) each.
         """
         model, data = self.model, self.data
         if jacobians:
@@ -374,7 +383,7 @@ class _Problem:
         Jn = -skew(n) @ Jo[3:]
         return c, u, o, n, Jc, Ju, Jp, Jn
 
-    def residuals(self, target: KapandjiTarget, q: np.ndarray, idx: list[int]):
+    def residuals(self, target: KapandjiTarget, q: np.ndarray, idx: list[int]) -> tuple[np.ndarray, np.ndarray]:
         """Residuals (m,) and their Jacobian (m, len(idx)) at ``q``."""
         c, u, o, n, Jc, Ju, Jp, Jn = self._place(target, q, jacobians=True)
         k = self.cone_scale
@@ -419,7 +428,7 @@ class _Problem:
         cone_ok = np.cos(PAD_CONE) - np.cos(PAD_CONE + CONE_TOL)
         cache: dict = {}
 
-        def evaluate(x):
+        def evaluate(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             key = x.tobytes()
             if key not in cache:
                 cache.clear()
@@ -448,7 +457,7 @@ class _Problem:
         return None, float(best)
 
 
-def kapandji_score(hand) -> KapandjiResult:
+def kapandji_score(hand: Hand) -> KapandjiResult:
     """Which of the ten Kapandji targets the thumb of ``hand`` reaches with pad contact (module doc)."""
     targets = kapandji_targets(hand)
     problem = _Problem(hand)

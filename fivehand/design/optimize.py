@@ -36,9 +36,10 @@ import csv
 import io
 import json
 import math
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -49,6 +50,9 @@ from .anthropometry import percentile_hand
 from .grasp_metrics import RESULT_METRICS
 from .kinematic_metrics import KINEMATIC_COLUMNS
 from .sweep import DIGITS, DesignHand, Sweep
+
+if TYPE_CHECKING:
+    from ..synthesis.job import SynthesisJob, SynthesisResult
 
 #: Validation seeds are the sweep's seeds plus this.
 VALIDATION_OFFSET = 1000
@@ -72,11 +76,13 @@ class Evaluation:
 
     @property
     def mean(self) -> float:
+        """The mean over the seeds; NaN unless every value is finite."""
         finite = [v for v in self.values if math.isfinite(v)]
         return float(np.mean(finite)) if len(finite) == len(self.values) and finite else math.nan
 
     @property
     def std(self) -> float:
+        """The sample standard deviation over the seeds (0 for one value)."""
         return float(np.std(self.values, ddof=1)) if len(self.values) > 1 else 0.0
 
 
@@ -140,6 +146,7 @@ class OptimizeResult:
         )
 
     def to_dict(self) -> dict[str, Any]:
+        """The JSON-able form of the result (``optimize.json``), NaN as None."""
         d = {
             "metric": self.metric,
             "direction": self.direction,
@@ -154,7 +161,7 @@ class OptimizeResult:
         return _clean(d)
 
 
-def _mean(values) -> float:
+def _mean(values: Iterable[float]) -> float:
     finite = [v for v in values if math.isfinite(v)]
     return float(np.mean(finite)) if finite else math.nan
 
@@ -180,7 +187,7 @@ def optimize_design(
     scheduler: str | None = None,
     resume: bool = False,
     progress: bool = True,
-    synthesize_fn=None,
+    synthesize_fn: Callable[[SynthesisJob], SynthesisResult] | None = None,
 ) -> OptimizeResult:
     """Search the sweep's ``optimize`` box for the best ``metric`` (module doc); writes into ``out_dir``.
 
@@ -211,7 +218,9 @@ def optimize_design(
     ref = percentile_hand(*_reference(opt.reference))
     ref_hand = DesignHand(opt.reference, _params(ref.hl, ref.hb / ref.hl, sweep, hb=ref.hb), "percentile")
 
-    def evaluate(hands: list[DesignHand], folder: Path, seeds=None) -> dict[str, tuple[float, ...]]:
+    def evaluate(
+        hands: list[DesignHand], folder: Path, seeds: Sequence[int] | None = None
+    ) -> dict[str, tuple[float, ...]]:
         sub = replace(base, hands=tuple(hands), seeds=tuple(seeds) if seeds is not None else base.seeds)
         summary = run_design(
             sub,
@@ -229,12 +238,13 @@ def optimize_design(
                 f"{len(summary.failed)} tasks failed in {folder} (rerun with --resume): "
                 + next(iter(summary.failed.values()))
             )
-        return {h.label: tuple(summary.table.hand_values(metric, h)) for h in hands}
+        table = cast(DesignTable, summary.table)  # run_design sets it
+        return {h.label: tuple(table.hand_values(metric, h)) for h in hands}
 
     evaluated: dict[tuple[float, float], Evaluation] = {}
     centre = (0.5 * (opt.hl[0] + opt.hl[1]), 0.5 * (opt.ratio[0] + opt.ratio[1]))
     half = (0.5 * (opt.hl[1] - opt.hl[0]), 0.5 * (opt.ratio[1] - opt.ratio[0]))
-    reference_eval = None
+    reference_eval: Evaluation | None = None
     for k in range(opt.rounds + 1):
         hls = np.clip(centre[0] + np.linspace(-1, 1, opt.points) * half[0], *opt.hl)
         rs = np.clip(centre[1] + np.linspace(-1, 1, opt.points) * half[1], *opt.ratio)
@@ -254,6 +264,7 @@ def optimize_design(
         centre = (best.hl, best.ratio)
         half = (half[0] / (opt.points - 1), half[1] / (opt.points - 1))
     best = _best(list(evaluated.values()), sign)
+    assert reference_eval is not None  # evaluated in round 0
     if kinematic:
         diff = sign * (best.mean - reference_eval.mean)
         comparison = Comparison((), best.values, reference_eval.values, diff, (diff, diff), False)
@@ -265,7 +276,7 @@ def optimize_design(
     result = OptimizeResult(
         metric,
         direction,
-        {"hl": tuple(opt.hl), "ratio": tuple(opt.ratio)},
+        {"hl": cast("tuple[float, float]", tuple(opt.hl)), "ratio": cast("tuple[float, float]", tuple(opt.ratio))},
         tuple(evaluated.values()),
         best,
         reference_eval,
@@ -300,7 +311,7 @@ def _best(evals: list[Evaluation], sign: float) -> Evaluation:
     return evals[int(np.argmax(score))]
 
 
-def _compare(seeds, best, ref, sign: float) -> Comparison:
+def _compare(seeds: Sequence[int], best: Sequence[float], ref: Sequence[float], sign: float) -> Comparison:
     """Paired per-seed differences (NaN as the worst: no grasp) and their t interval."""
     from scipy import stats
 

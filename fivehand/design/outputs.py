@@ -20,7 +20,8 @@ import io
 import json
 import math
 from collections.abc import Mapping, Sequence
-from typing import Any
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -28,6 +29,19 @@ from .._util.atomic import write_bytes_atomic, write_text_atomic
 from .grasp_metrics import GRASP_METRICS, RESULT_METRICS
 from .kinematic_metrics import KINEMATIC_COLUMNS
 from .table import DesignTable, design_table, pareto_front
+
+if TYPE_CHECKING:
+    import os
+
+    from matplotlib.axes import Axes
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Colormap
+    from matplotlib.figure import Figure
+
+    from ..synthesis.batch.store import ResultStore
+    from .grasp_metrics import GraspMetric, ResultMetric
+    from .store import DesignStore
+    from .sweep import DesignHand, Sweep
 
 SEEDS_CSV, DESIGN_CSV, SUMMARY = "seeds.csv", "design.csv", "summary.json"
 #: Kinematic columns drawn as heat maps.
@@ -51,7 +65,7 @@ _UNITS = {
 }
 
 
-def write_tables(sweep, store, synth) -> DesignTable:
+def write_tables(sweep: Sweep, store: DesignStore, synth: ResultStore) -> DesignTable:
     """Rebuild ``seeds.csv`` and ``design.csv`` from the finished results (atomically); returns the table."""
     table = design_table(sweep, store, synth)
     write_text_atomic(store.root / SEEDS_CSV, _csv(table.seed_rows()))
@@ -59,7 +73,7 @@ def write_tables(sweep, store, synth) -> DesignTable:
     return table
 
 
-def write_outputs(sweep, store, synth, figures: bool = True) -> DesignTable:
+def write_outputs(sweep: Sweep, store: DesignStore, synth: ResultStore, figures: bool = True) -> DesignTable:
     """The tables, ``summary.json`` and (``figures``) the PNGs; returns the table."""
     table = write_tables(sweep, store, synth)
     summary = summarize(table)
@@ -111,7 +125,7 @@ def summarize(table: DesignTable) -> dict[str, Any]:
         values = {h.label: s["mean"] for h in sweep.hands if (s := table.hand_summary(name, h))["n"]}
         values = {k: v for k, v in values.items() if math.isfinite(v)}
         if values:
-            pick = (max if table.direction(name) == "max" else min)(values, key=values.get)
+            pick = (max if table.direction(name) == "max" else min)(values, key=values.__getitem__)
             best[name] = {"label": pick, "mean": values[pick]}
     x, y = sweep.pareto
     points = {
@@ -148,7 +162,7 @@ def summarize(table: DesignTable) -> dict[str, Any]:
 # -- figures --------------------------------------------------------------------------------------------------
 
 
-def new_figure():
+def new_figure() -> ModuleType:
     """Matplotlib's pyplot on the Agg backend (unless one is already chosen), for a new figure."""
     import matplotlib
 
@@ -158,7 +172,7 @@ def new_figure():
     return plt
 
 
-def png_bytes(fig) -> bytes:
+def png_bytes(fig: Figure) -> bytes:
     """The PNG of ``fig`` (110 dpi), and ``fig`` closed."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
@@ -167,7 +181,8 @@ def png_bytes(fig) -> bytes:
 
 
 def _label(name: str) -> str:
-    unit = {m.name: m.unit for m in [*RESULT_METRICS.values(), *GRASP_METRICS.values()]}.get(name, _UNITS.get(name, ""))
+    metrics: list[ResultMetric | GraspMetric] = [*RESULT_METRICS.values(), *GRASP_METRICS.values()]
+    unit = {m.name: m.unit for m in metrics}.get(name, _UNITS.get(name, ""))
     return f"{name} [{unit}]" if unit else name
 
 
@@ -225,7 +240,13 @@ def heatmap_png(table: DesignTable, name: str) -> bytes:
     return png_bytes(fig)
 
 
-def _draw_cells(ax, cells, cmap, vmin, vmax):
+def _draw_cells(
+    ax: Axes,
+    cells: Sequence[tuple[float, float, float, float, DesignHand]],
+    cmap: str | Colormap,
+    vmin: float,
+    vmax: float,
+) -> ScalarMappable | None:
     """Each hand as a coloured cell (hands on a full grid) or square marker, labelled mean ± std."""
     import matplotlib.colors as mcolors
 
@@ -239,7 +260,7 @@ def _draw_cells(ax, cells, cmap, vmin, vmax):
     full = len(grid) == len(cells) == len(hls) * len(rs) and len(hls) > 1 and len(rs) > 1
     if full:
         Z = np.array([[grid[(h, r)][2] for h in hls] for r in rs])
-        mappable = ax.pcolormesh(_edges(hls), _edges(rs), np.ma.masked_invalid(Z), cmap=cmap, norm=norm)
+        mappable: ScalarMappable = ax.pcolormesh(_edges(hls), _edges(rs), np.ma.masked_invalid(Z), cmap=cmap, norm=norm)
     else:
         mappable = ax.scatter(
             [c[0] for c in cells],
@@ -265,8 +286,8 @@ def _draw_cells(ax, cells, cmap, vmin, vmax):
     return mappable
 
 
-def _edges(v: Sequence[float]) -> np.ndarray:
-    v = np.asarray(v, dtype=float)
+def _edges(values: Sequence[float]) -> np.ndarray:
+    v = np.asarray(values, dtype=float)
     mid = (v[1:] + v[:-1]) / 2
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
@@ -364,7 +385,7 @@ REPORT_FIGURES: tuple[str, ...] = (
 )
 
 
-def read_summary(design_dir) -> dict[str, Any]:
+def read_summary(design_dir: str | os.PathLike) -> dict[str, Any]:
     """The ``summary.json`` of a design folder.
 
     Raises:
@@ -385,7 +406,7 @@ def read_summary(design_dir) -> dict[str, Any]:
     return data
 
 
-def report_section(design_dir, out) -> tuple[str, list]:
+def report_section(design_dir: str | os.PathLike, out: str | os.PathLike) -> tuple[str, list]:
     """HTML of the report's design section and the files it copies into ``out/design/``."""
     import html
     from pathlib import Path

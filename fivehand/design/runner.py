@@ -22,6 +22,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from ..hand.parameters import HandParameters
 from ..synthesis.batch.runner import check_workers, dask_client, run_tasks
@@ -31,6 +32,10 @@ from .grasp_metrics import GraspMetric, design_synthesize
 from .kinematic_metrics import KinematicMetrics, kinematic_metrics
 from .store import DesignStore
 from .sweep import Sweep
+
+if TYPE_CHECKING:
+    from ..synthesis.job import SynthesisJob
+    from .table import DesignTable
 
 
 @dataclass(frozen=True)
@@ -62,10 +67,12 @@ class DesignSummary:
     done: int = 0
     failed: dict[str, str] = field(default_factory=dict)
     seconds: float = 0.0
-    table: object = None
+    table: DesignTable | None = None
 
 
-def design_task(task, metrics: Sequence[GraspMetric] = (), synthesize_fn: Callable | None = None):
+def design_task(
+    task: HandTask | SynthesisJob, metrics: Sequence[GraspMetric] = (), synthesize_fn: Callable | None = None
+) -> KinematicMetrics | SynthesisResult:
     """The work of one task, in a worker: a hand's kinematics or one synthesis run."""
     if isinstance(task, HandTask):
         return kinematic_metrics(task.params, task.grid)
@@ -88,6 +95,8 @@ def run_design(
     """Run ``sweep`` into ``out_dir`` (layout in :mod:`~fivehand.design.store`) and write its outputs.
 
     Args:
+        sweep: The design sweep to run.
+        out_dir: The results folder (created if missing).
         workers: Local processes (default all cores); not with ``scheduler``.
         scheduler: A Dask scheduler address, e.g. ``"tcp://127.0.0.1:8786"``.
         resume: Finish a run of the same sweep in ``out_dir``.
@@ -132,7 +141,7 @@ def run_design(
         if bar is not None:
             bar.update(summary.skipped, total)
 
-        def record(task, result, error) -> None:
+        def record(task: HandTask | SynthesisJob, result: Any, error: BaseException | None) -> None:
             hand = by_params[task.params if isinstance(task, HandTask) else task.hand]
             if error is None:
                 if isinstance(task, HandTask):

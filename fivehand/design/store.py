@@ -24,6 +24,7 @@ when it holds results, and with ``resume`` when they are another sweep's
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import asdict
 from pathlib import Path
 
@@ -46,10 +47,11 @@ class DesignStore:
 
     @property
     def synthesis_dir(self) -> Path:
+        """The folder of the synthesis runs, ``root/synthesis``."""
         return self.root / "synthesis"
 
     @classmethod
-    def open(cls, root: str | Path, sweep: Sweep, resume: bool = False) -> DesignStore:
+    def open(cls, root: str | os.PathLike, sweep: Sweep, resume: bool = False) -> DesignStore:
         """Check that ``root`` may take this sweep; writes nothing.
 
         Raises:
@@ -112,6 +114,7 @@ class DesignStore:
         return set(self.hands)
 
     def hand_path(self, hand: DesignHand) -> Path:
+        """The file of ``hand``'s kinematics, ``root/hands/<hand_id>.json``."""
         return self.root / "hands" / f"{hand.hand_id}.json"
 
     def load(self, hand: DesignHand) -> KinematicMetrics | None:

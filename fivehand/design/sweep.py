@@ -50,10 +50,10 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-from collections.abc import Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -64,6 +64,9 @@ from ..synthesis.job import SynthesisJob
 from .anthropometry import percentile_hand
 from .grasp_metrics import RESULT_METRICS, GraspMetric, grasp_metric
 from .kinematic_metrics import KINEMATIC_COLUMNS
+
+if TYPE_CHECKING:
+    from ..document.sweep import LinearRange, SweepFileModel
 
 #: Digits HL and HB are rounded to when a grid or range makes them (sub-micrometre).
 DIGITS = 7
@@ -96,6 +99,7 @@ class DesignHand:
 
     @property
     def ratio(self) -> float:
+        """HB/HL of the hand."""
         return self.params.hb / self.params.hl
 
 
@@ -161,7 +165,7 @@ class Sweep:
             best_of=self.best_of,
         )
 
-    def cells(self, hands=None):
+    def cells(self, hands: Iterable[DesignHand] | None = None) -> Iterator[tuple]:
         """``(hand, object name, spec, mu, seed, job)`` for every run, hand-major (of ``hands`` only, if given)."""
         if hands is None:
             return iter(self._cells)
@@ -180,6 +184,7 @@ class Sweep:
 
     @functools.cached_property
     def jobs(self) -> tuple[SynthesisJob, ...]:
+        """The synthesis job of every run, in :meth:`cells` order."""
         return tuple(c[-1] for c in self._cells)
 
     @functools.cached_property
@@ -189,6 +194,7 @@ class Sweep:
 
     @functools.cached_property
     def job_ids(self) -> tuple[str, ...]:
+        """The ids of :attr:`jobs`, in order."""
         return tuple(j.job_id for j in self.jobs)
 
     def digest(self) -> str:
@@ -296,7 +302,7 @@ def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:
     )
 
 
-def _axis(value, path: Path, field: str, lo: float, hi: float) -> list[float]:
+def _axis(value: list[float] | LinearRange, path: Path, field: str, lo: float, hi: float) -> list[float]:
     if isinstance(value, list):
         values = [float(v) for v in value]
     else:
@@ -311,7 +317,7 @@ def _axis(value, path: Path, field: str, lo: float, hi: float) -> list[float]:
     return values
 
 
-def _hands(model, path: Path) -> tuple[DesignHand, ...]:
+def _hands(model: SweepFileModel, path: Path) -> tuple[DesignHand, ...]:
     from ..hand.parameters import HL_RANGE, RATIO_RANGE
 
     spec = model.hands

@@ -19,13 +19,17 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .grasp_metrics import RESULT_METRICS, STATS, metric_direction, run_values, spread
 from .kinematic_metrics import KINEMATIC_COLUMNS, KinematicMetrics
 from .sweep import DesignHand, Sweep
+
+if TYPE_CHECKING:
+    from ..synthesis.batch.store import ResultStore
+    from .store import DesignStore
 
 
 @dataclass
@@ -55,9 +59,11 @@ class DesignTable:
         return [*self.grasp_metric_names, *KINEMATIC_COLUMNS]
 
     def direction(self, name: str) -> str:
+        """``"max"`` or ``"min"``: which way metric ``name`` is better."""
         return metric_direction(name, KINEMATIC_COLUMNS)
 
     def hand_fields(self, hand: DesignHand) -> dict[str, Any]:
+        """The columns that name ``hand``: id, label, source, hl [m], hb [m], ratio, proportions, side."""
         p = hand.params
         return {
             "hand_id": hand.hand_id,
@@ -71,8 +77,9 @@ class DesignTable:
         }
 
     def seed_rows(self) -> list[dict[str, Any]]:
+        """One row per finished run (``seeds.csv``): the hand's fields, the cell, the run's info and metrics."""
         rows = []
-        for hand, name, spec, mu, seed, job in self.sweep.cells():
+        for hand, name, spec, mu, seed, _job in self.sweep.cells():
             key = (hand.hand_id, name, mu, seed)
             if key in self.runs:
                 rows.append(
@@ -95,6 +102,7 @@ class DesignTable:
         )
 
     def design_rows(self) -> list[dict[str, Any]]:
+        """One row per finished (hand, object, mu) cell (``design.csv``): kinematics and metric stats over seeds."""
         rows = []
         for hand in self.sweep.hands:
             kin = self.kinematics.get(hand.hand_id)
@@ -118,8 +126,9 @@ class DesignTable:
         return rows
 
     def hand_values(self, name: str, hand: DesignHand) -> list[float]:
-        """Metric ``name`` of ``hand``: per seed, the mean over the finite (object, mu) cells (NaN when none
-        is finite); a kinematic metric as one value. Empty when not finished.
+        """Metric ``name`` of ``hand``: per seed, the mean over the finite (object, mu) cells.
+
+        NaN when none is finite; a kinematic metric as one value. Empty when not finished.
         """
         if name in KINEMATIC_COLUMNS:
             kin = self.kinematics.get(hand.hand_id)
@@ -129,9 +138,10 @@ class DesignTable:
             cells = [
                 self.runs.get((hand.hand_id, obj, mu, seed)) for obj, _ in self.sweep.objects for mu in self.sweep.mus
             ]
-            if any(c is None for c in cells):
+            present = [c for c in cells if c is not None]
+            if len(present) != len(cells):
                 return []
-            finite = [c[name] for c in cells if math.isfinite(c[name])]
+            finite = [c[name] for c in present if math.isfinite(c[name])]
             out.append(float(np.mean(finite)) if finite else math.nan)
         return out
 
@@ -140,12 +150,14 @@ class DesignTable:
         return spread(self.hand_values(name, hand))
 
 
-def design_table(sweep: Sweep, store, synth) -> DesignTable:
-    """The :class:`DesignTable` of what ``store`` (:class:`.store.DesignStore`) and ``synth`` (its
-    :class:`~fivehand.synthesis.batch.store.ResultStore`) hold.
+def design_table(sweep: Sweep, store: DesignStore, synth: ResultStore) -> DesignTable:
+    """The :class:`DesignTable` of what ``store`` and ``synth`` hold.
+
+    ``store`` is the :class:`.store.DesignStore`, ``synth`` its
+    :class:`~fivehand.synthesis.batch.store.ResultStore`.
     """
     runs, info = {}, {}
-    for (hand, name, _, mu, seed, job), job_id in zip(sweep.cells(), sweep.job_ids, strict=False):
+    for (hand, name, _, mu, seed, _job), job_id in zip(sweep.cells(), sweep.job_ids, strict=False):
         result = synth.results.get(job_id)
         if result is None:
             continue
@@ -162,9 +174,10 @@ def design_table(sweep: Sweep, store, synth) -> DesignTable:
 
 
 def pareto_front(points: Mapping[str, tuple[float, float]], directions: tuple[str, str]) -> list[str]:
-    """Keys of the non-dominated points ``{key: (x, y)}`` (``directions`` ``"max"``/``"min"`` per axis),
-    in the order given. A point dominates another when it is as good on both axes and better on one;
-    points with a NaN coordinate are left out.
+    """Keys of the non-dominated points ``{key: (x, y)}``, in the order given.
+
+    ``directions`` is ``"max"``/``"min"`` per axis. A point dominates another when it is as good
+    on both axes and better on one; points with a NaN coordinate are left out.
     """
     sign = np.array([1.0 if d == "max" else -1.0 for d in directions])
     pts = {k: sign * np.asarray(v, dtype=float) for k, v in points.items() if np.all(np.isfinite(v))}
