@@ -212,7 +212,7 @@ def contact_arrays(
     if not ok:  # name the first offending contact and field
         as_hand_contacts(contacts, contact_model)
         raise InvalidParameter("contacts", contacts, "contacts of link, point and normal")  # pragma: no cover
-    assert P is not None and N is not None  # ok
+    assert P is not None and N is not None  # ok implies both arrays (for the type checker)
     return links, P, N / norm[:, None], models
 
 
