@@ -8,7 +8,7 @@ mass is either given (``mass`` [kg]) or the product of a uniform ``density``
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 
@@ -89,22 +89,28 @@ class RigidObject:
 
     @property
     def volume(self) -> float:  # pragma: no cover
+        """Volume [m^3]."""
         raise NotImplementedError
 
     @property
     def com(self) -> np.ndarray:  # pragma: no cover
+        """Centre of mass, shape=(3,) [m], in the object frame."""
         raise NotImplementedError
 
     @property
     def max_radius(self) -> float:  # pragma: no cover
+        """Largest distance [m] from the centre of mass to a surface point."""
         raise NotImplementedError
 
     def collision_geometry(self) -> Any:  # pragma: no cover
+        """The object as a ``coal`` collision geometry in the object frame."""
         raise NotImplementedError
 
     def surface_points(self, n: int, seed: int | None = 0) -> SurfaceSamples:  # pragma: no cover
+        """``n`` points on the surface with outward normals (:class:`SurfaceSamples`), seeded by ``seed``."""
         raise NotImplementedError
 
     def weight(self, g: float = 9.81) -> float:
         """Weight [N] under gravity of magnitude ``g`` [m/s^2]."""
-        return self.mass * g
+        # __post_init__ has set mass to a float
+        return cast(float, self.mass) * g

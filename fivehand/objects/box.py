@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import coal
 import numpy as np
@@ -25,7 +25,7 @@ class Box(RigidObject):
     def from_size(cls, size: Any, **mass_or_density: Any) -> Box:
         """Box with full side lengths ``size`` shape=(3,) [m]."""
         sides = positive_vector("size", size, 3)
-        return cls(half_extents=tuple(0.5 * s for s in sides), **mass_or_density)
+        return cls(half_extents=cast("tuple[float, float, float]", tuple(0.5 * s for s in sides)), **mass_or_density)
 
     def _validate(self) -> None:
         object.__setattr__(self, "half_extents", positive_vector("half_extents", self.half_extents, 3))
@@ -37,17 +37,17 @@ class Box(RigidObject):
 
     @property
     def volume(self) -> float:
-        """[m^3]"""
+        """Volume [m^3]."""
         return float(np.prod(self.size))
 
     @property
     def com(self) -> np.ndarray:
-        """shape=(3,) [m]"""
+        """Centre of mass, shape=(3,) [m]."""
         return np.zeros(3)
 
     @property
     def max_radius(self) -> float:
-        """[m], to a corner."""
+        """Largest distance [m] from the centre of mass to a surface point (a corner)."""
         return float(np.linalg.norm(self.half_extents))
 
     def collision_geometry(self) -> coal.Box:

@@ -29,17 +29,17 @@ class Cylinder(RigidObject):
 
     @property
     def volume(self) -> float:
-        """[m^3]"""
+        """Volume [m^3]."""
         return math.pi * self.radius**2 * self.height
 
     @property
     def com(self) -> np.ndarray:
-        """shape=(3,) [m]"""
+        """Centre of mass, shape=(3,) [m]."""
         return np.zeros(3)
 
     @property
     def max_radius(self) -> float:
-        """[m]"""
+        """Largest distance [m] from the centre of mass to a surface point."""
         return math.hypot(self.radius, 0.5 * self.height)
 
     def collision_geometry(self) -> coal.Cylinder:

@@ -51,6 +51,10 @@ def object_distance(
         pose: shape=(4, 4), the object frame in the wrist frame [m].
         geometry: Any coal geometry, e.g. a finger link's capsule.
         geometry_pose: shape=(4, 4), its frame in the wrist frame [m].
+        object_geometry: The object's coal geometry when already built, else None.
+
+    Returns:
+        The :class:`ObjectDistance` (negative distance [m] when they overlap).
     """
     g1 = obj.collision_geometry() if object_geometry is None else object_geometry
     request, result = coal.DistanceRequest(), coal.DistanceResult()

@@ -10,7 +10,7 @@ from .._util.errors import InvalidParameter, UnknownName
 from .base import RigidObject
 from .box import Box
 from .cylinder import Cylinder
-from .mesh import load_mesh
+from .mesh import MeshObject, load_mesh
 from .prism import TriangularPrism
 from .pyramid import Pyramid
 from .sphere import Sphere
@@ -59,7 +59,7 @@ def _prism(spec: Mapping, mass: dict, base_dir: Path | None) -> TriangularPrism:
     return TriangularPrism(spec["vertices"], length, **mass)
 
 
-def _mesh(spec: Mapping, mass: dict, base_dir: Path | None):
+def _mesh(spec: Mapping, mass: dict, base_dir: Path | None) -> MeshObject:
     raw = _required(spec, "path", "mesh")
     if not isinstance(raw, (str, Path)) or not str(raw):
         raise InvalidParameter("path", raw, "a mesh file path (STL, OBJ or PLY)")

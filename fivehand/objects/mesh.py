@@ -14,7 +14,7 @@ import trimesh
 from .._util.errors import InvalidParameter, ObjectError
 from .._util.validation import positive_number
 from .base import RigidObject, SurfaceSamples, farthest_distance, sample_count
-from .mesh_check import inspect_mesh, repair_mesh, repairable, union_of_bodies, weld
+from .mesh_check import MeshCheck, inspect_mesh, repair_mesh, repairable, union_of_bodies, weld
 from .polyhedron import coal_bvh, coal_convex
 from .pseudonormals import PseudoNormals
 
@@ -82,14 +82,14 @@ class MeshObject(RigidObject):
         if len(bodies) == 1:
             mesh = bodies[0]
         else:
-            mesh = union_of_bodies(bodies)
-            if mesh is None:
+            union = union_of_bodies(bodies)
+            if union is None:
                 raise ObjectError(
                     self.source,
                     f"the mesh is {len(bodies)} closed bodies that overlap, and their union "
                     "(manifold3d) failed: give it as one closed surface",
                 )
-            mesh = weld(mesh.vertices, mesh.faces)
+            mesh = weld(union.vertices, union.faces)
         if mesh.volume < 0.0:
             mesh.invert()
         if mesh.volume <= 0.0:
@@ -107,7 +107,7 @@ class MeshObject(RigidObject):
         )
         object.__setattr__(self, "repairs", repairs)
 
-    def _repaired(self, mesh, check):
+    def _repaired(self, mesh: trimesh.Trimesh, check: MeshCheck) -> tuple[trimesh.Trimesh, MeshCheck, tuple[str, ...]]:
         """(mesh, check, repairs done) after ``repair: true``, or raise naming the defects."""
         what = "the mesh is not watertight: " + "; ".join(check.defects())
         if self.repair:
@@ -138,21 +138,22 @@ class MeshObject(RigidObject):
 
     @property
     def volume(self) -> float:
-        """[m^3]"""
+        """Volume [m^3]."""
         return float(self._mesh.volume)
 
     @property
     def com(self) -> np.ndarray:
-        """shape=(3,) [m]"""
+        """Centre of mass, shape=(3,) [m]."""
         return np.array(self._mesh.center_mass, dtype=float)
 
     @property
     def max_radius(self) -> float:
-        """[m]"""
+        """Largest distance [m] from the centre of mass to a surface point."""
         return farthest_distance(self.vertices, self.com)
 
     @property
     def is_convex(self) -> bool:
+        """True when the surface is convex (trimesh's test)."""
         return bool(self._mesh.is_convex)
 
     def bvh(self) -> coal.BVHModelOBBRSS:

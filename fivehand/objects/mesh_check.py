@@ -29,8 +29,10 @@ edges have no repair here. Everything it uses is a dependency of fivehand
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
+import numpy.typing as npt
 import trimesh
 
 #: A triangle whose area is below this fraction of the squared bounding-box diagonal is degenerate.
@@ -90,7 +92,7 @@ class MeshCheck:
         return out
 
 
-def weld(vertices, faces) -> trimesh.Trimesh:
+def weld(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> trimesh.Trimesh:
     """The mesh with coincident vertices merged (trimesh's default weld), nothing else changed."""
     return trimesh.Trimesh(np.asarray(vertices, dtype=float), np.asarray(faces, dtype=np.int64), process=True)
 
@@ -165,7 +167,8 @@ def repair_mesh(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, tuple[str, ...]
     done = []
     before = inspect_mesh(m)
     if before.degenerate:
-        keep = np.asarray(m.nondegenerate_faces(height=None), dtype=bool)
+        # trimesh annotates height as a float, but None (not specified) is its documented zero-normal test
+        keep: np.ndarray = np.asarray(m.nondegenerate_faces(height=None), dtype=bool)  # type: ignore[arg-type]
         diag2 = float(np.sum(np.ptp(m.vertices, axis=0) ** 2))
         keep &= np.asarray(m.area_faces) > DEGENERATE_AREA * diag2
         m.update_faces(keep)
@@ -191,9 +194,10 @@ def repair_mesh(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, tuple[str, ...]
 
 
 def _fill_holes(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
-    """``mesh`` with each boundary loop closed by a fan of triangles about the loop's centroid,
-    wound like the triangles along it (trimesh's ``fill_holes`` closes only 3- and 4-edge holes).
-    Right for the flat or gently curved, star-shaped holes of scans and cut-off meshes.
+    """``mesh`` with each boundary loop closed by a fan of triangles about the loop's centroid.
+
+    The fan is wound like the triangles along the loop (trimesh's ``fill_holes`` closes only
+    3- and 4-edge holes). Right for the flat or gently curved, star-shaped holes of scans and cut-off meshes.
     """
     f = np.asarray(mesh.faces, dtype=np.int64)
     v = np.asarray(mesh.vertices, dtype=float)
@@ -228,7 +232,7 @@ def union_of_bodies(bodies: list[trimesh.Trimesh]) -> trimesh.Trimesh | None:
     Bodies that neither overlap nor touch are returned as they are, concatenated.
     """
     if _disjoint(bodies):
-        return trimesh.util.concatenate(bodies)
+        return cast(trimesh.Trimesh, trimesh.util.concatenate(bodies))
     try:
         out = trimesh.boolean.union(bodies, engine="manifold")
     except Exception:  # noqa: BLE001 - manifold3d missing or failing: the caller refuses the mesh

@@ -46,9 +46,11 @@ def _degrees(faces: np.ndarray, n: int) -> np.ndarray:
 
 
 def _thin_hubs(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The hull of ``vertices`` less every other neighbour, in angular order about it, of the
-    vertex of most neighbours, repeated (one hub at a time) until no vertex has
-    :data:`MAX_CONVEX_NEIGHBOURS` or more (trimesh's hull, wound outward). A ring of n
+    """The hull of ``vertices`` thinned about its hubs (vertices of many neighbours).
+
+    Less every other neighbour, in angular order about it, of the vertex of most neighbours,
+    repeated (one hub at a time) until no vertex has :data:`MAX_CONVEX_NEIGHBOURS` or more
+    (trimesh's hull, wound outward). A ring of n
     neighbours at distance r then sags by at most r (1 - cos(2 pi / n)) (a 400-section cone of
     3 cm radius: 4 um).
     """

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import coal
 import numpy as np
@@ -57,7 +57,8 @@ class TriangularPrism(RigidObject):
             )
         tri = triangle_from_sides(a, b, c)
         tri -= tri.mean(axis=0)
-        return cls(triangle=tuple(map(tuple, tri)), length=length, **mass_or_density)
+        triangle = cast("tuple[tuple[float, float], tuple[float, float], tuple[float, float]]", tuple(map(tuple, tri)))
+        return cls(triangle=triangle, length=length, **mass_or_density)
 
     def _validate(self) -> None:
         tri = self.triangle
@@ -103,20 +104,21 @@ class TriangularPrism(RigidObject):
 
     @property
     def volume(self) -> float:
-        """[m^3]"""
+        """Volume [m^3]."""
         return self.area * self.length
 
     @property
     def com(self) -> np.ndarray:
-        """shape=(3,) [m]"""
+        """Centre of mass, shape=(3,) [m]."""
         return np.append(np.mean(self.triangle, axis=0), 0.0)
 
     @property
     def max_radius(self) -> float:
-        """[m]"""
+        """Largest distance [m] from the centre of mass to a surface point."""
         return farthest_distance(self.vertices, self.com)
 
     def collision_geometry(self) -> coal.Convex:
+        """``coal.Convex`` of :attr:`vertices` and :attr:`faces`."""
         return coal_convex(self.vertices, self.faces)
 
     def surface_points(self, n: int, seed: int | None = 0) -> SurfaceSamples:

@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 #: A barycentric coordinate below this puts the point on the opposite edge (or vertex).
 FEATURE_TOL = 1e-6
@@ -52,7 +53,7 @@ class PseudoNormals:
     vertex_normals: np.ndarray
 
     @classmethod
-    def of_mesh(cls, vertices, faces) -> PseudoNormals:
+    def of_mesh(cls, vertices: npt.ArrayLike, faces: npt.ArrayLike) -> PseudoNormals:
         """Pseudonormals of the closed mesh ``(vertices (k, 3), faces (f, 3))``."""
         v = np.asarray(vertices, dtype=float)
         f = np.asarray(faces, dtype=np.int64)

@@ -43,17 +43,17 @@ class Pyramid(RigidObject):
 
     @property
     def volume(self) -> float:
-        """[m^3]"""
+        """Volume [m^3]."""
         return self.base_side**2 * self.height / 3.0
 
     @property
     def com(self) -> np.ndarray:
-        """shape=(3,) [m]"""
+        """Centre of mass, shape=(3,) [m]."""
         return np.array([0.0, 0.0, 0.25 * self.height])
 
     @property
     def max_radius(self) -> float:
-        """[m]"""
+        """Largest distance [m] from the centre of mass to a surface point."""
         return farthest_distance(self.vertices, self.com)
 
     @property
@@ -62,6 +62,7 @@ class Pyramid(RigidObject):
         return math.atan2(self.height, 0.5 * self.base_side)
 
     def collision_geometry(self) -> coal.Convex:
+        """``coal.Convex`` of :attr:`vertices` and :attr:`faces`."""
         return coal_convex(self.vertices, self.faces)
 
     def surface_points(self, n: int, seed: int | None = 0) -> SurfaceSamples:

@@ -23,20 +23,21 @@ class Sphere(RigidObject):
 
     @property
     def volume(self) -> float:
-        """[m^3]"""
+        """Volume [m^3]."""
         return 4.0 / 3.0 * math.pi * self.radius**3
 
     @property
     def com(self) -> np.ndarray:
-        """shape=(3,) [m]"""
+        """Centre of mass, shape=(3,) [m]."""
         return np.zeros(3)
 
     @property
     def max_radius(self) -> float:
-        """[m]"""
+        """Largest distance [m] from the centre of mass to a surface point."""
         return self.radius
 
     def collision_geometry(self) -> coal.Sphere:
+        """``coal.Sphere(radius)``, centred."""
         return coal.Sphere(self.radius)
 
     def surface_points(self, n: int, seed: int | None = 0) -> SurfaceSamples:
