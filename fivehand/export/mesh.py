@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -18,6 +19,9 @@ from .._util.atomic import write_bytes_atomic
 from .._util.errors import InvalidParameter
 from .._util.validation import choice
 from ..hand.hand import Hand
+
+if TYPE_CHECKING:
+    import trimesh
 
 #: Formats :func:`export_mesh` writes.
 MESH_FORMATS: tuple[str, ...] = ("stl", "glb", "obj")
@@ -27,9 +31,11 @@ CYLINDER_SECTIONS = 48
 SKIN_RGBA = (217, 184, 158, 255)
 
 
-def hand_scene(hand: Hand, q: np.ndarray | None = None):
-    """The hand at ``q`` (shape (25,), Pinocchio order [rad]; default neutral) as a
-    ``trimesh.Scene`` in the wrist frame [m], one node per visual geometry.
+def hand_scene(hand: Hand, q: np.ndarray | None = None) -> trimesh.Scene:
+    """The hand at ``q`` as a ``trimesh.Scene`` in the wrist frame [m].
+
+    ``q`` is shape (25,), Pinocchio order [rad] (default neutral); the scene has one
+    node per visual geometry.
     """
     import coal
     import pinocchio as pin
@@ -56,14 +62,14 @@ def hand_scene(hand: Hand, q: np.ndarray | None = None):
     return scene
 
 
-def mesh_bytes(scene, fmt: str) -> bytes:
+def mesh_bytes(scene: trimesh.Scene, fmt: str) -> bytes:
     """``scene`` encoded as ``fmt`` (one of :data:`MESH_FORMATS`)."""
     import trimesh
 
     fmt = choice("format", fmt, MESH_FORMATS)
     if fmt == "stl":
-        mesh = trimesh.util.concatenate(scene.dump())
-        return mesh.export(file_type="stl")
+        mesh = cast(trimesh.Trimesh, trimesh.util.concatenate(scene.dump()))
+        return cast(bytes, mesh.export(file_type="stl"))  # binary STL
     data = scene.export(file_type=fmt)
     return data.encode("utf-8") if isinstance(data, str) else data
 
@@ -92,8 +98,8 @@ def export_mesh(
     return fmt
 
 
-def hand_mesh(hand: Hand, q: np.ndarray | None = None):
+def hand_mesh(hand: Hand, q: np.ndarray | None = None) -> trimesh.Trimesh:
     """The hand at ``q`` as one ``trimesh.Trimesh`` (the pieces concatenated), wrist frame [m]."""
     import trimesh
 
-    return trimesh.util.concatenate(hand_scene(hand, q).dump())
+    return cast(trimesh.Trimesh, trimesh.util.concatenate(hand_scene(hand, q).dump()))

@@ -45,18 +45,23 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from .._util.errors import InvalidParameter
 from .._util.validation import choice, number_in_range, positive_number
-from ..hand.actuators import DAMPING_TIME, joint_gains
+from ..hand.actuators import DAMPING_TIME, JointGains, joint_gains
 from ..hand.data import hand_data
 from ..hand.hand import Hand, load_hand
 from ..hand.names import FINGERS, JOINTS, ROOT_LINK, tip_frame
 from ..hand.parameters import HandParameters
 from ..hand.poses import LONG_FINGERS, POSE_NAMES, fitted_pose_angles
+
+if TYPE_CHECKING:
+    import mujoco
 
 #: Joint couplings :func:`build_mjcf` can add.
 COUPLINGS: tuple[str, ...] = ("dip_pip",)
@@ -125,9 +130,11 @@ def qpos_joint_names() -> tuple[str, ...]:
     return JOINTS
 
 
-def joint_qpos_index(model) -> dict[str, int]:
-    """``{joint name: its qpos address}`` for the hand's 25 joints in a compiled ``mujoco.MjModel``
-    (also a scene holding other bodies, e.g. a free object).
+def joint_qpos_index(model: mujoco.MjModel) -> dict[str, int]:
+    """``{joint name: its qpos address}`` for the hand's 25 joints in a compiled ``mujoco.MjModel``.
+
+    The model may also hold other bodies (a scene with a free object). Raises
+    :class:`InvalidParameter` when a joint of the hand is missing.
     """
     import mujoco
 
@@ -140,9 +147,10 @@ def joint_qpos_index(model) -> dict[str, int]:
     return out
 
 
-def actuator_index(model) -> dict[str, int]:
-    """``{joint name: its actuator's ctrl index}`` in a compiled ``mujoco.MjModel`` (joints
-    without an actuator, the coupled DIPs, are left out).
+def actuator_index(model: mujoco.MjModel) -> dict[str, int]:
+    """``{joint name: its actuator's ctrl index}`` in a compiled ``mujoco.MjModel``.
+
+    Joints without an actuator (the coupled DIPs) are left out.
     """
     import mujoco
 
@@ -173,7 +181,7 @@ def build_mjcf(
     hand = load_hand(params) if hand is None else hand
     urdf = ET.fromstring(hand.urdf)
     gains = joint_gains(params, tip_stiffness=options.tip_stiffness, damping_time=options.damping_time)
-    name = urdf.get("name")
+    name = _attr(urdf, "name")
 
     root = ET.Element("mujoco", model=name)
     root.append(
@@ -196,10 +204,10 @@ def build_mjcf(
     asset = ET.SubElement(root, "asset")
     ET.SubElement(asset, "material", name="fivehand_skin", rgba=SKIN_RGBA)
 
-    links = {link.get("name"): link for link in urdf.findall("link")}
+    links = {_attr(link, "name"): link for link in urdf.findall("link")}
     children: dict[str, list[ET.Element]] = {}
     for joint in urdf.findall("joint"):
-        children.setdefault(joint.find("parent").get("link"), []).append(joint)
+        children.setdefault(_attr(_find(joint, "parent"), "link"), []).append(joint)
     worldbody = ET.SubElement(root, "worldbody")
     order: list[str] = []
     _body(worldbody, ROOT_LINK, None, links, children, gains, order)
@@ -227,6 +235,7 @@ def build_mjcf(
 
     actuator = ET.SubElement(root, "actuator")
     lower, upper = hand.lower, hand.upper
+    tau_max = cast(float, options.tau_max)  # MjcfOptions.__post_init__ has set it
     for j in order:
         if j in coupled:
             continue
@@ -239,7 +248,7 @@ def build_mjcf(
             kp=number_text(gains.kp[j]),
             kv=number_text(gains.kv[j]),
             ctrlrange=f"{number_text(lower[i])} {number_text(upper[i])}",
-            forcerange=f"{number_text(-options.tau_max)} {number_text(options.tau_max)}",
+            forcerange=f"{number_text(-tau_max)} {number_text(tau_max)}",
         )
 
     if options.keyframes:
@@ -281,8 +290,9 @@ def mjcf_string(
 
 
 def scene_string(hand_file: str, params: HandParameters | None = None) -> str:
-    """A scene for the hand written to ``hand_file`` (a path relative to the scene file):
-    it includes the hand and adds a floor (HL below the wrist), a skybox and lights.
+    """A scene for the hand written to ``hand_file`` (a path relative to the scene file).
+
+    It includes the hand and adds a floor (HL below the wrist), a skybox and lights.
     """
     params = HandParameters() if params is None else params
     hl = params.hl
@@ -363,7 +373,15 @@ def _defaults(root: ET.Element, options: MjcfOptions) -> None:
     ET.SubElement(hand, "site", group=str(SITE_GROUP), size="0.002", rgba="1 0.2 0.2 1")
 
 
-def _body(parent: ET.Element, link: str, joint: ET.Element | None, links, children, gains, order) -> None:
+def _body(
+    parent: ET.Element,
+    link: str,
+    joint: ET.Element | None,
+    links: Mapping[str, ET.Element],
+    children: Mapping[str, list[ET.Element]],
+    gains: JointGains,
+    order: list[str],
+) -> None:
     attrs = {"name": link}
     if joint is None:
         attrs["childclass"] = "fivehand"
@@ -375,13 +393,13 @@ def _body(parent: ET.Element, link: str, joint: ET.Element | None, links, childr
     body = ET.SubElement(parent, "body", attrs)
     _inertial(body, links[link])
     if joint is not None and joint.get("type") == "revolute":
-        name = joint.get("name")
-        limit = joint.find("limit")
+        name = _attr(joint, "name")
+        limit = _find(joint, "limit")
         ET.SubElement(
             body,
             "joint",
             name=name,
-            axis=joint.find("axis").get("xyz"),
+            axis=_attr(_find(joint, "axis"), "xyz"),
             range=f"{limit.get('lower')} {limit.get('upper')}",
             damping=number_text(gains.damping[name]),
             armature=number_text(gains.armature[name]),
@@ -394,41 +412,42 @@ def _body(parent: ET.Element, link: str, joint: ET.Element | None, links, childr
     if link in {tip_frame(f) for f in FINGERS}:
         ET.SubElement(body, "site", name=link)
     for child in children.get(link, []):
-        _body(body, child.find("child").get("link"), child, links, children, gains, order)
+        _body(body, _attr(_find(child, "child"), "link"), child, links, children, gains, order)
 
 
 def _inertial(body: ET.Element, link: ET.Element) -> None:
-    inertial = link.find("inertial")
+    inertial = _find(link, "inertial")
     xyz, rpy = _origin(inertial)
-    a = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
-    I = np.array([[a["ixx"], a["ixy"], a["ixz"]], [a["ixy"], a["iyy"], a["iyz"]], [a["ixz"], a["iyz"], a["izz"]]])
+    a = {k: float(v) for k, v in _find(inertial, "inertia").attrib.items()}
+    inertia = np.array([[a["ixx"], a["ixy"], a["ixz"]], [a["ixy"], a["iyy"], a["iyz"]], [a["ixz"], a["iyz"], a["izz"]]])
     R = _rpy_matrix(rpy)
-    I = R @ I @ R.T
+    inertia = R @ inertia @ R.T
     ET.SubElement(
         body,
         "inertial",
         pos=_vec(xyz),
-        mass=inertial.find("mass").get("value"),
-        fullinertia=_vec([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]),
+        mass=_attr(_find(inertial, "mass"), "value"),
+        fullinertia=_vec([inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]),
     )
 
 
 def _primitives(link: ET.Element) -> list[dict[str, str]]:
-    """The link's collision geometry as MuJoCo primitives: capsules for cylinders
-    with their end spheres, spheres not at a capsule end, boxes.
+    """The link's collision geometry as MuJoCo primitives.
+
+    Capsules for cylinders with their end spheres, spheres not at a capsule end, boxes.
     """
     capsules, spheres, boxes = [], [], []
     for c in link.findall("collision"):
         xyz, rpy = _origin(c)
-        g = c.find("geometry")[0]
+        g = _find(c, "geometry")[0]
         if g.tag == "cylinder":
-            r, length = float(g.get("radius")), float(g.get("length"))
+            r, length = float(_attr(g, "radius")), float(_attr(g, "length"))
             axis = _rpy_matrix(rpy)[:, 2] * (length / 2.0)
             capsules.append((r, xyz - axis, xyz + axis))
         elif g.tag == "sphere":
-            spheres.append((float(g.get("radius")), xyz))
+            spheres.append((float(_attr(g, "radius")), xyz))
         elif g.tag == "box":
-            size = np.array([float(v) for v in g.get("size").split()]) / 2.0
+            size = np.array([float(v) for v in _attr(g, "size").split()]) / 2.0
             geom = {"type": "box", "size": _vec(size), "pos": _vec(xyz)}
             if np.any(rpy != 0.0):
                 geom["quat"] = _vec(_rpy_quat(rpy))
@@ -436,13 +455,30 @@ def _primitives(link: ET.Element) -> list[dict[str, str]]:
         else:  # pragma: no cover - the template writes only these
             raise InvalidParameter("geometry", g.tag, "cylinder, sphere, box")
     out = [{"type": "capsule", "size": number_text(r), "fromto": _vec(np.r_[a, b])} for r, a, b in capsules]
-    for r, c in spheres:
+    for r, centre in spheres:
         at_end = any(
-            abs(r - rc) < 1e-12 and min(np.linalg.norm(c - a), np.linalg.norm(c - b)) < 1e-12 for rc, a, b in capsules
+            abs(r - rc) < 1e-12 and min(np.linalg.norm(centre - a), np.linalg.norm(centre - b)) < 1e-12
+            for rc, a, b in capsules
         )
         if not at_end:
-            out.append({"type": "sphere", "size": number_text(r), "pos": _vec(c)})
+            out.append({"type": "sphere", "size": number_text(r), "pos": _vec(centre)})
     return out + boxes
+
+
+def _find(element: ET.Element, path: str) -> ET.Element:
+    """``element.find(path)``, which the URDF template always writes."""
+    found = element.find(path)
+    if found is None:  # pragma: no cover - the template writes it
+        raise AssertionError(f"<{element.tag}> has no <{path}>")
+    return found
+
+
+def _attr(element: ET.Element, key: str) -> str:
+    """``element.get(key)``, which the URDF template always writes."""
+    value = element.get(key)
+    if value is None:  # pragma: no cover - the template writes it
+        raise AssertionError(f"<{element.tag}> has no {key!r}")
+    return value
 
 
 def _origin(element: ET.Element) -> tuple[np.ndarray, np.ndarray]:
@@ -454,7 +490,7 @@ def _origin(element: ET.Element) -> tuple[np.ndarray, np.ndarray]:
     return xyz, rpy
 
 
-def _rpy_matrix(rpy) -> np.ndarray:
+def _rpy_matrix(rpy: np.ndarray | Sequence[float]) -> np.ndarray:
     """URDF's fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
     r, p, y = rpy
     cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
@@ -467,7 +503,7 @@ def _rpy_matrix(rpy) -> np.ndarray:
     )
 
 
-def _rpy_quat(rpy) -> np.ndarray:
+def _rpy_quat(rpy: np.ndarray | Sequence[float]) -> np.ndarray:
     """Unit quaternion (w, x, y, z) of :func:`_rpy_matrix`: qz(yaw) qy(pitch) qx(roll)."""
     r, p, y = (0.5 * a for a in rpy)
     cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
@@ -487,5 +523,5 @@ def number_text(x: float) -> str:
     return "0" if x == 0.0 else repr(x)
 
 
-def _vec(v) -> str:
+def _vec(v: Iterable[float]) -> str:
     return " ".join(number_text(x) for x in v)

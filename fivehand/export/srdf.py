@@ -24,14 +24,14 @@ from ..hand.hand import Hand, load_hand
 from ..hand.names import FINGERS, JOINTS, ROOT_LINK, tip_frame
 from ..hand.parameters import HandParameters
 from ..hand.poses import POSE_NAMES, fitted_pose_angles
-from .mjcf import number_text, to_text
+from .mjcf import _attr, number_text, to_text
 
 
 def build_srdf(params: HandParameters | None = None, hand: Hand | None = None) -> ET.Element:
     """The SRDF of the hand as an element tree (root ``<robot>``); see the module doc."""
     params = HandParameters() if params is None else params
     hand = load_hand(params) if hand is None else hand
-    name = ET.fromstring(hand.urdf).get("name")
+    name = _attr(ET.fromstring(hand.urdf), "name")
     root = ET.Element("robot", name=name)
     root.append(
         ET.Comment(
