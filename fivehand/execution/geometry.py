@@ -8,14 +8,22 @@ those of :mod:`fivehand.synthesis.distances`. Lengths in m, wrist frame.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    import pinocchio as pin
+
+    from ..synthesis.hand_model import ContactShape, SynthesisHand
+    from ..synthesis.object_model import ObjectModel
 
 #: Largest gap [m] a contact's squeeze closes (a document's contacts lie within 1 mm).
 MAX_GAP = 0.002
 
 
-def point_shape_distance(shape, M, point) -> float:
+def point_shape_distance(shape: ContactShape, M: pin.SE3, point: npt.ArrayLike) -> float:
     """Signed distance [m] from ``point`` (3,) to a contact shape posed at ``M`` (a ``pinocchio.SE3``)."""
     local = M.rotation.T @ (np.asarray(point, dtype=float) - M.translation)
     if shape.kind == "sphere":
@@ -27,9 +35,10 @@ def point_shape_distance(shape, M, point) -> float:
     return float(np.linalg.norm(np.maximum(excess, 0.0)) + min(float(np.max(excess)), 0.0))
 
 
-def contact_gaps(sh, data, links: Sequence[str], points: np.ndarray) -> np.ndarray:
-    """Each contact point's signed distance (m,) [m] to its link's shapes at ``data.oMi``,
-    clipped to +-:data:`MAX_GAP` (0 for a link without shapes).
+def contact_gaps(sh: SynthesisHand, data: pin.Data, links: Sequence[str], points: np.ndarray) -> np.ndarray:
+    """Each contact point's signed distance (m,) [m] to its link's shapes at ``data.oMi``.
+
+    Clipped to +-:data:`MAX_GAP` (0 for a link without shapes).
     """
     out = np.zeros(len(links))
     for k, (link, p) in enumerate(zip(links, points, strict=False)):
@@ -39,16 +48,18 @@ def contact_gaps(sh, data, links: Sequence[str], points: np.ndarray) -> np.ndarr
 
 
 def pregrasp_state(
-    sh,
-    om,
-    object_pose,
+    sh: SynthesisHand,
+    om: ObjectModel,
+    object_pose: npt.ArrayLike,
     q: np.ndarray,
     back: np.ndarray,
     movable: np.ndarray,
     links: Sequence[str],
     scales: Sequence[float],
 ) -> tuple[np.ndarray, float]:
-    """The first ``q + s back`` (clipped to the limits) over ``scales`` at which no shape is deeper
+    """The first collision-free ``q + s back`` over ``scales``, and its clearance [m].
+
+    The first ``q + s back`` (clipped to the limits) over ``scales`` at which no shape is deeper
     in the object than at ``q`` and no registered self-collision pair collides, and the smallest
     distance [m] from the object to a shape of a movable contact's link there; ``(q, 0.0)`` when none is.
     """

@@ -21,14 +21,18 @@ in N, joints in Pinocchio's q order (by joint name in files).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from .._util.errors import InvalidParameter
 
 if TYPE_CHECKING:
+    from ..document.grasp import Grasp
+    from ..synthesis.hand_model import SynthesisHand
+    from ..synthesis.object_model import ObjectModel
     from .prediction import HoldPrediction
 
 #: Distance each servo-moved contact backs off along its normal at the pregrasp [m].
@@ -113,8 +117,9 @@ class PlannedGrasp:
     squeeze_normal_force: float
 
     def metrics(self) -> dict[str, float | bool]:
-        """The grasp-document metrics of the plan: the prediction's ``plan_*``,
-        ``squeeze_normal_force`` [N] and ``pregrasp_clearance`` [m].
+        """The grasp-document metrics of the plan.
+
+        The prediction's ``plan_*``, ``squeeze_normal_force`` [N] and ``pregrasp_clearance`` [m].
         """
         return {
             **self.prediction.metrics(),
@@ -123,7 +128,9 @@ class PlannedGrasp:
         }
 
 
-def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
+def plan_grasp(
+    grasp: Grasp, synthesis_hand: SynthesisHand | None = None, object_model: ObjectModel | None = None
+) -> PlannedGrasp:
     """The execution plan of a grasp document with a hand, q, object, mu and forces (module doc).
 
     Args:
@@ -155,10 +162,13 @@ def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
             )
     hand = grasp.load_hand()
     sh = make_synthesis_hand(grasp.hand) if synthesis_hand is None else synthesis_hand
-    om = make_object_model(dict(grasp.object)) if object_model is None else object_model
+    # checked above: the grasp has an object; the document check sets its mass from it
+    obj, mass = cast(Mapping[str, Any], grasp.object), cast(float, grasp.mass)
+    om = make_object_model(dict(obj)) if object_model is None else object_model
     q = np.asarray(grasp.q, dtype=float)
     contacts = grasp.contacts
-    links = tuple(c.link for c in contacts)
+    # hand_jacobian refuses a contact without a link
+    links = cast("tuple[str, ...]", tuple(c.link for c in contacts))
     points = np.array([c.position for c in contacts], dtype=float)
     normals = np.array([c.normal for c in contacts], dtype=float)
     mu = np.array([grasp.mu if c.mu is None else c.mu for c in contacts], dtype=float)
@@ -173,8 +183,8 @@ def plan_grasp(grasp, synthesis_hand=None, object_model=None) -> PlannedGrasp:
     pin.forwardKinematics(hand.model, data, q)
     gaps = contact_gaps(sh, data, links, points)
     gravity = np.zeros(3) if grasp.gravity is None else np.asarray(grasp.gravity, dtype=float)
-    weight = np.r_[grasp.mass * gravity, np.zeros(3)]
-    loads = load_cases(grasp.mass, gravity)
+    weight = np.r_[mass * gravity, np.zeros(3)]
+    loads = load_cases(mass, gravity)
     dq_c = gap_motion(model, gaps, movable)
     sp = squeeze_press(model, weight, loads, grasp.tau_max, (hand.lower - q - dq_c, hand.upper - q - dq_c))
     target = np.clip(q + dq_c + sp.dq, hand.lower, hand.upper)

@@ -24,6 +24,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .servo_model import ServoContactModel, contact_forces
 
@@ -35,9 +36,11 @@ REQUIRED_MARGIN = 0.05
 FREE_MARGIN = -1.0
 
 
-def load_cases(mass: float, gravity) -> dict[str, np.ndarray]:
-    """The external wrenches (6,) [N, N m] of the check by label: ``rest`` (none), the weight
-    ``m |g|`` along each axis direction, and ``gravity`` (``m g``) when g lies along no axis.
+def load_cases(mass: float, gravity: npt.ArrayLike) -> dict[str, np.ndarray]:
+    """The external wrenches (6,) [N, N m] of the check by label.
+
+    ``rest`` (none), the weight ``m |g|`` along each axis direction, and ``gravity``
+    (``m g``) when g lies along no axis.
     """
     g = np.asarray(gravity, dtype=float)
     weight = float(mass * np.linalg.norm(g))
@@ -94,9 +97,11 @@ class HoldPrediction:
         return next(p for p in self.loads if p.label == label)
 
     def metrics(self) -> dict[str, float | bool]:
-        """Grasp-document metrics: ``plan_margin_<case>`` per load case (``rest``, ``px``, ``mx``,
-        ``py``, ``my``, ``pz``, ``mz``, ``gravity``), ``plan_margin`` (the smallest),
-        ``plan_torque_ratio`` (the largest) and ``plan_holds``.
+        """Grasp-document metrics of the prediction.
+
+        ``plan_margin_<case>`` per load case (``rest``, ``px``, ``mx``, ``py``, ``my``, ``pz``,
+        ``mz``, ``gravity``), ``plan_margin`` (the smallest), ``plan_torque_ratio`` (the largest)
+        and ``plan_holds``.
         """
         out: dict[str, float | bool] = {f"plan_margin_{metric_suffix(p.label)}": p.margin for p in self.loads}
         out["plan_margin"] = self.margin
@@ -113,8 +118,9 @@ def metric_suffix(label: str) -> str:
 def predict_hold(
     model: ServoContactModel, dq: np.ndarray, loads: Mapping[str, np.ndarray], tau_max: float | None
 ) -> HoldPrediction:
-    """Predict every load case of ``loads`` (label -> wrench (6,)) for the servo offset ``dq``
-    (25,) [rad] past the contact pose (module doc).
+    """Predict every load case of ``loads`` (label -> wrench (6,)) for a servo offset ``dq``.
+
+    ``dq`` (25,) [rad] is the offset past the contact pose (module doc).
     """
     out = []
     cache: dict = {}
@@ -143,8 +149,9 @@ def predict_hold(
 
 
 def friction_margins(forces: np.ndarray, normals: np.ndarray, mu: np.ndarray) -> np.ndarray:
-    """``1 - |f_t| / (mu f_n)`` per contact (k,) for forces and unit normals (k, 3); -inf where
-    ``mu f_n`` is 0 and a tangential force remains, 1 for a zero force.
+    """``1 - |f_t| / (mu f_n)`` per contact (k,) for forces and unit normals (k, 3).
+
+    -inf where ``mu f_n`` is 0 and a tangential force remains, 1 for a zero force.
     """
     fn = np.einsum("ij,ij->i", forces, normals)
     ft = np.linalg.norm(forces - fn[:, None] * normals, axis=1)

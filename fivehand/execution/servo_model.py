@@ -100,8 +100,10 @@ class ServoContactModel:
         return G
 
     def stiffness(self, active: np.ndarray | None = None, sliding: np.ndarray | None = None) -> np.ndarray:
-        """``Kc`` (3m_a, 3m_a) [N/m] of the active contacts (module doc); a ``sliding`` contact (m,)
-        keeps only its normal spring (tangential stiffness :data:`SLIDING_KT` of k_t).
+        """``Kc`` (3m_a, 3m_a) [N/m] of the active contacts (module doc).
+
+        A ``sliding`` contact (m,) keeps only its normal spring (tangential stiffness
+        :data:`SLIDING_KT` of k_t).
         """
         rows = _rows(self.m, active)
         J = self.jacobian[rows]
@@ -114,11 +116,14 @@ class ServoContactModel:
             C[3 * j : 3 * j + 3, 3 * j : 3 * j + 3] += nn / kn + (np.eye(3) - nn) / kt_k
         return np.linalg.inv(C)
 
-    def response(self, active: np.ndarray | None = None, sliding: np.ndarray | None = None):
-        """``(Kc, R, P)`` of the active contacts (module doc), with the pseudo-inverse of ``G Kc G^T``
-        (cut-off :data:`SINGULAR_RTOL`): a direction the contacts do not resist (a pinch's turn about the
-        line of its pads) takes no load, and :func:`contact_forces` checks that none is asked of it;
-        None without contacts.
+    def response(
+        self, active: np.ndarray | None = None, sliding: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """``(Kc, R, P)`` of the active contacts (module doc), or None without contacts.
+
+        With the pseudo-inverse of ``G Kc G^T`` (cut-off :data:`SINGULAR_RTOL`): a direction the
+        contacts do not resist (a pinch's turn about the line of its pads) takes no load, and
+        :func:`contact_forces` checks that none is asked of it.
         """
         if active is not None and not np.any(active):
             return None
@@ -148,8 +153,10 @@ class ContactForces:
 def contact_forces(
     model: ServoContactModel, dq: np.ndarray, wrench: np.ndarray, cache: dict | None = None
 ) -> ContactForces:
-    """The contact forces when servos offset by ``dq`` (25,) [rad] from the contact pose hold the
-    object under the external ``wrench`` (6,) [N, N m] (module doc).
+    """The contact forces when servos offset by ``dq`` hold the object under ``wrench``.
+
+    ``dq`` (25,) [rad] is the offset from the contact pose, ``wrench`` (6,) [N, N m] the
+    external load (module doc).
 
     Contacts change state one at a time until every one is consistent: a contact whose normal
     force would be negative separates (the most negative first); else a sticking contact whose

@@ -39,10 +39,11 @@ to the joint limits.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .servo_model import ServoContactModel
 
@@ -125,7 +126,8 @@ def squeeze_press(
 
 
 def least_energy(A: np.ndarray, dq: np.ndarray, kp: np.ndarray) -> np.ndarray:
-    """The least servo-energy offset (25,) with the internal forces ``A dq`` of ``dq``:
+    """The least servo-energy offset (25,) with the internal forces ``A dq`` of ``dq``.
+
     ``Kp^-1 A^T (A Kp^-1 A^T)^+ A dq``. The QP pins ``A dq`` to its tolerance but the rest of ``dq``
     only through its small regulariser; this makes the press a function of its forces alone.
     """
@@ -134,10 +136,17 @@ def least_energy(A: np.ndarray, dq: np.ndarray, kp: np.ndarray) -> np.ndarray:
 
 
 def _solve(
-    model: ServoContactModel, A: np.ndarray, shares, first, weight: np.ndarray, tau_max: float | None, bounds=None
-):
-    """The QP of the module doc for the load cases whose compliant shares ``R w`` (3m,) are given,
-    with a slack ``t >= 0`` (in units of the weight) on the cone and torque rows of each group of
+    model: ServoContactModel,
+    A: np.ndarray,
+    shares: Sequence[np.ndarray],
+    first: Sequence[bool],
+    weight: np.ndarray,
+    tau_max: float | None,
+    bounds: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The QP of the module doc for the load cases whose compliant shares ``R w`` (3m,) are given.
+
+    With a slack ``t >= 0`` (in units of the weight) on the cone and torque rows of each group of
     cases (``first``, then all) so that the QP always has a solution; ``(dq (25,) [rad], shortfall
     of each case (L,) [weights])``.
     """
@@ -145,19 +154,19 @@ def _solve(
 
     m, n, L = model.m, len(model.kp), len(shares)
     F = max(float(np.linalg.norm(weight[:3])), 1e-6)  # [N]: forces in units of the weight
-    rows = []
+    row_list = []
     for k in range(m):
         nk = model.normals[k]
         t1 = np.cross(nk, [0.0, 0.0, 1.0] if abs(nk[2]) < 0.9 else [1.0, 0.0, 0.0])
         t1 /= np.linalg.norm(t1)
         t2 = np.cross(nk, t1)
         inscribed = CONE_FRACTION * model.mu[k] * math.cos(math.pi / PYRAMID_EDGES)
-        for e in range(PYRAMID_EDGES):  # (mu' n - t_e) . f >= 0
-            a = 2 * math.pi * e / PYRAMID_EDGES
+        for edge in range(PYRAMID_EDGES):  # (mu' n - t_e) . f >= 0
+            a = 2 * math.pi * edge / PYRAMID_EDGES
             row = np.zeros(3 * m)
             row[3 * k : 3 * k + 3] = inscribed * nk - math.cos(a) * t1 - math.sin(a) * t2
-            rows.append(row)
-    rows = np.array(rows)
+            row_list.append(row)
+    rows = np.array(row_list)
     Cf = rows @ A / F  # cone rows on the internal force, per unit dq
     JT = model.jacobian.T
     tau = None if tau_max is None else TORQUE_FRACTION * tau_max
@@ -192,9 +201,9 @@ def _solve(
         lower.append(np.minimum(np.asarray(bounds[0], dtype=float), 0.0))
         upper.append(np.maximum(np.asarray(bounds[1], dtype=float), 0.0))
     C, lo, hi = np.vstack(blocks), np.concatenate(lower), np.concatenate(upper)
-    k = float(np.median(model.kp))
+    kp_median = float(np.median(model.kp))
     H = np.zeros((n + S, n + S))
-    H[:n, :n] = (A.T @ A) / F**2 + EPS * np.diag(model.kp) * k / F**2
+    H[:n, :n] = (A.T @ A) / F**2 + EPS * np.diag(model.kp) * kp_median / F**2
     w = np.array([SLACK_WEIGHT_FIRST, SLACK_WEIGHT])
     H[n:, n:] = np.diag(w)
     g = np.r_[np.zeros(n), w]  # the linear part makes the penalty exact: no slack where none is needed
@@ -223,8 +232,9 @@ POLISH_ROUNDS, OBJECTIVE_RTOL = 4, 1e-5
 
 
 def polish(H: np.ndarray, g: np.ndarray, C: np.ndarray, lo: np.ndarray, hi: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """The optimum of ``min x^T H x / 2 + g^T x, lo <= C x <= hi`` on the rows active at ProxQP's
-    answer ``x`` (within :data:`ACTIVE_TOL`), by one KKT solve.
+    """The optimum of ``min x^T H x / 2 + g^T x, lo <= C x <= hi`` on the rows active at ``x``.
+
+    The rows active at ProxQP's answer ``x`` (within :data:`ACTIVE_TOL`), by one KKT solve.
 
     ProxSuite's SIMD builds sum in an order that depends on where their buffers land in memory, so
     one QP solved in two runs gives answers a few ulps apart; the KKT solve is a function of the
@@ -237,7 +247,7 @@ def polish(H: np.ndarray, g: np.ndarray, C: np.ndarray, lo: np.ndarray, hi: np.n
     at_lo = (lo > -BIG) & (Cx - lo <= ACTIVE_TOL * (1.0 + np.abs(lo)))
     at_hi = ~at_lo & (hi < BIG) & (hi - Cx <= ACTIVE_TOL * (1.0 + np.abs(hi)))
 
-    def objective(v):
+    def objective(v: np.ndarray) -> float:
         return 0.5 * v @ (H @ v) + g @ v
 
     k = len(x)
@@ -260,15 +270,17 @@ def polish(H: np.ndarray, g: np.ndarray, C: np.ndarray, lo: np.ndarray, hi: np.n
 
 
 def gap_motion(model: ServoContactModel, gaps: np.ndarray, movable: np.ndarray) -> np.ndarray:
-    """``dq_c`` (25,) [rad]: the free motion closing each movable contact's gap (m,) [m] (module
-    doc; a negative gap, a penetration, counts as 0).
+    """``dq_c`` (25,) [rad]: the free motion closing each movable contact's gap (m,) [m].
+
+    See the module doc; a negative gap (a penetration) counts as 0.
     """
     return normal_motion(model, np.maximum(np.asarray(gaps, dtype=float), 0.0), movable)
 
 
 def normal_motion(model: ServoContactModel, distances: np.ndarray, movable: np.ndarray) -> np.ndarray:
-    """The least servo-energy joint motion (25,) [rad] moving each movable contact ``distances``
-    (m,) [m] along its normal (to first order); zero when none is movable.
+    """The least servo-energy joint motion (25,) [rad] moving each movable contact along its normal.
+
+    Each moves ``distances`` (m,) [m] (to first order); zero when none is movable.
     """
     idx = np.flatnonzero(movable)
     if not len(idx):

@@ -31,7 +31,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.spatial import cKDTree
 
-from ..hand.hand import load_hand
+from ..hand.hand import Hand, load_hand
 from ..hand.names import FINGER_JOINTS, FINGERS, ROOT_LINK
 from ..hand.parameters import HandParameters
 from .object_model import box_convex
@@ -126,7 +126,7 @@ class SynthesisHand:
             collide with (the hand's registered self-collision pairs).
     """
 
-    hand: object
+    hand: Hand
     shapes: tuple[ContactShape, ...]
     clouds: dict
     palm: ContactShape
