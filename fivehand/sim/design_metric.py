@@ -8,14 +8,21 @@ installed stops before any work, saying ``pip install fivehand[sim]``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from .engine import mujoco_module
+
+if TYPE_CHECKING:
+    from ..document.grasp import Grasp
 
 mujoco_module("the hold_rate grasp metric")  # at import: the sweep's check before any work
 
 
-def hold_rate(grasp, job=None) -> float:
-    """1.0 when :func:`fivehand.sim.hold_test` holds ``grasp`` along its gravity (along all six
-    axes when ``job.worst_axis``), else 0.0; a run's mean is the share of its grasps that hold.
+def hold_rate(grasp: Grasp, job: object | None = None) -> float:
+    """1.0 when :func:`fivehand.sim.hold_test` holds ``grasp``, else 0.0.
+
+    Held along its gravity (along all six axes when ``job.worst_axis``); a run's mean is the
+    share of its grasps that hold.
     """
     from .protocol import hold_test
 

@@ -8,13 +8,15 @@ inside a call.
 
 from __future__ import annotations
 
+from types import ModuleType
+
 from .._util.errors import MissingDependency
 
 #: The extra that installs MuJoCo.
 EXTRA = "sim"
 
 
-def mujoco_module(purpose: str = "the MuJoCo hold test"):
+def mujoco_module(purpose: str = "the MuJoCo hold test") -> ModuleType:
     """The ``mujoco`` module.
 
     Raises:

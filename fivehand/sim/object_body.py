@@ -23,9 +23,12 @@ solimp) of :class:`~.physics.PhysicsSettings`. Lengths in m, masses in kg.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 from ..objects import Box, Cylinder, MeshObject, Pyramid, RigidObject, Sphere, TriangularPrism
@@ -57,7 +60,7 @@ class MassProperties:
 
 def object_inertia(obj: RigidObject) -> MassProperties:
     """The mass properties of ``obj`` as a uniformly dense solid (module doc)."""
-    m = float(obj.mass)
+    m = float(cast(float, obj.mass))  # a float once the object is constructed
     if isinstance(obj, Box):
         a, b, c = obj.size
         inertia = np.diag([b * b + c * c, a * a + c * c, a * a + b * b]) * m / 12.0
@@ -74,7 +77,7 @@ def object_inertia(obj: RigidObject) -> MassProperties:
     return MassProperties(m, np.asarray(obj.com, dtype=float).copy(), 0.5 * (inertia + inertia.T))
 
 
-def _mesh_inertia(vertices, faces, mass: float) -> np.ndarray:
+def _mesh_inertia(vertices: npt.ArrayLike, faces: npt.ArrayLike, mass: float) -> np.ndarray:
     import trimesh
 
     mesh = trimesh.Trimesh(np.asarray(vertices, dtype=float), np.asarray(faces), process=False)
@@ -110,8 +113,10 @@ def object_geoms(obj: RigidObject) -> tuple[list[dict[str, str]], list[dict[str,
 def add_object_body(
     root: ET.Element, obj: RigidObject, pose: np.ndarray, mu: float, physics: PhysicsSettings
 ) -> ET.Element:
-    """Append the object as a free body at ``pose`` (4, 4; object frame -> wrist = world frame) to the
-    MJCF tree ``root`` (its ``<worldbody>`` and ``<asset>``). Returns the body element.
+    """Append the object as a free body at ``pose`` to the MJCF tree ``root``; returns the body element.
+
+    ``pose`` is (4, 4), object frame -> wrist = world frame; the body goes into ``root`` 's
+    ``<worldbody>``, its meshes into ``<asset>``.
     """
     from scipy.spatial.transform import Rotation
 
@@ -124,15 +129,18 @@ def add_object_body(
         ET.SubElement(asset, "mesh", a)
     T = np.asarray(pose, dtype=float)
     x, y, z, w = Rotation.from_matrix(T[:3, :3]).as_quat()
-    body = ET.SubElement(root.find("worldbody"), "body", name=BODY, pos=_vec(T[:3, 3]), quat=_vec([w, x, y, z]))
+    worldbody = root.find("worldbody")
+    if worldbody is None:
+        raise InvalidParameter("root", "<mujoco without a worldbody>", "an MJCF tree with a <worldbody>")
+    body = ET.SubElement(worldbody, "body", name=BODY, pos=_vec(T[:3, 3]), quat=_vec([w, x, y, z]))
     ET.SubElement(body, "freejoint", name=BODY)
-    I = props.inertia
+    inertia = props.inertia
     ET.SubElement(
         body,
         "inertial",
         pos=_vec(props.com),
         mass=_num(props.mass),
-        fullinertia=_vec([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]),
+        fullinertia=_vec([inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]),
     )
     contact = contact_attributes(mu, physics)
     for k, g in enumerate(geoms):
@@ -160,5 +168,5 @@ def _num(x: float) -> str:
     return "0" if x == 0.0 else repr(x)
 
 
-def _vec(v) -> str:
+def _vec(v: npt.ArrayLike | Iterable[float]) -> str:
     return " ".join(_num(x) for x in np.asarray(v, dtype=float).ravel())

@@ -87,8 +87,9 @@ class PhysicsSettings:
 
     @classmethod
     def dexgraspbench(cls) -> PhysicsSettings:
-        """DexGraspBench's contact dimensionality: condim 4, sliding plus torsional friction
-        (:attr:`torsional_friction` 0.02 m); the rest as fivehand's (module doc).
+        """DexGraspBench's contact dimensionality: condim 4, sliding plus torsional friction.
+
+        Torsional friction :attr:`torsional_friction` 0.02 m; the rest as fivehand's (module doc).
         """
         return cls(condim=4)
 

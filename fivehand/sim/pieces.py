@@ -30,10 +30,18 @@ the torus takes ~1.3 s, of a primitive 0.2-0.3 s).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
+
+if TYPE_CHECKING:
+    import trimesh
+
+    from ..objects import MeshObject, RigidObject
 
 #: Largest inward extent of a piece [m].
 SHELL_DEPTH = 0.003
@@ -58,7 +66,9 @@ class ConvexPiece:
     faces: tuple[int, ...]
 
 
-def surface_pieces(vertices, faces, depth: float = SHELL_DEPTH) -> tuple[ConvexPiece, ...]:
+def surface_pieces(
+    vertices: npt.ArrayLike, faces: npt.ArrayLike, depth: float = SHELL_DEPTH
+) -> tuple[ConvexPiece, ...]:
     """The convex pieces of a closed mesh's surface (module doc).
 
     Args:
@@ -92,7 +102,7 @@ def surface_pieces(vertices, faces, depth: float = SHELL_DEPTH) -> tuple[ConvexP
     return tuple(pieces)
 
 
-def _flat_convex_groups(mesh, normals: np.ndarray, areas: np.ndarray) -> list[list[int]]:
+def _flat_convex_groups(mesh: trimesh.Trimesh, normals: np.ndarray, areas: np.ndarray) -> list[list[int]]:
     """Faces grouped into flat convex patches (connected, coplanar, convex union), in face order."""
     parent = list(range(len(normals)))
 
@@ -148,9 +158,10 @@ def _polygon(v: np.ndarray, tris: np.ndarray, n: np.ndarray) -> np.ndarray:
     return v[idx[hull.vertices]].copy()
 
 
-def _inward_thickness(mesh, origins: np.ndarray, normals: np.ndarray) -> np.ndarray:
-    """Distance [m] from each surface point along minus its normal to the next surface crossing
-    (inf when the ray leaves without one, which a closed mesh does not allow).
+def _inward_thickness(mesh: trimesh.Trimesh, origins: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Distance [m] from each surface point along minus its normal to the next surface crossing.
+
+    inf when the ray leaves without one, which a closed mesh does not allow.
     """
     from trimesh.ray.ray_triangle import RayMeshIntersector
 
@@ -222,7 +233,7 @@ class SimModel:
     digest: str
 
 
-def sim_model(obj) -> SimModel:
+def sim_model(obj: MeshObject) -> SimModel:
     """The simulation model of a :class:`~fivehand.objects.MeshObject` (made once per mesh).
 
     Per closed body of the object (:attr:`~fivehand.objects.MeshObject.bodies`): a body over
@@ -257,7 +268,7 @@ def sim_model(obj) -> SimModel:
 _MODELS: dict[str, SimModel] = {}
 
 
-def _digest(obj) -> str:
+def _digest(obj: MeshObject) -> str:
     import hashlib
     import json
 
@@ -280,9 +291,8 @@ def _digest(obj) -> str:
     return h.hexdigest()
 
 
-def _cache_dir():
+def _cache_dir() -> Path:
     import os
-    from pathlib import Path
 
     base = os.environ.get("FIVEHAND_CACHE_DIR")
     if base:
@@ -330,7 +340,7 @@ def _store_cached(model: SimModel) -> None:
         pass
 
 
-def _build_model(obj, digest: str) -> SimModel:
+def _build_model(obj: MeshObject, digest: str) -> SimModel:
     import trimesh
 
     from .._util.errors import ObjectError
@@ -360,18 +370,21 @@ def _build_model(obj, digest: str) -> SimModel:
     return SimModel(tuple(pieces), method, faces, simplified, merged, dropped, digest)
 
 
-def _hull_fits(body) -> bool:
-    """True when the body is convex for the hold test: its hull's volume exceeds its own by at
-    most :data:`CONVEX_VOLUME_TOL` (a 3 cm ball's dents of ~10 um; trimesh's ``is_convex`` is
-    strict down to round-off and coplanar faces split differently).
+def _hull_fits(body: trimesh.Trimesh) -> bool:
+    """True when the body is convex for the hold test.
+
+    Its hull's volume exceeds its own by at most :data:`CONVEX_VOLUME_TOL` (a 3 cm ball's dents
+    of ~10 um; trimesh's ``is_convex`` is strict down to round-off and coplanar faces split
+    differently).
     """
     hull = body.convex_hull
     return bool(hull.volume - abs(body.volume) <= CONVEX_VOLUME_TOL * max(hull.volume, 1e-30))
 
 
-def _simplify(body):
-    """``body`` decimated to :data:`SIM_FACE_BUDGET` faces (fast-simplification), or as it is when
-    decimation does not keep it closed.
+def _simplify(body: trimesh.Trimesh) -> trimesh.Trimesh:
+    """``body`` decimated to :data:`SIM_FACE_BUDGET` faces (fast-simplification).
+
+    Or ``body`` as it is when decimation does not keep it closed.
     """
     from .._util.errors import MissingDependency
 
@@ -383,7 +396,7 @@ def _simplify(body):
     return out if out.is_watertight and out.volume > 0 else body
 
 
-def _coacd(body) -> list[np.ndarray]:
+def _coacd(body: trimesh.Trimesh) -> list[np.ndarray]:
     """CoACD's convex pieces of a closed body (vertices of each)."""
     from .._util.errors import MissingDependency
 
@@ -402,10 +415,11 @@ def _coacd(body) -> list[np.ndarray]:
 
 
 def _limit_vertices(points: np.ndarray) -> np.ndarray:
-    """A convex point set of at most :data:`MAX_PIECE_VERTICES` vertices: its hull's vertices, or
-    when they are more, that many of them by farthest-point sampling (deterministic: from the one
-    farthest from their mean). Their hull lies inside the original one and, spread evenly, within
-    a small sag of it.
+    """A convex point set of at most :data:`MAX_PIECE_VERTICES` vertices.
+
+    Its hull's vertices, or when they are more, that many of them by farthest-point sampling
+    (deterministic: from the one farthest from their mean). Their hull lies inside the original
+    one and, spread evenly, within a small sag of it.
     """
     from scipy.spatial import ConvexHull, QhullError
 
@@ -468,14 +482,16 @@ def _hull_points(points: np.ndarray) -> np.ndarray:
 
 
 def _cap(pieces: list[np.ndarray], limit: int) -> list[np.ndarray]:
-    """At most ``limit`` pieces: of the pairs of each piece and its 3 nearest (by centroid), the
-    one whose merged hull adds the least volume is merged first, until ``limit`` remain.
+    """At most ``limit`` pieces, merging the pair whose merged hull adds the least volume first.
+
+    Of the pairs of each piece and its 3 nearest (by centroid), the one whose merged hull adds
+    the least volume is merged first, until ``limit`` remain.
     """
     pieces = list(pieces)
     while len(pieces) > limit:
         vols = np.array([_hull_stats(p)[0] for p in pieces])
         C = np.array([p.mean(axis=0) for p in pieces])
-        pairs = set()
+        pairs: set[tuple[int, int]] = set()
         for i in range(len(pieces)):
             d = np.linalg.norm(C - C[i], axis=1)
             d[i] = np.inf
@@ -488,7 +504,7 @@ def _cap(pieces: list[np.ndarray], limit: int) -> list[np.ndarray]:
     return pieces
 
 
-def sim_model_error(obj) -> str | None:
+def sim_model_error(obj: RigidObject) -> str | None:
     """Why the hold test cannot model ``obj`` (a mesh whose :func:`sim_model` fails), or None.
 
     Raises:

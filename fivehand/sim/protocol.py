@@ -64,16 +64,24 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 from .._util.validation import number_in_range
 from .engine import mujoco_module
 from .physics import PhysicsSettings
-from .result import AXES, AXIS_LABELS, DirectionHold, HoldResult, Thresholds, Trajectory
+from .result import AXES, AXIS_LABELS, DirectionHold, HoldResult, Thresholds, Trajectory, _TrajectoryRecorder
 from .scene import HoldScene, build_scene
+
+if TYPE_CHECKING:
+    import mujoco
+
+    from ..document.grasp import Grasp
 
 #: Gravity [m/s^2] that sizes the pull of a grasp without gravity.
 STANDARD_GRAVITY = 9.81
@@ -137,14 +145,16 @@ class HoldProtocol:
 
     @classmethod
     def dexgraspbench(cls, gravity: float = STANDARD_GRAVITY) -> HoldProtocol:
-        """DexGraspBench's pull and thresholds (``config/task/eval.yaml``): a force of 10 m/s^2 x m
-        (``load_factor`` ``10 / |g|`` for a grasp whose gravity is ``gravity`` [m/s^2]) for 2 s, held
-        while the object moves < 5 cm and turns < 15 deg.
+        """DexGraspBench's pull and thresholds (``config/task/eval.yaml``).
+
+        A force of 10 m/s^2 x m (``load_factor`` ``10 / |g|`` for a grasp whose gravity is
+        ``gravity`` [m/s^2]) for 2 s, held while the object moves < 5 cm and turns < 15 deg.
         """
         number_in_range("gravity", gravity, 0.0, 1e3, "m/s^2", lo_open=True)
         return cls(load_factor=10.0 / gravity, thresholds=Thresholds(translation=0.05, rotation=math.radians(15.0)))
 
     def as_dict(self) -> dict:
+        """The protocol as a JSON-ready dict (``max_rotation_deg`` in degrees)."""
         return {
             "directions": list(AXIS_LABELS),
             "load_factor": self.load_factor,
@@ -163,7 +173,7 @@ class HoldProtocol:
         }
 
 
-def pose_change(p0, R0, p, R) -> tuple[float, float]:
+def pose_change(p0: npt.ArrayLike, R0: npt.ArrayLike, p: npt.ArrayLike, R: npt.ArrayLike) -> tuple[float, float]:
     """``(|p - p0| [m], angle of R R0^T [rad])`` between two poses (positions (3,), rotations (3, 3))."""
     rel = np.asarray(R) @ np.asarray(R0).T
     cos = 0.5 * (np.trace(rel) - 1.0)
@@ -172,7 +182,10 @@ def pose_change(p0, R0, p, R) -> tuple[float, float]:
 
 
 def hold_test(
-    grasp, protocol: HoldProtocol | None = None, physics: PhysicsSettings | None = None, record_fps: float | None = None
+    grasp: Grasp | HoldScene,
+    protocol: HoldProtocol | None = None,
+    physics: PhysicsSettings | None = None,
+    record_fps: float | None = None,
 ) -> HoldResult:
     """Run the hold test on a grasp document (see the module doc).
 
@@ -201,7 +214,7 @@ def hold_test(
     settled = _close(scene, protocol, record_fps)
     axes = tuple(_pull(scene, settled, label, AXES[label], force, protocol, trajectory) for label in AXIS_LABELS)
     gravity = None
-    if g_norm > 0:
+    if g is not None and g_norm > 0:
         d = g / g_norm
         gravity = next((r for r in axes if np.allclose(d, r.direction, rtol=0.0, atol=1e-12)), None)
         if gravity is None:
@@ -216,9 +229,12 @@ def hold_test(
     )
 
 
-def hold_along_gravity(grasp, protocol: HoldProtocol | None = None, physics: PhysicsSettings | None = None):
-    """The one run of the hold test along the grasp's gravity (:class:`~.result.DirectionHold`), or None
-    without gravity: a cheaper first check than the six (``simulate: true`` rejects on it).
+def hold_along_gravity(
+    grasp: Grasp | HoldScene, protocol: HoldProtocol | None = None, physics: PhysicsSettings | None = None
+) -> DirectionHold | None:
+    """The one run of the hold test along the grasp's gravity (:class:`~.result.DirectionHold`).
+
+    None without gravity. A cheaper first check than the six (``simulate: true`` rejects on it).
     """
     protocol = HoldProtocol() if protocol is None else protocol
     scene = grasp if isinstance(grasp, HoldScene) else build_scene(grasp, physics)
@@ -231,7 +247,7 @@ def hold_along_gravity(grasp, protocol: HoldProtocol | None = None, physics: Phy
     return _pull(scene, _close(scene, protocol, None), label, direction, force, protocol, None)
 
 
-def _gravity_and_pull(scene: HoldScene, protocol: HoldProtocol):
+def _gravity_and_pull(scene: HoldScene, protocol: HoldProtocol) -> tuple[np.ndarray | None, float]:
     """The grasp's gravity (3,) or None, and the pull [N]: load_factor x m |g| (STANDARD_GRAVITY without g)."""
     g = None if scene.grasp.gravity is None else np.asarray(scene.grasp.gravity, dtype=float)
     g_norm = 0.0 if g is None else float(np.linalg.norm(g))
@@ -242,7 +258,7 @@ def _gravity_and_pull(scene: HoldScene, protocol: HoldProtocol):
 class _Settled:
     """The state after the approach, the squeeze and the settle (shared by every pull)."""
 
-    data: object
+    data: mujoco.MjData
     p0: np.ndarray
     R0: np.ndarray
     t0: float
@@ -276,7 +292,7 @@ def _close(scene: HoldScene, protocol: HoldProtocol, fps: float | None) -> _Sett
     return _Settled(data, p0, R0, t0, pose_change(p0, R0, *scene.object_pose(data)), every, frames)
 
 
-def _advance(scene: HoldScene, data, n: int, t0: float, every: int | None, frames: list) -> None:
+def _advance(scene: HoldScene, data: mujoco.MjData, n: int, t0: float, every: int | None, frames: list) -> None:
     """``n`` steps, keeping a frame ``(t, q, object frame)`` every ``every`` steps when recording."""
     mujoco = mujoco_module()
     if every is None:
@@ -294,10 +310,10 @@ def _pull(
     scene: HoldScene,
     settled: _Settled,
     label: str,
-    direction,
+    direction: Sequence[float],
     force: float,
     protocol: HoldProtocol,
-    trajectory: Trajectory | None,
+    trajectory: _TrajectoryRecorder | None,
 ) -> DirectionHold:
     """Step 5 from a copy of the settled state: pull along ``direction`` (unit, (3,)) with ``force`` [N]."""
     mujoco = mujoco_module()
@@ -340,7 +356,7 @@ def _pull(
     settle = settled.settle
     return DirectionHold(
         label,
-        tuple(float(x) for x in direction),
+        cast("tuple[float, float, float]", tuple(float(x) for x in direction)),
         float(force),
         protocol.thresholds.holds(worst_t, worst_r),
         min(worst_t, 1e9),

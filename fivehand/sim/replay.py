@@ -11,17 +11,24 @@ replay it.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .result import HoldResult
+
+if TYPE_CHECKING:
+    from ..document.grasp import Grasp
+    from ..viewer import Scene
 
 #: Frames per second of simulated time kept for a replay.
 REPLAY_FPS = 25.0
 
 
-def replay_scene(grasp, result: HoldResult | None = None):
-    """The :class:`fivehand.viewer.Scene` of ``grasp`` (a :class:`fivehand.Grasp`), animated with
-    ``result.trajectory`` when there is one (``hold_test(..., record_fps=REPLAY_FPS)``).
+def replay_scene(grasp: Grasp, result: HoldResult | None = None) -> Scene:
+    """The :class:`fivehand.viewer.Scene` of ``grasp`` (a :class:`fivehand.Grasp`), animated.
+
+    Animated with ``result.trajectory`` when there is one (``hold_test(..., record_fps=REPLAY_FPS)``).
     """
     import meshcat.animation
 

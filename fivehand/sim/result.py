@@ -33,8 +33,9 @@ AXES: dict[str, tuple[float, float, float]] = {
 
 @dataclass(frozen=True)
 class Thresholds:
-    """When a run holds: the object moved less than ``translation`` [m] and turned less than
-    ``rotation`` [rad] from its pose in the grasp document, relative to the hand, at every check.
+    """When a run holds: the object moved less than ``translation`` [m] and turned less than ``rotation`` [rad].
+
+    Both measured from its pose in the grasp document, relative to the hand, at every check.
     """
 
     translation: float = 0.02
@@ -47,6 +48,7 @@ class Thresholds:
                 raise InvalidParameter(f"thresholds.{name}", v, "a number > 0")
 
     def holds(self, translation: float, rotation: float) -> bool:
+        """True when a run that moved ``translation`` [m] and turned ``rotation`` [rad] holds."""
         return translation < self.translation and rotation < self.rotation
 
 
@@ -99,6 +101,7 @@ class DirectionHold:
             )
 
     def to_dict(self) -> dict[str, Any]:
+        """The run as a JSON-ready dict (rotations in degrees)."""
         return {
             "label": self.label,
             "direction": list(self.direction),

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -38,6 +39,12 @@ from .._util.errors import InvalidParameter
 from .engine import mujoco_module
 from .object_body import BODY, HOLD, add_object_body, contact_attributes
 from .physics import PhysicsSettings
+
+if TYPE_CHECKING:
+    import mujoco
+
+    from ..document.grasp import Grasp
+    from ..execution.plan import ExecutionPlan
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,16 +68,16 @@ class HoldScene:
         qpos0: The start state (hand at the pregrasp, object at its pose), (nq,).
     """
 
-    grasp: object
+    grasp: Grasp
     physics: PhysicsSettings
     xml: str
-    model: object
+    model: mujoco.MjModel
     hand_qpos: np.ndarray
     hand_ctrl: np.ndarray
     object_qpos: int
     object_body: int
     hold: int
-    plan: object
+    plan: ExecutionPlan
     ctrl_pregrasp: np.ndarray
     ctrl_grasp: np.ndarray
     ctrl_squeeze: np.ndarray
@@ -81,15 +88,17 @@ class HoldScene:
         """The object's mass [kg] as MuJoCo holds it."""
         return float(self.model.body_mass[self.object_body])
 
-    def new_data(self):
+    def new_data(self) -> mujoco.MjData:
         """A ``mujoco.MjData`` in the document's state (:meth:`reset`)."""
         data = mujoco_module().MjData(self.model)
         self.reset(data)
         return data
 
-    def reset(self, data) -> None:
-        """Put ``data`` in the start state: hand at the pregrasp, object at its pose, at rest and held
-        there (the weld :attr:`hold` on), servos at the pregrasp, no applied force; then ``mj_forward``.
+    def reset(self, data: mujoco.MjData) -> None:
+        """Put ``data`` in the start state, then ``mj_forward``.
+
+        The hand at the pregrasp, the object at its pose, at rest and held there (the weld
+        :attr:`hold` on), servos at the pregrasp, no applied force.
         """
         mujoco = mujoco_module()
         mujoco.mj_resetData(self.model, data)
@@ -98,9 +107,10 @@ class HoldScene:
         data.eq_active[self.hold] = 1
         mujoco.mj_forward(self.model, data)
 
-    def object_frame(self, data) -> np.ndarray:
-        """The object frame in the wrist frame (4, 4), from the free joint's ``qpos`` (the state
-        after the last step; MuJoCo's ``xpos`` lag one step behind ``mj_step``).
+    def object_frame(self, data: mujoco.MjData) -> np.ndarray:
+        """The object frame in the wrist frame (4, 4), from the free joint's ``qpos``.
+
+        That is the state after the last step; MuJoCo's ``xpos`` lag one step behind ``mj_step``.
         """
         mujoco = mujoco_module()
         adr = self.object_qpos
@@ -111,17 +121,17 @@ class HoldScene:
         T[:3, 3] = data.qpos[adr : adr + 3]
         return T
 
-    def object_pose(self, data) -> tuple[np.ndarray, np.ndarray]:
+    def object_pose(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """``(COM position (3,) [m], rotation (3, 3))`` of the object in the wrist frame (from ``qpos``)."""
         T = self.object_frame(data)
         return T[:3, :3] @ self.model.body_ipos[self.object_body] + T[:3, 3], T[:3, :3]
 
-    def hand_q(self, data) -> np.ndarray:
+    def hand_q(self, data: mujoco.MjData) -> np.ndarray:
         """The hand's joint angles (25,) [rad], Pinocchio's q order."""
         return data.qpos[self.hand_qpos].copy()
 
 
-def build_scene(grasp, physics: PhysicsSettings | None = None, plan=None) -> HoldScene:
+def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: ExecutionPlan | None = None) -> HoldScene:
     """The hold-test scene of ``grasp`` (see the module doc).
 
     Args:
@@ -140,16 +150,18 @@ def build_scene(grasp, physics: PhysicsSettings | None = None, plan=None) -> Hol
 
     mujoco = mujoco_module()
     check_simulable(grasp)
+    # check_simulable refused a grasp without q or mu
+    q, mu_grasp = cast(np.ndarray, grasp.q), cast(float, grasp.mu)
     plan = grasp.execution_plan if plan is None else plan
     if (
         not isinstance(plan, ExecutionPlan)
-        or len(plan.grasp) != len(grasp.q)
-        or not np.allclose(plan.grasp, grasp.q, rtol=0, atol=1e-9)
+        or len(plan.grasp) != len(q)
+        or not np.allclose(plan.grasp, q, rtol=0, atol=1e-9)
     ):
         raise InvalidParameter("plan", type(plan).__name__, "an ExecutionPlan of this grasp (its grasp equal to q)")
     physics = PhysicsSettings() if physics is None else physics
     hand = grasp.load_hand()
-    mu = float(grasp.mu)
+    mu = float(mu_grasp)
     root = build_mjcf(
         grasp.hand,
         MjcfOptions(tau_max=grasp.tau_max, timestep=physics.timestep, friction=min(mu, 10.0), keyframes=False),
@@ -200,9 +212,11 @@ def build_scene(grasp, physics: PhysicsSettings | None = None, plan=None) -> Hol
     )
 
 
-def check_simulable(grasp) -> None:
-    """Refuse a grasp the hold test cannot run: not a :class:`fivehand.Grasp`, or one without a
-    hand, q, an object or mu (a bare-contact document).
+def check_simulable(grasp: object) -> None:
+    """Refuse a grasp the hold test cannot run.
+
+    That is anything but a :class:`fivehand.Grasp`, or one without a hand, q, an object or mu
+    (a bare-contact document).
 
     Raises:
         InvalidParameter: naming the missing field.
@@ -223,6 +237,8 @@ def check_simulable(grasp) -> None:
 def _set_physics(root: ET.Element, physics: PhysicsSettings, mu: float) -> None:
     """Solver options, gravity off, and the contact settings on the hand's collision class."""
     option = root.find("option")
+    if option is None:  # pragma: no cover - build_mjcf writes it
+        raise AssertionError("the hand's MJCF has no <option>")
     option.set("timestep", repr(float(physics.timestep)))
     option.set("integrator", physics.integrator)
     option.set("cone", physics.cone)
@@ -233,5 +249,7 @@ def _set_physics(root: ET.Element, physics: PhysicsSettings, mu: float) -> None:
         option.remove(flag)
     ET.SubElement(option, "flag", multiccd="enable" if physics.multiccd else "disable")
     collision = root.find("default/default[@class='fivehand']/default[@class='fivehand_collision']/geom")
+    if collision is None:  # pragma: no cover - build_mjcf writes it
+        raise AssertionError("the hand's MJCF has no fivehand_collision geom default")
     for key, value in contact_attributes(mu, physics).items():
         collision.set(key, value)
