@@ -32,6 +32,7 @@ checks each from scratch.
 
 from __future__ import annotations
 
+from collections.abc import Collection, Iterable
 from dataclasses import dataclass
 
 import coal
@@ -39,6 +40,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..hand.names import FINGERS
+from ..objects.base import SurfaceSamples
 from .closing import SCREEN, close_finger
 from .distances import coal_transform, min_distance
 from .hand_model import SynthesisHand
@@ -103,12 +105,13 @@ def object_rotation(om: ObjectModel, rng: np.random.Generator) -> np.ndarray:
 
 
 def pose_matrix(R: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The pose (4, 4) of rotation ``R`` (3, 3) and translation ``t`` (3,) [m]."""
     T = np.eye(4)
     T[:3, :3], T[:3, 3] = R, t
     return T
 
 
-def open_configuration(sh: SynthesisHand, fingers) -> np.ndarray:
+def open_configuration(sh: SynthesisHand, fingers: Iterable[str]) -> np.ndarray:
     """Q with ``fingers`` hyperextended (flexions at their lower limits), all else 0 (clipped)."""
     hand = sh.hand
     q = np.clip(hand.q_neutral(), hand.lower, hand.upper)
@@ -146,14 +149,15 @@ def finger_ik(
 
 
 def _supports(om: ObjectModel, R: np.ndarray, U: np.ndarray) -> np.ndarray:
-    """Support values, about the origin of the object's own frame turned by ``R``, along world
-    directions ``U`` (k, 3) -> (k,).
+    """Support values along world directions ``U`` (k, 3) -> (k,) [m].
+
+    About the origin of the object's own frame turned by ``R``.
     """
     return om.own_supports(U @ R)
 
 
 def precision_candidate(
-    sh: SynthesisHand, om: ObjectModel, samples, rng: np.random.Generator, data: pin.Data
+    sh: SynthesisHand, om: ObjectModel, samples: SurfaceSamples, rng: np.random.Generator, data: pin.Data
 ) -> Candidate | Rejected:
     """A fingertip grasp of the thumb and 2-4 neighbouring fingers (see module doc)."""
     n_fingers = int(rng.integers(2, 5))  # opposing fingers, 2..4
@@ -180,7 +184,7 @@ def precision_candidate(
     N = samples.normals @ T[:3, :3].T
     Tc = coal_transform(T)
     q = open_configuration(sh, [f for f in FINGERS if f not in fingers])
-    chosen = []
+    chosen: list[tuple[np.ndarray, float]] = []
     for f in fingers:
         c = sh.clouds[f]
         targets = P + c.pad_radius * N
@@ -214,9 +218,10 @@ def precision_candidate(
     return Candidate("precision", q, T)
 
 
-def _hits_hand(sh: SynthesisHand, data: pin.Data, finger: str, ignore) -> bool:
-    """True when a shape of ``finger`` at ``data.oMi`` overlaps one it may collide with
-    (the hand's registered self-collision pairs), leaving out the fingers in ``ignore``
+def _hits_hand(sh: SynthesisHand, data: pin.Data, finger: str, ignore: Collection[str]) -> bool:
+    """True when a shape of ``finger`` at ``data.oMi`` overlaps one it may collide with.
+
+    Those are the hand's registered self-collision pairs, leaving out the fingers in ``ignore``
     (not placed yet): bounding spheres first, then coal.
     """
     C = sh.shape_centres(data)
@@ -249,8 +254,10 @@ _HAND_REQUEST = coal.DistanceRequest()
 def _preshape(
     sh: SynthesisHand, rng: np.random.Generator, data: pin.Data, gdata: pin.GeometryData | None
 ) -> np.ndarray | None:
-    """The open pre-shape of a power grasp: flexions at max(0, lower), the thumb's other
-    joints uniform over their range, the fingers' abductions/CMC over half of theirs.
+    """The open pre-shape of a power grasp, or None when every draw collides.
+
+    Flexions at max(0, lower), the thumb's other joints uniform over their range, the
+    fingers' abductions/CMC over half of theirs.
 
     Drawn again (up to :data:`PRESHAPE_TRIES` times) while the hand collides with itself
     (``pinocchio.computeCollisions``): a pre-shape in self-collision never gives a valid
@@ -278,7 +285,7 @@ def _preshape(
 def power_candidate(
     sh: SynthesisHand,
     om: ObjectModel,
-    samples,
+    samples: SurfaceSamples,
     rng: np.random.Generator,
     data: pin.Data,
     gdata: pin.GeometryData | None = None,

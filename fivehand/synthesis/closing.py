@@ -26,6 +26,7 @@ Nothing here is trusted: :func:`.verify.verify_grasp` checks every candidate.
 from __future__ import annotations
 
 import functools
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import coal
@@ -110,7 +111,7 @@ class _Closing:
         om: ObjectModel,
         object_pose: coal.Transform3s,
         object_centre: np.ndarray,
-    ):
+    ) -> None:
         self.sh, self.data, self.q, self.plan, self.om = sh, data, q, plan, om
         self.object_pose, self.object_centre = object_pose, object_centre
         self.cores = [shape_core(s) for s in plan.moving]
@@ -127,7 +128,8 @@ class _Closing:
         self.model = sh.hand.model
 
     def __call__(self, theta: float) -> tuple[float, int]:
-        """(signed gap [m] to the object, position in ``moving`` of the nearest shape), or
+        """(signed gap [m] to the object, position in ``moving`` of the nearest shape) at ``theta``.
+
         (-1, -1) when the moving shapes come within :data:`OBSTACLE_GAP` of the hand.
         """
         plan, data = self.plan, self.data
@@ -155,9 +157,10 @@ class _Closing:
                 best, arg = d, int(k)
         return float(best), arg
 
-    def _blocked(self, Mc) -> bool:
-        """True when a moving shape (coal poses ``Mc``) is within :data:`OBSTACLE_GAP` of one
-        of its obstacles: bounding spheres first, coal for the pairs they do not clear.
+    def _blocked(self, Mc: Sequence[coal.Transform3s]) -> bool:
+        """True when a moving shape (coal poses ``Mc``) is within :data:`OBSTACLE_GAP` of an obstacle.
+
+        Bounding spheres first, coal for the pairs they do not clear.
         """
         plan, C, sh = self.plan, self.centres, self.sh
         gaps = np.linalg.norm(C[plan.moving_index][plan.pair_a] - C[plan.pair_b], axis=1) - plan.pair_bounds
@@ -184,8 +187,9 @@ def close_finger(
     object_pose: coal.Transform3s,
     object_centre: np.ndarray,
 ) -> None:
-    """Close ``finger`` 's flexion joints in turn until its links touch the object (see the
-    module doc). ``q`` (25,) and ``data`` are updated in place; ``object_centre`` (3,) [m] is
+    """Close ``finger`` 's flexion joints in turn until its links touch the object (module doc).
+
+    ``q`` (25,) and ``data`` are updated in place; ``object_centre`` (3,) [m] is
     the object's frame origin in the wrist frame (the centre of its bounding sphere).
     """
     upper = sh.hand.upper
@@ -232,8 +236,9 @@ def _settle(gap: _Closing, q: np.ndarray, i: int) -> None:
 
 
 def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: bool) -> tuple[float, int]:
-    """The stop between ``a`` (gap ``da`` > CLOSE_GAP) and ``b`` (gap ``db`` <= 0, or
-    ``blocked_b`` by the hand): false position on gap - CLOSE_GAP / 2 (Illinois), bisection
+    """The stop between ``a`` (gap ``da`` > CLOSE_GAP) and ``b`` (gap ``db`` <= 0, or blocked).
+
+    ``b`` may be ``blocked_b`` by the hand. False position on gap - CLOSE_GAP / 2 (Illinois), bisection
     while ``b`` is blocked. Returns (angle with a gap in (0, CLOSE_GAP] or the last free
     one, nearest shape there or -1).
     """
@@ -265,10 +270,11 @@ def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: 
     return a, k
 
 
-def obstacle_clearance(sh: SynthesisHand, data: pin.Data, moving) -> float:
-    """Reference for the screened check: the distance [m] from the ``moving`` shapes to every
-    shape they may collide with (registered self-collision pairs) at ``data.oMi``, by coal
-    on every pair.
+def obstacle_clearance(sh: SynthesisHand, data: pin.Data, moving: Iterable[ContactShape]) -> float:
+    """Reference for the screened check: the distance [m] from the ``moving`` shapes to their obstacles.
+
+    The obstacles are every shape they may collide with (registered self-collision pairs) at
+    ``data.oMi``, by coal on every pair.
     """
     best = np.inf
     for s in moving:
@@ -286,7 +292,7 @@ def obstacle_clearance(sh: SynthesisHand, data: pin.Data, moving) -> float:
     return float(best)
 
 
-def _chain(model, jid: int) -> list[int]:
+def _chain(model: pin.Model, jid: int) -> list[int]:
     out = []
     while jid > 0:
         out.append(jid)
@@ -294,7 +300,7 @@ def _chain(model, jid: int) -> list[int]:
     return out
 
 
-def _joint_of_q(model, i: int) -> int:
+def _joint_of_q(model: pin.Model, i: int) -> int:
     for jid in range(1, model.njoints):
         if model.idx_qs[jid] == i:
             return jid

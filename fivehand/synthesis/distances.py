@@ -40,6 +40,7 @@ from typing import NamedTuple
 
 import coal
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from .hand_model import ContactShape, SynthesisHand
@@ -74,7 +75,7 @@ class Core(NamedTuple):
     radius: float
 
 
-def coal_transform(M) -> coal.Transform3s:
+def coal_transform(M: pin.SE3 | npt.ArrayLike) -> coal.Transform3s:
     """``coal.Transform3s`` from a ``pin.SE3`` or a 4x4 matrix."""
     if isinstance(M, pin.SE3):
         return coal.Transform3s(M.rotation, M.translation)
@@ -150,8 +151,9 @@ def distance_to_object(
     object_pose: coal.Transform3s,
     screen: float = math.inf,
 ) -> ShapeDistance:
-    """Signed distance and closest-point pair of one shape (posed) and the object (posed),
-    both in the wrist frame (see the module doc).
+    """Signed distance and closest-point pair of one shape (posed) and the object (posed).
+
+    Both are in the wrist frame (see the module doc).
     """
     core = shape_core(shape)
     result = coal.DistanceResult()
@@ -240,8 +242,9 @@ def min_distance(
     object_pose: coal.Transform3s,
     screen: float = math.inf,
 ) -> tuple[float, int]:
-    """Smallest signed distance [m] of ``shapes`` at ``data.oMi`` and the index of the nearest
-    (exact below ``screen``).
+    """Smallest signed distance [m] of ``shapes`` at ``data.oMi`` and the index of the nearest.
+
+    Exact below ``screen``.
     """
     best, arg = np.inf, -1
     result = coal.DistanceResult()
@@ -253,7 +256,11 @@ def min_distance(
 
 
 def all_distances(
-    sh: SynthesisHand, data: pin.Data, om: ObjectModel, object_pose, screen: float = math.inf
+    sh: SynthesisHand,
+    data: pin.Data,
+    om: ObjectModel,
+    object_pose: pin.SE3 | npt.ArrayLike,
+    screen: float = math.inf,
 ) -> list[ShapeDistance]:
     """:func:`distance_to_object` for every shape of ``sh`` at ``data.oMi``, in ``sh.shapes`` order."""
     T = coal_transform(object_pose)

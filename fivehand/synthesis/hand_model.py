@@ -72,9 +72,10 @@ class ContactShape:
 
     @functools.cached_property
     def gjk_geometry(self) -> coal.CollisionGeometry:
-        """The shape for queries against a cylinder: a sphere as an equal-axes
-        Ellipsoid, so that coal uses GJK/EPA rather than its sphere-cylinder
-        routine (whose depths are wrong near the caps).
+        """The shape for queries against a cylinder: a sphere as an equal-axes Ellipsoid.
+
+        So that coal uses GJK/EPA rather than its sphere-cylinder routine (whose depths are
+        wrong near the caps).
         """
         if self.kind == "sphere":
             return coal.Ellipsoid(self.radius, self.radius, self.radius)
@@ -158,6 +159,7 @@ class SynthesisHand:
         return np.array([data.oMi[s.joint].act(s.placement.translation) for s in self.shapes])
 
     def finger_shapes(self, finger: str) -> list[ContactShape]:
+        """The contact shapes on ``finger`` 's links, in :attr:`shapes` order."""
         return [s for s in self.shapes if s.finger == finger]
 
 
@@ -169,10 +171,10 @@ def _finger_of(link: str) -> str | None:
     return None
 
 
-def _shapes(hand) -> tuple[ContactShape, ...]:
+def _shapes(hand: Hand) -> tuple[ContactShape, ...]:
     out = []
     objs = hand.collision_model.geometryObjects
-    capsules = {}
+    capsules: dict[str, list[pin.GeometryObject]] = {}
     for g in objs:
         if isinstance(g.geometry, coal.Cylinder):
             capsules.setdefault(g.name.rsplit("_", 1)[0], []).append(g)
@@ -218,16 +220,16 @@ def _shapes(hand) -> tuple[ContactShape, ...]:
     return tuple(out)
 
 
-def _palm_extent(hand, boxes: list[ContactShape]) -> ContactShape:
+def _palm_extent(hand: Hand, boxes: list[ContactShape]) -> ContactShape:
     """The bounding box (wrist frame) of the palm ``boxes`` at the neutral pose (see :class:`SynthesisHand`)."""
     data = hand.model.createData()
     pin.forwardKinematics(hand.model, data, hand.q_neutral())
     signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
-    corners = []
+    corner_list = []
     for b in boxes:
         M = data.oMi[b.joint] * b.placement
-        corners.append((signs * b.half_sides) @ M.rotation.T + M.translation)
-    corners = np.concatenate(corners)
+        corner_list.append((signs * b.half_sides) @ M.rotation.T + M.translation)
+    corners = np.concatenate(corner_list)
     lo, hi = corners.min(axis=0), corners.max(axis=0)
     half = (hi - lo) / 2.0
     return ContactShape(
@@ -235,7 +237,7 @@ def _palm_extent(hand, boxes: list[ContactShape]) -> ContactShape:
     )
 
 
-def _cloud(hand, finger: str, pad_radius: float) -> TipCloud:
+def _cloud(hand: Hand, finger: str, pad_radius: float) -> TipCloud:
     model, data = hand.model, hand.model.createData()
     idx = hand.finger_q_indices(finger)
     rng = np.random.default_rng(12345)

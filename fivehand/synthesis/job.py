@@ -1,6 +1,7 @@
-"""One unit of synthesis work and its result: the contract between the grasp
-synthesiser (:mod:`fivehand.synthesis.synthesize`) and the batch runner
-(:mod:`fivehand.synthesis.batch`).
+"""One unit of synthesis work and its result.
+
+They are the contract between the grasp synthesiser (:mod:`fivehand.synthesis.synthesize`)
+and the batch runner (:mod:`fivehand.synthesis.batch`).
 
 A :class:`SynthesisJob` is plain data (picklable, JSON-able) so that it can be
 shipped to a worker process or a Dask worker; its :attr:`~SynthesisJob.job_id`
@@ -124,6 +125,7 @@ class SynthesisJob:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SynthesisJob:
+        """The job of a :meth:`to_dict` dict (``gravity`` defaults to (0, 0, -9.81) m/s^2)."""
         d = dict(d)
         d["hand"] = HandParameters(**d["hand"])
         d["gravity"] = tuple(d.get("gravity", (0.0, 0.0, -9.81)))
@@ -168,6 +170,7 @@ class SynthesisResult:
             object.__setattr__(self, "n_verified", len(self.grasps))
 
     def to_dict(self) -> dict[str, Any]:
+        """The result as a JSON-ready dict (its job's id, the job, the grasp documents, counts)."""
         return {
             "job_id": self.job.job_id,
             "job": self.job.to_dict(),
@@ -180,6 +183,7 @@ class SynthesisResult:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SynthesisResult:
+        """The result of a :meth:`to_dict` dict."""
         n = d.get("n_verified")
         return cls(
             SynthesisJob.from_dict(d["job"]),

@@ -23,12 +23,15 @@ the synthesised grasps (the closing's stop is a root of those gaps).
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any, cast
 
 import coal
 import numpy as np
+import numpy.typing as npt
 
-from ..objects import Box, Cylinder, MeshObject, RigidObject, Sphere, make_object
+from ..objects import Box, Cylinder, MeshObject, Pyramid, RigidObject, Sphere, TriangularPrism, make_object
 from ..objects.polyhedron import coal_convex
 from ..objects.pseudonormals import PseudoNormals
 from .width import face_widths
@@ -53,9 +56,10 @@ _CUBE_TRIANGLES = np.array(
 )
 
 
-def box_convex(half_sides) -> coal.Convex:
-    """The box of ``half_sides`` (3,) [m], centred at its frame's origin, as a ``coal.Convex``
-    (see the module doc: coal's ``Box`` support makes distances depend on process history).
+def box_convex(half_sides: npt.ArrayLike) -> coal.Convex:
+    """The box of ``half_sides`` (3,) [m], centred at its frame's origin, as a ``coal.Convex``.
+
+    See the module doc: coal's ``Box`` support makes distances depend on process history.
     """
     return coal_convex(_CUBE_CORNERS * np.asarray(half_sides, dtype=float), _CUBE_TRIANGLES)
 
@@ -95,14 +99,17 @@ class ObjectModel:
 
     @property
     def mass(self) -> float:
-        return float(self.obj.mass)
+        """The object's mass [kg]."""
+        return float(cast(float, self.obj.mass))  # a float once the object is constructed
 
     @property
     def com(self) -> np.ndarray:
+        """The object's centre of mass, shape=(3,) [m], object frame."""
         return np.asarray(self.obj.com, dtype=float)
 
     @property
     def max_radius(self) -> float:
+        """The object's largest distance [m] from its centre of mass to its surface."""
         return float(self.obj.max_radius)
 
     @functools.cached_property
@@ -123,8 +130,10 @@ class ObjectModel:
         return np.zeros(3) if self.frame is None else self.frame[:3, 3].copy()
 
     def own_pose(self, R: np.ndarray, origin: np.ndarray) -> np.ndarray:
-        """The object pose (4, 4; object frame -> wrist) that puts :attr:`frame` at rotation ``R``
-        (3, 3) and position ``origin`` (3,) [m] in the wrist frame (the pose itself without a frame).
+        """The object pose (4, 4; object frame -> wrist) that puts :attr:`frame` at ``R``, ``origin``.
+
+        ``R`` (3, 3) is the rotation and ``origin`` (3,) [m] the position in the wrist frame
+        (the pose itself without a frame).
         """
         T = np.eye(4)
         if self.frame is None:
@@ -135,8 +144,9 @@ class ObjectModel:
         return T
 
     def own_supports(self, U: np.ndarray) -> np.ndarray:
-        """:meth:`supports` in :attr:`frame`: max over the object of u . x for each row u of ``U``
-        (k, 3), x in the object's own frame -> (k,) [m].
+        """:meth:`supports` in :attr:`frame`: max over the object of u . x for each row u of ``U``.
+
+        ``U`` is (k, 3), x in the object's own frame -> (k,) [m].
         """
         U = np.asarray(U, dtype=float)
         if self.frame is None:
@@ -178,11 +188,12 @@ class ObjectModel:
             return np.abs(U) @ np.asarray(o.half_extents)
         if isinstance(o, Cylinder):
             return o.radius * np.hypot(U[:, 0], U[:, 1]) + 0.5 * o.height * np.abs(U[:, 2])
-        return np.max(U @ self.vertices.T, axis=1)
+        return np.max(U @ cast(np.ndarray, self.vertices).T, axis=1)  # a polyhedron's
 
     def min_width(self) -> float:
-        """Width [m] of the object across its thinnest face direction (exact for
-        sphere, box, cylinder; over the face normals for polyhedra).
+        """Width [m] of the object across its thinnest face direction.
+
+        Exact for sphere, box, cylinder; over the face normals for polyhedra.
         """
         o = self.obj
         if isinstance(o, Sphere):
@@ -191,10 +202,11 @@ class ObjectModel:
             return float(2.0 * min(o.half_extents))
         if isinstance(o, Cylinder):
             return float(min(2.0 * o.radius, o.height))
-        return float(np.min(face_widths(self.vertices, self.faces)))  # exact, without a (vertices x faces) array
+        polyhedron = cast(np.ndarray, self.vertices), cast(np.ndarray, self.faces)
+        return float(np.min(face_widths(*polyhedron)))  # exact, without a (vertices x faces) array
 
 
-def object_model(spec) -> ObjectModel:
+def object_model(spec: RigidObject | Mapping[str, Any]) -> ObjectModel:
     """An :class:`ObjectModel` from a :func:`~fivehand.objects.make_object` spec or an object."""
     obj = spec if isinstance(spec, RigidObject) else make_object(spec)
     if isinstance(obj, Box):
@@ -208,14 +220,17 @@ def object_model(spec) -> ObjectModel:
         if obj.is_convex:
             return ObjectModel(obj, coal_convex(v, f), v, f, frame=frame)
         return ObjectModel(obj, obj.bvh(), v, f, coal_convex(v, f), obj.pseudonormals(), frame)
-    v, f = np.asarray(obj.vertices, dtype=float), np.asarray(obj.faces, dtype=np.int64)
+    poly = cast("Pyramid | TriangularPrism", obj)  # make_object's other kinds
+    v, f = np.asarray(poly.vertices, dtype=float), np.asarray(poly.faces, dtype=np.int64)
     return ObjectModel(obj, coal_convex(v, f), v, f)
 
 
 def principal_frame(obj: MeshObject) -> np.ndarray:
-    """A mesh's own frame as a pose (4, 4) in its file frame: origin at the centre of mass,
-    axes the principal axes of inertia (smallest moment first), each axis pointing to the side
-    where the vertices' third moment along it is positive, the third axis x cross y.
+    """A mesh's own frame as a pose (4, 4) in its file frame.
+
+    Origin at the centre of mass, axes the principal axes of inertia (smallest moment first),
+    each axis pointing to the side where the vertices' third moment along it is positive, the
+    third axis x cross y.
 
     The same mesh moved and turned in its file gets the same frame, moved and turned with it
     (up to round-off). Where that is ambiguous (equal principal moments, or a third moment of

@@ -39,7 +39,9 @@ from __future__ import annotations
 
 import time
 from collections import Counter
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import replace
+from typing import Any, cast
 
 import numpy as np
 import pinocchio as pin
@@ -80,9 +82,11 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
         return _synthesize(job)
 
 
-def warm_up(jobs) -> None:
-    """Build the synthesis hand of every distinct hand of ``jobs`` (cached per process), so that
-    processes forked afterwards inherit them (:func:`fivehand.synthesis.batch.runner.run_jobs` calls it).
+def warm_up(jobs: Iterable[SynthesisJob]) -> None:
+    """Build the synthesis hand of every distinct hand of ``jobs`` (cached per process).
+
+    So that processes forked afterwards inherit them (:func:`fivehand.synthesis.batch.runner.run_jobs`
+    calls it).
     """
     for params in dict.fromkeys(job.hand for job in jobs):
         synthesis_hand(params)
@@ -93,6 +97,7 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
     om = object_model(job.object_spec)
     sh = synthesis_hand(job.hand)
     width = om.min_width()
+    reason: str | None
     if width > sh.pad_gap:
         reason = (
             f"object wider than the hand's pad gap ({100 * width:.1f} cm > {100 * sh.pad_gap:.1f} cm): "
@@ -147,7 +152,11 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
                 ).items()
             }
         )
-        contacts = tuple(GraspContact(c.link, c.position, c.normal, np.round(c.force, DECIMALS)) for c in v.contacts)
+        # a verified grasp's contacts carry their forces
+        contacts = tuple(
+            GraspContact(c.link, c.position, c.normal, np.round(cast(np.ndarray, c.force), DECIMALS))
+            for c in v.contacts
+        )
         doc = _document(job, om.mass, v.kind, cand, contacts, metrics, k, getattr(om.obj, "repairs", ()))
         planned = plan_grasp(doc, sh, om)
         if job.plan_check and not planned.prediction.holds:
@@ -183,8 +192,9 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
 
 
 def _simulated_hold(doc: Grasp, worst_axis: bool) -> dict | None:
-    """The hold-test metrics of ``doc``, or None when it does not hold as the job asks (the run
-    along gravity first: most grasps that fail, fail there, for a sixth of the cost).
+    """The hold-test metrics of ``doc``, or None when it does not hold as the job asks.
+
+    The run along gravity first: most grasps that fail, fail there, for a sixth of the cost.
     """
     from ..sim import build_scene, hold_along_gravity, hold_test
 
@@ -198,7 +208,14 @@ def _simulated_hold(doc: Grasp, worst_axis: bool) -> dict | None:
 
 
 def _document(
-    job: SynthesisJob, mass: float, kind: str, cand: Candidate, contacts, metrics, attempt: int, repairs=()
+    job: SynthesisJob,
+    mass: float,
+    kind: str | None,
+    cand: Candidate,
+    contacts: tuple[GraspContact, ...],
+    metrics: Mapping[str, Any],
+    attempt: int,
+    repairs: Sequence[str] = (),
 ) -> Grasp:
     """The grasp document of a verified candidate: everything the checks used, and where it came from."""
     from .. import __version__

@@ -42,6 +42,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from ..document.grasp import GraspContact
@@ -54,6 +55,7 @@ from ..grasp import (
     solve_grasp_force_qp,
 )
 from ..kinematics import hand_jacobian
+from ..objects.base import SurfaceSamples
 from .distances import ShapeDistance, all_distances
 from .hand_model import ContactShape, SynthesisHand
 from .object_model import ObjectModel
@@ -113,11 +115,12 @@ def _link_rank(link: str) -> int:
 
 
 def _palm_patch(
-    box: ContactShape, M: pin.SE3, T: np.ndarray, samples, touch: ShapeDistance
+    box: ContactShape, M: pin.SE3, T: np.ndarray, samples: SurfaceSamples, touch: ShapeDistance
 ) -> list[tuple[np.ndarray, np.ndarray, float]]:
-    """(point, inward normal, gap) of the corners of the object's contact patch on a face of
-    the palm box ``box`` posed at ``M`` (wrist frame), or [] (then its closest-point pair
-    ``touch`` is its contact).
+    """(point, inward normal, gap) of the corners of the object's contact patch on a palm box face.
+
+    The box is ``box`` posed at ``M`` (wrist frame); [] when there is no patch (then its
+    closest-point pair ``touch`` is its contact).
 
     The touching face is the box face whose outward normal is the pair's normal (within
     :data:`PATCH_ANGLE`; [] when the box touches with an edge or a corner). The patch is
@@ -156,7 +159,9 @@ def _palm_patch(
     return [(cp + Rp @ P[i], -(Rp @ N[i]), max(float(gap[i]), 0.0)) for i in corners]
 
 
-def collect_contacts(sh: SynthesisHand, data: pin.Data, T: np.ndarray, distances: list[ShapeDistance], samples):
+def collect_contacts(
+    sh: SynthesisHand, data: pin.Data, T: np.ndarray, distances: list[ShapeDistance], samples: SurfaceSamples
+) -> list[tuple[str, np.ndarray, np.ndarray, float]]:
     """(link, point, inward normal, gap) of every touching shape, merged per finger (see the module doc)."""
     raw = []
     for s, d in zip(sh.shapes, distances, strict=False):
@@ -167,7 +172,7 @@ def collect_contacts(sh: SynthesisHand, data: pin.Data, T: np.ndarray, distances
             points = [(d.point_object, d.normal, max(d.distance, 0.0))]
         raw += [(s, p, n, g) for p, n, g in points]
     raw.sort(key=lambda c: _link_rank(c[0].link))
-    kept = []
+    kept: list[tuple[ContactShape, np.ndarray, np.ndarray, float]] = []
     for s, p, n, g in raw:
         if s.finger is not None and any(k[0].finger == s.finger and np.linalg.norm(k[1] - p) < MERGE for k in kept):
             continue
@@ -190,9 +195,9 @@ def verify_grasp(
     q: np.ndarray,
     object_pose: np.ndarray,
     mu: float,
-    gravity,
+    gravity: npt.ArrayLike,
     tau_max: float,
-    samples,
+    samples: SurfaceSamples,
     worst_axis: bool = False,
     data: pin.Data | None = None,
     geometry_data: pin.GeometryData | None = None,

@@ -22,7 +22,7 @@ import numpy as np
 STARTS = 128
 
 
-def _neighbours(n_vertices: int, faces: np.ndarray):
+def _neighbours(n_vertices: int, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """CSR adjacency (indptr, indices) of the edge graph of the triangles ``faces``."""
     a = faces.ravel()
     b = faces[:, [1, 2, 0]].ravel()
@@ -33,12 +33,18 @@ def _neighbours(n_vertices: int, faces: np.ndarray):
     return indptr, dst
 
 
-def lowest(vertices: np.ndarray, faces: np.ndarray, directions: np.ndarray, graph=None) -> np.ndarray:
+def lowest(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    directions: np.ndarray,
+    graph: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """Min over the vertices v of d.v for each row d of ``directions``, exactly, by graph walks.
 
     Args:
-        vertices: (k, 3) [m] and faces: (f, 3) indices: a closed convex polyhedron
-            (every vertex extreme, e.g. a convex hull), its triangles wound either way.
+        vertices: (k, 3) [m], with ``faces``: a closed convex polyhedron
+            (every vertex extreme, e.g. a convex hull).
+        faces: (f, 3) vertex indices, its triangles wound either way.
         directions: (m, 3).
         graph: the adjacency of ``faces`` if already computed (internal).
     """

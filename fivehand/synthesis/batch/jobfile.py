@@ -42,13 +42,16 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..._util.errors import FivehandError, InvalidParameter
 from ..._util.input_limits import MAX_JOBS
 from ...document.read import DocumentError, read_value
 from ...hand.parameters import HandParameters
 from ..job import SynthesisJob
+
+if TYPE_CHECKING:
+    from pydantic import BaseModel
 
 
 class JobFileError(DocumentError):
@@ -143,7 +146,7 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
     hands = _hands([h.model_dump() for h in model.hands], path)
     mus = model.mu if isinstance(model.mu, list) else [model.mu]
     grasps = model.grasps if isinstance(model.grasps, list) else [model.grasps]
-    common = {
+    common: dict[str, Any] = {
         "seed": model.seed,
         "gravity": tuple(model.gravity),
         "worst_axis": model.worst_axis,
@@ -182,7 +185,9 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
     return JobList(path, tuple(jobs), names)
 
 
-def validate_file(model, data: Mapping, path: Path, root: str, error: type[JobFileError] = JobFileError):
+def validate_file(
+    model: type[BaseModel], data: Mapping, path: Path, root: str, error: type[JobFileError] = JobFileError
+) -> Any:  # an instance of model (its callers read the fields they asked for)
     """``data`` checked against the pydantic ``model``; a bad field raises ``error(path, field, reason)``.
 
     A field inside ``objects[i]`` is named by the object's name, e.g. ``objects[1] (block): mass=-1 ...``

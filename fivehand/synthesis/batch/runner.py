@@ -34,12 +34,18 @@ import uuid
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 from ..._util.errors import FivehandError, InvalidParameter, MissingDependency
 from ..._util.progress import ProgressBar
 from ..job import SynthesisJob, SynthesisResult
 from .jobfile import JobList
 from .store import ResultStore
+
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
+
+    import distributed
 
 #: Seconds to wait for a Dask scheduler to answer.
 CONNECT_TIMEOUT = 10.0
@@ -118,7 +124,9 @@ def run_jobs(
         raise InvalidParameter("jobs", f"{len(jobs)} jobs", "distinct jobs", hint="some jobs are repeated")
     check_workers(workers, scheduler)
     if synthesize_fn is None:
-        from ..synthesize import synthesize as synthesize_fn
+        from ..synthesize import synthesize
+
+        synthesize_fn = synthesize
 
     store = ResultStore.open(out_dir, jobs, names, job_file, resume)
     client = _dask_client(scheduler) if scheduler is not None else None  # before anything is written
@@ -137,7 +145,7 @@ def run_jobs(
             if error is not None:
                 summary.failed[job.job_id] = f"{type(error).__name__}: {error}"
             else:
-                store.add(result)
+                store.add(cast(SynthesisResult, result))  # checked above
                 summary.done += 1
             if bar is not None:
                 bar.update(1, len(jobs))
@@ -174,10 +182,17 @@ def check_workers(workers: int | None, scheduler: str | None) -> None:
 
 
 def run_tasks(
-    fn: Callable, tasks: Sequence, record: Record, workers: int | None = None, client=None, name: str = "task"
+    fn: Callable,
+    tasks: Sequence,
+    record: Record,
+    workers: int | None = None,
+    client: distributed.Client | None = None,
+    name: str = "task",
 ) -> None:
-    """Run ``fn(task)`` for every task on local processes (``workers``, default all cores) or on the Dask
-    ``client`` (from :func:`dask_client`), calling ``record(task, result, error)`` in this process as each
+    """Run ``fn(task)`` for every task on local processes or on a Dask client, recording each result.
+
+    Local processes are ``workers`` (default all cores); the Dask ``client`` comes from
+    :func:`dask_client`. It calls ``record(task, result, error)`` in this process as each
     one finishes, in any order. The machinery of :func:`run_jobs` for other work (e.g. a design sweep):
     workers die with this process, and on Ctrl-C they are stopped and ``KeyboardInterrupt`` propagates.
     ``fn`` must be picklable (module level, or a ``functools.partial`` of one); ``name`` prefixes Dask keys.
@@ -190,16 +205,17 @@ def run_tasks(
         _run_local(fn, tasks, workers or os.cpu_count() or 1, record)
 
 
-def dask_client(address: str):
+def dask_client(address: str) -> distributed.Client:
     """A ``distributed.Client`` for ``address`` (MissingDependency without dask, SchedulerError when unreachable)."""
     check_workers(None, address)
     return _dask_client(address)
 
 
-Record = Callable[[SynthesisJob, object, "BaseException | None"], None]
+#: ``record(task, result, error)``: the task (a job, or another unit of work), its result or the error.
+Record = Callable[[Any, object, "BaseException | None"], None]
 
 
-def _run_local(fn, pending: Sequence[SynthesisJob], workers: int, record: Record) -> None:
+def _run_local(fn: Callable, pending: Sequence, workers: int, record: Record) -> None:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -235,7 +251,7 @@ def _worker_init(parent_pid: int) -> None:
         os._exit(1)
 
 
-def _stop_pool(pool) -> None:
+def _stop_pool(pool: ProcessPoolExecutor) -> None:
     """Cancel what has not started and stop the running workers now."""
     for fut in list(getattr(pool, "_pending_work_items", {}).values()):
         fut.future.cancel()
@@ -247,7 +263,7 @@ def _stop_pool(pool) -> None:
     pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _dask_client(address: str):
+def _dask_client(address: str) -> distributed.Client:
     try:
         import distributed
     except ImportError:
@@ -258,7 +274,13 @@ def _dask_client(address: str):
         raise SchedulerError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
 
 
-def _run_dask(client, fn, pending: Sequence, record: Record, key=None) -> None:
+def _run_dask(
+    client: distributed.Client,
+    fn: Callable,
+    pending: Sequence,
+    record: Record,
+    key: Callable[[int, Any], str] | None = None,
+) -> None:
     import distributed
 
     token = uuid.uuid4().hex[:8]

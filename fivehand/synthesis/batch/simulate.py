@@ -32,7 +32,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from ..._util.atomic import OutputError, write_text_atomic
 from ..._util.errors import InvalidParameter
@@ -160,7 +160,14 @@ def run_simulations(
             key = f"{task.job_id}-{task.rank}"
             if error is None:
                 try:
-                    store.add_sim(task.job_id, task.rank, result, digests[(task.job_id, task.rank)])
+                    # add_sim refuses (ValueError, TypeError) what is not a hold test's dict; prepare() restored
+                    # every grasp file, so each has its digest
+                    store.add_sim(
+                        task.job_id,
+                        task.rank,
+                        cast(Mapping[str, Any], result),
+                        cast(str, digests[(task.job_id, task.rank)]),
+                    )
                     summary.done += 1
                 except (ValueError, TypeError) as exc:  # not a hold test's result
                     error = exc
@@ -197,8 +204,10 @@ def run_simulations(
 
 
 def _read_grasps(store: ResultStore, finished: Mapping[str, Any]) -> list[SimTask]:
-    """One task per grasp of the finished jobs, in table order: its grasp file (or, when the folder lacks it,
-    the job file's copy, which :meth:`ResultStore.prepare` writes back), checked for the hold test.
+    """One task per grasp of the finished jobs, in table order, checked for the hold test.
+
+    Each is its grasp file (or, when the folder lacks it, the job file's copy, which
+    :meth:`ResultStore.prepare` writes back).
 
     Raises:
         DocumentError: naming the grasp file that does not load or lacks a hand, q, an object or mu.
@@ -220,9 +229,11 @@ def _read_grasps(store: ResultStore, finished: Mapping[str, Any]) -> list[SimTas
 
 
 def hold_rates(store: ResultStore) -> list[dict[str, Any]]:
-    """The rows of ``sim_summary.csv``: per object (the manifest's order) and grasp kind (precision, power,
-    then any other, by name), then each object over its kinds (``kind`` "all"), each kind over the objects
-    (``object`` "all"), and everything. ``grasps`` counts the finished grasps, ``tested`` those with a hold
+    """The rows of ``sim_summary.csv``, per object and grasp kind, then totals.
+
+    Per object (the manifest's order) and grasp kind (precision, power, then any other, by name),
+    then each object over its kinds (``kind`` "all"), each kind over the objects (``object``
+    "all"), and everything. ``grasps`` counts the finished grasps, ``tested`` those with a hold
     test; ``held_gravity`` / ``gravity_rate``: held along the job's gravity, of those tested with gravity;
     ``directions_held`` / ``direction_rate``: axis directions held, of 6 x tested; ``held_all_6`` /
     ``all_6_rate``: grasps held in all six. A rate is empty when nothing was tested, else rounded to 4
@@ -234,7 +245,8 @@ def hold_rates(store: ResultStore) -> list[dict[str, Any]]:
         for rank, grasp in enumerate(result.grasps if result is not None else (), start=1):
             entries.append((store.names[job.job_id], grasp.kind, store.sims.get((job.job_id, rank))))
     objects = list(dict.fromkeys(e[0] for e in entries))
-    kinds = sorted({e[1] for e in entries}, key=lambda k: ({"precision": 0, "power": 1}.get(k, 2), k))
+    order: dict[str | None, int] = {"precision": 0, "power": 1}
+    kinds = sorted({e[1] for e in entries}, key=lambda k: (order.get(k, 2), k))
     groups = (
         [(o, k) for o in objects for k in kinds]
         + [(o, "all") for o in objects]
@@ -283,7 +295,7 @@ def rates_csv(rows: Sequence[Mapping[str, Any]]) -> str:
 def rates_table(rows: Sequence[Mapping[str, Any]]) -> str:
     """A readable table of :func:`hold_rates` rows (what ``fivehand simulate DIR`` prints)."""
 
-    def pct(v) -> str:
+    def pct(v: float | str) -> str:
         return "-" if v == "" else f"{100 * v:.0f} %"
 
     lines = [f"{'object':<14} {'kind':<10} {'tested':>9} {'gravity':>8} {'6 dir':>6} {'all 6':>6}"]

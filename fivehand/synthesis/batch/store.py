@@ -57,7 +57,7 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from ..._util.atomic import OutputError, write_text_atomic
 from ..._util.input_limits import MAX_RESULT_BYTES, MAX_RESULT_VALUES
@@ -159,7 +159,7 @@ class ResultStore:
     @classmethod
     def open(
         cls,
-        root: str | Path,
+        root: str | os.PathLike,
         jobs: Sequence[SynthesisJob],
         names: Mapping[str, str] | None = None,
         job_file: str | None = None,
@@ -177,9 +177,10 @@ class ResultStore:
         return store
 
     @classmethod
-    def existing(cls, root: str | Path) -> ResultStore:
-        """The results folder ``root`` as its manifest describes it (its jobs, names and job file), opened to
-        resume; writes nothing. ``fivehand simulate DIR`` opens its folder so.
+    def existing(cls, root: str | os.PathLike) -> ResultStore:
+        """The results folder ``root`` as its manifest describes it (its jobs, names and job file).
+
+        Opened to resume; writes nothing. ``fivehand simulate DIR`` opens its folder so.
 
         Raises:
             OutputError: ``root`` is not a directory, has no manifest (not a results folder), has one of an
@@ -270,8 +271,9 @@ class ResultStore:
             self._lock_fd = None
 
     def prepare(self) -> set[str]:
-        """Take the lock (:meth:`lock`), create the folder and the manifest; load the finished
-        jobs. Returns their ids.
+        """Take the lock (:meth:`lock`), create the folder and the manifest; load the finished jobs.
+
+        Returns their ids.
 
         A result file that does not load (or is for another job) counts as not
         finished: its job runs again and the file is replaced.
@@ -316,6 +318,7 @@ class ResultStore:
     # -- writing ---------------------------------------------------------------------------------------------
 
     def job_path(self, job_id: str) -> Path:
+        """Result file of job ``job_id``."""
         return self.root / "jobs" / f"{job_id}.json"
 
     def grasp_path(self, job_id: str, rank: int) -> Path:
@@ -352,9 +355,11 @@ class ResultStore:
             return None
 
     def add_sim(self, job_id: str, rank: int, result: Mapping[str, Any], digest: str) -> dict[str, int]:
-        """Record the hold test of grasp ``(job_id, rank)``: ``result`` is ``HoldResult.to_dict()`` of the grasp
-        file whose SHA-256 is ``digest``. Writes its file atomically and returns its results.csv columns; the
-        tables are rebuilt by the next :meth:`write_tables`.
+        """Record the hold test of grasp ``(job_id, rank)``.
+
+        ``result`` is ``HoldResult.to_dict()`` of the grasp file whose SHA-256 is ``digest``.
+        Writes its file atomically and returns its results.csv columns; the tables are rebuilt
+        by the next :meth:`write_tables`.
 
         Raises:
             ValueError: ``result`` is not a hold test's dict (see :func:`sim_columns`).
@@ -377,9 +382,10 @@ class ResultStore:
         return columns
 
     def load_sim(self, job_id: str, rank: int, digest: str | None = None) -> dict[str, int] | None:
-        """The results.csv columns of grasp ``(job_id, rank)``'s hold-test file, or None when the file is
-        missing, does not load, is not a hold test, or records another SHA-256 than ``digest`` (default: the
-        grasp file's own now).
+        """The results.csv columns of grasp ``(job_id, rank)``'s hold-test file, or None.
+
+        None when the file is missing, does not load, is not a hold test, or records another
+        SHA-256 than ``digest`` (default: the grasp file's own now).
         """
         digest = self.grasp_digest(job_id, rank) if digest is None else digest
         path = self.sim_path(job_id, rank)
@@ -511,7 +517,7 @@ class ResultStore:
         return {
             "rank": rank,
             "kind": grasp.kind,
-            "links": ";".join(c.link for c in grasp.contacts),
+            "links": ";".join(cast(str, c.link) for c in grasp.contacts),  # synthesis names every link
             "grasp_file": path.as_posix(),
         }
 
@@ -565,7 +571,8 @@ def check_results_folder(root: str | Path, missing_ok: bool = False) -> None:
 
 
 def sim_columns(result: Mapping[str, Any]) -> dict[str, int]:
-    """The results.csv columns (:data:`SIM_COLUMNS`) of a hold test, ``HoldResult.to_dict()``:
+    """The results.csv columns (:data:`SIM_COLUMNS`) of a hold test, ``HoldResult.to_dict()``.
+
     ``sim_hold_gravity`` (0/1; left out without gravity), ``sim_hold_6`` and each direction's 0/1.
 
     Raises:
