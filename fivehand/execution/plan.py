@@ -31,6 +31,7 @@ from .._util.errors import InvalidParameter
 
 if TYPE_CHECKING:
     from ..document.grasp import Grasp
+    from ..hand import Hand
     from ..synthesis.hand_model import SynthesisHand
     from ..synthesis.object_model import ObjectModel
     from .prediction import HoldPrediction
@@ -160,7 +161,7 @@ def plan_grasp(
                 "<missing>",
                 "a grasp document with a hand, q, an object and mu (a bare-contact document has no execution plan)",
             )
-    hand = grasp.load_hand()
+    hand = cast("Hand", grasp.load_hand())  # the grasp has a hand (checked above)
     sh = make_synthesis_hand(grasp.hand) if synthesis_hand is None else synthesis_hand
     # checked above: the grasp has an object; the document check sets its mass from it
     obj, mass = cast(Mapping[str, Any], grasp.object), cast(float, grasp.mass)

@@ -11,7 +11,7 @@ replay it.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -19,6 +19,8 @@ from .result import HoldResult
 
 if TYPE_CHECKING:
     from ..document.grasp import Grasp
+    from ..hand import Hand
+    from ..objects import RigidObject
     from ..viewer import Scene
 
 #: Frames per second of simulated time kept for a replay.
@@ -34,11 +36,11 @@ def replay_scene(grasp: Grasp, result: HoldResult | None = None) -> Scene:
 
     from ..viewer import Scene
 
-    hand = grasp.load_hand()
+    hand = cast("Hand", grasp.load_hand())  # a simulated grasp has a hand and an object
     scene = Scene()
     viz = scene.show_hand(hand, grasp.q)
     # the object hangs under a node whose transform carries its motion from the document's pose
-    scene.show_object(grasp.rigid_object, grasp.pose, name="moving/object")
+    scene.show_object(cast("RigidObject", grasp.rigid_object), grasp.pose, name="moving/object")
     trajectory = None if result is None else result.trajectory
     if trajectory is None or len(trajectory) == 0:
         return scene

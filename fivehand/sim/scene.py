@@ -45,6 +45,8 @@ if TYPE_CHECKING:
 
     from ..document.grasp import Grasp
     from ..execution.plan import ExecutionPlan
+    from ..hand import Hand
+    from ..objects import RigidObject
 
 
 @dataclass(frozen=True, eq=False)
@@ -160,7 +162,7 @@ def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: Exec
     ):
         raise InvalidParameter("plan", type(plan).__name__, "an ExecutionPlan of this grasp (its grasp equal to q)")
     physics = PhysicsSettings() if physics is None else physics
-    hand = grasp.load_hand()
+    hand = cast("Hand", grasp.load_hand())  # check_simulable: the grasp has a hand
     mu = float(mu_grasp)
     root = build_mjcf(
         grasp.hand,
@@ -168,17 +170,17 @@ def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: Exec
         hand=hand,
     )
     _set_physics(root, physics, mu)
-    add_object_body(root, grasp.rigid_object, grasp.pose, mu, physics)
+    add_object_body(root, cast("RigidObject", grasp.rigid_object), grasp.pose, mu, physics)  # ... and an object
     ET.indent(root, space="  ")
     xml = to_text(root)
     model = mujoco.MjModel.from_xml_string(xml)
 
     qadr = joint_qpos_index(model)
-    hand_qpos = np.array([qadr[j] for j in sorted(hand.q_index, key=hand.q_index.get)], dtype=int)
+    hand_qpos = np.array([qadr[j] for j in sorted(hand.q_index, key=hand.q_index.__getitem__)], dtype=int)
     hand_ctrl = np.array(
         [
             mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{j}_act")
-            for j in sorted(hand.q_index, key=hand.q_index.get)
+            for j in sorted(hand.q_index, key=hand.q_index.__getitem__)
         ],
         dtype=int,
     )
