@@ -133,11 +133,7 @@ class SynthesisJob:
 
     @functools.cached_property
     def job_id(self) -> str:
-        """Stable 16-hex-digit id of this job (hash of its canonical JSON), computed once.
-
-        (Result tables look every job up by id: recomputing the hash made writing them
-        quadratic in the number of jobs.)
-        """
+        """Stable 16-hex-digit id of this job (hash of its canonical JSON), computed once per job."""
         text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 

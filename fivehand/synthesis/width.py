@@ -2,16 +2,16 @@
 
 The width along a unit direction n is max_v n.v - min_v n.v over the vertices.
 The synthesiser needs it along every face normal of an object's convex hull
-(:meth:`.object_model.ObjectModel.min_width`); the direct ``V @ N.T`` held
-400 GB for a 300,000-face mesh and took 34 s at 80,000 faces.
+(:meth:`.object_model.ObjectModel.min_width`); the direct ``V @ N.T`` costs
+memory and time in the product of vertices and faces.
 
 :func:`face_widths` walks the polyhedron's edge graph instead (all directions
 at once, in numpy): on a convex polyhedron a linear function has no local
 minimum on the vertex graph but the global one (the simplex method's
 argument), so from a start vertex, moving to the best neighbour while it is
 strictly better ends at the exact extreme. Starts are the best of a few
-hundred sampled vertices, so walks are a few steps: ~0.5 s at 80,000 faces,
-memory linear in the size of the polyhedron.
+hundred sampled vertices, so walks are a few steps; memory is linear in the
+size of the polyhedron.
 """
 
 from __future__ import annotations
