@@ -123,9 +123,9 @@ def main() -> None:
             built[id(contacts)] = (p.G, p.J, p.Ks, np.diag(p.kq))
         t_full, t_build, t_peer = interleaved(
             [
-                lambda pr: analyze_compliance(hand, pr[0], pr[1], contact_model=model).compute(),
-                lambda pr: build_compliance_problem(hand, pr[0], pr[1], contact_model=model),
-                lambda pr: syngrasp(*built[id(pr[1])]),
+                lambda pr, model=model: analyze_compliance(hand, pr[0], pr[1], contact_model=model).compute(),
+                lambda pr, model=model: build_compliance_problem(hand, pr[0], pr[1], contact_model=model),
+                lambda pr, built=built: syngrasp(*built[id(pr[1])]),
             ],
             problems,
         )
@@ -171,12 +171,12 @@ def stages(hand, problems) -> None:
                 best = t
         seq.append(np.diff(best))
         fns = [
-            lambda: build_compliance_problem(hand, q, contacts),
-            lambda: grasp_stiffness(p),
-            lambda: quasistatic_maps(a.stiffness),
-            lambda: grasp_subspaces(a.maps),
-            lambda: grasp_manipulability(a.maps, a.subspaces),
-            lambda: grasp_indices(p),
+            lambda q=q, contacts=contacts: build_compliance_problem(hand, q, contacts),
+            lambda p=p: grasp_stiffness(p),
+            lambda a=a: quasistatic_maps(a.stiffness),
+            lambda a=a: grasp_subspaces(a.maps),
+            lambda a=a: grasp_manipulability(a.maps, a.subspaces),
+            lambda p=p: grasp_indices(p),
         ]
         row = []
         for f in fns:

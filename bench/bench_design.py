@@ -36,7 +36,7 @@ def score(hand, jac: str) -> tuple[str, float]:
         for k in range(op.STARTS):
             x0 = 0.5 * (lo + hi) if k == 0 else rng.uniform(lo, hi)
 
-            def fun(x):
+            def fun(x, q=q, idx=idx, target=target):
                 q[idx] = x
                 return problem.residuals(target, q, idx)
 

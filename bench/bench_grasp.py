@@ -139,11 +139,13 @@ def bench_batch(rng, n_batch, lp_us):
     Ws = fg.batch_wrenches(P[:300], Nn[:300], mu[:300])
     lp_agree = sum(bool(res.force_closure[i]) == linprog_force_closure(Ws[i])[0] for i in range(300))
     print(
-        f"(a') batch_force_closure, {n_batch} 5-contact grasps on one core ({res.force_closure.mean():.0%} FC), median of 5: "
+        f"(a') batch_force_closure, {n_batch} 5-contact grasps on one core ({res.force_closure.mean():.0%} FC), "
+        "median of 5: "
         f"{rate:,.0f} grasps/s wall ({1e6 / rate:.1f} us/grasp), {cpu_rate:,.0f} grasps/s of CPU time"
     )
     print(
-        f"    vs force_closure in a Python loop {loop_rate:,.0f} grasps/s ({rate / loop_rate:.1f}x), vs linprog {1e6 / lp_us:,.0f}/s "
+        f"    vs force_closure in a Python loop {loop_rate:,.0f} grasps/s ({rate / loop_rate:.1f}x), "
+        f"vs linprog {1e6 / lp_us:,.0f}/s "
         f"({rate * lp_us / 1e6:.0f}x); agreement: {same}/1000 with the per-grasp path, {lp_agree}/300 with linprog"
     )
 
@@ -290,11 +292,13 @@ def bench_qp(rng, n):
     it_raw = [_proxqp_raw(r).results.info.iter for r in reds]
     q = med(t_qpg)
     print(
-        f"(b) grasp-force QP, {n} feasible problems (5 contacts, 8 faces, 15 vars, 6 eq, 45 ineq), interleaved, medians:"
+        f"(b) grasp-force QP, {n} feasible problems (5 contacts, 8 faces, 15 vars, 6 eq, 45 ineq), "
+        "interleaved, medians:"
     )
     print(f"    quadprog on the same matrices                    {q:7.1f} us")
     print(
-        f"    solve_grasp_force_qp(build_grasp_force_qp(...))  {med(t_e2e):7.1f} us  ({med(t_e2e) / q:.1f}x quadprog), cold"
+        f"    solve_grasp_force_qp(build_grasp_force_qp(...))  {med(t_e2e):7.1f} us  "
+        f"({med(t_e2e) / q:.1f}x quadprog), cold"
     )
     print(f"      build_grasp_force_qp alone                     {med(t_build):7.1f} us")
     print(f"      solve_grasp_force_qp alone, cold               {med(t_solve):7.1f} us  ({med(t_solve) / q:.1f}x)")
@@ -426,7 +430,8 @@ def bench_parallel(qps, copies=10, repeats=5):
         t2.append(time.perf_counter() - t)
     n = len(batch)
     print(
-        f"    solve_batch end to end ({n} QPs: reduction, solvers, results): 1 thread {n / statistics.median(t1):,.0f} QP/s, "
+        f"    solve_batch end to end ({n} QPs: reduction, solvers, results): "
+        f"1 thread {n / statistics.median(t1):,.0f} QP/s, "
         f"2 threads {n / statistics.median(t2):,.0f} QP/s ({statistics.median(t1) / statistics.median(t2):.2f}x)"
     )
 
@@ -455,17 +460,18 @@ def bench_contact_count(rng, sizes):
     w = np.r_[0.0, 0.0, -2.0, 0.0, 0.0, 0.0]
     for m in sizes:
         cs = sphere_grasp(rng, m)
-        t_fc, _ = _time(lambda: force_closure(cs))
-        t_q, _ = _time(lambda: grasp_quality(cs), 1 if m > 50 else 3)
-        t_inf, out = _time(lambda: epsilon_linf(cs), 1)
+        t_fc, _ = _time(lambda cs=cs: force_closure(cs))
+        t_q, _ = _time(lambda cs=cs: grasp_quality(cs), 1 if m > 50 else 3)
+        t_inf, out = _time(lambda cs=cs: epsilon_linf(cs), 1)
         inf = (
             f"{t_inf * 1e3:8.1f} ms"
             if not isinstance(out, str)
             else "refused (> " + (out.split("at most ")[1].split()[0] if "at most " in out else "?") + " pts)"
         )
-        t_qp, r = _time(lambda: solve_grasp_force_qp(build_grasp_force_qp(cs, w)), 1 if m > 50 else 3)
+        t_qp, r = _time(lambda cs=cs: solve_grasp_force_qp(build_grasp_force_qp(cs, w)), 1 if m > 50 else 3)
         print(
-            f"    {m:3d}   {t_fc * 1e3:8.2f} ms   {t_q * 1e3:10.1f} ms     {inf:22s}  {t_qp * 1e3:8.1f} ms ({r.status})",
+            f"    {m:3d}   {t_fc * 1e3:8.2f} ms   {t_q * 1e3:10.1f} ms     {inf:22s}  "
+            f"{t_qp * 1e3:8.1f} ms ({r.status})",
             flush=True,
         )
 

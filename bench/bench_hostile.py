@@ -50,7 +50,7 @@ def bench_polish(repeats: int = 7) -> None:
     with_p, without = [], []
     for _ in range(repeats):
         for flag in (True, False):
-            t = _once(lambda: [solve_grasp_force_qp(q, repeatable=flag) for q in qps]) / len(qps)
+            t = _once(lambda flag=flag: [solve_grasp_force_qp(q, repeatable=flag) for q in qps]) / len(qps)
             (with_p if flag else without).append(t)
     a, b = statistics.median(with_p), statistics.median(without)
     print(
@@ -76,8 +76,8 @@ def bench_widths() -> None:
         v, f = np.asarray(h.vertices), np.asarray(h.faces)
         ours, peer = [], []
         for _ in range(repeats):
-            ours.append(_once(lambda: face_widths(v, f)))
-            peer.append(_once(lambda: direct(v, f)))
+            ours.append(_once(lambda v=v, f=f: face_widths(v, f)))
+            peer.append(_once(lambda v=v, f=f: direct(v, f)))
         assert np.allclose(face_widths(v, f), direct(v, f), rtol=0, atol=1e-14)
         a, b = statistics.median(ours), statistics.median(peer)
         print(f"hull widths, {len(f)} faces: graph walks {a:.3f} s, direct product {b:.3f} s, ratio {a / b:.3f}")

@@ -61,10 +61,10 @@ def bench_workspace(hand, rng):
     )
     for f, c in chains.items():
         Q = Qs[f]
-        t_vec = median_time(lambda: c.tip_positions(Q))
-        t_grid = median_time(lambda: fingertip_cloud(c, grid))
+        t_vec = median_time(lambda c=c, Q=Q: c.tip_positions(Q))
+        t_grid = median_time(lambda c=c: fingertip_cloud(c, grid))
         sub = Q[:N_LOOP]
-        t_loop = median_time(lambda: pinocchio_loop(hand, f, sub), repeat=3)
+        t_loop = median_time(lambda f=f, sub=sub: pinocchio_loop(hand, f, sub), repeat=3)
         diff = np.max(np.abs(c.tip_positions(sub) - pinocchio_loop(hand, f, sub)))
         m = grid.count(c.dof)
         tot["vec"] += t_vec
@@ -73,12 +73,14 @@ def bench_workspace(hand, rng):
         n_grid += m
         r_vec, r_grid, r_loop = N_PER_FINGER / t_vec, m / t_grid, N_LOOP / t_loop
         print(
-            f"    {f:7s} {r_vec / 1e6:10.2f} M {r_grid / 1e6:10.2f} M {r_loop / 1e6:10.3f} M {r_vec / r_loop:6.0f}x {diff:13.1e}"
+            f"    {f:7s} {r_vec / 1e6:10.2f} M {r_grid / 1e6:10.2f} M {r_loop / 1e6:10.3f} M "
+            f"{r_vec / r_loop:6.0f}x {diff:13.1e}"
         )
     n = N_PER_FINGER * len(chains)
     vec, loop = n / tot["vec"], n / tot["loop"]
     print(
-        f"    {'hand':7s} {vec / 1e6:10.2f} M {n_grid / tot['grid'] / 1e6:10.2f} M {loop / 1e6:10.3f} M {vec / loop:6.0f}x"
+        f"    {'hand':7s} {vec / 1e6:10.2f} M {n_grid / tot['grid'] / 1e6:10.2f} M {loop / 1e6:10.3f} M "
+        f"{vec / loop:6.0f}x"
     )
     print(f"    target: >= 4 M/s and >= 20x the loop -> vectorised {vec / 1e6:.1f} M/s, {vec / loop:.0f}x")
 

@@ -230,7 +230,7 @@ def recheck_all(folder: Path, specs: dict) -> dict:
 
     names = rc.names_of(folder)
     hand, objs, out = None, {}, {}
-    for job, grasp, q, rank, job_id in rc.load_results(folder):
+    for job, grasp, q, _rank, job_id in rc.load_results(folder):
         name = names.get(job_id)
         if hand is None:
             hand = rc.hand_model(job["hand"])
@@ -380,7 +380,8 @@ def table(rows: list[dict], seconds: float) -> None:
         print(
             f"hold test: median {np.median(all_s):.2f} s, max {max(all_s):.2f} s over {len(all_s)} tests; "
             f"peak RSS of the process (Python, fivehand, MuJoCo, the model's build, every test): median "
-            f"{np.median(all_rss):.0f} MB, max {max(all_rss):.0f} MB; model built once per mesh: median {np.median(all_model):.1f} s, "
+            f"{np.median(all_rss):.0f} MB, max {max(all_rss):.0f} MB; "
+            f"model built once per mesh: median {np.median(all_model):.1f} s, "
             f"max {max(all_model):.1f} s"
             + (
                 f"; a process's first test (its one-time set-up): median "

@@ -5,7 +5,8 @@
 For each hand (the ANSUR II 5th-percentile woman's, and a large one given by its HL and HB) it measures the
 kinematics (workspace volumes, the thumb's opposition, the mass) and runs grasp synthesis on a box and a
 cylinder with every seed, then prints per hand the success rate (verified grasps per attempt), the best
-Ferrari-Canny epsilon and the least total normal force over the weight, each the mean over the seeds. OUT holds design.csv, seeds.csv, summary.json and the figures (docs/design-study.md); the same
+Ferrari-Canny epsilon and the least total normal force over the weight, each the mean over the seeds. OUT holds
+design.csv, seeds.csv, summary.json and the figures (docs/design-study.md); the same
 study as a file: ``fivehand design SWEEP.yaml --out OUT`` (examples/design/percentile_hands.yaml).
 """
 

@@ -155,6 +155,6 @@ def reference_qp(contacts, w, c, k=8, f_min=0.0, f_max=np.inf):
                 r[off[i] + 3] = sign
                 cone.append(r)
     C = np.array(cone + normal)
-    l = np.r_[np.full(len(cone), -np.inf), np.full(len(normal), f_min)]
+    lo = np.r_[np.full(len(cone), -np.inf), np.full(len(normal), f_min)]
     u = np.r_[np.zeros(len(cone)), np.full(len(normal), f_max)]
-    return G, np.array(T).reshape(-1, n), C, l, u
+    return G, np.array(T).reshape(-1, n), C, lo, u

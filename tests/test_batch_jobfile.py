@@ -103,7 +103,8 @@ def _bad_inputs(tmp_path):
         "bad count": ({**ok, "grasps": {"count": 0}}, "grasps.count=0 is invalid: allowed [1, 10000]"),
         "unknown key": (
             {**ok, "object": []},
-            "object=[] is invalid: allowed one of the keys objects, hands, mu, grasps, seed, gravity, worst_axis, simulate, plan_check, tau_max",
+            "object=[] is invalid: allowed one of the keys objects, hands, mu, grasps, seed, gravity, worst_axis, "
+            "simulate, plan_check, tau_max",
         ),
         "missing mesh": (
             {**ok, "objects": [{"type": "mesh", "path": "nope.stl", "mass": 1}]},

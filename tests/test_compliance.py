@@ -209,7 +209,7 @@ def test_contact_jacobians_are_finite_differences_of_forward_kinematics(hand):
     links = ["index_tip", "thumb_distal", "ring_middle", "wrist", "little_proximal"]
     offsets = rng.normal(0, 0.01, (5, 3))
     P = point_positions(hand, q, list(zip(links, offsets, strict=False)))
-    contacts = as_hand_contacts([(l, p, [0, 0, 1]) for l, p in zip(links, P, strict=False)])
+    contacts = as_hand_contacts([(link, p, [0, 0, 1]) for link, p in zip(links, P, strict=False)])
     J_lin, J_ang = contact_jacobians(hand, q, contacts)
     h = 1e-6
     fd = np.zeros_like(J_lin)
@@ -443,7 +443,7 @@ def test_stiffness_is_symmetric_psd_and_moves_by_the_adjoint(seed, m, soft):
             replace=False,
         )
     )
-    P = point_positions(hand, q, [(l, rng.normal(0, 0.005, 3)) for l in links])
+    P = point_positions(hand, q, [(link, rng.normal(0, 0.005, 3)) for link in links])
     N = rng.normal(size=(m, 3))
     ks = ContactStiffness(rng.uniform(500, 8000, m), rng.uniform(500, 8000, m), rng.uniform(1e-3, 0.1, m))
     kq = rng.uniform(0.2, 20.0, hand.nq)
@@ -475,7 +475,7 @@ def test_a_synthesised_grasp_is_read_as_it_is(hand):
 
     q, links, P, N = hand_grasp(hand)
     grasp = Grasp(
-        tuple(GraspContact(l, p, n, np.zeros(3)) for l, p, n in zip(links, P, N, strict=False)),
+        tuple(GraspContact(link, p, n, np.zeros(3)) for link, p, n in zip(links, P, N, strict=False)),
         hand=HandParameters(),
         q=q,
         mu=0.5,
@@ -483,7 +483,9 @@ def test_a_synthesised_grasp_is_read_as_it_is(hand):
     )
     a = analyze_compliance(hand, grasp.q, grasp.contacts)
     b = analyze_compliance(
-        hand, q, [{"link": l, "position": list(p), "normal": list(n)} for l, p, n in zip(links, P, N, strict=False)]
+        hand,
+        q,
+        [{"link": link, "position": list(p), "normal": list(n)} for link, p, n in zip(links, P, N, strict=False)],
     )
     c = analyze_compliance(hand, q, list(zip(links, P, N, strict=False)))
     np.testing.assert_array_equal(a.stiffness.matrix, c.stiffness.matrix)
@@ -607,7 +609,7 @@ def test_batch_equals_one_grasp_at_a_time(hand):
     Ps, Ns = [], []
     for q in Q:
         _, _, P, N = hand_grasp(hand)
-        P = point_positions(hand, q, [(l, o) for l, o in zip(links, rng.normal(0, 0.003, (5, 3)), strict=False)])
+        P = point_positions(hand, q, [(link, o) for link, o in zip(links, rng.normal(0, 0.003, (5, 3)), strict=False)])
         Ps.append(P)
         Ns.append(P.mean(axis=0) - P)
     for model in ("pcwf", "sfc"):

@@ -76,7 +76,7 @@ def test_rows_equal_single_synthesize_runs_with_the_same_seed(run):
     sweep = load_sweep(path)
     seeds = pd.read_csv(out / "seeds.csv")
     assert len(seeds) == 2 * 1 * 1 * 3 and sorted(seeds["seed"].unique()) == [0, 1, 2]  # 3 seeds by default
-    for hand, name, _, mu, seed, job in sweep.cells():
+    for hand, _name, _, _mu, seed, job in sweep.cells():
         row = seeds[(seeds.label == hand.label) & (seeds.seed == seed)].iloc[0]
         alone = synthesize(job)  # the function itself, here, with the same seed
         assert row["job_id"] == job.job_id and row["attempts"] == alone.attempts

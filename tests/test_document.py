@@ -281,7 +281,7 @@ def test_bare_documents_round_trip(contacts, mu):
     g = Grasp(contacts=tuple(fivehand.GraspContact(None, p, n, f) for p, n, f in contacts), mu=mu)
     back = Grasp.from_dict(json.loads(g.to_json()))
     assert back.to_dict() == g.to_dict()
-    for c, (p, n, f) in zip(back.contacts, contacts, strict=False):
+    for c, (_p, n, f) in zip(back.contacts, contacts, strict=False):
         np.testing.assert_allclose(c.normal, np.array(n) / np.linalg.norm(n), atol=1e-15)
         assert c.loaded == (np.linalg.norm(f) > 1e-9)
 

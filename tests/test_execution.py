@@ -270,7 +270,7 @@ def test_a_stale_or_broken_plan_is_refused_naming_the_field(pinch, tmp_path, mut
 def test_a_bare_contact_document_has_no_plan():
     g = Grasp(contacts=(GraspContact(None, np.zeros(3), np.array([0, 0, 1.0])),), mu=0.5)
     with pytest.raises(InvalidParameter, match="hand"):
-        g.execution_plan
+        _ = g.execution_plan
 
 
 # -- synthesis -------------------------------------------------------------------------------------------------------

@@ -218,7 +218,7 @@ def test_qp_builder_equals_the_definition_for_mixed_models(planar):
     rng = np.random.default_rng(21 + planar)
     d = 2 if planar else 3
     models = ["fpc", "pcwf"] if planar else ["fpc", "pcwf", "sfc"]
-    for it in range(40):
+    for _ in range(40):
         m = int(rng.integers(1, 6))
         cs = [
             Contact(
@@ -234,10 +234,10 @@ def test_qp_builder_equals_the_definition_for_mixed_models(planar):
         c = rng.normal(size=d) * 0.02
         w = rng.normal(size=3 if planar else 6)
         qp = build_grasp_force_qp(cs, w, friction_edges=k, center=c, min_normal_force=0.1, max_normal_force=4.0)
-        G, T, C, l, u = reference_qp(cs, w, c, k, 0.1, 4.0)
+        G, T, C, lo, u = reference_qp(cs, w, c, k, 0.1, 4.0)
         np.testing.assert_allclose(qp.G, G, atol=1e-15)
         np.testing.assert_allclose(qp.C[: len(C)], C, atol=1e-15)
-        np.testing.assert_array_equal(qp.l, l)
+        np.testing.assert_array_equal(qp.l, lo)
         np.testing.assert_array_equal(qp.u, u)
         np.testing.assert_array_equal(qp.H, np.eye(qp.n))
         # A x = b has exactly the solutions of G x = −w with the frictionless tangents at 0
@@ -277,7 +277,7 @@ def test_plain_spatial_builder_equals_the_definition_and_the_general_path(monkey
             )
             is not None
         )
-        G, T, C, l, u = reference_qp(
+        G, T, C, lo, u = reference_qp(
             cs,
             w,
             np.zeros(3) if c is None else c,
@@ -287,7 +287,7 @@ def test_plain_spatial_builder_equals_the_definition_and_the_general_path(monkey
         )
         np.testing.assert_allclose(qp.G, G, atol=1e-15)
         np.testing.assert_allclose(qp.C, C, atol=1e-15)
-        np.testing.assert_array_equal(qp.l, l)
+        np.testing.assert_array_equal(qp.l, lo)
         np.testing.assert_array_equal(qp.u, u)
         x = np.linalg.lstsq(G, -w, rcond=None)[0]  # A x = b: the same solutions as G x = −w
         assert np.linalg.matrix_rank(qp.A) == np.linalg.matrix_rank(G)

@@ -11,6 +11,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from grasp_problems import (
+    hull_epsilon,
+    linprog_force_closure,
+    quadprog_solve,
+    random_grasp,
+    reference_qp,
+    reference_wrenches,
+)
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
@@ -40,15 +48,6 @@ def parse_grasp(data):
     """The analysis problem of a (bare-contact) grasp document, as `fivehand analyze` reads it."""
     return analysis_spec(Grasp.from_dict(data))
 
-
-from grasp_problems import (
-    hull_epsilon,
-    linprog_force_closure,
-    quadprog_solve,
-    random_grasp,
-    reference_qp,
-    reference_wrenches,
-)
 
 HOSTILE = Path(__file__).resolve().parent / "data" / "hostile"
 
@@ -225,12 +224,12 @@ def _lp_feasible_within(spec, cap):
     """From the definitions (grasp_problems.reference_qp): some x, |x_i| <= cap, with
     G x = −w, frictionless tangents 0, inside the cones and the normal-force bounds."""
     w = np.zeros(3) if spec.external_wrench is None else spec.external_wrench
-    G, T, C, l, u = reference_qp(list(spec.contacts), w, spec.center, spec.friction_edges, spec.min_normal_force)
-    fu, fl = np.isfinite(u), np.isfinite(l)
+    G, T, C, lo, u = reference_qp(list(spec.contacts), w, spec.center, spec.friction_edges, spec.min_normal_force)
+    fu, fl = np.isfinite(u), np.isfinite(lo)
     r = linprog(
         np.zeros(G.shape[1]),
         A_ub=np.vstack([C[fu], -C[fl]]),
-        b_ub=np.r_[u[fu], -l[fl]],
+        b_ub=np.r_[u[fu], -lo[fl]],
         A_eq=np.vstack([G, T]),
         b_eq=np.r_[-w, np.zeros(len(T))],
         bounds=[(-cap, cap)] * G.shape[1],

@@ -77,7 +77,8 @@ def _start(path: Path, out: Path, *extra: str) -> subprocess.Popen:
 
 
 HOLDER = (
-    "import sys; from fivehand.synthesis.batch import load_job_file; from fivehand.synthesis.batch.store import ResultStore; "
+    "import sys; from fivehand.synthesis.batch import load_job_file; "
+    "from fivehand.synthesis.batch.store import ResultStore; "
     "store = ResultStore.open(sys.argv[2], load_job_file(sys.argv[1]).jobs); store.lock(); "
     "print('locked', flush=True); sys.stdin.read()"
 )
@@ -114,7 +115,7 @@ def test_a_second_run_or_resume_on_a_folder_in_use_is_refused_naming_the_holder(
 def test_two_fresh_starts_into_one_folder_run_each_job_once(tmp_path):
     path, out = _fake_jobs(tmp_path), tmp_path / "out"
     a, b = _start(path, out), _start(path, out)
-    (ra, ea), (rb, eb) = a.communicate(timeout=120), b.communicate(timeout=120)
+    (_ra, ea), (_rb, eb) = a.communicate(timeout=120), b.communicate(timeout=120)
     assert sorted([a.returncode, b.returncode]) == [0, 2], (ea, eb)
     loser = ea if a.returncode == 2 else eb
     assert "in use by another fivehand run (pid" in loser or "already holds the results" in loser, loser
@@ -297,7 +298,7 @@ def test_one_qp_solved_under_many_heap_layouts_gives_the_same_bits():
     ]
     qp = build_grasp_force_qp(contacts, np.array([0.1, 0.2, -1.962, 0.0, 0.0, 0.0]), objective="normal")
     answers, junk = set(), []
-    for i in range(40):
+    for _ in range(40):
         junk.append(np.empty(int(rng.integers(1, 300))))  # moves every later allocation
         answers.add(solve_grasp_force_qp(qp, repeatable=True).x.tobytes())
     assert len(answers) == 1

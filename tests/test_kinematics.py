@@ -95,7 +95,7 @@ def test_spatial_jacobian_angular_part_matches_finite_differences(right_hand, rn
         fid = hand.model.getFrameId(point.link, pin.FrameType.BODY)
         data = hand.model.createData()
 
-        def rotation(qq):
+        def rotation(qq, data=data, fid=fid):
             pin.framesForwardKinematics(hand.model, data, qq)
             return data.oMf[fid].rotation.copy()
 

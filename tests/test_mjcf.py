@@ -42,9 +42,11 @@ def urdf_links(urdf: str) -> dict:
     for link in ET.fromstring(urdf).findall("link"):
         i = link.find("inertial")
         a = {k: float(v) for k, v in i.find("inertia").attrib.items()}
-        I = np.array([[a["ixx"], a["ixy"], a["ixz"]], [a["ixy"], a["iyy"], a["iyz"]], [a["ixz"], a["iyz"], a["izz"]]])
+        inertia = np.array(
+            [[a["ixx"], a["ixy"], a["ixz"]], [a["ixy"], a["iyy"], a["iyz"]], [a["ixz"], a["iyz"], a["izz"]]]
+        )
         com = np.array([float(v) for v in i.find("origin").get("xyz").split()])
-        out[link.get("name")] = (float(i.find("mass").get("value")), com, I)
+        out[link.get("name")] = (float(i.find("mass").get("value")), com, inertia)
     return out
 
 
@@ -85,14 +87,16 @@ def test_bodies_masses_and_inertias_equal_the_urdf(side_model):
     links = urdf_links(hand.urdf)
     assert model.body_subtreemass[0] == pytest.approx(sum(m for m, _, _ in links.values()), rel=1e-12)
     assert model.body_subtreemass[0] == pytest.approx(hand.total_mass, rel=1e-12)
-    for name, (mass, com, I) in links.items():
+    for name, (mass, com, inertia) in links.items():
         b = model.body(name)
         assert b.mass[0] == pytest.approx(mass, rel=1e-12), name
         np.testing.assert_allclose(b.ipos, com, atol=1e-15, err_msg=name)
         R = np.zeros(9)
         mujoco.mju_quat2Mat(R, b.iquat)
         R = R.reshape(3, 3)
-        np.testing.assert_allclose(R @ np.diag(b.inertia) @ R.T, I, atol=1e-12 * np.abs(I).max(), err_msg=name)
+        np.testing.assert_allclose(
+            R @ np.diag(b.inertia) @ R.T, inertia, atol=1e-12 * np.abs(inertia).max(), err_msg=name
+        )
 
 
 def test_body_frames_and_fingertips_equal_pinocchio_at_50_random_configurations(side_model, rng):

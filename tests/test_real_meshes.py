@@ -82,7 +82,7 @@ def _probe(model, centre, radius) -> int:
     return int(d.ncon)
 
 
-# -- intake: the defect named, the repair that fixes it -----------------------------------------------------------------
+# -- intake: the defect named, the repair that fixes it ------------------------------------------------------------
 
 
 def test_a_file_of_closed_bodies_sharing_edges_is_one_object_of_those_bodies_not_a_welded_surface(tmp_path):
@@ -446,7 +446,8 @@ try:  # this process's own peak (ru_maxrss would carry pytest's over fork and ex
 except OSError:
     import resource
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-print(json.dumps({"build": build, "first": first, "seconds": seconds, "peak": peak, "before": before, "pieces": len(model.pieces)}))
+print(json.dumps({"build": build, "first": first, "seconds": seconds, "peak": peak, "before": before,
+                  "pieces": len(model.pieces)}))
 """
 
 

@@ -189,7 +189,7 @@ def test_gap_and_penetration_by_fresh_coal(results, hand):
 
 def test_limits_self_collision_and_forces(results, hand):
     model = hand.model
-    for name, kind, g in all_grasps(results):
+    for name, _kind, g in all_grasps(results):
         assert np.all(g.q >= hand.lower - 1e-9) and np.all(g.q <= hand.upper + 1e-9)
         data, gdata = model.createData(), pin.GeometryData(hand.collision_model)
         assert not pin.computeCollisions(model, data, hand.collision_model, gdata, g.q, False)

@@ -31,14 +31,14 @@ def test_every_link_has_collision_and_positive_definite_inertia(right_hand):
         mass = float(link.find("inertial/mass").get("value"))
         assert mass > 0, name
         i = link.find("inertial/inertia").attrib
-        I = np.array(
+        inertia = np.array(
             [
                 [float(i["ixx"]), float(i["ixy"]), float(i["ixz"])],
                 [float(i["ixy"]), float(i["iyy"]), float(i["iyz"])],
                 [float(i["ixz"]), float(i["iyz"]), float(i["izz"])],
             ]
         )
-        eig = np.linalg.eigvalsh(I)
+        eig = np.linalg.eigvalsh(inertia)
         assert np.all(eig > 0), name
         # Triangle inequality of principal moments (physically realisable bodies).
         a, b, c = eig

@@ -18,7 +18,7 @@ def _outputs_ok(out, counts):
     clouds = np.load(out / "clouds.npz")
     assert summary["sample_counts"] == counts
     assert {f: clouds[f].shape for f in counts} == {f: (n, 3) for f, n in counts.items()}
-    for f, v in summary["finger_hull_volume_cm3"].items():
+    for v in summary["finger_hull_volume_cm3"].values():
         assert 0 < v < summary["hand_hull_volume_cm3"]
     for a in summary["tip_distances_m"].values():
         assert 0 <= a["smallest"] < a["largest"]
