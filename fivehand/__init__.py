@@ -31,26 +31,26 @@ from ._util.errors import (
     UnknownName,
 )
 from ._util.lazy import attach
-from .hand import (
-    FINGER_JOINTS,
-    FINGERS,
-    HB_RANGE,
-    HL_RANGE,
-    JOINTS,
-    RATIO_RANGE,
-    FingerDH,
-    Hand,
-    HandParameters,
-    dh_matrix,
-    finger_dh,
-    hand_dh,
-    hand_from_urdf,
-    load_hand,
-    render_urdf,
-    segment_lengths,
-    tip_frame,
-    urdf_string,
-)
+
+# the hand package's names, re-exported (listed in __all__ through hand.__all__)
+from .hand import FINGER_JOINTS as FINGER_JOINTS
+from .hand import FINGERS as FINGERS
+from .hand import HB_RANGE as HB_RANGE
+from .hand import HL_RANGE as HL_RANGE
+from .hand import JOINTS as JOINTS
+from .hand import RATIO_RANGE as RATIO_RANGE
+from .hand import FingerDH as FingerDH
+from .hand import Hand as Hand
+from .hand import HandParameters as HandParameters
+from .hand import dh_matrix as dh_matrix
+from .hand import finger_dh as finger_dh
+from .hand import hand_dh as hand_dh
+from .hand import hand_from_urdf as hand_from_urdf
+from .hand import load_hand as load_hand
+from .hand import render_urdf as render_urdf
+from .hand import segment_lengths as segment_lengths
+from .hand import tip_frame as tip_frame
+from .hand import urdf_string as urdf_string
 
 #: Names re-exported from sub-packages, imported on first use so that
 #: ``import fivehand`` (and every CLI call) stays light: scipy, proxsuite,

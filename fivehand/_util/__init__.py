@@ -1,5 +1,6 @@
-"""Infrastructure shared by every package (not part of the public API; the public exceptions
-are re-exported by :mod:`fivehand`):
+"""Infrastructure shared by every package.
+
+Not part of the public API; the public exceptions are re-exported by :mod:`fivehand`:
 
 - :mod:`.errors`: the exception hierarchy and one-line message formatting;
 - :mod:`.validation`: checks of numbers and choices that raise :class:`~fivehand.InvalidParameter`;

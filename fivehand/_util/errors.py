@@ -20,15 +20,17 @@ _CONTROL.update({0x09: "\\t", 0x0A: "\\n", 0x0D: "\\r", 0x2028: "\\u2028", 0x202
 
 
 def escape(text: Any) -> str:
-    """``text`` with every control character written as an escape (``\\n``, ``\\x1b``, ...):
-    a message made of it stays on one line, whatever the input held.
+    r"""``text`` with every control character written as an escape (``\n``, ``\x1b``, ...).
+
+    A message made of it stays on one line, whatever the input held.
     """
     return str(text).translate(_CONTROL)
 
 
 def shorten(text: Any, limit: int = MAX_MESSAGE_CHARS, middle: bool = False) -> str:
-    """``text`` escaped (:func:`escape`) and cut to at most ``limit`` characters: its end
-    replaced by "...", or with ``middle`` its middle (a message's start names the file and
+    """``text`` escaped (:func:`escape`) and cut to at most ``limit`` characters.
+
+    Its end is replaced by "...", or with ``middle`` its middle (a message's start names the file and
     the field, its end what is allowed).
     """
     text = escape(text)
@@ -41,8 +43,9 @@ def shorten(text: Any, limit: int = MAX_MESSAGE_CHARS, middle: bool = False) -> 
 
 
 class _Brief(reprlib.Repr):
-    """``repr`` of at most a few levels and items: cost and length bounded whatever the value
-    (a YAML alias "bomb" shares its lists, so a full repr would be exponential in its size).
+    """``repr`` of at most a few levels and items: cost and length bounded whatever the value.
+
+    A YAML alias "bomb" shares its lists, so a full repr would be exponential in its size.
     """
 
     def __init__(self) -> None:
@@ -65,8 +68,9 @@ _BRIEF = _Brief()
 
 
 def brief(value: Any, limit: int = MAX_VALUE_CHARS) -> str:
-    """A one-line rendering of ``value`` of at most ``limit`` characters, for messages:
-    few items of a list, the start of a long string, control characters escaped.
+    """A one-line rendering of ``value`` of at most ``limit`` characters, for messages.
+
+    It shows few items of a list, the start of a long string, control characters escaped.
     """
     if isinstance(value, str):
         if len(value) <= limit:
@@ -81,8 +85,9 @@ def hint_suffix(hint: str) -> str:
 
 
 def one_line(text: str, hint: str = "", limit: int = MAX_MESSAGE_CHARS) -> str:
-    """A message of one line: ``text`` (which may end with `` (hint)``) cut in its middle to
-    ``limit`` characters, the hint kept whole after it (the advice is the useful part).
+    """A message of one line: ``text`` cut in its middle to ``limit`` characters.
+
+    ``text`` may end with `` (hint)``; the hint is kept whole after it (the advice is the useful part).
     """
     suffix = hint_suffix(escape(hint)) if hint else ""
     if suffix and text.endswith(suffix):
@@ -90,7 +95,7 @@ def one_line(text: str, hint: str = "", limit: int = MAX_MESSAGE_CHARS) -> str:
     return shorten(text, limit, middle=True)
 
 
-def _rebuild(cls: type, args: tuple, state: dict) -> FivehandError:
+def _rebuild(cls: type[FivehandError], args: tuple, state: dict) -> FivehandError:
     """Unpickle a :class:`FivehandError` without calling its ``__init__`` (see ``__reduce__``)."""
     exc = cls.__new__(cls)
     BaseException.__init__(exc, *args)
@@ -112,7 +117,7 @@ class FivehandError(Exception):
 
     hint: str = ""
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[Any, ...]:
         return _rebuild, (type(self), self.args, dict(self.__dict__))
 
 

@@ -13,6 +13,7 @@ LAPACK is called through ``scipy.linalg.lapack``; R⁻¹ comes from ``dtrtri`` r
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 
 import numpy as np
 from scipy.linalg import lapack
@@ -29,9 +30,9 @@ def _skew_matrix_map() -> np.ndarray:
     E[2, 0, 1], E[1, 0, 2] = -1.0, 1.0  # row 0: (0, -z, y)
     E[2, 1, 0], E[0, 1, 2] = 1.0, -1.0  # row 1: (z, 0, -x)
     E[1, 2, 0], E[0, 2, 1] = -1.0, 1.0  # row 2: (-y, x, 0)
-    E = E.reshape(3, 9)
-    E.setflags(write=False)
-    return E
+    M = E.reshape(3, 9)
+    M.setflags(write=False)
+    return M
 
 
 #: E (3, 9) with ``(r @ E).reshape(3, 3) == skew(r)``: the cross-product matrix is linear in r,
@@ -42,9 +43,10 @@ SKEW_MAP = _skew_matrix_map()
 QR_RCOND = 1e-6
 
 
-def full_row_rank_qr(A: np.ndarray, rcond: float = QR_RCOND, pivot_ratio: float | None = None):
-    """``(Q, R⁻¹)`` with Aᵀ = Q[:, :m] R for ``A`` (m, n), m < n, when A clearly has full row
-    rank, else None.
+def full_row_rank_qr(
+    A: np.ndarray, rcond: float = QR_RCOND, pivot_ratio: float | None = None
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(Q, R⁻¹)`` with Aᵀ = Q[:, :m] R for ``A`` (m, n), m < n, when A clearly has full row rank, else None.
 
     Q (n, n) is orthogonal: its first m columns span range(Aᵀ), its last n − m null(A); R⁻¹
     (m, m) is upper triangular (zeros below). One Householder QR (dgeqrf, dtrtri, dorgqr).
@@ -84,14 +86,18 @@ def full_row_rank_qr(A: np.ndarray, rcond: float = QR_RCOND, pivot_ratio: float 
     return Q, Rinv
 
 
-def cached_constant(make):
-    """Decorator: ``make(*args)`` computed once per argument (64 kept) and returned read-only, so
-    every caller shares one array.
+def cached_constant(make: Callable[..., np.ndarray]) -> Callable[..., np.ndarray]:
+    """Decorator: ``make(*args)`` computed once per argument (64 kept) and returned read-only.
+
+    Every caller shares one array.
+
+    Args:
+        make: The function that builds the array from hashable arguments.
     """
 
     @functools.lru_cache(maxsize=64)
     @functools.wraps(make)
-    def get(*args):
+    def get(*args: object) -> np.ndarray:
         out = make(*args)
         out.setflags(write=False)
         return out

@@ -1,7 +1,7 @@
-"""Progress of a long stage on stderr: a bar on a terminal, one plain line in a log.
+r"""Progress of a long stage on stderr: a bar on a terminal, one plain line in a log.
 
 On a terminal (``stream.isatty()``) :class:`ProgressBar` redraws one line in
-place with ``\\r``. Anywhere else (a pipe, a file, a CI log) it writes nothing
+place with ``\r``. Anywhere else (a pipe, a file, a CI log) it writes nothing
 while the stage runs and one plain line when it ends, so logs never fill with
 carriage-return updates.
 """
@@ -41,7 +41,8 @@ class ProgressBar:
         self.label, self.unit = label, unit
         self.stream = sys.stderr if stream is None else stream
         self.tty = _isatty(self.stream) if tty is None else bool(tty)
-        self.width, self.done, self.shown, self.total = width, 0, -1, None
+        self.width, self.done, self.shown = width, 0, -1
+        self.total: int | None = None
         self._t0 = time.perf_counter()
 
     def update(self, new: int, total: int) -> None:
@@ -69,7 +70,7 @@ class ProgressBar:
         self.total, self.shown = None, -1  # a second close writes nothing
 
 
-def _isatty(stream) -> bool:
+def _isatty(stream: TextIO) -> bool:
     try:
         return bool(stream.isatty())
     except (AttributeError, ValueError):  # no isatty, or a closed stream

@@ -1,5 +1,7 @@
-"""The hand model: parameters, names, the DH tables, the xacro template rendered to URDF, and the
-:class:`Hand` (Pinocchio models), with its named poses, joint drives and self-collision rules.
+"""The hand model: parameters, names, DH tables, the URDF, and the :class:`Hand`.
+
+The xacro template is rendered to URDF; the :class:`Hand` holds the Pinocchio models, with its named poses,
+joint drives and self-collision rules.
 
 - :mod:`.parameters`: :class:`HandParameters` (HL, HB, side, proportions), ranges, segment lengths;
 - :mod:`.names`: finger, joint, segment and frame names;

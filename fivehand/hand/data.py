@@ -8,17 +8,18 @@ from __future__ import annotations
 
 import functools
 import importlib.resources
+from importlib.abc import Traversable
 from pathlib import Path
 from typing import Any
 
-import yaml
+import yaml  # type: ignore[import-untyped]  # no stubs: types-PyYAML is not a lint dependency
 
 TEMPLATE_PACKAGE = "fivehand.urdf"
 TEMPLATE_NAME = "fivehand.urdf.xacro"
 DATA_NAME = "hand_data.yaml"
 
 
-def template_files():
+def template_files() -> Traversable:
     """The package-data folder holding the xacro template (a Traversable).
 
     An installed wheel has it as the package ``fivehand.urdf``; an editable install in

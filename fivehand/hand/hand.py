@@ -13,7 +13,7 @@ positions.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
@@ -194,10 +194,11 @@ def geometry_link(geom: pin.GeometryObject) -> str:
     return geom.name.rsplit("_", 1)[0]
 
 
-def rest_overlap(model: pin.Model, collision: pin.GeometryModel):
-    """``overlap(a, b) -> bool`` for two links: whether their collision geometry
-    overlaps at the neutral pose (coal), or they hang on the same joint (rigidly
-    joined). Placements are computed once; each pair is tested on demand.
+def rest_overlap(model: pin.Model, collision: pin.GeometryModel) -> Callable[[str, str], bool]:
+    """``overlap(a, b) -> bool`` for two links, from the hand's model and collision model.
+
+    ``overlap`` says whether their collision geometry overlaps at the neutral pose (coal), or they
+    hang on the same joint (rigidly joined). Placements are computed once; each pair is tested on demand.
     """
     data, gdata = model.createData(), pin.GeometryData(collision)
     pin.updateGeometryPlacements(model, data, collision, gdata, pin.neutral(model))

@@ -17,10 +17,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from types import MappingProxyType
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._util.errors import InvalidParameter, UnknownName
+
+if TYPE_CHECKING:
+    from .hand import Hand
 
 #: The long fingers (a DIP-PIP coupling applies to them).
 LONG_FINGERS: tuple[str, ...] = ("index", "middle", "ring", "little")
@@ -113,12 +117,12 @@ def pose_angles(name: str) -> dict[str, float]:
     return {j: math.radians(a) for j, a in POSES_DEG[name].items()}
 
 
-def pose_q(hand, name: str) -> np.ndarray:
+def pose_q(hand: Hand, name: str) -> np.ndarray:
     """Configuration of ``hand`` in the named pose, shape (25,) [rad], Pinocchio order."""
     return hand.q_from_angles(pose_angles(name))
 
 
-def fitted_pose_angles(hand, name: str, dip_pip_ratio: float | None = None) -> dict[str, float]:
+def fitted_pose_angles(hand: Hand, name: str, dip_pip_ratio: float | None = None) -> dict[str, float]:
     """The named pose on ``hand``, never with two links in contact: ``{joint: angle [rad]}``.
 
     The poses are set on the default proportions (HB/HL = 0.474). When, on
@@ -144,7 +148,7 @@ def fitted_pose_angles(hand, name: str, dip_pip_ratio: float | None = None) -> d
     return {j: lo * a for j, a in angles.items()}
 
 
-def _clearance(hand, angles: Mapping[str, float], s: float) -> float:
+def _clearance(hand: Hand, angles: Mapping[str, float], s: float) -> float:
     """Smallest distance [m] between checked link pairs at ``s * angles``."""
     import pinocchio as pin
 

@@ -44,7 +44,7 @@ from collections import deque
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 
-from .._util.errors import InvalidParameter
+from .._util.errors import InvalidParameter, ModelError
 from .names import FINGERS, ROOT_LINK
 
 #: Links that make up the palm: the wrist (carpal block), the carpal knuckles
@@ -86,6 +86,7 @@ class DisabledPair:
 
     @property
     def links(self) -> frozenset[str]:
+        """The two links, unordered."""
         return frozenset((self.link1, self.link2))
 
 
@@ -97,10 +98,13 @@ class KinematicTree:
 
     @classmethod
     def from_urdf(cls, urdf: str) -> KinematicTree:
+        """The link tree of a URDF string (every ``<joint>``'s parent and child links).
+
+        Raises:
+            ModelError: A joint without a name or without its parent or child link.
+        """
         root = ET.fromstring(urdf)
-        return cls(
-            {j.find("child").get("link"): (j.find("parent").get("link"), j.get("name")) for j in root.iter("joint")}
-        )
+        return cls({_joint_link(j, "child"): (_joint_link(j, "parent"), _joint_name(j)) for j in root.iter("joint")})
 
     @property
     def links(self) -> tuple[str, ...]:
@@ -108,6 +112,7 @@ class KinematicTree:
         return (ROOT_LINK, *self.parent)
 
     def link_parent(self) -> dict[str, str]:
+        """``{child link: parent link}``."""
         return {c: p for c, (p, _) in self.parent.items()}
 
     def joint_between(self, a: str, b: str) -> str | None:
@@ -144,6 +149,23 @@ class KinematicTree:
         return None
 
 
+def _joint_name(joint: ET.Element) -> str:
+    """The ``name`` of a URDF ``<joint>``."""
+    name = joint.get("name")
+    if name is None:
+        raise ModelError("a URDF <joint> has no name")
+    return name
+
+
+def _joint_link(joint: ET.Element, tag: str) -> str:
+    """The ``link`` of a URDF ``<joint>``'s ``<parent>`` or ``<child>`` (``tag``)."""
+    element = joint.find(tag)
+    link = None if element is None else element.get("link")
+    if link is None:
+        raise ModelError(f"URDF joint {joint.get('name')!r} has no <{tag} link=...>")
+    return link
+
+
 def classify_pair(
     tree: KinematicTree, a: str, b: str, distance: int, overlap_at_rest: Callable[[str, str], bool]
 ) -> DisabledPair | None:
@@ -151,7 +173,8 @@ def classify_pair(
 
     Args:
         tree: The hand's link tree.
-        a, b: Two different links.
+        a: A link.
+        b: Another link.
         distance: Joints between them (``tree.distances()[a][b]``).
         overlap_at_rest: ``overlap_at_rest(a, b)``: whether their collision
             geometry overlaps at the neutral pose (or they are rigidly joined);

@@ -15,11 +15,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import IO, TYPE_CHECKING
 
 import numpy as np
 
 from ..grasp.contact import Contact
 from ..grasp.force import GraspForceResult, build_grasp_force_qp, solve_grasp_force_qp
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 MU = 0.25
 WEIGHT = 0.98  # N
@@ -60,8 +64,8 @@ ASSUMPTIONS = (
 def paper_contacts(shape: str, mu: float = MU) -> list[Contact]:
     """The five planar contacts of ``shape`` ('rectangle' | 'pyramid')."""
     y = HEIGHTS[shape]
-    left = Contact([-HALF_WIDTH, y[0]], [1.0, 0.0], mu)
-    right = [Contact([HALF_WIDTH, yi], [-1.0, 0.0], mu) for yi in y[1:]]
+    left = Contact(np.array([-HALF_WIDTH, y[0]]), np.array([1.0, 0.0]), mu)
+    right = [Contact(np.array([HALF_WIDTH, yi]), np.array([-1.0, 0.0]), mu) for yi in y[1:]]
     return [left] + right
 
 
@@ -112,12 +116,15 @@ def optimal_forces(shape: str, mu: float = MU, weight: float = WEIGHT) -> GraspF
 
 def two_face_normal_force(mu: float, weight: float = WEIGHT) -> float:
     """Total normal force of the least-force two-face hold, from the QP [N]."""
-    cs = [Contact([-HALF_WIDTH, 0.025], [1.0, 0.0], mu), Contact([HALF_WIDTH, 0.025], [-1.0, 0.0], mu)]
+    cs = [
+        Contact(np.array([-HALF_WIDTH, 0.025]), np.array([1.0, 0.0]), mu),
+        Contact(np.array([HALF_WIDTH, 0.025]), np.array([-1.0, 0.0]), mu),
+    ]
     res = solve_grasp_force_qp(build_grasp_force_qp(cs, [0.0, -weight, 0.0], center=CENTROID, objective="normal"))
     return res.total_normal_force
 
 
-def figure_6a(path=None):
+def figure_6a(path: str | Path | IO[bytes] | None = None) -> Figure:
     """Required finger force vs incident angle, QP-derived points with F = N/cos θ over them.
 
     Returns the ``matplotlib.figure.Figure``; also saves it as a PNG to ``path`` if given.
@@ -150,7 +157,7 @@ def figure_6a(path=None):
     return fig
 
 
-def figure_6b(path=None):
+def figure_6b(path: str | Path | IO[bytes] | None = None) -> Figure:
     """Required total normal force vs μ, from the QP, with N = W/μ over it.
 
     Returns the ``matplotlib.figure.Figure``; also saves it as a PNG to ``path`` if given.
@@ -257,7 +264,7 @@ def report(out_dir: Path) -> str:
     return "\n".join(lines)
 
 
-def write_paper(out_dir) -> list[Path]:
+def write_paper(out_dir: str | Path) -> list[Path]:
     """Write report.md, fig6a_force_vs_angle.png and fig6b_force_vs_mu.png into ``out_dir``."""
     import io
 

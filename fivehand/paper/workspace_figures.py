@@ -13,6 +13,8 @@ Both return a ``matplotlib.figure.Figure`` (not pyplot-managed); save it with
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pinocchio as pin
 from matplotlib.figure import Figure
@@ -22,6 +24,9 @@ from scipy.spatial import ConvexHull
 from ..hand.names import FINGERS
 from ..kinematics.workspace import Workspace
 
+if TYPE_CHECKING:
+    from ..hand.hand import Hand
+
 #: One colour per finger (thumb, index, middle, ring, little).
 FINGER_COLOURS: dict[str, str] = dict(
     zip(FINGERS, ("#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd"), strict=False)
@@ -29,7 +34,7 @@ FINGER_COLOURS: dict[str, str] = dict(
 CM = 100.0
 
 
-def skeleton(hand, q: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def skeleton(hand: Hand, q: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Per finger, the polyline wrist -> carpal base -> joint centres -> tip, (m, 3) [m]."""
     model = hand.model
     q = hand.q_neutral() if q is None else hand.check_configuration(q)
@@ -55,7 +60,7 @@ def _thin(points: np.ndarray, max_points: int, rng: np.random.Generator) -> np.n
     return points[rng.choice(len(points), max_points, replace=False)]
 
 
-def figure_workspace(workspace: Workspace, hand, max_points: int = 4000, seed: int = 0) -> Figure:
+def figure_workspace(workspace: Workspace, hand: Hand, max_points: int = 4000, seed: int = 0) -> Figure:
     """Fig. 2: fingertip clouds (at most ``max_points`` drawn per finger, seeded) and the neutral hand."""
     import mpl_toolkits.mplot3d  # noqa: F401  (registers the 3-D projection)
 
@@ -65,7 +70,7 @@ def figure_workspace(workspace: Workspace, hand, max_points: int = 4000, seed: i
     for f in FINGERS:
         p = _thin(workspace.clouds[f], max_points, rng) * CM
         ax.scatter(p[:, 0], p[:, 1], p[:, 2], s=1.5, alpha=0.35, color=FINGER_COLOURS[f], label=f)
-    for f, line in skeleton(hand).items():
+    for line in skeleton(hand).values():
         line = line * CM
         ax.plot(line[:, 0], line[:, 1], line[:, 2], "-o", color="k", lw=1.5, ms=2.5)
     ax.scatter([0], [0], [0], s=60, marker="*", color="k", label="wrist (origin)")
@@ -82,7 +87,7 @@ def figure_workspace(workspace: Workspace, hand, max_points: int = 4000, seed: i
     return fig
 
 
-def figure_hull(workspace: Workspace, hand=None) -> Figure:
+def figure_hull(workspace: Workspace, hand: Hand | None = None) -> Figure:
     """Fig. 3: the hand hull on the palm plane, the tip-span circle and the envelope circle."""
     fig = Figure(figsize=(7, 7), dpi=110)
     ax = fig.add_subplot()
@@ -108,9 +113,10 @@ def figure_hull(workspace: Workspace, hand=None) -> Figure:
     )
     ax.plot(*(best.largest_pair[:, :2] * CM).T, "k:", lw=1)
     env = workspace.envelope
+    env_x, env_y = env.centre[:2] * CM
     ax.add_patch(
         Circle(
-            env.centre[:2] * CM,
+            (env_x, env_y),
             env.diameter * CM / 2,
             fill=False,
             ls="--",

@@ -1,5 +1,6 @@
-"""Output for people: a hand's vital statistics (:mod:`.info`, ``fivehand info``) and the demo
-report, one HTML page (:mod:`.page`, ``fivehand report``).
+"""Output for people: a hand's vital statistics and the demo report.
+
+The statistics are :mod:`.info` (``fivehand info``); the report is one HTML page (:mod:`.page`, ``fivehand report``).
 """
 
 from .info import format_info, hand_info

@@ -125,7 +125,7 @@ SECTIONS: tuple[tuple[str, Callable[[Path], tuple[str, list[Path]]]], ...] = (
 )
 
 
-def _figure_section(title: str, make, out: Path, links: list[Path]) -> str:
+def _figure_section(title: str, make: Callable[[Path], tuple[str, list[Path]]], out: Path, links: list[Path]) -> str:
     try:
         caption, files = make(out)
     except Exception as exc:  # a missing or failing part must not sink the whole report
@@ -160,10 +160,10 @@ def best_grasps(results_dir: str | Path) -> list[dict[str, str]]:
 
 
 def job_rows(results_dir: str | Path) -> list[dict[str, str]]:
-    """One row per finished job: the job's ``jobs.csv`` fields, and its best grasp's
-    ``results.csv`` fields (``rank`` "1") when it found one; jobs with grasps first,
-    best score first, then the jobs without a grasp in table order (their
-    ``reason`` says why).
+    """One row per finished job: the job's ``jobs.csv`` fields, and its best grasp's ``results.csv`` fields.
+
+    The best grasp's fields (``rank`` "1") are there when the job found one; jobs with grasps come first,
+    best score first, then the jobs without a grasp in table order (their ``reason`` says why).
 
     Raises:
         OutputError: ``results_dir`` is not a current results folder, or a table is missing.
@@ -383,6 +383,7 @@ def write_report(
     """Write the report into directory ``out`` (created if missing); returns ``index.html``.
 
     Args:
+        out: The report's directory.
         hand: The hand to describe (default ``load_hand()``: HL 0.19 m, HB 0.09 m).
         figures: Also run the workspace and paper sections (slower).
         synthesis: A ``fivehand synthesize`` results folder to summarise.
