@@ -20,6 +20,7 @@ tests compare it with ``pinocchio.framesForwardKinematics`` to 1e-12 m.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 import pinocchio as pin
@@ -27,6 +28,12 @@ import pinocchio as pin
 from .._util.errors import InvalidParameter, ModelError
 from .._util.validation import choice
 from ..hand.names import FINGERS
+
+if TYPE_CHECKING:
+    from ..hand.hand import Hand
+
+#: One coordinate of a chunk of points: an array (m,), a constant, or None for zero.
+_Coordinate: TypeAlias = "np.ndarray | float | None"
 
 #: Configurations evaluated per numpy pass (keeps the work arrays in cache).
 CHUNK = 8192
@@ -98,7 +105,7 @@ class FingerChain:
         return np.stack([np.broadcast_to(0.0 if vi is None else vi, (n,)) for vi in v])
 
 
-def finger_chain(hand, finger: str) -> FingerChain:
+def finger_chain(hand: Hand, finger: str) -> FingerChain:
     """The :class:`FingerChain` of ``finger`` read from ``hand.model``; ModelError if unsupported."""
     choice("finger", finger, FINGERS)
     model = hand.model
@@ -120,7 +127,7 @@ def finger_chain(hand, finger: str) -> FingerChain:
     return FingerChain(finger, tuple(joints), tip.placement.translation.copy(), hand.lower[q], hand.upper[q])
 
 
-def hand_chains(hand) -> dict[str, FingerChain]:
+def hand_chains(hand: Hand) -> dict[str, FingerChain]:
     """``{finger: FingerChain}`` for the five fingers."""
     return {f: finger_chain(hand, f) for f in FINGERS}
 
@@ -138,7 +145,7 @@ def _principal_axis(joint: pin.JointModel, name: str) -> tuple[int, float]:
     raise ModelError(f"joint {name} ({short}) does not turn about a principal axis of its frame")
 
 
-def _add(a, b: float):
+def _add(a: _Coordinate, b: float) -> _Coordinate:
     if b == 0.0:
         return a
     return b if a is None else a + b
@@ -155,7 +162,7 @@ def _rotate(v: list, axis: int, c: np.ndarray, s: np.ndarray) -> list:
     return out
 
 
-def _lin(p, a, sign: float, r, b):
+def _lin(p: np.ndarray, a: _Coordinate, sign: float, r: np.ndarray, b: _Coordinate) -> _Coordinate:
     """P * a + sign * r * b, with None meaning zero."""
     first = None if a is None else p * a
     if b is None:

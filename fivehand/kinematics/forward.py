@@ -6,13 +6,17 @@ in Pinocchio's order (see :attr:`fivehand.Hand.q_index`).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from ..hand.names import FINGERS
-from .points import as_link_point, joint_anchor
+from .points import LinkPoint, PointLike, as_link_point, joint_anchor
+
+if TYPE_CHECKING:
+    from ..hand.hand import Hand
 
 
 class TipKinematics:
@@ -28,7 +32,7 @@ class TipKinematics:
         (5, 3)
     """
 
-    def __init__(self, hand) -> None:
+    def __init__(self, hand: Hand) -> None:
         self.hand = hand
         self._model = hand.model
         self._data = hand.model.createData()
@@ -45,12 +49,12 @@ class TipKinematics:
         return np.array([update(model, data, fid).translation for fid in self._ids])
 
 
-def tip_positions(hand, q: np.ndarray) -> np.ndarray:
+def tip_positions(hand: Hand, q: np.ndarray) -> np.ndarray:
     """Fingertip positions [m] in the wrist frame, shape (5, 3), rows in ``FINGERS`` order."""
     return TipKinematics(hand)(hand.check_configuration(q))
 
 
-def tip_placements(hand, q: np.ndarray) -> dict[str, pin.SE3]:
+def tip_placements(hand: Hand, q: np.ndarray) -> dict[str, pin.SE3]:
     """Fingertip frames in the wrist frame: ``{finger: pin.SE3}`` (x along the distal segment)."""
     q = hand.check_configuration(q)
     data = hand.model.createData()
@@ -58,10 +62,12 @@ def tip_placements(hand, q: np.ndarray) -> dict[str, pin.SE3]:
     return {f: pin.updateFramePlacement(hand.model, data, hand.tip_frame_ids[f]).copy() for f in FINGERS}
 
 
-def point_positions(hand, q: np.ndarray, points: Iterable) -> np.ndarray:
+def point_positions(hand: Hand, q: np.ndarray, points: Iterable[PointLike]) -> np.ndarray:
     """Positions [m] in the wrist frame of link points, shape (k, 3).
 
     Args:
+        hand: The hand.
+        q: The configuration, shape (25,) [rad].
         points: Each a :class:`~fivehand.kinematics.LinkPoint`, a link name,
             or a ``(link, offset in the link frame)`` pair.
     """
@@ -71,7 +77,7 @@ def point_positions(hand, q: np.ndarray, points: Iterable) -> np.ndarray:
     return point_positions_from_data(hand.model, data, [as_link_point(p) for p in points])
 
 
-def point_positions_from_data(model: pin.Model, data: pin.Data, points) -> np.ndarray:
+def point_positions_from_data(model: pin.Model, data: pin.Data, points: Sequence[LinkPoint]) -> np.ndarray:
     """As :func:`point_positions`, with ``data.oMi`` already computed for the configuration."""
     out = np.empty((len(points), 3))
     for k, p in enumerate(points):

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -33,6 +34,9 @@ from .ik_step import build_ik_step, solve_ik_step
 from .jacobians import jacobian_from_data
 from .limits import check_joint_limits, mid_configuration
 from .points import LinkPoint, as_link_point, link_frame_id, vector3
+
+if TYPE_CHECKING:
+    from ..hand.hand import Hand
 
 IK_STATUSES: tuple[str, ...] = ("converged", "unreachable", "max_iterations")
 
@@ -76,7 +80,7 @@ class IKResult:
         """Largest distance [m] from a point to its target."""
         return float(np.max(self.errors))
 
-    def residual(self, hand) -> float:
+    def residual(self, hand: Hand) -> float:
         """Recompute the points by FK at ``q``: the largest disagreement [m] with ``positions``."""
         data = hand.model.createData()
         pin.forwardKinematics(hand.model, data, self.q)
@@ -84,7 +88,7 @@ class IKResult:
         return float(np.max(np.abs(again - self.positions)))
 
 
-def ik_target(spec) -> IKTarget:
+def ik_target(spec: IKTarget | Sequence[Any]) -> IKTarget:
     """An :class:`IKTarget` from itself, ``(link, position)`` or ``(link, offset, position)``."""
     if isinstance(spec, IKTarget):
         return spec
@@ -102,8 +106,8 @@ def ik_target(spec) -> IKTarget:
 
 
 def solve_ik(
-    hand,
-    targets: Sequence,
+    hand: Hand,
+    targets: Sequence[IKTarget | Sequence[Any]],
     q0: np.ndarray | None = None,
     weights: Sequence[float] | None = None,
     max_iterations: int = 200,
@@ -116,6 +120,7 @@ def solve_ik(
     """Move the target points of ``hand`` to their positions.
 
     Args:
+        hand: The hand.
         targets: Each an :class:`IKTarget`, ``(link, position)`` (the link
             frame's origin, e.g. a ``"{finger}_tip"``) or ``(link, offset,
             position)``: offset (3,) [m] in the link frame, position (3,) [m]
@@ -162,7 +167,7 @@ def solve_ik(
     w = np.repeat(w_each, 3)
     settings = _Settings(max_iterations, tolerance, damping, max_step, 1e-3 * tolerance)
     rng = np.random.default_rng(seed)
-    best = None
+    best: tuple[str, np.ndarray, np.ndarray, np.ndarray] | None = None
     total = 0
     for attempt in range(restarts + 1):
         if attempt > 0:
@@ -173,6 +178,7 @@ def solve_ik(
             best = (status, q_end, x, e)
         if status == "converged":
             break
+    assert best is not None  # the loop runs at least once
     status, q, x, e = best
     errors = np.linalg.norm(e.reshape(-1, 3), axis=1)
     return IKResult(status, q, goals, x.reshape(-1, 3).copy(), errors, total)
@@ -191,13 +197,15 @@ class _Settings:
 PATIENCE = 3
 
 
-def _descend(hand, points, x_star, w, q, cfg: _Settings):
+def _descend(
+    hand: Hand, points: Sequence[LinkPoint], x_star: np.ndarray, w: np.ndarray, q: np.ndarray, cfg: _Settings
+) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, int]:
     """Damped QP steps from ``q``: (status, q, x (3k,), e (3k,), iterations)."""
     model = hand.model
     data = model.createData()
     lower, upper = hand.lower, hand.upper
 
-    def evaluate(qc):
+    def evaluate(qc: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
         pin.forwardKinematics(model, data, qc)
         x = point_positions_from_data(model, data, points).ravel()
         e = x_star - x

@@ -12,23 +12,31 @@ Jacobian stacks [J_lin; J_w] (linear first, as Pinocchio does).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from .._util.linalg import skew
 from .._util.validation import choice
-from .points import joint_anchor, link_points_at
+from .points import LinkPoint, PointLike, joint_anchor, link_points_at
+
+if TYPE_CHECKING:
+    from ..hand.hand import Hand
 
 #: ``"linear"``: 3 x 25 point-velocity Jacobian; ``"spatial"``: 6 x 25, [linear; angular].
 JACOBIAN_KINDS: tuple[str, ...] = ("linear", "spatial")
 
 
-def point_jacobian(hand, q: np.ndarray, point, kind: str = "linear", point_frame: str = "link") -> np.ndarray:
+def point_jacobian(
+    hand: Hand, q: np.ndarray, point: PointLike, kind: str = "linear", point_frame: str = "link"
+) -> np.ndarray:
     """Jacobian of one link point at configuration ``q`` (25,) [rad].
 
     Args:
+        hand: The hand.
+        q: The configuration, shape (25,) [rad].
         point: A :class:`~fivehand.kinematics.LinkPoint`, a link name (its
             origin), or ``(link, offset)`` with the offset [m] in the link frame.
         kind: ``"linear"`` -> shape (3, 25) [m/rad]; ``"spatial"`` -> (6, 25),
@@ -39,7 +47,9 @@ def point_jacobian(hand, q: np.ndarray, point, kind: str = "linear", point_frame
     return hand_jacobian(hand, q, [point], kind, point_frame)
 
 
-def hand_jacobian(hand, q: np.ndarray, points: Iterable, kind: str = "linear", point_frame: str = "link") -> np.ndarray:
+def hand_jacobian(
+    hand: Hand, q: np.ndarray, points: Iterable[PointLike], kind: str = "linear", point_frame: str = "link"
+) -> np.ndarray:
     """Stacked Jacobian of k link points, shape (3k, 25) or (6k, 25), wrist axes.
 
     Block i (rows ``3i:3i+3``, or ``6i:6i+6`` for ``"spatial"``) belongs to
@@ -50,11 +60,13 @@ def hand_jacobian(hand, q: np.ndarray, points: Iterable, kind: str = "linear", p
     q = hand.check_configuration(q)
     data = hand.model.createData()
     pin.computeJointJacobians(hand.model, data, q)
-    points = link_points_at(hand.model, data, points, point_frame)
-    return jacobian_from_data(hand.model, data, points, kind)
+    link_points = link_points_at(hand.model, data, points, point_frame)
+    return jacobian_from_data(hand.model, data, link_points, kind)
 
 
-def jacobian_from_data(model: pin.Model, data: pin.Data, points, kind: str = "linear") -> np.ndarray:
+def jacobian_from_data(
+    model: pin.Model, data: pin.Data, points: Sequence[LinkPoint], kind: str = "linear"
+) -> np.ndarray:
     """As :func:`hand_jacobian`, with ``computeJointJacobians`` already run on ``data``.
 
     ``points`` must be :class:`~fivehand.kinematics.LinkPoint` s.

@@ -7,12 +7,16 @@ Configurations are shape (25,) in Pinocchio's q order [rad]; the limits are
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._util.errors import NotWithinJointLimits
 from .._util.validation import number_in_range
 from ..hand.names import JOINTS
+
+if TYPE_CHECKING:
+    from ..hand.hand import Hand
 
 
 @dataclass(frozen=True)
@@ -30,7 +34,7 @@ class LimitViolation:
         return max(self.lower - self.value, self.value - self.upper)
 
 
-def limit_violations(hand, q: np.ndarray, tol: float = 0.0) -> list[LimitViolation]:
+def limit_violations(hand: Hand, q: np.ndarray, tol: float = 0.0) -> list[LimitViolation]:
     """Joints of ``q`` further than ``tol`` [rad] outside their limits, in ``JOINTS`` order."""
     q = hand.check_configuration(q)
     tol = number_in_range("tol", tol, 0.0, np.pi, "rad")
@@ -43,12 +47,12 @@ def limit_violations(hand, q: np.ndarray, tol: float = 0.0) -> list[LimitViolati
     return out
 
 
-def within_limits(hand, q: np.ndarray, tol: float = 0.0) -> bool:
+def within_limits(hand: Hand, q: np.ndarray, tol: float = 0.0) -> bool:
     """True when every joint of ``q`` is within its limits (to ``tol`` [rad])."""
     return not limit_violations(hand, q, tol)
 
 
-def check_joint_limits(hand, q: np.ndarray, tol: float = 0.0) -> np.ndarray:
+def check_joint_limits(hand: Hand, q: np.ndarray, tol: float = 0.0) -> np.ndarray:
     """Return ``q`` as (25,) floats, or raise :class:`NotWithinJointLimits` for the first bad joint."""
     bad = limit_violations(hand, q, tol)
     if bad:
@@ -57,11 +61,11 @@ def check_joint_limits(hand, q: np.ndarray, tol: float = 0.0) -> np.ndarray:
     return hand.check_configuration(q)
 
 
-def clip_to_limits(hand, q: np.ndarray) -> np.ndarray:
+def clip_to_limits(hand: Hand, q: np.ndarray) -> np.ndarray:
     """``q`` with every joint clipped into its limits, shape (25,)."""
     return np.clip(hand.check_configuration(q), hand.lower, hand.upper)
 
 
-def mid_configuration(hand) -> np.ndarray:
+def mid_configuration(hand: Hand) -> np.ndarray:
     """The middle of every joint range, shape (25,): a bent, non-singular pose."""
     return 0.5 * (hand.lower + hand.upper)

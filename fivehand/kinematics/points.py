@@ -8,13 +8,19 @@ frame at a configuration ``q`` is turned into one with
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, TypeAlias, cast
 
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from .._util.errors import InvalidParameter, UnknownName
 from .._util.validation import choice, real_number
+
+if TYPE_CHECKING:
+    from ..hand.hand import Hand
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,7 +41,7 @@ class LinkPoint:
         object.__setattr__(self, "offset", vector3("offset", self.offset))
 
 
-def vector3(name: str, value) -> np.ndarray:
+def vector3(name: str, value: npt.ArrayLike) -> np.ndarray:
     """``value`` as a finite float array of shape (3,), else InvalidParameter."""
     try:
         v = np.asarray(value, dtype=float)
@@ -60,7 +66,11 @@ def link_frame_id(model: pin.Model, link: str) -> int:
     raise UnknownName("link", link, link_names(model))
 
 
-def as_link_point(point) -> LinkPoint:
+#: What names a point on a link: a :class:`LinkPoint`, a link name (its origin) or ``(link, offset)``.
+PointLike: TypeAlias = "LinkPoint | str | tuple[str, npt.ArrayLike]"
+
+
+def as_link_point(point: PointLike) -> LinkPoint:
     """A :class:`LinkPoint` from itself, a link name, or a ``(link, offset)`` pair."""
     if isinstance(point, LinkPoint):
         return point
@@ -70,7 +80,7 @@ def as_link_point(point) -> LinkPoint:
         link, offset = point
     except (TypeError, ValueError):
         raise InvalidParameter("contact", point, "a LinkPoint, a link name or a (link, offset) pair") from None
-    return LinkPoint(link, offset)
+    return LinkPoint(link, cast(np.ndarray, offset))  # LinkPoint.__post_init__ makes it an array (vector3)
 
 
 def joint_anchor(model: pin.Model, point: LinkPoint) -> tuple[int, np.ndarray]:
@@ -83,17 +93,20 @@ def joint_anchor(model: pin.Model, point: LinkPoint) -> tuple[int, np.ndarray]:
 POINT_FRAMES: tuple[str, ...] = ("link", "wrist")
 
 
-def link_points_at(model: pin.Model, data: pin.Data, points, point_frame: str = "link") -> list[LinkPoint]:
-    """``points`` as :class:`LinkPoint` s; with ``point_frame="wrist"`` their offsets are
-    read as wrist-frame positions [m] at the configuration of ``data.oMi`` and moved
-    into the link frames.
+def link_points_at(
+    model: pin.Model, data: pin.Data, points: Iterable[PointLike], point_frame: str = "link"
+) -> list[LinkPoint]:
+    """``points`` as :class:`LinkPoint` s, their offsets in the link frames.
+
+    With ``point_frame="wrist"`` their offsets are read as wrist-frame positions [m] at the
+    configuration of ``data.oMi`` and moved into the link frames.
     """
     choice("point_frame", point_frame, POINT_FRAMES)
-    points = [as_link_point(p) for p in points]
+    link_points = [as_link_point(p) for p in points]
     if point_frame == "link":
-        return points
+        return link_points
     out = []
-    for p in points:
+    for p in link_points:
         fid = link_frame_id(model, p.link)
         frame = model.frames[fid]
         oMf = data.oMi[frame.parentJoint] * frame.placement
@@ -101,7 +114,7 @@ def link_points_at(model: pin.Model, data: pin.Data, points, point_frame: str = 
     return out
 
 
-def link_point_from_wrist(hand, q: np.ndarray, link: str, p_wrist) -> LinkPoint:
+def link_point_from_wrist(hand: Hand, q: np.ndarray, link: str, p_wrist: npt.ArrayLike) -> LinkPoint:
     """The :class:`LinkPoint` on ``link`` that sits at ``p_wrist`` (3,) [m] at configuration ``q``."""
     q = hand.check_configuration(q)
     fid = link_frame_id(hand.model, link)

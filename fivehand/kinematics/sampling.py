@@ -14,8 +14,9 @@ shape (dof, m), ready for :meth:`FingerChain.tip_from_trig`.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -33,7 +34,7 @@ SAMPLES_RANGE: tuple[int, int] = (10, 50_000_000)
 MAX_POINTS = 50_000_000
 
 
-def _integer(name: str, value, lo: int, hi: int) -> int:
+def _integer(name: str, value: Any, lo: int, hi: int) -> int:
     """``value`` as an int in [lo, hi] (integral floats and digit strings accepted)."""
     allowed = f"an integer in [{lo}, {hi}]"
     if isinstance(value, bool):
@@ -76,7 +77,7 @@ class WorkspaceSampling:
         """Number of configurations for a finger with ``dof`` joints."""
         return (self.n + 1) ** dof if self.scheme == "grid" else self.n
 
-    def check_size(self, dofs) -> None:
+    def check_size(self, dofs: Iterable[int]) -> None:
         """Raise InvalidParameter when a finger would get more than ``MAX_POINTS`` samples."""
         worst = max(self.count(d) for d in dofs)
         if worst > MAX_POINTS:
@@ -113,7 +114,7 @@ class WorkspaceSampling:
         return np.concatenate(parts)
 
 
-def _grid_chunks(chain: FingerChain, n: int, chunk: int):
+def _grid_chunks(chain: FingerChain, n: int, chunk: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     values = np.linspace(chain.lower, chain.upper, n + 1, axis=1)  # (dof, n + 1)
     ctab, stab = np.cos(values), np.sin(values)
     total = (n + 1) ** chain.dof

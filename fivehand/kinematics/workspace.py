@@ -26,6 +26,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import linprog
@@ -35,6 +36,9 @@ from .._util.errors import FivehandError
 from ..hand.names import FINGERS
 from .finger_chain import FingerChain, hand_chains
 from .sampling import WorkspaceSampling
+
+if TYPE_CHECKING:
+    from ..hand.hand import Hand
 
 M3_TO_CM3 = 1e6
 #: Fingers whose tip distance to the thumb is measured.
@@ -215,10 +219,13 @@ def largest_inscribed_ball(h: ConvexHull) -> Envelope:
     return Envelope(2.0 * float(res.x[3]), np.asarray(res.x[:3], dtype=float))
 
 
-def compute_workspace(hand, sampling: WorkspaceSampling | None = None, progress: Progress | None = None) -> Workspace:
+def compute_workspace(
+    hand: Hand, sampling: WorkspaceSampling | None = None, progress: Progress | None = None
+) -> Workspace:
     """Sample every finger of ``hand`` and measure its workspace.
 
     Args:
+        hand: The hand.
         sampling: Default: the paper's grid with 8 intervals per joint.
         progress: Called as ``progress(new, total_all_fingers)`` after each chunk.
     """
