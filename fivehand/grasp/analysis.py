@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .force import GraspForceResult, build_grasp_force_qp, solve_grasp_force_qp
 from .quality import closure_and_hull
@@ -31,10 +32,10 @@ class GraspAnalysis:
         """JSON-ready dictionary (NaN becomes null)."""
         f = self.forces
 
-        def clean(a):
+        def clean(a: npt.ArrayLike) -> list[float | None]:
             return [None if not np.isfinite(v) else float(v) for v in np.ravel(a)]
 
-        def num(v):
+        def num(v: float) -> float | None:
             return float(v) if np.isfinite(v) else None
 
         return {

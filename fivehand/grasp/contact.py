@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -171,7 +171,8 @@ def make_contacts(
         raise InvalidParameter("positions", f"{len(positions)} contacts", f"at most {MAX_CONTACTS}")
     if len(positions) != len(normals):
         raise InvalidParameter("normals", f"{len(normals)} normals", f"{len(positions)} (one per position)")
-    mus = [mu] * len(positions) if np.ndim(mu) == 0 else list(mu)
+    # np.ndim tells a scalar from a sequence, which the checker cannot follow
+    mus = [cast(float, mu)] * len(positions) if np.ndim(mu) == 0 else list(cast(Sequence[float], mu))
     if len(mus) != len(positions):
         raise InvalidParameter("mu", mu, f"a scalar or {len(positions)} values")
     out = []
@@ -184,9 +185,7 @@ def make_contacts(
 
 
 def check_contacts(contacts: Sequence[Contact]) -> tuple[Contact, ...]:
-    """``contacts`` as a non-empty tuple of at most ``MAX_CONTACTS`` Contacts of one
-    dimension, else raise.
-    """
+    """``contacts`` as a non-empty tuple of at most ``MAX_CONTACTS`` Contacts of one dimension, else raise."""
     contacts = tuple(contacts)
     if not contacts:
         raise InvalidParameter("contacts", [], "at least one Contact")

@@ -37,6 +37,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import nnls
 
 try:  # scipy >= 1.15 runs Lawson–Hanson in compiled code behind a Python wrapper whose
@@ -83,7 +84,7 @@ class ForceClosureResult:
         return self.is_force_closure
 
 
-def as_wrench_array(wrenches) -> np.ndarray:
+def as_wrench_array(wrenches: npt.ArrayLike) -> np.ndarray:
     """``wrenches`` as a finite float array of shape (n, d), else raise."""
     W = np.asarray(wrenches, dtype=float)
     if W.ndim != 2:
@@ -99,10 +100,11 @@ def column_scales(W: np.ndarray) -> np.ndarray:
     return np.where(s > 0.0, s, 1.0)
 
 
-def solve_nnls(A: np.ndarray, b: np.ndarray, maxiter: int):
-    """(μ, ‖Aμ − b‖) of min ‖Aμ − b‖ over μ >= 0 (Lawson–Hanson, at most ``maxiter``
-    iterations); (None, nan) when it does not terminate. The kernel of the force-closure test
-    and of the grasp-force solver's least-distance start.
+def solve_nnls(A: np.ndarray, b: np.ndarray, maxiter: int) -> tuple[np.ndarray | None, float]:
+    """(μ, ‖Aμ − b‖) of min ‖Aμ − b‖ over μ >= 0; (None, nan) when it does not terminate.
+
+    Lawson–Hanson, at most ``maxiter`` iterations. The kernel of the force-closure test and of
+    the grasp-force solver's least-distance start.
     """
     if _nnls_kernel is not None:
         try:
@@ -135,8 +137,9 @@ def nnls_certificate(W: np.ndarray) -> tuple[bool, float, float]:
 
 
 def _decide(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """From projections p (N, n) of full-rank sets: (not FC certified, FC certified,
-    margin of the FC certificate λ = 1 − p), shapes (N,).
+    """From projections p (N, n) of full-rank sets: (not FC certified, FC certified, margin).
+
+    The margin is that of the FC certificate λ = 1 − p; shapes (N,).
     """
     lam = 1.0 - p
     low = np.minimum.reduce(lam, axis=1)
@@ -145,7 +148,7 @@ def _decide(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return sep, pos, low / np.add.reduce(lam, axis=1)
 
 
-def closure_stack(W: np.ndarray):
+def closure_stack(W: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Force closure of every wrench set of the stack ``W`` (N, n, d).
 
     ``W`` should be normalised (columns of comparable size, as the grasp's normalised
@@ -221,8 +224,9 @@ def _lp_fallback(W: np.ndarray) -> tuple[bool, float, float]:  # pragma: no cove
 
 
 def closure_one(W: np.ndarray) -> tuple[bool, float, int, float]:
-    """:func:`closure_stack` for one set ``W`` (n, d), with scalar bookkeeping: the same
-    steps and tolerances, with one thin SVD for the rank and the projection.
+    """:func:`closure_stack` for one set ``W`` (n, d), with scalar bookkeeping.
+
+    The same steps and tolerances, with one thin SVD for the rank and the projection.
     """
     n, d = W.shape
     if n == 0:
@@ -247,7 +251,7 @@ def _result(W: np.ndarray) -> ForceClosureResult:
     return ForceClosureResult(fc, margin, rank, W.shape[1], residual)
 
 
-def force_closure_test(wrenches) -> ForceClosureResult:
+def force_closure_test(wrenches: npt.ArrayLike) -> ForceClosureResult:
     """Whether the origin is strictly inside the convex hull of ``wrenches``.
 
     Args:
@@ -265,8 +269,8 @@ def force_closure_test(wrenches) -> ForceClosureResult:
 def force_closure(
     contacts: Sequence[Contact],
     friction_edges: int = DEFAULT_EDGES,
-    center=None,
-    torque_length=None,
+    center: npt.ArrayLike | None = None,
+    torque_length: float | None = None,
 ) -> ForceClosureResult:
     """Force-closure test of a grasp given as contacts (see :func:`primitive_wrenches`).
 

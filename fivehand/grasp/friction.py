@@ -28,19 +28,21 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 
-#: Default number of edges of the spatial friction pyramid.
-DEFAULT_EDGES = 8
-#: Smallest and largest number of pyramid edges accepted. Three is the smallest
-#: pyramid that bounds the tangent plane; 64 edges approximate the circular cone to
-#: 0.12 % (1 − cos(π/64)) while the cost of every metric grows with k.
-from .._util.input_limits import MAX_FRICTION_EDGES as MAX_EDGES  # noqa: E402
+# The smallest and largest number of pyramid edges accepted. Three is the smallest
+# pyramid that bounds the tangent plane; 64 edges approximate the circular cone to
+# 0.12 % (1 − cos(π/64)) while the cost of every metric grows with k.
+from .._util.input_limits import MAX_FRICTION_EDGES as MAX_EDGES
 from .._util.input_limits import MIN_FRICTION_EDGES as MIN_EDGES
 
+#: Default number of edges of the spatial friction pyramid.
+DEFAULT_EDGES = 8
 
-def check_edges(k) -> int:
+
+def check_edges(k: object) -> int:
     """``k`` as an int in [MIN_EDGES, MAX_EDGES], else :class:`InvalidParameter`."""
     allowed = f"an integer in [{MIN_EDGES}, {MAX_EDGES}]"
     if isinstance(k, bool) or not isinstance(k, (int, np.integer)):
@@ -111,12 +113,13 @@ def _coefficient_rows(k: int, kind: str) -> tuple[np.ndarray, np.ndarray]:
     return base, per_mu
 
 
-def edge_coefficients(mu: np.ndarray, k: int, planar: bool = False) -> np.ndarray:
+def edge_coefficients(mu: npt.ArrayLike, k: int, planar: bool = False) -> np.ndarray:
     """Pyramid edges in frame coordinates: rows [1, μ cos φ_j, μ sin φ_j], φ_j = 2πj/k.
 
     Args:
         mu: friction coefficients, shape (...).
         k: number of edges (spatial); a planar cone always has 2, [1, ±μ].
+        planar: the planar cone's edges (d = 2) instead of the spatial pyramid's.
 
     Returns:
         shape (..., k, 3) spatial or (..., 2, 2) planar.
@@ -125,24 +128,26 @@ def edge_coefficients(mu: np.ndarray, k: int, planar: bool = False) -> np.ndarra
     return base + np.asarray(mu, dtype=float)[..., None, None] * per_mu
 
 
-def face_coefficients(mu: np.ndarray, k: int, planar: bool = False) -> np.ndarray:
-    """Pyramid faces in frame coordinates: rows [−μ cos(π/k), cos φ_j, sin φ_j],
-    φ_j = 2π(j + ½)/k (planar: [−μ, ±1]); a force f is inside when every row times
-    S f is <= 0. Shapes as :func:`edge_coefficients`.
+def face_coefficients(mu: npt.ArrayLike, k: int, planar: bool = False) -> np.ndarray:
+    """Pyramid faces in frame coordinates: rows [−μ cos(π/k), cos φ_j, sin φ_j], φ_j = 2π(j + ½)/k.
+
+    Planar: [−μ, ±1]. A force f is inside when every row times S f is <= 0. Shapes as
+    :func:`edge_coefficients`.
     """
     base, per_mu = _coefficient_rows(k, "planar-faces" if planar else "faces")
     return base + np.asarray(mu, dtype=float)[..., None, None] * per_mu
 
 
-def pyramid_edges(frames: np.ndarray, mu: np.ndarray, k: int = DEFAULT_EDGES) -> np.ndarray:
-    """Edges of the friction pyramids of contacts with ``frames`` (..., d, d) and
-    coefficients ``mu`` (...): shape (..., k, 3) or (..., 2, 2); μ = 0 gives k copies of n.
+def pyramid_edges(frames: np.ndarray, mu: npt.ArrayLike, k: int = DEFAULT_EDGES) -> np.ndarray:
+    """Edges of the friction pyramids of contacts with ``frames`` (..., d, d) and coefficients ``mu`` (...).
+
+    Shape (..., k, 3) or (..., 2, 2); μ = 0 gives k copies of n.
     """
     planar = frames.shape[-1] == 2
     return edge_coefficients(mu, k, planar) @ frames
 
 
-def pyramid_faces(frames: np.ndarray, mu: np.ndarray, k: int = DEFAULT_EDGES) -> np.ndarray:
+def pyramid_faces(frames: np.ndarray, mu: npt.ArrayLike, k: int = DEFAULT_EDGES) -> np.ndarray:
     """Face rows of the pyramids, shape (..., k, 3) or (..., 2, 2): inside iff rows · f <= 0."""
     planar = frames.shape[-1] == 2
     return face_coefficients(mu, k, planar) @ frames

@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from .contact import Contact, ContactArrays, contact_arrays
 from .wrench import check_torque_length, moment_blocks, torque_reference
@@ -36,7 +37,9 @@ def grasp_matrix_rows(arr: ContactArrays, center: np.ndarray, rho: float = 1.0) 
     return np.concatenate([Gt, tors], axis=1)[keep]
 
 
-def grasp_matrix(contacts: Sequence[Contact], center=None, torque_length: float = 1.0) -> np.ndarray:
+def grasp_matrix(
+    contacts: Sequence[Contact], center: npt.ArrayLike | None = None, torque_length: float = 1.0
+) -> np.ndarray:
     """The grasp matrix G, shape (3 | 6, Σ n_vars_i).
 
     Args:

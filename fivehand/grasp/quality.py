@@ -30,6 +30,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial import ConvexHull, QhullError
 
 from .._util.errors import InvalidParameter
@@ -64,8 +65,9 @@ def hull_epsilon(W: np.ndarray, Minv: np.ndarray | None = None) -> float:
 
 
 def facet_epsilon(hull: ConvexHull, Minv: np.ndarray | None) -> float:
-    """The smallest distance from the origin to a facet of ``hull`` (in the image w' = M w
-    when ``Minv`` = M⁻¹ is given); 0 when the origin is outside.
+    """The smallest distance from the origin to a facet of ``hull``; 0 when the origin is outside.
+
+    The distance is in the image w' = M w when ``Minv`` = M⁻¹ is given.
     """
     offsets = -hull.equations[:, -1]  # qhull facet normals are unit
     if Minv is None:
@@ -76,13 +78,13 @@ def facet_epsilon(hull: ConvexHull, Minv: np.ndarray | None) -> float:
     return eps if eps > 0.0 else 0.0
 
 
-def _column_scaled(wrenches) -> tuple[np.ndarray, np.ndarray]:
+def _column_scaled(wrenches: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     W = as_wrench_array(wrenches)
     s = column_scales(W)
     return W / s, s
 
 
-def epsilon_l1(wrenches) -> float:
+def epsilon_l1(wrenches: npt.ArrayLike) -> float:
     """Ferrari–Canny ε L1 of primitive ``wrenches`` (n, d); 0 if not force closure."""
     Ws, s = _column_scaled(wrenches)
     if not closure_one(Ws)[0]:
@@ -90,14 +92,14 @@ def epsilon_l1(wrenches) -> float:
     return hull_epsilon(Ws, np.diag(1.0 / s))
 
 
-def gws_volume(wrenches) -> float:
+def gws_volume(wrenches: npt.ArrayLike) -> float:
     """Volume of the convex hull of ``wrenches`` (n, d); 0 when the hull is flat."""
     Ws, s = _column_scaled(wrenches)
     hull = wrench_hull(Ws) if Ws.shape[0] > Ws.shape[1] else None
     return 0.0 if hull is None else float(hull.volume * np.prod(s))
 
 
-def check_minkowski_size(sizes: Sequence[int], max_points: int) -> None:
+def check_minkowski_size(sizes: Sequence[int] | np.ndarray, max_points: int) -> None:
     """Refuse a Minkowski sum of groups of ``sizes`` points with more than ``max_points``."""
     total = float(np.prod(np.asarray(sizes, dtype=float)))
     if total > max_points:
@@ -122,7 +124,9 @@ def minkowski_sum(groups: Sequence[np.ndarray], max_points: int = MAX_MINKOWSKI_
     return S
 
 
-def _normalized(contacts, friction_edges, center, torque_length):
+def _normalized(
+    contacts: Sequence[Contact], friction_edges: int, center: npt.ArrayLike | None, torque_length: float | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """(W, counts, M⁻¹, |det M|, rank-and-verdict) for the grasp's normalised wrenches."""
     arr = contact_arrays(contacts)
     k = check_edges(friction_edges)
@@ -135,8 +139,8 @@ def _normalized(contacts, friction_edges, center, torque_length):
 def epsilon_linf(
     contacts: Sequence[Contact],
     friction_edges: int = DEFAULT_EDGES,
-    center=None,
-    torque_length=None,
+    center: npt.ArrayLike | None = None,
+    torque_length: float | None = None,
     max_points: int = MAX_MINKOWSKI_POINTS,
 ) -> float:
     """Ferrari–Canny ε L∞ (per unit normal force at every contact); 0 if not FC.
@@ -172,8 +176,8 @@ class GraspQuality:
 def grasp_quality(
     contacts: Sequence[Contact],
     friction_edges: int = DEFAULT_EDGES,
-    center=None,
-    torque_length=None,
+    center: npt.ArrayLike | None = None,
+    torque_length: float | None = None,
 ) -> GraspQuality:
     """Force closure, rank, ε L1 and GWS volume of a grasp in one call (one hull)."""
     fc, eps, volume = closure_and_hull(contacts, friction_edges, center, torque_length)
@@ -181,7 +185,10 @@ def grasp_quality(
 
 
 def closure_and_hull(
-    contacts: Sequence[Contact], friction_edges: int = DEFAULT_EDGES, center=None, torque_length=None
+    contacts: Sequence[Contact],
+    friction_edges: int = DEFAULT_EDGES,
+    center: npt.ArrayLike | None = None,
+    torque_length: float | None = None,
 ) -> tuple[ForceClosureResult, float, float]:
     """(force-closure result, ε L1, volume) from one set of normalised wrenches and one hull."""
     W, _, Minv, det = _normalized(contacts, friction_edges, center, torque_length)

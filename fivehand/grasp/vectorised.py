@@ -32,7 +32,7 @@ Memory is bounded: the grasps are processed in chunks of about 260 k wrench entr
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -87,8 +87,9 @@ class BatchClosure:
         return int(self.force_closure.shape[0])
 
     def check(self) -> bool:
-        """The result is self-consistent: margin > 0 and rank = d exactly where in force
-        closure, ε >= 0 and ε > 0 only there.
+        """The result is self-consistent.
+
+        Margin > 0 and rank = d exactly where in force closure, ε >= 0 and ε > 0 only there.
         """
         fc = self.force_closure
         ok = np.array_equal(self.margin > 0.0, fc) and bool(np.all(self.rank[fc] == self.dim))
@@ -116,8 +117,9 @@ def _array(name: str, value: Any, shape: str) -> np.ndarray:
 
 
 def check_arrays(positions: Any, normals: Any, mu: Any = 0.5) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Validated (positions (N, m, d), unit normals (N, m, d), μ (N, m)); raise naming the
-    first offending entry, e.g. ``normals[3, 1]``.
+    """Validated (positions (N, m, d), unit normals (N, m, d), μ (N, m)).
+
+    Raises naming the first offending entry, e.g. ``normals[3, 1]``.
     """
     P = _array("positions", positions, "shape (N, m, 3) or (N, m, 2)")
     if P.ndim != 3 or P.shape[2] not in (2, 3) or P.shape[1] < 1:
@@ -154,8 +156,9 @@ def check_arrays(positions: Any, normals: Any, mu: Any = 0.5) -> tuple[np.ndarra
 
 
 def _convention(center: Any, torque_length: Any, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The caller's torque references (N, d) and lengths (N,), checked; defaults: the
-    origin and ρ = max ‖p_i − c‖ per grasp.
+    """The caller's torque references (N, d) and lengths (N,), checked.
+
+    Defaults: the origin and ρ = max ‖p_i − c‖ per grasp.
     """
     N, m, d = P.shape
     if center is None:
@@ -194,8 +197,9 @@ def _convention(center: Any, torque_length: Any, P: np.ndarray) -> tuple[np.ndar
 def stacked_wrenches(
     P: np.ndarray, Nn: np.ndarray, M: np.ndarray, k: int, center: np.ndarray, rho: np.ndarray
 ) -> np.ndarray:
-    """Primitive wrenches of validated arrays, shape (N, m·k', D): k' = k (2 planar)
-    edges per contact, about ``center`` (N, d) with lengths ``rho`` (N,).
+    """Primitive wrenches of validated arrays, shape (N, m·k', D).
+
+    k' = k (2 planar) edges per contact, about ``center`` (N, d) with lengths ``rho`` (N,).
     """
     N, m, d = P.shape
     E = pyramid_edges(contact_frames(Nn), M, k)  # (N, m, k', d)
@@ -212,9 +216,10 @@ def batch_wrenches(
     center: Any = None,
     torque_length: Any = None,
 ) -> np.ndarray:
-    """Primitive wrenches of N grasps, shape (N, m·k, 6) (planar: (N, 2m, 3)), in the
-    caller's convention (default c = origin, ρ = max ‖p_i − c‖ per grasp); rows stacked
-    by contact as :func:`~fivehand.grasp.primitive_wrenches` stacks them.
+    """Primitive wrenches of N grasps, shape (N, m·k, 6) (planar: (N, 2m, 3)), in the caller's convention.
+
+    The default convention is c = origin, ρ = max ‖p_i − c‖ per grasp; rows are stacked by contact as
+    :func:`~fivehand.grasp.primitive_wrenches` stacks them.
     """
     P, Nn, M = check_arrays(positions, normals, mu)
     k = check_edges(friction_edges)
@@ -259,10 +264,12 @@ def batch_force_closure(
     step = max(1, CHUNK_ENTRIES // (m * kk * D))
     for lo in range(0, N, step):
         sl = slice(lo, min(N, lo + step))
-        c_bar, size = grasp_scale(P[sl])
+        c_bar, scale = grasp_scale(P[sl])
+        size = cast(np.ndarray, scale)  # an array (chunk,): P[sl] is (chunk, m, d)
         W = stacked_wrenches(P[sl], Nn[sl], M[sl], k, c_bar, size)
         fc[sl], margin[sl], rank[sl], _ = closure_stack(W)
         if epsilon:
+            assert eps is not None and c_user is not None and rho_user is not None  # all set with epsilon
             for j in np.flatnonzero(fc[sl]):
                 i = lo + j
                 hull = wrench_hull(W[j])

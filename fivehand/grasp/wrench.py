@@ -31,17 +31,18 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import numpy.typing as npt
 
-#: Accepted range of the torque length ρ [m]: the verdicts are independent of ρ
-#: throughout (they are computed on normalised wrenches); beyond it ε and the volume
-#: would be dominated by one block of the wrench.
-from .._util.input_limits import MAX_TORQUE_LENGTH, MIN_TORQUE_LENGTH  # noqa: E402
+# The accepted range of the torque length ρ [m]: the verdicts are independent of ρ
+# throughout (they are computed on normalised wrenches); beyond it ε and the volume
+# would be dominated by one block of the wrench.
+from .._util.input_limits import MAX_TORQUE_LENGTH, MIN_TORQUE_LENGTH
 from .._util.validation import number_in_range
 from .contact import Contact, ContactArrays, contact_arrays, coordinates
 from .friction import DEFAULT_EDGES, check_edges, contact_frames, pyramid_edges
 
 
-def torque_reference(contacts: Sequence[Contact], center=None) -> np.ndarray:
+def torque_reference(contacts: Sequence[Contact], center: npt.ArrayLike | None = None) -> np.ndarray:
     """The torque reference c, shape (2,) or (3,) [m]; default the origin."""
     dim = contacts[0].dim
     if center is None:
@@ -49,7 +50,7 @@ def torque_reference(contacts: Sequence[Contact], center=None) -> np.ndarray:
     return coordinates("center", center, (dim,))
 
 
-def check_torque_length(rho) -> float:
+def check_torque_length(rho: float) -> float:
     """ρ [m] checked against [MIN_TORQUE_LENGTH, MAX_TORQUE_LENGTH]."""
     return number_in_range("torque_length", rho, MIN_TORQUE_LENGTH, MAX_TORQUE_LENGTH, "m")
 
@@ -70,14 +71,16 @@ def max_distance(r: np.ndarray) -> np.ndarray:
     return out
 
 
-def torque_length(contacts: Sequence[Contact], center: np.ndarray, rho=None) -> float:
-    """ρ [m]: ``rho`` if given, else max ‖p_i − c‖ (1 if every contact is at c, i.e. within
-    ``MIN_TORQUE_LENGTH`` of it: so the default is always inside the accepted range).
+def torque_length(contacts: Sequence[Contact], center: np.ndarray, rho: float | None = None) -> float:
+    """ρ [m]: ``rho`` if given, else max ‖p_i − c‖.
+
+    The default is 1 if every contact is at c, i.e. within ``MIN_TORQUE_LENGTH`` of it: so it is always
+    inside the accepted range.
     """
     return _rho(contact_arrays(contacts), center, rho)
 
 
-def grasp_scale(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def grasp_scale(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray | np.float64]:
     """The normalising reference of grasps: centroid c̄ (..., d) and size L (...) [m].
 
     ``positions`` (..., m, d). L = max_i ‖p_i − c̄‖, or 1 when all contacts coincide (lie
@@ -111,7 +114,7 @@ def _linear_blocks() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
 _L3, _B3, _L2, _B2 = _linear_blocks()
 
 
-def moment_blocks(r: np.ndarray, rho) -> np.ndarray:
+def moment_blocks(r: np.ndarray, rho: float | np.ndarray) -> np.ndarray:
     """Gᵢᵀ with f @ Gᵢᵀ = [f, (r × f)/ρ]: shape (..., 3, 6) for r (..., 3), (..., 2, 3) planar.
 
     ``rho`` is a scalar or an array broadcasting against r[..., 0].
@@ -123,7 +126,7 @@ def moment_blocks(r: np.ndarray, rho) -> np.ndarray:
     return (q @ _L3 + _B3).reshape(r.shape[:-1] + (3, 6))
 
 
-def wrench_map(c_from: np.ndarray, rho_from, c_to: np.ndarray, rho_to) -> np.ndarray:
+def wrench_map(c_from: np.ndarray, rho_from: npt.ArrayLike, c_to: np.ndarray, rho_to: npt.ArrayLike) -> np.ndarray:
     """M with w_to = M w_from for the same force about another reference and length.
 
     [f; (p − c_to) × f / ρ_to] = M [f; (p − c_from) × f / ρ_from], for every p and f:
@@ -151,7 +154,7 @@ def wrench_map(c_from: np.ndarray, rho_from, c_to: np.ndarray, rho_to) -> np.nda
     return M
 
 
-def _torsion_rows(arr: ContactArrays, Gt: np.ndarray, rho) -> np.ndarray:
+def _torsion_rows(arr: ContactArrays, Gt: np.ndarray, rho: float | np.ndarray) -> np.ndarray:
     """The two torsion primitives [n; (r × n ± γ n)/ρ] of every contact, (m, 2, 6)."""
     base = np.einsum("mi,mij->mj", arr.normals, Gt)
     tors = np.zeros_like(base)
@@ -159,7 +162,9 @@ def _torsion_rows(arr: ContactArrays, Gt: np.ndarray, rho) -> np.ndarray:
     return np.stack([base + tors, base - tors], axis=1)
 
 
-def contact_wrenches(arr: ContactArrays, k: int, center, rho) -> tuple[np.ndarray, np.ndarray]:
+def contact_wrenches(
+    arr: ContactArrays, k: int, center: np.ndarray, rho: float | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Primitive wrenches of one grasp's contacts about ``center`` with length ``rho``.
 
     Returns:
@@ -187,8 +192,8 @@ def contact_wrenches(arr: ContactArrays, k: int, center, rho) -> tuple[np.ndarra
 def primitive_wrenches(
     contacts: Sequence[Contact],
     friction_edges: int = DEFAULT_EDGES,
-    center=None,
-    torque_length_m=None,
+    center: npt.ArrayLike | None = None,
+    torque_length_m: float | None = None,
 ) -> np.ndarray:
     """All primitive wrenches of a grasp, stacked by contact.
 
@@ -208,7 +213,7 @@ def primitive_wrenches(
     return contact_wrenches(arr, k, c, rho)[0]
 
 
-def _rho(arr: ContactArrays, c: np.ndarray, rho) -> float:
+def _rho(arr: ContactArrays, c: np.ndarray, rho: float | None) -> float:
     """ρ: ``rho`` checked, else max ‖p_i − c‖, or 1 when that is below MIN_TORQUE_LENGTH."""
     if rho is not None:
         return check_torque_length(rho)
@@ -216,7 +221,7 @@ def _rho(arr: ContactArrays, c: np.ndarray, rho) -> float:
     return r if r >= MIN_TORQUE_LENGTH else 1.0
 
 
-def normalized_wrenches(arr: ContactArrays, k: int):
+def normalized_wrenches(arr: ContactArrays, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """The primitives about the grasp's own scale (:func:`grasp_scale`).
 
     Returns:
@@ -229,7 +234,9 @@ def normalized_wrenches(arr: ContactArrays, k: int):
     return W, counts, c_bar, float(size)
 
 
-def user_convention(arr: ContactArrays, center=None, rho=None) -> tuple[np.ndarray, float]:
+def user_convention(
+    arr: ContactArrays, center: npt.ArrayLike | None = None, rho: float | None = None
+) -> tuple[np.ndarray, float]:
     """The caller's torque reference and length, checked: (c (d,), ρ)."""
     c = np.zeros(arr.dim) if center is None else coordinates("center", center, (arr.dim,))
     return c, _rho(arr, c, rho)
