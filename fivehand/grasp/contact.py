@@ -32,16 +32,16 @@ from typing import Any, cast
 import numpy as np
 
 from .._util.errors import InvalidParameter
-from .._util.validation import choice, number_in_range, real_number
-
-#: The contact models, in the order the docs list them.
-CONTACT_MODELS: tuple[str, ...] = ("fpc", "pcwf", "sfc")
 
 # The bounds (one place, fivehand._util.input_limits): |coordinate| [m] of a contact position or a torque
 # reference (a hand grasps centimetre objects; 10 m leaves room for a world frame); friction μ
 # (rubber on rubber is about 1-2); the soft finger's torsional length γ [m]; contacts per grasp
 # (every metric stays within seconds up to this size, see bench/README.md).
-from .._util.input_limits import MAX_CONTACTS, MAX_COORDINATE, MAX_GAMMA, MAX_MU  # noqa: E402
+from .._util.input_limits import MAX_CONTACTS, MAX_COORDINATE, MAX_GAMMA, MAX_MU
+from .._util.validation import choice, number_in_range, real_number
+
+#: The contact models, in the order the docs list them.
+CONTACT_MODELS: tuple[str, ...] = ("fpc", "pcwf", "sfc")
 
 
 def as_vector(name: str, value: Any, sizes: Sequence[int] = (2, 3)) -> np.ndarray:

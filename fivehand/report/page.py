@@ -52,7 +52,7 @@ figure { display: inline-block; margin: 0 1em 1em 0; } img { max-width: 520px; b
 
 
 def _table(head: list[str], rows: list[list]) -> str:
-    cell = lambda v: html.escape(v if isinstance(v, str) else f"{v:.1f}")  # noqa: E731
+    cell = lambda v: html.escape(v if isinstance(v, str) else f"{v:.1f}")  # noqa: E731 (a one-line local formatter)
     return (
         "<table><tr>"
         + "".join(f"<th>{html.escape(h)}</th>" for h in head)
@@ -130,7 +130,7 @@ def _figure_section(title: str, make: Callable[[Path], tuple[str, list[Path]]], 
         caption, files = make(out)
     except Exception as exc:  # a missing or failing part must not sink the whole report
         return f"<h2>{title}</h2><p class='note'>Skipped: {html.escape(str(exc) or type(exc).__name__)}.</p>"
-    rel = lambda p: Path(p).relative_to(out).as_posix()  # noqa: E731
+    rel = lambda p: Path(p).relative_to(out).as_posix()  # noqa: E731 (a one-line local helper)
     imgs = "".join(
         f"<figure><img src='{html.escape(rel(p))}' alt='{html.escape(Path(p).stem)}'>"
         f"<figcaption>{html.escape(Path(p).name)}</figcaption></figure>"

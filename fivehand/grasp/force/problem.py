@@ -47,8 +47,12 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+import numpy.typing as npt
 
 from ..._util.errors import InvalidParameter
+
+# The largest |component| of the external wrench [N, N·m] and of the normal-force bounds [N] is MAX_FORCE.
+from ..._util.input_limits import MAX_CONTACTS, MAX_FORCE, MIN_TORQUE_LENGTH
 from ..._util.validation import choice, number_in_range
 from ..contact import Contact, as_vector, check_contacts, coordinates, gather_contacts
 from ..friction import DEFAULT_EDGES, MAX_EDGES, MIN_EDGES, check_edges, contact_frames, pyramid_faces
@@ -56,8 +60,6 @@ from ..grasp_matrix import grasp_matrix_rows
 from ..wrench import grasp_scale, moment_blocks
 
 OBJECTIVES: tuple[str, ...] = ("l2", "normal")
-#: Largest |component| of the external wrench [N, N·m] and of the normal-force bounds [N].
-from ..._util.input_limits import MAX_CONTACTS, MAX_FORCE, MIN_TORQUE_LENGTH  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -92,7 +94,7 @@ class GraspForceQP:
     A: np.ndarray
     b: np.ndarray
     C: np.ndarray
-    l: np.ndarray
+    l: np.ndarray  # noqa: E741 (ProxQP's name for the lower bounds, l <= C x <= u; a public field)
     u: np.ndarray
     contacts: tuple[Contact, ...]
     slices: tuple[slice, ...]
@@ -147,8 +149,9 @@ def uniform_slices(m: int, nv: int) -> tuple[slice, ...]:
 
 @dataclass(frozen=True)
 class _Layout:
-    """Where every coefficient of the QP goes, for one structure of contacts (dimension,
-    models, k); built once per structure and reused (:func:`_layout`).
+    """Where every coefficient of the QP goes, for one structure of contacts (dimension, models, k).
+
+    Built once per structure and reused (:func:`_layout`).
     """
 
     n: int
@@ -172,7 +175,7 @@ def _layout(dim: int, frictionless: bytes, soft: bytes, k: int) -> _Layout:
     row = tan_row = 0
     for i in range(m):
         if frictionless[i]:  # tangents fixed by equalities, no cone rows
-            for t in range(dim - 1):
+            for _ in range(dim - 1):
                 tan_r += [tan_row] * dim
                 tan_c += list(range(off[i], off[i] + dim))
                 tan_row += 1
@@ -203,7 +206,7 @@ def _layout(dim: int, frictionless: bytes, soft: bytes, k: int) -> _Layout:
     )
 
 
-def _torque_bounds(jacobian, tau_max, n: int):
+def _torque_bounds(jacobian: npt.ArrayLike, tau_max: npt.ArrayLike | None, n: int) -> tuple[np.ndarray, np.ndarray]:
     """(Jᵀ, τ_max) checked: J (n, nv), τ_max scalar or (nv,) and > 0."""
     J = np.asarray(jacobian, dtype=float)
     if J.ndim != 2 or J.shape[0] != n:
@@ -226,16 +229,16 @@ def _torque_bounds(jacobian, tau_max, n: int):
 
 def build_grasp_force_qp(
     contacts: Sequence[Contact],
-    external_wrench=None,
+    external_wrench: npt.ArrayLike | None = None,
     *,
     friction_edges: int = DEFAULT_EDGES,
-    center=None,
+    center: npt.ArrayLike | None = None,
     objective: str = "l2",
     regularization: float = 1e-6,
     min_normal_force: float = 0.0,
     max_normal_force: float | None = None,
-    jacobian=None,
-    tau_max=None,
+    jacobian: npt.ArrayLike | None = None,
+    tau_max: npt.ArrayLike | None = None,
 ) -> GraspForceQP:
     """The grasp-force QP for ``contacts`` balancing ``external_wrench``.
 
@@ -292,8 +295,8 @@ def build_grasp_force_qp(
     S = contact_frames(arr.normals)
     # equilibrium about the contacts' centroid with torques divided by the grasp's size:
     # the same equations as G x = -w_ext, well conditioned at every scale and placement
-    c_bar, size = grasp_scale(arr.positions)
-    size = float(size)
+    c_bar, scale = grasp_scale(arr.positions)
+    size = float(scale)
     A = np.zeros((d + lay.n_tangent, n))
     if arr.soft.any():
         A[:d] = grasp_matrix_rows(arr, c_bar, size).T
@@ -330,15 +333,15 @@ def build_grasp_force_qp(
             C[lay.torsion_at] = tors.ravel()
     normals = C[n_cone:r1]
     normals[lay.normal_at] = arr.normals.ravel()
-    l = np.empty(C.shape[0])
+    lo = np.empty(C.shape[0])
     u = np.empty(C.shape[0])
-    l[:n_cone] = -np.inf
+    lo[:n_cone] = -np.inf
     u[:n_cone] = 0.0
-    l[n_cone:r1] = f_min
+    lo[n_cone:r1] = f_min
     u[n_cone:r1] = f_max
     if n_tau:
         C[r1:] = JT
-        l[r1:] = -t
+        lo[r1:] = -t
         u[r1:] = t
     blocks = {"cone": slice(0, n_cone), "normal": slice(n_cone, r1), "torque": slice(r1, C.shape[0])}
     if f_min == 0.0 and f_max == math.inf:  # the face rows sum to −k μ cos(π/k) n·f
@@ -363,7 +366,7 @@ def build_grasp_force_qp(
         A=A,
         b=b,
         C=C,
-        l=l,
+        l=lo,
         u=u,
         contacts=contacts,
         slices=lay.slices,
@@ -387,7 +390,8 @@ def build_grasp_force_qp(
 
 
 def _moved_wrench(w: np.ndarray, dlt: np.ndarray, size: float) -> np.ndarray:
-    """The wrench w (about c) about c̄ = c − dlt with torques divided by ``size``:
+    """The wrench w (about c) about c̄ = c − dlt with torques divided by ``size``.
+
     [f; (τ + dlt × f) / size] (planar: τ + dlt_x f_y − dlt_y f_x).
     """
     out = w.copy()
@@ -483,17 +487,25 @@ def _plan(m: int, k: int) -> _Plan:
         kept_cone=np.arange(n_cone),
         kept_all=np.arange(n_cone + m),
     )
-    for a in (M, at, template, u_cone, l_cone, out.eye, out.kept_cone, out.kept_all):
-        a.setflags(write=False)
+    for frozen in (M, at, template, u_cone, l_cone, out.eye, out.kept_cone, out.kept_all):
+        frozen.setflags(write=False)
     return out
 
 
 def _build_plain(
-    contacts, external_wrench, friction_edges, center, objective, regularization, min_normal_force, max_normal_force
+    contacts: Sequence[Contact],
+    external_wrench: npt.ArrayLike | None,
+    friction_edges: int,
+    center: npt.ArrayLike | None,
+    objective: str,
+    regularization: float,
+    min_normal_force: float,
+    max_normal_force: float | None,
 ) -> GraspForceQP | None:
-    """:func:`build_grasp_force_qp` for plain spatial contacts without joint torques, or None
-    (the general path then builds, and raises for bad input: every check here either passes
-    or defers to it).
+    """:func:`build_grasp_force_qp` for plain spatial contacts without joint torques, or None.
+
+    On None the general path builds, and raises for bad input: every check here either passes
+    or defers to it.
     """
     cs = contacts if type(contacts) is tuple else tuple(contacts)
     m = len(cs)
@@ -541,7 +553,8 @@ def _build_plain(
     R = P - c_bar
     size = math.sqrt(np.maximum.reduce(np.add.reduce(R * R, axis=1)))
     if not size >= MIN_TORQUE_LENGTH:  # coincident contacts, or an underflow: the general rule
-        c_bar, size = grasp_scale(P)
+        c_bar, scale = grasp_scale(P)
+        size = float(scale)
         R = P - c_bar
     size = float(size)
     F = np.empty((m, 18))
@@ -580,10 +593,10 @@ def _build_plain(
     x, y, z = (c_bar if c is None else c_bar - c).tolist()  # c − c̄ = −(this)
     bl = [-f0, -f1, -f2, -(t0 - y * f2 + z * f1) / size, -(t1 - z * f0 + x * f2) / size, -(t2 - x * f1 + y * f0) / size]
     b = np.array(bl)
-    l, u = pl.l_cone.copy(), pl.u_cone.copy()
+    lo, u = pl.l_cone.copy(), pl.u_cone.copy()
     implied = f_min == 0.0 and f_max == math.inf  # the face rows imply n·f >= 0
     if not implied:
-        l[n_cone:] = f_min
+        lo[n_cone:] = f_min
         u[n_cone:] = f_max
     normals = C[n_cone:]
     if objective == "l2":
@@ -596,7 +609,7 @@ def _build_plain(
         A=A,
         b=b,
         C=C,
-        l=l,
+        l=lo,
         u=u,
         contacts=cs,
         slices=pl.slices,

@@ -83,7 +83,7 @@ STATUS = {
 }
 
 
-def configure(settings, eps_abs: float = EPS_ABS, max_iter: int = 1000) -> None:
+def configure(settings: proxsuite.proxqp.Settings, eps_abs: float = EPS_ABS, max_iter: int = 1000) -> None:
     """The ProxQP settings used throughout: tight absolute, no relative tolerance."""
     settings.eps_abs = eps_abs
     settings.eps_rel = 0.0
@@ -103,7 +103,7 @@ def configure(settings, eps_abs: float = EPS_ABS, max_iter: int = 1000) -> None:
 
 def setup_reduced(
     red: ReducedQP, eps_abs: float, max_iter: int, *, precondition: bool = False, mu: float | None = None
-):
+) -> proxsuite.proxqp.dense.QP:
     """A ProxQP dense solver object (PrimalDualLDLT) initialised on a reduced QP."""
     n, n_in = red.H.shape[0], red.C.shape[0]
     solver = _DENSE_QP(n, 0, n_in, False, _DENSE, DENSE_BACKEND)
@@ -114,7 +114,7 @@ def setup_reduced(
 
 def setup_sparse(
     qp: GraspForceQP, eps_abs: float, max_iter: int, *, precondition: bool = False, mu: float | None = None
-):
+) -> proxsuite.proxqp.sparse.QP:
     """A ProxQP sparse solver object on the full problem (equalities kept)."""
     import scipy.sparse as sp
 
@@ -135,9 +135,10 @@ def setup_sparse(
     return solver
 
 
-def setup_full(qp: GraspForceQP, start: ProjectedStart, eps_abs: float, max_iter: int):
-    """A ProxQP dense solver (PrimalDualLDLT) on the full problem with its equalities, its
-    inequality rows those of ``start``, set to start at ``start`` with μ = ``LDP_MU``.
+def setup_full(qp: GraspForceQP, start: ProjectedStart, eps_abs: float, max_iter: int) -> proxsuite.proxqp.dense.QP:
+    """A ProxQP dense solver (PrimalDualLDLT) on the full problem with its equalities.
+
+    Its inequality rows are those of ``start``, and it is set to start at ``start`` with μ = ``LDP_MU``.
     """
     n, d, k = qp.n, qp.A.shape[0], start.C.shape[0]
     solver = _DENSE_QP(n, d, k, False, _DENSE, DENSE_BACKEND)
@@ -149,7 +150,9 @@ def setup_full(qp: GraspForceQP, start: ProjectedStart, eps_abs: float, max_iter
     return solver
 
 
-def batch_solvers(reds: Sequence[ReducedQP], eps_abs: float = EPS_ABS, max_iter: int = 1000):
+def batch_solvers(
+    reds: Sequence[ReducedQP], eps_abs: float = EPS_ABS, max_iter: int = 1000
+) -> proxsuite.proxqp.dense.VectorQP:
     """A ``proxsuite.proxqp.dense.VectorQP`` of initialised solvers, one per reduced QP.
 
     A VectorQP, not a BatchQP: ``BatchQP.init_qp_in_place`` takes no backend (it gets
@@ -168,16 +171,23 @@ class Run:
     outer: int
 
 
-def run_of(results) -> Run:
+def run_of(results: proxsuite.proxqp.Results) -> Run:
     """What one ProxQP solve did, from its ``results``."""
     info = results.info
     return Run(STATUS.get(info.status, "not_run"), int(info.iter), int(info.iter_ext))
 
 
-def run_chunked(solver, max_iter: int, deadline: float, start=None, continued: bool = False) -> Run:
-    """Run ``solver`` for at most ``max_iter`` iterations, in chunks of ``CHUNK``, and
-    stop between chunks once ``deadline`` (perf_counter) has passed. ``continued``:
-    go on from the solver's previous result instead of starting.
+def run_chunked(
+    solver: proxsuite.proxqp.dense.QP | proxsuite.proxqp.sparse.QP,
+    max_iter: int,
+    deadline: float,
+    start: tuple[np.ndarray, np.ndarray] | None = None,
+    continued: bool = False,
+) -> Run:
+    """Run ``solver`` for at most ``max_iter`` iterations, in chunks of ``CHUNK``.
+
+    It stops between chunks once ``deadline`` (perf_counter) has passed. ``start``: the (x, z)
+    to start from. ``continued``: go on from the solver's previous result instead of starting.
     """
     st = solver.settings
     st.max_iter = min(CHUNK, max_iter)
@@ -213,10 +223,17 @@ class Budget:
 
     @property
     def deadline(self) -> float:
+        """The perf_counter time [s] at which the solve stops."""
         return self.t0 + self.time_limit
 
 
-def make_budget(qp: GraspForceQP, eps_abs, max_iter, time_limit, t0, repeatable=False) -> Budget:
+def make_budget(
+    qp: GraspForceQP, eps_abs: float, max_iter: int, time_limit: float, t0: float, repeatable: bool = False
+) -> Budget:
+    """The :class:`Budget` of one solve of ``qp`` started at ``t0`` (perf_counter), its limits checked.
+
+    ``eps_abs`` is scaled up for problems asking for more than ``ABSOLUTE_UP_TO`` [N] (:func:`force_scale`).
+    """
     if not (type(eps_abs) is float and 0.0 < eps_abs < np.inf):
         eps_abs = positive_number("eps_abs", eps_abs)
     if not (type(max_iter) is int and 1 <= max_iter <= 10**7):
@@ -227,7 +244,8 @@ def make_budget(qp: GraspForceQP, eps_abs, max_iter, time_limit, t0, repeatable=
 
 
 def force_scale(qp: GraspForceQP) -> float:
-    """The size of the forces the problem asks for [N]: max(1, |b|, finite |l|, |u|);
+    """The size of the forces the problem asks for [N]: max(1, |b|, finite |l|, |u|).
+
     ProxQP's absolute tolerances are taken relative to it.
     """
     if qp.force_scale is not None:  # found by the builder
@@ -238,9 +256,7 @@ def force_scale(qp: GraspForceQP) -> float:
 
 
 def feasible_within_cap(qp: GraspForceQP, cap: float = MAX_FORCE) -> bool:
-    """Exact check (HiGHS LP) that some x with |x_i| <= ``cap`` satisfies A x = b and
-    l <= C x <= u.
-    """
+    """Exact check (HiGHS LP) that some x with |x_i| <= ``cap`` satisfies A x = b and l <= C x <= u."""
     from scipy.optimize import linprog
 
     fu, fl = np.isfinite(qp.u), np.isfinite(qp.l)

@@ -44,7 +44,7 @@ class ReducedQP:
     H: np.ndarray
     g: np.ndarray
     C: np.ndarray
-    l: np.ndarray
+    l: np.ndarray  # noqa: E741 (ProxQP's name for the lower bounds, l <= C x <= u; a public field)
     u: np.ndarray
     eq_gap: float
     rows: np.ndarray | None = None
@@ -56,8 +56,9 @@ class ReducedQP:
 
 
 def full_duals(z: np.ndarray, rows: np.ndarray | None, n_in: int) -> np.ndarray:
-    """Multipliers of all ``n_in`` inequality rows from those ``z`` of the rows ``rows`` (None:
-    all rows), 0 elsewhere.
+    """Multipliers of all ``n_in`` inequality rows from those ``z`` of the rows ``rows``, 0 elsewhere.
+
+    ``rows`` None means all rows.
     """
     if rows is None:
         return np.array(z)
@@ -74,9 +75,10 @@ def full_duals(z: np.ndarray, rows: np.ndarray | None, n_in: int) -> np.ndarray:
 QR_PIVOT_RATIO = 1e-6
 
 
-def _null_space_qr(A: np.ndarray):
-    """(P, Z) from a Householder QR of Aᵀ = Q R: P = Q₁ R⁻ᵀ, Z = Q₂; None when A is close
-    to rank deficient (:data:`QR_PIVOT_RATIO`).
+def _null_space_qr(A: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """(P, Z) from a Householder QR of Aᵀ = Q R: P = Q₁ R⁻ᵀ, Z = Q₂.
+
+    None when A is close to rank deficient (:data:`QR_PIVOT_RATIO`).
     """
     qr = full_row_rank_qr(A, pivot_ratio=QR_PIVOT_RATIO)
     if qr is None:
@@ -86,8 +88,9 @@ def _null_space_qr(A: np.ndarray):
     return Q[:, :m] @ Rinv.T, np.ascontiguousarray(Q[:, m:])
 
 
-def _null_space_svd(A: np.ndarray):
-    """(P, Z) from one SVD of A = U S Vᵀ, the rank r decided at 1e-10 relative:
+def _null_space_svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(P, Z) from one SVD of A = U S Vᵀ, the rank r decided at 1e-10 relative.
+
     P = V_r S_r⁻¹ U_rᵀ (the pseudo-inverse), Z = the last n − r columns of V.
     """
     U, s, Vt = np.linalg.svd(A)
@@ -97,7 +100,7 @@ def _null_space_svd(A: np.ndarray):
 
 #: Null spaces kept for reuse, keyed by the bytes of A: the same grasp under another
 #: load (or objective, or bounds) has the same A, and its QR is then skipped.
-_NULL_SPACES: dict = {}
+_NULL_SPACES: dict[tuple[tuple[int, ...], bytes], tuple[np.ndarray, np.ndarray]] = {}
 
 
 _NULL_SPACES_MAX = 256
@@ -106,9 +109,10 @@ _NULL_SPACES_MAX = 256
 _NULL_SPACES_LOCK = threading.Lock()
 
 
-def _null_space(A: np.ndarray):
-    """(P, Z) with x0 = P b the minimum-norm solution of A x = b and Z an orthonormal
-    null-space basis (both read-only, shared between calls with the same A).
+def _null_space(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(P, Z) with x0 = P b the minimum-norm solution of A x = b and Z an orthonormal null-space basis.
+
+    Both are read-only, shared between calls with the same A.
     """
     key = (A.shape, A.tobytes())
     hit = _NULL_SPACES.get(key)
@@ -125,8 +129,9 @@ def _null_space(A: np.ndarray):
 
 
 def kept_rows(qp: GraspForceQP) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
-    """``rows, C, l, u``: the indices ``_implied_rows`` keeps (None: all) and those inequality
-    rows (a leading block is sliced, not gathered).
+    """``rows, C, l, u``: the indices ``_implied_rows`` keeps (None: all) and those inequality rows.
+
+    A leading block is sliced, not gathered.
     """
     rows = _implied_rows(qp)
     if rows is None:
@@ -138,9 +143,10 @@ def kept_rows(qp: GraspForceQP) -> tuple[np.ndarray | None, np.ndarray, np.ndarr
 
 
 def _implied_rows(qp: GraspForceQP) -> np.ndarray | None:
-    """Indices of the inequality rows to keep: all but the normal-force rows n·f >= 0
-    that the friction rows imply (f_min = 0, no f_max, a contact with cone rows and
-    μ > 0, where the face rows sum to −k μ cos(π/k) n·f <= 0). None when all are kept.
+    """Indices of the inequality rows to keep; None when all are kept.
+
+    All but the normal-force rows n·f >= 0 that the friction rows imply (f_min = 0, no f_max,
+    a contact with cone rows and μ > 0, where the face rows sum to −k μ cos(π/k) n·f <= 0).
     """
     if qp.kept_rows is not None:  # found by the builder
         return qp.kept_rows if len(qp.kept_rows) < qp.C.shape[0] else None
@@ -180,9 +186,11 @@ def leading_block(rows: np.ndarray | None) -> bool:
 
 
 def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
-    """Eliminate the equalities of ``qp``: a QR of Aᵀ when A is well away from
-    rank deficiency, else one SVD of A (which also decides the rank); the null
-    space of an A seen before is reused. Implied normal-force rows are dropped.
+    """Eliminate the equalities of ``qp``: a QR of Aᵀ, or one SVD of A near rank deficiency.
+
+    The QR is used when A is well away from rank deficiency, else one SVD of A (which also
+    decides the rank); the null space of an A seen before is reused. Implied normal-force rows
+    are dropped.
 
     With H = h·I (every objective the builder makes) the reduced Hessian is h·I and
     the reduced gradient Zᵀg exactly: x0 lies in the range of Aᵀ, orthogonal to Z.
@@ -191,7 +199,7 @@ def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
     P, Z = _null_space(A)
     x0 = P @ b
     eq_gap = float(np.maximum.reduce(np.abs(A @ x0 - b))) if b.size else 0.0
-    rows, C, l, u = kept_rows(qp)
+    rows, C, lo, u = kept_rows(qp)
     shift = C @ x0
     H, g = qp.H, qp.g
     h = multiple_of_identity(H)
@@ -200,7 +208,7 @@ def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
         gr = Z.T @ g if g.any() else np.zeros(Z.shape[1])
     else:
         Hr, gr = Z.T @ (H @ Z), Z.T @ (H @ x0 + g)
-    return ReducedQP(x0=x0, Z=Z, H=Hr, g=gr, C=C @ Z, l=l - shift, u=u - shift, eq_gap=eq_gap, rows=rows, h=h)
+    return ReducedQP(x0=x0, Z=Z, H=Hr, g=gr, C=C @ Z, l=lo - shift, u=u - shift, eq_gap=eq_gap, rows=rows, h=h)
 
 
 #: A row of C y within this of its bound (relative to 1 + |bound|) is active when polishing.
@@ -247,7 +255,7 @@ def polish(red: ReducedQP, y: np.ndarray) -> np.ndarray:
     Cyp = C @ yp
     feasible = np.all(np.isfinite(yp)) and np.all(Cyp >= lo - CHECK_TOL) and np.all(Cyp <= up + CHECK_TOL)
 
-    def objective(v):
+    def objective(v: np.ndarray) -> float:
         return 0.5 * v @ (H @ v) + g @ v
 
     if feasible and objective(yp) <= objective(y) + 1e-9 * (1.0 + abs(objective(y))):

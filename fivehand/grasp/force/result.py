@@ -66,7 +66,7 @@ class GraspForceResult:
         return self.qp.equality_residual(self.x) <= tol and self.qp.inequality_violation(self.x) <= tol
 
 
-def _split(qp: GraspForceQP, x: np.ndarray):
+def _split(qp: GraspForceQP, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(forces (m, d), torsion (m,)) from the stacked x, without a loop when all contacts alike."""
     sl = qp.slices
     m, d, n = len(sl), qp.contacts[0].dim, qp.n
@@ -81,13 +81,13 @@ def _split(qp: GraspForceQP, x: np.ndarray):
 
 def make_result(
     qp: GraspForceQP,
-    x,
+    x: np.ndarray | None,
     status: str,
     reason: str,
     iterations: int,
     solve_time: float,
     tol: float = CHECK_TOL,
-    duals=None,
+    duals: np.ndarray | None = None,
 ) -> GraspForceResult:
     """Assemble a :class:`GraspForceResult` from a candidate ``x`` (or None).
 

@@ -1,5 +1,6 @@
-"""Solve the grasp-force QP of :mod:`.problem` with ProxSuite (ProxQP): one problem, a
-sequence of problems of one shape, or a batch.
+"""Solve the grasp-force QP of :mod:`.problem` with ProxSuite (ProxQP).
+
+One problem, a sequence of problems of one shape, or a batch.
 
 :func:`route` decides, once for all three entry points, how a problem is solved:
 
@@ -22,7 +23,7 @@ one shape and updates it in place. Every solve is bounded (:mod:`.proxqp`, "Budg
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -74,13 +75,14 @@ class Route:
     path: str
     reduced: ReducedQP | None = None
     y: np.ndarray | None = None
-    start: tuple | None = None
+    start: tuple[np.ndarray, np.ndarray] | None = None
 
 
 def route(qp: GraspForceQP, ldp: bool = True) -> Route:
-    """The one decision of how ``qp`` is solved, shared by :func:`solve_grasp_force_qp`,
-    :class:`GraspForceSolver` and :func:`solve_batch` (module docs). ``ldp``: compute the
-    least-distance start (a warm-started solve brings its own).
+    """The one decision of how ``qp`` is solved (module docs).
+
+    Shared by :func:`solve_grasp_force_qp`, :class:`GraspForceSolver` and :func:`solve_batch`.
+    ``ldp``: compute the least-distance start (a warm-started solve brings its own).
     """
     if qp.n > DENSE_MAX_VARS:
         return Route("sparse")
@@ -112,6 +114,7 @@ def solve_grasp_force_qp(
     """Solve ``qp`` with ProxQP, within the budget of the module docs.
 
     Args:
+        qp: The problem (:func:`~.problem.build_grasp_force_qp`).
         eps_abs: ProxQP's absolute tolerance [N], multiplied by force_scale / 1e3 for
             problems asking for more than 1 kN (:func:`force_scale`).
         max_iter: iterations of the first attempt (the retry gets 10×).
@@ -137,6 +140,7 @@ def solve_grasp_force_qp(
             return res
     way = route(qp, ldp=warm_start is None)
     red = way.reduced
+    assert red is not None  # every dense route reduces (the sparse one returned above)
     if way.path == "outside_span":
         return make_result(
             qp,
@@ -148,6 +152,7 @@ def solve_grasp_force_qp(
             time.perf_counter() - t0,
         )
     if way.path == "free":  # no inequality binds: the equality optimum is the answer
+        assert way.y is not None  # the "free" route carries its optimum
         return _finish(qp, red, way.y, "solved", Run("solved", 0, 0), bud, duals=np.zeros(qp.C.shape[0]))
     if way.path == "fixed":  # the equalities fix the forces, and they violate a bound
         return make_result(qp, None, "infeasible", infeasible_reason(qp), 0, time.perf_counter() - t0)
@@ -166,9 +171,10 @@ def solve_grasp_force_qp(
 
 
 def _solve_from_projected_ldp(qp: GraspForceQP, bud: Budget) -> GraspForceResult | None:
-    """A cold dense solve on the full problem (equalities kept), started at its exact optimum
-    (:func:`projected_ldp_start`); None when that does not apply or ProxQP does not certify
-    the point within ``PROBE_ITER`` iterations (the elimination path then solves from
+    """A cold dense solve on the full problem (equalities kept), started at its exact optimum.
+
+    The optimum is :func:`projected_ldp_start`'s; None when that does not apply or ProxQP does not
+    certify the point within ``PROBE_ITER`` iterations (the elimination path then solves from
     scratch, so the answer never depends on this path). ProxQP's own convergence test
     (primal and dual residuals and the duality gap, to ``eps_abs``) decides the answer; from
     this start it usually passes at once (0 iterations).
@@ -187,7 +193,13 @@ def _solve_from_projected_ldp(qp: GraspForceQP, bud: Budget) -> GraspForceResult
     return res if res.status == "solved" else None
 
 
-def _probe_and_finish(qp: GraspForceQP, red: ReducedQP | None, solver, bud: Budget, start=None) -> GraspForceResult:
+def _probe_and_finish(
+    qp: GraspForceQP,
+    red: ReducedQP | None,
+    solver: proxsuite.proxqp.dense.QP | proxsuite.proxqp.sparse.QP,
+    bud: Budget,
+    start: tuple[np.ndarray, np.ndarray] | None = None,
+) -> GraspForceResult:
     """Run the first attempt with the LP probe of the module docs, then finish."""
     n_in = qp.C.shape[0]
     run = run_chunked(solver, min(proxqp.PROBE_ITER, bud.max_iter), bud.deadline, start)
@@ -204,9 +216,10 @@ def _probe_and_finish(qp: GraspForceQP, red: ReducedQP | None, solver, bud: Budg
     return _finish(qp, red, y, run.status, run, bud, retry, duals=duals, feasible=known)
 
 
-def _retry(qp: GraspForceQP, red: ReducedQP | None, first: Run, bud: Budget):
-    """The second attempt after a failed solve of a feasible QP: preconditioned,
-    ``RETRY_FACTOR`` times the iterations, larger starting penalties, from scratch
+def _retry(qp: GraspForceQP, red: ReducedQP | None, first: Run, bud: Budget) -> Callable[[], GraspForceResult]:
+    """The second attempt after a failed solve of a feasible QP, to be called.
+
+    Preconditioned, ``RETRY_FACTOR`` times the iterations, larger starting penalties, from scratch
     (``red`` None: on the sparse path).
     """
 
@@ -242,10 +255,19 @@ def _stopped_reason(run: Run, bud: Budget, elapsed: float) -> str:
 
 
 def _finish(
-    qp, red, y, status, run: Run, bud: Budget, retry=None, duals=None, feasible: bool | None = None
+    qp: GraspForceQP,
+    red: ReducedQP | None,
+    y: np.ndarray,
+    status: str,
+    run: Run,
+    bud: Budget,
+    retry: Callable[[], GraspForceResult] | None = None,
+    duals: np.ndarray | None = None,
+    feasible: bool | None = None,
 ) -> GraspForceResult:
-    """Turn ProxQP's answer into a result; confirm infeasibility before reporting it
-    (``feasible``: already known from the LP).
+    """Turn ProxQP's answer into a result; confirm infeasibility before reporting it.
+
+    ``feasible``: already known from the LP.
     """
     if status == "solved" and bud.repeatable and red is not None:
         y = polish(red, y)
@@ -261,9 +283,12 @@ def _finish(
     return make_result(qp, x, status if status != "not_run" else "max_iter", reason, run.inner, elapsed, duals=duals)
 
 
-def _finish_reduced(qp: GraspForceQP, red: ReducedQP, results, bud: Budget) -> tuple[GraspForceResult, Run]:
-    """The result of a dense solve that ran on ``red`` (ProxQP's ``results``), retried on failure,
-    and what that solve did.
+def _finish_reduced(
+    qp: GraspForceQP, red: ReducedQP, results: proxsuite.proxqp.Results, bud: Budget
+) -> tuple[GraspForceResult, Run]:
+    """The result of a dense solve that ran on ``red`` (ProxQP's ``results``), and what that solve did.
+
+    A failed solve is retried.
     """
     run = run_of(results)
     res = _finish(
@@ -307,12 +332,12 @@ class GraspForceSolver:
     def solve(self, qp: GraspForceQP) -> GraspForceResult:
         """Solve ``qp``; never raises for an infeasible problem (see the status)."""
         t0 = time.perf_counter()
-        kw = dict(eps_abs=self.eps_abs, max_iter=self.max_iter, time_limit=self.time_limit)
         way = route(qp)
         if way.path != "iterate":  # too large, or decided without ProxQP's iterations
             self._solver = None
-            return solve_grasp_force_qp(qp, **kw)
+            return solve_grasp_force_qp(qp, eps_abs=self.eps_abs, max_iter=self.max_iter, time_limit=self.time_limit)
         red, start = way.reduced, way.start
+        assert red is not None  # the "iterate" route always has its reduced QP
         bud = make_budget(qp, self.eps_abs, self.max_iter, self.time_limit, t0)
         shape = (red.H.shape[0], red.C.shape[0])
         s = self._solver
@@ -355,7 +380,8 @@ def solve_batch(
     """Solve many QPs at once with ``proxsuite.proxqp.dense.solve_in_parallel``.
 
     Each solver starts at its least-distance point as in :func:`solve_grasp_force_qp`
-    (written into its results, since ``solve_in_parallel`` passes no start). Each result equals :func:`solve_grasp_force_qp` on the same QP (same settings;
+    (written into its results, since ``solve_in_parallel`` passes no start). Each result equals
+    :func:`solve_grasp_force_qp` on the same QP (same settings;
     a failed solve is retried the same way, and ``time_limit`` applies to each retry);
     ``solve_time`` is the wall time from the start of the batch to that result.
     """
@@ -363,9 +389,11 @@ def solve_batch(
     num_threads = int(number_in_range("num_threads", num_threads, 1, 1024))
     max_iter = int(number_in_range("max_iter", max_iter, 1, 10**7))
     time_limit = positive_number("time_limit", time_limit, "s")
-    kw = dict(eps_abs=eps_abs, max_iter=max_iter, time_limit=time_limit)
     t0 = time.perf_counter()
-    buds, reds, live, begins = [], [], [], []
+    buds: list[Budget] = []
+    reds: list[ReducedQP | None] = []
+    live: list[int] = []
+    begins: list[tuple[np.ndarray, np.ndarray] | None] = []
     for i, qp in enumerate(qps):
         buds.append(make_budget(qp, eps_abs, max_iter, time_limit, t0))
         way = route(qp)
@@ -375,7 +403,9 @@ def solve_batch(
             begins.append(way.start)
     solvers = []
     for i, start in zip(live, begins, strict=False):
-        s = setup_reduced(reds[i], buds[i].eps_abs, max_iter, mu=None if start is None else LDP_MU)
+        red_i = reds[i]
+        assert red_i is not None  # an "iterate" route
+        s = setup_reduced(red_i, buds[i].eps_abs, max_iter, mu=None if start is None else LDP_MU)
         if start is not None:  # solve_in_parallel takes no start: it goes in the results
             s.results.x[:] = start[0]
             s.results.z[:] = start[1]
@@ -388,8 +418,9 @@ def solve_batch(
     out = []
     for i, (qp, red) in enumerate(zip(qps, reds, strict=False)):
         if i not in slot:  # nothing for ProxQP to do here: the single-problem path decides
-            out.append(solve_grasp_force_qp(qp, **kw))
+            out.append(solve_grasp_force_qp(qp, eps_abs=eps_abs, max_iter=max_iter, time_limit=time_limit))
             continue
+        assert red is not None  # an "iterate" route
         bud = Budget(buds[i].eps_abs, max_iter, time_limit, time.perf_counter())
         r, _ = _finish_reduced(qp, red, vec[slot[i]].results, bud)
         out.append(with_time(r, time.perf_counter() - t0))

@@ -11,7 +11,9 @@ same shape starts the next solve (:func:`warm_point`).
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
+from typing import Final
 
 import numpy as np
 from scipy.linalg import lapack
@@ -23,8 +25,15 @@ from .problem import GraspForceQP
 from .reduce import ReducedQP, kept_rows, multiple_of_identity
 from .result import CHECK_TOL, GraspForceResult
 
+
+class _Verdict(enum.Enum):
+    """The type of :data:`INCONSISTENT` (an enum member, so that the checker narrows ``is`` tests)."""
+
+    INCONSISTENT = enum.auto()
+
+
 #: Returned by :func:`ldp_start` when the inequalities are inconsistent.
-INCONSISTENT = object()
+INCONSISTENT: Final = _Verdict.INCONSISTENT
 
 
 #: Starting penalty μ of a solve started from the LDP point (the optimum up to round-off):
@@ -32,7 +41,7 @@ INCONSISTENT = object()
 LDP_MU = 1e-5
 
 
-def ldp_start(red: ReducedQP):
+def ldp_start(red: ReducedQP) -> tuple[np.ndarray, np.ndarray] | _Verdict | None:
     """ProxQP's starting point (y, z) from the least-distance problem, or None.
 
     After the elimination the Hessian of every QP the builder makes is h·I (Z is
@@ -47,7 +56,7 @@ def ldp_start(red: ReducedQP):
     :func:`projected_ldp_start` (Z the projector onto null(A), C the rows C Z): only H (or
     ``red.h``), g, C, l and u are read.
     """
-    H, C, l, u = red.H, red.C, red.l, red.u
+    H, C, lo, u = red.H, red.C, red.l, red.u
     n, m = H.shape[0], C.shape[0]
     if n == 0 or m == 0:
         return None
@@ -57,8 +66,8 @@ def ldp_start(red: ReducedQP):
         if not h > 0.0 or np.maximum.reduce(np.abs(H - h * np.eye(n)), axis=None) > 1e-12 * h:
             return None
     gz = not red.g.any()  # y_c = −g / h = 0
-    if np.maximum.reduce(l) == -np.inf:  # every row one-sided above (friction and normal rows)
-        sign = -1.0  # G v >= h: −C v >= −(u − C y_c)
+    if np.maximum.reduce(lo) == -np.inf:  # every row one-sided above (friction and normal rows)
+        sign: float | np.ndarray = -1.0  # G v >= h: −C v >= −(u − C y_c)
         if gz:
             yc, rhs = None, -u
         else:
@@ -67,13 +76,13 @@ def ldp_start(red: ReducedQP):
             rhs -= u
     else:
         upper = u < np.inf
-        lower = l > -np.inf
+        lower = lo > -np.inf
         if (upper & lower).any():  # torque rows (two-sided): left to ProxQP alone
             return None
         yc = red.g * (-1.0 / h)
         Cy = C @ yc
         sign = np.where(upper, -1.0, 1.0)  # G v >= h: −C v >= −(u − C y_c) above, C v >= l − C y_c below
-        rhs = np.where(upper, Cy - u, l - Cy)
+        rhs = np.where(upper, Cy - u, lo - Cy)
     s = float(np.maximum.reduce(rhs))
     if not s > 0.0:  # v = 0 already satisfies every row
         return (np.zeros(n) if yc is None else yc), np.zeros(m)
@@ -112,24 +121,25 @@ PROJECTED_PIVOT_RATIO = 1e-3
 
 @dataclass(frozen=True)
 class ProjectedStart:
-    """The exact optimum of a QP (equalities kept) and its multipliers, from
-    :func:`projected_ldp_start`: x (n,), y (n_eq,) of A x = b, z (k,) of the rows ``rows``
-    of C (C, l, u: those rows).
+    """The exact optimum of a QP (equalities kept) and its multipliers, from :func:`projected_ldp_start`.
+
+    x (n,), y (n_eq,) of A x = b, z (k,) of the rows ``rows`` of C (C, l, u: those rows).
     """
 
     x: np.ndarray
     y: np.ndarray
     z: np.ndarray
     C: np.ndarray
-    l: np.ndarray
+    l: np.ndarray  # noqa: E741 (ProxQP's name for the lower bounds, l <= C x <= u; a public field)
     u: np.ndarray
     rows: np.ndarray | None
 
 
 def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
-    """The optimum of ``qp`` by one least-distance problem on the full variables, or None when
-    it does not apply (H not h·I, A not clearly of full row rank, a two-sided row, inconsistent
-    rows, or no row binds at the equality optimum: the elimination path handles those).
+    """The optimum of ``qp`` by one least-distance problem on the full variables, or None.
+
+    None when it does not apply (H not h·I, A not clearly of full row rank, a two-sided row,
+    inconsistent rows, or no row binds at the equality optimum: the elimination path handles those).
 
     With N = I − Aᵀ(AAᵀ)⁻¹A the projector onto null(A) and x0 = Aᵀ(AAᵀ)⁻¹b, every
     equality-feasible x is x0 + N v, and min ½h‖x‖² + gᵀx over them is the least-distance problem
@@ -144,7 +154,7 @@ def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
     h = multiple_of_identity(H)
     if h is None:
         return None
-    rows, C, l, u = kept_rows(qp)
+    rows, C, lo, u = kept_rows(qp)
     if not C.shape[0]:
         return None
     # Rᵀ R = A Aᵀ (dpotrf) and R⁻¹ (dtrtri, not dpotrs/dtrtrs, which go through OpenBLAS
@@ -164,7 +174,7 @@ def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
     g = qp.g
     gnz = bool(g.any())
     shift = C @ x0
-    if not gnz and np.maximum.reduce(shift - u) <= CHECK_TOL and np.minimum.reduce(shift - l) >= -CHECK_TOL:
+    if not gnz and np.maximum.reduce(shift - u) <= CHECK_TOL and np.minimum.reduce(shift - lo) >= -CHECK_TOL:
         return None  # the equality optimum satisfies every row: the elimination path returns it as is
     proj = ReducedQP(
         x0=x0,
@@ -172,7 +182,7 @@ def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
         H=eye(n) if h == 1.0 else eye(n) * h,
         g=(N @ g) if gnz else np.zeros(n),
         C=C @ N,
-        l=l - shift,
+        l=lo - shift,
         u=u - shift,
         eq_gap=0.0,
         rows=rows,
@@ -189,7 +199,7 @@ def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
         dual += g
     y = Rinv @ (W @ dual)
     np.negative(y, out=y)
-    return ProjectedStart(x, y, z, C, l, u, rows)
+    return ProjectedStart(x, y, z, C, lo, u, rows)
 
 
 #: Starting penalty μ of a warm-started solve (ProxQP's default, 1e-1, throws most of a
@@ -197,8 +207,9 @@ def projected_ldp_start(qp: GraspForceQP) -> ProjectedStart | None:
 WARM_MU = 1e-3
 
 
-def warm_point(qp: GraspForceQP, red: ReducedQP, warm: GraspForceResult):
-    """(y0, z0) in the reduced coordinates of ``qp`` from a previous result, checked;
+def warm_point(qp: GraspForceQP, red: ReducedQP, warm: GraspForceResult) -> tuple[np.ndarray, np.ndarray] | None:
+    """(y0, z0) in the reduced coordinates of ``qp`` from a previous result, checked.
+
     None when that result is not a solved one (the solve then starts cold).
     """
     n_in = qp.C.shape[0]
@@ -219,8 +230,9 @@ def warm_point(qp: GraspForceQP, red: ReducedQP, warm: GraspForceResult):
 
 
 def free_optimum(qp: GraspForceQP, red: ReducedQP) -> np.ndarray | None:
-    """The minimiser y of the reduced objective alone when it satisfies every inequality
-    (to ``CHECK_TOL``), else None. Tried for the ``"l2"`` objective, whose free optimum
+    """The minimiser y of the reduced objective alone when it satisfies every inequality, else None.
+
+    The inequalities hold to ``CHECK_TOL``. Tried for the ``"l2"`` objective, whose free optimum
     is x0 itself, the minimum-norm equilibrium (then g = Zᵀx0 = 0 and y = 0), and
     whenever nothing is left to optimise.
     """
