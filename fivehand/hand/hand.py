@@ -16,6 +16,7 @@ import itertools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Any
 
 import coal
 import numpy as np
@@ -136,7 +137,7 @@ class Hand:
         return FINGER_SEGMENTS[finger]
 
 
-def load_hand(params: HandParameters | None = None, **kwargs) -> Hand:
+def load_hand(params: HandParameters | None = None, **kwargs: Any) -> Hand:
     """Build the :class:`Hand` for ``params`` (or ``HandParameters(**kwargs)``).
 
     Examples:
