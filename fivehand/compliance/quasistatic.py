@@ -1,6 +1,6 @@
 """Quasi-static response of a compliant grasp to a reference change and an external wrench.
 
-Solving the model of :mod:`.problem` for a reference change Δr (the joint
+Solving the model of :mod:`fivehand.compliance.problem` for a reference change Δr (the joint
 references Δq_r, or the synergy references Δz_r) and an external wrench Δw on
 the object (SynGrasp's ``SGquasistatic`` / ``SGquasistaticMaps``; Prattichizzo,
 Malvezzi and Bicchi, RSS 2010)::
@@ -114,7 +114,7 @@ class QuasistaticResponse:
         reference: Δr (nr,), the joint (or synergy) reference change [rad].
         wrench: Δw (6,), the external wrench change on the object [N; N m].
         object_motion: Δu (6,), translation of the centre [m] and rotation [rad].
-        contact_forces: Δλ (nc,), stacked as in :mod:`.problem` [N; N m].
+        contact_forces: Δλ (nc,), stacked as in :mod:`fivehand.compliance.problem` [N; N m].
         joint_torques: Δτ (nv,) [N m].
         joint_motion: Δq (nv,) [rad].
         synergy_motion: Δz (s,) [rad], or None without synergies.

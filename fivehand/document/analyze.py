@@ -124,7 +124,7 @@ def contact_jacobian(grasp: Grasp) -> np.ndarray | None:
     return hand_jacobian(
         cast("Hand", grasp.load_hand()),
         cast(np.ndarray, grasp.q),  # q comes with hand (checked)
-        [(c.link, c.position) for c in grasp.contacts],
+        [(cast(str, c.link), c.position) for c in grasp.contacts],  # every contact has a link (checked)
         point_frame="wrist",
     )
 

@@ -17,16 +17,13 @@ from .object import SPEC_MODELS
 from .validate import FileModel, Mu
 
 #: Each object type with an optional ``name`` (a label for the results table, not part of the job).
+#: The ``name`` field every named object spec adds.
+_NAME = Annotated[str | None, Field(min_length=1, max_length=MAX_NAME_CHARS, description="label; default type + index")]
 _NAMED = tuple(
     create_model(
         f"Named{cls.__name__}",
         __base__=cls,
-        name=(  # type: ignore[arg-type]  # an Annotated field type, which pydantic's stubs do not accept
-            Annotated[
-                str | None, Field(min_length=1, max_length=MAX_NAME_CHARS, description="label; default type + index")
-            ],
-            None,
-        ),
+        name=(_NAME, None),
     )
     for cls in SPEC_MODELS
 )

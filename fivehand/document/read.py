@@ -260,7 +260,7 @@ def _yaml_loader() -> type:
     global _LOADER
     if _LOADER is not None:
         return _LOADER
-    import yaml  # type: ignore[import-untyped]  # PyYAML has no inline types (types-PyYAML is no dependency)
+    import yaml
 
     base = getattr(yaml, "CSafeLoader", None) or yaml.SafeLoader
 

@@ -44,5 +44,5 @@ def json_schema(name: str) -> dict[str, Any]:
     else:
         from .object import ObjectSpec
 
-        schema = TypeAdapter(ObjectSpec).json_schema()  # type: ignore[arg-type]  # an Annotated union, which pydantic's stubs do not type
+        schema = TypeAdapter(ObjectSpec).json_schema()
     return {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": _TITLES[name], **schema}

@@ -12,7 +12,7 @@ from importlib.abc import Traversable
 from pathlib import Path
 from typing import Any
 
-import yaml  # type: ignore[import-untyped]  # no stubs: types-PyYAML is not a lint dependency
+import yaml
 
 TEMPLATE_PACKAGE = "fivehand.urdf"
 TEMPLATE_NAME = "fivehand.urdf.xacro"

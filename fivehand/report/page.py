@@ -31,6 +31,7 @@ import html
 import json
 from collections.abc import Callable
 from pathlib import Path
+from typing import cast
 
 from .._util.atomic import OutputError, write_text_atomic
 from ..hand.hand import Hand, load_hand
@@ -219,7 +220,7 @@ def _synthesis_section(results_dir: Path, hand: Hand, out: Path, links: list[Pat
         best = mine[0]
         grasp = Grasp.load(Path(results_dir) / best["grasp_file"])
         scene = Scene()
-        scene.show_hand(grasp.load_hand(), grasp.q)
+        scene.show_hand(cast("Hand", grasp.load_hand()), grasp.q)  # a synthesised grasp has a hand
         scene.show_grasp(grasp)
         scene.save_html(out / "best_grasp.html")
         links.append(out / "best_grasp.html")

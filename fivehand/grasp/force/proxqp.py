@@ -244,7 +244,7 @@ def make_budget(
 
 
 def force_scale(qp: GraspForceQP) -> float:
-    """The size of the forces the problem asks for [N]: max(1, |b|, finite |l|, |u|).
+    """The size of the forces the problem asks for [N]: max(1, ``|b|``, finite ``|l|``, ``|u|``).
 
     ProxQP's absolute tolerances are taken relative to it.
     """
@@ -256,7 +256,7 @@ def force_scale(qp: GraspForceQP) -> float:
 
 
 def feasible_within_cap(qp: GraspForceQP, cap: float = MAX_FORCE) -> bool:
-    """Exact check (HiGHS LP) that some x with |x_i| <= ``cap`` satisfies A x = b and l <= C x <= u."""
+    """Exact check (HiGHS LP) that some x with ``|x_i| <= cap`` satisfies A x = b and l <= C x <= u."""
     from scipy.optimize import linprog
 
     fu, fl = np.isfinite(qp.u), np.isfinite(qp.l)

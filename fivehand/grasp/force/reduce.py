@@ -211,7 +211,7 @@ def reduce_equalities(qp: GraspForceQP) -> ReducedQP:
     return ReducedQP(x0=x0, Z=Z, H=Hr, g=gr, C=C @ Z, l=lo - shift, u=u - shift, eq_gap=eq_gap, rows=rows, h=h)
 
 
-#: A row of C y within this of its bound (relative to 1 + |bound|) is active when polishing.
+#: A row of C y within this of its bound (relative to ``1 + |bound|``) is active when polishing.
 POLISH_ACTIVE_TOL = 1e-9
 
 

@@ -1,4 +1,4 @@
-"""Solve the grasp-force QP of :mod:`.problem` with ProxSuite (ProxQP).
+"""Solve the grasp-force QP of :mod:`fivehand.grasp.force.problem` with ProxSuite (ProxQP).
 
 One problem, a sequence of problems of one shape, or a batch.
 

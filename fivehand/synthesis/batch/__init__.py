@@ -1,6 +1,6 @@
 """Batch grasp synthesis: job files, a results folder and a runner (local processes or Dask).
 
-- :mod:`.jobfile` - read, validate and expand a job file into ``SynthesisJob``s;
+- :mod:`.jobfile` - read, validate and expand a job file into ``SynthesisJob`` records;
 - :mod:`.store` - the results folder (one JSON per job and per grasp, ``results.csv``);
 - :mod:`.runner` - run the jobs on local processes or a Dask cluster, resumably;
 - :mod:`.simulate` - the MuJoCo hold test of every grasp of a results folder, on the same runner
