@@ -20,10 +20,14 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .._util.errors import InvalidParameter
 from .._util.progress import ProgressBar
 from .common import OutputError, add_hand_arguments, add_quiet_argument, hand_parameters, wrote
+
+if TYPE_CHECKING:
+    from ..kinematics import WorkspaceSampling
 
 DEFAULT_GRID = 8
 DEFAULT_SAMPLES_SEED = 0
@@ -32,6 +36,7 @@ PROGRESS_THRESHOLD = 200_000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``fivehand workspace`` to the subcommands ``sub``."""
     p = sub.add_parser(
         "workspace",
         help="fingertip workspace, hulls, tip span, envelope (paper Fig. 2, 3)",
@@ -62,7 +67,7 @@ def _cloud_points(value: str) -> int:
     return int(n)
 
 
-def sampling_from_args(args: argparse.Namespace):
+def sampling_from_args(args: argparse.Namespace) -> WorkspaceSampling:
     """The :class:`WorkspaceSampling` named by ``--grid`` / ``--samples`` / ``--seed``."""
     from ..kinematics import WorkspaceSampling
 
@@ -74,6 +79,7 @@ def sampling_from_args(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fivehand workspace`` with the parsed ``args``; returns the exit code."""
     t0 = time.perf_counter()
     params = hand_parameters(args)
     sampling = sampling_from_args(args)

@@ -1,6 +1,6 @@
 """Quasi-static response of a compliant grasp to a reference change and an external wrench.
 
-Solving the model of :mod:`.problem` for a reference change Δr (the joint
+Solving the model of :mod:`fivehand.compliance.problem` for a reference change Δr (the joint
 references Δq_r, or the synergy references Δz_r) and an external wrench Δw on
 the object (SynGrasp's ``SGquasistatic`` / ``SGquasistaticMaps``; Prattichizzo,
 Malvezzi and Bicchi, RSS 2010)::
@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .._util.errors import InvalidParameter
 from ._linalg import relative
@@ -61,7 +62,9 @@ class QuasistaticMaps:
         """The model the maps describe."""
         return self.stiffness.problem
 
-    def respond(self, reference=None, wrench=None) -> QuasistaticResponse:
+    def respond(
+        self, reference: npt.ArrayLike | None = None, wrench: npt.ArrayLike | None = None
+    ) -> QuasistaticResponse:
         """The response to the reference change Δr (nr,) [rad] and the wrench Δw (6,) [N; N m].
 
         Either may be omitted (zero). A wrench the grasp cannot resist (rank
@@ -75,7 +78,7 @@ class QuasistaticMaps:
         if w.any():
             self.stiffness.displacement(w)  # raises if w is not resisted
 
-        def apply(maps):
+        def apply(maps: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
             return maps[0] @ r + maps[1] @ w
 
         syn = p.synergies is not None
@@ -111,7 +114,7 @@ class QuasistaticResponse:
         reference: Δr (nr,), the joint (or synergy) reference change [rad].
         wrench: Δw (6,), the external wrench change on the object [N; N m].
         object_motion: Δu (6,), translation of the centre [m] and rotation [rad].
-        contact_forces: Δλ (nc,), stacked as in :mod:`.problem` [N; N m].
+        contact_forces: Δλ (nc,), stacked as in :mod:`fivehand.compliance.problem` [N; N m].
         joint_torques: Δτ (nv,) [N m].
         joint_motion: Δq (nv,) [rad].
         synergy_motion: Δz (s,) [rad], or None without synergies.
@@ -159,7 +162,7 @@ class QuasistaticResponse:
         return max(self.residuals().values()) <= tol
 
 
-def _vector(name: str, value, n: int) -> np.ndarray:
+def _vector(name: str, value: object, n: int) -> np.ndarray:
     try:
         v = np.array(value, dtype=float)
     except (TypeError, ValueError):

@@ -27,21 +27,21 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 from .._util.errors import InvalidParameter
-from .._util.validation import choice, number_in_range, real_number
-
-#: The contact models, in the order the docs list them.
-CONTACT_MODELS: tuple[str, ...] = ("fpc", "pcwf", "sfc")
 
 # The bounds (one place, fivehand._util.input_limits): |coordinate| [m] of a contact position or a torque
 # reference (a hand grasps centimetre objects; 10 m leaves room for a world frame); friction μ
 # (rubber on rubber is about 1-2); the soft finger's torsional length γ [m]; contacts per grasp
 # (every metric stays within seconds up to this size, see bench/README.md).
-from .._util.input_limits import MAX_CONTACTS, MAX_COORDINATE, MAX_GAMMA, MAX_MU  # noqa: E402
+from .._util.input_limits import MAX_CONTACTS, MAX_COORDINATE, MAX_GAMMA, MAX_MU
+from .._util.validation import choice, number_in_range, real_number
+
+#: The contact models, in the order the docs list them.
+CONTACT_MODELS: tuple[str, ...] = ("fpc", "pcwf", "sfc")
 
 
 def as_vector(name: str, value: Any, sizes: Sequence[int] = (2, 3)) -> np.ndarray:
@@ -171,7 +171,8 @@ def make_contacts(
         raise InvalidParameter("positions", f"{len(positions)} contacts", f"at most {MAX_CONTACTS}")
     if len(positions) != len(normals):
         raise InvalidParameter("normals", f"{len(normals)} normals", f"{len(positions)} (one per position)")
-    mus = [mu] * len(positions) if np.ndim(mu) == 0 else list(mu)
+    # np.ndim tells a scalar from a sequence, which the checker cannot follow
+    mus = [cast(float, mu)] * len(positions) if np.ndim(mu) == 0 else list(cast(Sequence[float], mu))
     if len(mus) != len(positions):
         raise InvalidParameter("mu", mu, f"a scalar or {len(positions)} values")
     out = []
@@ -184,9 +185,7 @@ def make_contacts(
 
 
 def check_contacts(contacts: Sequence[Contact]) -> tuple[Contact, ...]:
-    """``contacts`` as a non-empty tuple of at most ``MAX_CONTACTS`` Contacts of one
-    dimension, else raise.
-    """
+    """``contacts`` as a non-empty tuple of at most ``MAX_CONTACTS`` Contacts of one dimension, else raise."""
     contacts = tuple(contacts)
     if not contacts:
         raise InvalidParameter("contacts", [], "at least one Contact")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import functools
 import importlib.resources
+from importlib.abc import Traversable
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +19,7 @@ TEMPLATE_NAME = "fivehand.urdf.xacro"
 DATA_NAME = "hand_data.yaml"
 
 
-def template_files():
+def template_files() -> Traversable:
     """The package-data folder holding the xacro template (a Traversable).
 
     An installed wheel has it as the package ``fivehand.urdf``; an editable install in

@@ -69,7 +69,7 @@ def write_workspace_outputs(
     write_bytes_atomic(out / "fig3_hull.png", _png(figure_hull(workspace, hand)))
     buf = io.BytesIO()
     kept = {f: subsample(c, cloud_points, workspace.sampling.seed) for f, c in workspace.clouds.items()}
-    np.savez_compressed(buf, **kept)
+    np.savez_compressed(buf, **kept)  # type: ignore[arg-type]  # numpy's stubs type **kwds as allow_pickle
     write_bytes_atomic(out / "clouds.npz", buf.getvalue())
     summary = {
         "hand": {"hl": params.hl, "hb": params.hb, "side": params.side, "proportions": params.proportions},

@@ -31,6 +31,7 @@ import html
 import json
 from collections.abc import Callable
 from pathlib import Path
+from typing import cast
 
 from .._util.atomic import OutputError, write_text_atomic
 from ..hand.hand import Hand, load_hand
@@ -52,7 +53,7 @@ figure { display: inline-block; margin: 0 1em 1em 0; } img { max-width: 520px; b
 
 
 def _table(head: list[str], rows: list[list]) -> str:
-    cell = lambda v: html.escape(v if isinstance(v, str) else f"{v:.1f}")  # noqa: E731
+    cell = lambda v: html.escape(v if isinstance(v, str) else f"{v:.1f}")  # noqa: E731 (a one-line local formatter)
     return (
         "<table><tr>"
         + "".join(f"<th>{html.escape(h)}</th>" for h in head)
@@ -125,12 +126,12 @@ SECTIONS: tuple[tuple[str, Callable[[Path], tuple[str, list[Path]]]], ...] = (
 )
 
 
-def _figure_section(title: str, make, out: Path, links: list[Path]) -> str:
+def _figure_section(title: str, make: Callable[[Path], tuple[str, list[Path]]], out: Path, links: list[Path]) -> str:
     try:
         caption, files = make(out)
     except Exception as exc:  # a missing or failing part must not sink the whole report
         return f"<h2>{title}</h2><p class='note'>Skipped: {html.escape(str(exc) or type(exc).__name__)}.</p>"
-    rel = lambda p: Path(p).relative_to(out).as_posix()  # noqa: E731
+    rel = lambda p: Path(p).relative_to(out).as_posix()  # noqa: E731 (a one-line local helper)
     imgs = "".join(
         f"<figure><img src='{html.escape(rel(p))}' alt='{html.escape(Path(p).stem)}'>"
         f"<figcaption>{html.escape(Path(p).name)}</figcaption></figure>"
@@ -160,10 +161,10 @@ def best_grasps(results_dir: str | Path) -> list[dict[str, str]]:
 
 
 def job_rows(results_dir: str | Path) -> list[dict[str, str]]:
-    """One row per finished job: the job's ``jobs.csv`` fields, and its best grasp's
-    ``results.csv`` fields (``rank`` "1") when it found one; jobs with grasps first,
-    best score first, then the jobs without a grasp in table order (their
-    ``reason`` says why).
+    """One row per finished job: the job's ``jobs.csv`` fields, and its best grasp's ``results.csv`` fields.
+
+    The best grasp's fields (``rank`` "1") are there when the job found one; jobs with grasps come first,
+    best score first, then the jobs without a grasp in table order (their ``reason`` says why).
 
     Raises:
         OutputError: ``results_dir`` is not a current results folder, or a table is missing.
@@ -219,7 +220,7 @@ def _synthesis_section(results_dir: Path, hand: Hand, out: Path, links: list[Pat
         best = mine[0]
         grasp = Grasp.load(Path(results_dir) / best["grasp_file"])
         scene = Scene()
-        scene.show_hand(grasp.load_hand(), grasp.q)
+        scene.show_hand(cast("Hand", grasp.load_hand()), grasp.q)  # a synthesised grasp has a hand
         scene.show_grasp(grasp)
         scene.save_html(out / "best_grasp.html")
         links.append(out / "best_grasp.html")
@@ -383,6 +384,7 @@ def write_report(
     """Write the report into directory ``out`` (created if missing); returns ``index.html``.
 
     Args:
+        out: The report's directory.
         hand: The hand to describe (default ``load_hand()``: HL 0.19 m, HB 0.09 m).
         figures: Also run the workspace and paper sections (slower).
         synthesis: A ``fivehand synthesize`` results folder to summarise.

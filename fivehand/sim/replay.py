@@ -11,27 +11,36 @@ replay it.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, cast
+
 import numpy as np
 
 from .result import HoldResult
+
+if TYPE_CHECKING:
+    from ..document.grasp import Grasp
+    from ..hand import Hand
+    from ..objects import RigidObject
+    from ..viewer import Scene
 
 #: Frames per second of simulated time kept for a replay.
 REPLAY_FPS = 25.0
 
 
-def replay_scene(grasp, result: HoldResult | None = None):
-    """The :class:`fivehand.viewer.Scene` of ``grasp`` (a :class:`fivehand.Grasp`), animated with
-    ``result.trajectory`` when there is one (``hold_test(..., record_fps=REPLAY_FPS)``).
+def replay_scene(grasp: Grasp, result: HoldResult | None = None) -> Scene:
+    """The :class:`fivehand.viewer.Scene` of ``grasp`` (a :class:`fivehand.Grasp`), animated.
+
+    Animated with ``result.trajectory`` when there is one (``hold_test(..., record_fps=REPLAY_FPS)``).
     """
     import meshcat.animation
 
     from ..viewer import Scene
 
-    hand = grasp.load_hand()
+    hand = cast("Hand", grasp.load_hand())  # a simulated grasp has a hand and an object
     scene = Scene()
     viz = scene.show_hand(hand, grasp.q)
     # the object hangs under a node whose transform carries its motion from the document's pose
-    scene.show_object(grasp.rigid_object, grasp.pose, name="moving/object")
+    scene.show_object(cast("RigidObject", grasp.rigid_object), grasp.pose, name="moving/object")
     trajectory = None if result is None else result.trajectory
     if trajectory is None or len(trajectory) == 0:
         return scene

@@ -1,6 +1,7 @@
-"""One unit of synthesis work and its result: the contract between the grasp
-synthesiser (:mod:`fivehand.synthesis.synthesize`) and the batch runner
-(:mod:`fivehand.synthesis.batch`).
+"""One unit of synthesis work and its result.
+
+They are the contract between the grasp synthesiser (:mod:`fivehand.synthesis.synthesize`)
+and the batch runner (:mod:`fivehand.synthesis.batch`).
 
 A :class:`SynthesisJob` is plain data (picklable, JSON-able) so that it can be
 shipped to a worker process or a Dask worker; its :attr:`~SynthesisJob.job_id`
@@ -130,6 +131,7 @@ class SynthesisJob:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SynthesisJob:
+        """The job of a :meth:`to_dict` dict (``gravity`` defaults to (0, 0, -9.81) m/s^2)."""
         d = dict(d)
         if "n_grasps" in d:
             d["count"] = d.pop("n_grasps")
@@ -139,11 +141,7 @@ class SynthesisJob:
 
     @functools.cached_property
     def job_id(self) -> str:
-        """Stable 16-hex-digit id of this job (hash of its canonical JSON), computed once.
-
-        (Result tables look every job up by id: recomputing the hash made writing them
-        quadratic in the number of jobs.)
-        """
+        """Stable 16-hex-digit id of this job (hash of its canonical JSON), computed once per job."""
         text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -200,6 +198,7 @@ class SynthesisResult:
             object.__setattr__(self, "n_verified", len(self.grasps))
 
     def to_dict(self) -> dict[str, Any]:
+        """The result as a JSON-ready dict (its job's id, the job, the grasp documents, counts)."""
         return {
             "job_id": self.job.job_id,
             "job": self.job.to_dict(),
@@ -212,6 +211,7 @@ class SynthesisResult:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SynthesisResult:
+        """The result of a :meth:`to_dict` dict."""
         n = d.get("n_verified")
         return cls(
             SynthesisJob.from_dict(d["job"]),

@@ -2,16 +2,16 @@
 
 The width along a unit direction n is max_v n.v - min_v n.v over the vertices.
 The synthesiser needs it along every face normal of an object's convex hull
-(:meth:`.object_model.ObjectModel.min_width`); the direct ``V @ N.T`` held
-400 GB for a 300,000-face mesh and took 34 s at 80,000 faces.
+(:meth:`.object_model.ObjectModel.min_width`); the direct ``V @ N.T`` costs
+memory and time in the product of vertices and faces.
 
 :func:`face_widths` walks the polyhedron's edge graph instead (all directions
 at once, in numpy): on a convex polyhedron a linear function has no local
 minimum on the vertex graph but the global one (the simplex method's
 argument), so from a start vertex, moving to the best neighbour while it is
 strictly better ends at the exact extreme. Starts are the best of a few
-hundred sampled vertices, so walks are a few steps: ~0.5 s at 80,000 faces,
-memory linear in the size of the polyhedron.
+hundred sampled vertices, so walks are a few steps; memory is linear in the
+size of the polyhedron.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import numpy as np
 STARTS = 128
 
 
-def _neighbours(n_vertices: int, faces: np.ndarray):
+def _neighbours(n_vertices: int, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """CSR adjacency (indptr, indices) of the edge graph of the triangles ``faces``."""
     a = faces.ravel()
     b = faces[:, [1, 2, 0]].ravel()
@@ -33,12 +33,18 @@ def _neighbours(n_vertices: int, faces: np.ndarray):
     return indptr, dst
 
 
-def lowest(vertices: np.ndarray, faces: np.ndarray, directions: np.ndarray, graph=None) -> np.ndarray:
+def lowest(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    directions: np.ndarray,
+    graph: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """Min over the vertices v of d.v for each row d of ``directions``, exactly, by graph walks.
 
     Args:
-        vertices: (k, 3) [m] and faces: (f, 3) indices: a closed convex polyhedron
-            (every vertex extreme, e.g. a convex hull), its triangles wound either way.
+        vertices: (k, 3) [m], with ``faces``: a closed convex polyhedron
+            (every vertex extreme, e.g. a convex hull).
+        faces: (f, 3) vertex indices, its triangles wound either way.
         directions: (m, 3).
         graph: the adjacency of ``faces`` if already computed (internal).
     """
