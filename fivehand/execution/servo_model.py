@@ -91,13 +91,10 @@ class ServoContactModel:
 
     def grasp_matrix(self, active: np.ndarray | None = None) -> np.ndarray:
         """``G`` (6, 3m_a) of the active contacts (all by default), torques about :attr:`center`."""
+        from ..grasp.wrench import moment_blocks
+
         idx = np.arange(self.m) if active is None else np.flatnonzero(active)
-        G = np.zeros((6, 3 * len(idx)))
-        for j, k in enumerate(idx):
-            x, y, z = self.points[k] - self.center
-            G[:3, 3 * j : 3 * j + 3] = np.eye(3)
-            G[3:, 3 * j : 3 * j + 3] = [[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]]
-        return G
+        return moment_blocks(self.points[idx] - self.center, 1.0).reshape(3 * len(idx), 6).T.copy()
 
     def stiffness(self, active: np.ndarray | None = None, sliding: np.ndarray | None = None) -> np.ndarray:
         """``Kc`` (3m_a, 3m_a) [N/m] of the active contacts (module doc).
