@@ -4,7 +4,8 @@
   map that gives it for many vectors in one product;
 - :func:`full_row_rank_qr`: a Householder QR of Aᵀ (orthonormal bases of range(Aᵀ) and
   null(A), and R⁻¹) when A clearly has full row rank, the rank test chosen by the caller;
-- :func:`upper_mask`, :func:`eye`: cached read-only constant matrices (:func:`cached_constant`).
+- :func:`upper_mask`, :func:`eye`: cached read-only constant matrices (:func:`cached_constant`);
+- :func:`kkt_polish`: a QP's optimum on the active set of an iterative solver's answer.
 
 LAPACK is called through ``scipy.linalg.lapack``; R⁻¹ comes from ``dtrtri`` rather than
 ``dtrtrs``, which goes through OpenBLAS threads and can stall on a loaded machine.
@@ -115,3 +116,84 @@ def upper_mask(m: int) -> np.ndarray:
 def eye(n: int) -> np.ndarray:
     """The (n, n) identity (read-only)."""
     return np.eye(n)
+
+
+def kkt_polish(
+    H: np.ndarray,
+    g: np.ndarray,
+    C: np.ndarray,
+    lo: np.ndarray,
+    up: np.ndarray,
+    y: np.ndarray,
+    active_tol: float,
+    check_tol: float,
+    objective_rtol: float = 1e-9,
+    rounds: int = 1,
+    lu: bool = True,
+) -> np.ndarray:
+    """The optimum of ``min y^T H y / 2 + g^T y, lo <= C y <= up`` on the rows active at ``y``, by a KKT solve.
+
+    ProxSuite's SIMD builds sum in an order that depends on where their buffers land in memory, so one
+    QP solved twice can give answers a few ulps apart. On the rows within ``active_tol`` (relative to
+    ``1 + |bound|``) of a bound at ``y`` this solves ``[[H, C_A^T], [C_A, 0]] [y; lambda] = [-g; bounds_A]``
+    (LAPACK LU, or least squares when the active rows are dependent or ``lu`` is False: an
+    ill-conditioned system is better left to least squares): a function of the problem and
+    the active set alone, which repeats bit for bit. With ``rounds`` > 1, rows the solution crosses
+    join the active set and it is solved again.
+
+    Args:
+        H: The objective's Hessian (n, n).
+        g: The objective's linear part (n,).
+        C: The constraint rows (k, n).
+        lo: Their lower bounds (k,); a bound of magnitude >= 1e20 (or infinite) is absent.
+        up: Their upper bounds (k,), likewise.
+        y: The solver's answer (n,).
+        active_tol: Relative distance to a bound within which a row is active.
+        check_tol: Absolute violation of a bound the polished point may have.
+        objective_rtol: How much worse (relative) than ``y`` the polished objective may be.
+        rounds: Active-set refinements (>= 1).
+        lu: Try LU first (else least squares with pivoted QR only).
+
+    Returns:
+        The polished point (n,), or ``y`` itself when it is not finite, or no round gave a point
+        within the bounds and at least as good.
+    """
+    from numpy.linalg import solve as lu_solve
+    from scipy.linalg import lstsq
+
+    y = np.asarray(y, dtype=float)
+    if y.size == 0 or not np.all(np.isfinite(y)):
+        return y
+    lo_on, up_on = np.abs(lo) < 1e20, np.abs(up) < 1e20
+    Cy = C @ y
+    with np.errstate(invalid="ignore"):
+        at_lo = lo_on & (Cy - lo <= active_tol * (1.0 + np.abs(lo)))
+        at_up = up_on & (up - Cy <= active_tol * (1.0 + np.abs(up)))
+
+    def objective(v: np.ndarray) -> float:
+        return float(0.5 * v @ (H @ v) + g @ v)
+
+    k = H.shape[0]
+    for _ in range(rounds):
+        rows = np.flatnonzero(at_lo | at_up)
+        a = rows.size
+        K = np.zeros((k + a, k + a))
+        K[:k, :k] = H
+        K[k:, :k] = C[rows]
+        K[:k, k:] = C[rows].T
+        rhs = np.r_[-g, np.where(at_up, up, lo)[rows]]
+        try:  # LU when the active rows are independent, else least squares (QR with pivoting)
+            sol = lu_solve(K, rhs) if lu and a <= k else None
+        except np.linalg.LinAlgError:
+            sol = None
+        if sol is None or not np.all(np.isfinite(sol)):
+            sol = lstsq(K, rhs, lapack_driver="gelsy", check_finite=False)[0]
+        yp = sol[:k]
+        if not np.all(np.isfinite(yp)):
+            return y
+        Cyp = C @ yp
+        below, above = lo_on & (Cyp < lo - check_tol), up_on & (Cyp > up + check_tol)
+        if not (below.any() or above.any()):
+            return yp if objective(yp) <= objective(y) + objective_rtol * (1.0 + abs(objective(y))) else y
+        at_lo, at_up = at_lo | below, at_up | above
+    return y

@@ -45,6 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .._util.linalg import kkt_polish
 from .servo_model import ServoContactModel
 
 #: The squeeze forces keep inside the pyramid of this fraction of mu under every load case.
@@ -232,41 +233,14 @@ POLISH_ROUNDS, OBJECTIVE_RTOL = 4, 1e-5
 
 
 def polish(H: np.ndarray, g: np.ndarray, C: np.ndarray, lo: np.ndarray, hi: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """The optimum of ``min x^T H x / 2 + g^T x, lo <= C x <= hi`` on the rows active at ``x``.
+    """ProxQP's answer ``x`` moved onto the QP's optimum on its active set, so that it repeats bit for bit.
 
-    The rows active at ProxQP's answer ``x`` (within :data:`ACTIVE_TOL`), by one KKT solve.
-
-    ProxSuite's SIMD builds sum in an order that depends on where their buffers land in memory, so
-    one QP solved in two runs gives answers a few ulps apart; the KKT solve is a function of the
-    problem and the active set alone and repeats bit for bit. ``x`` is returned when the polished
-    point leaves the bounds (by more than the QP's tolerance) or is worse.
+    :func:`~fivehand._util.linalg.kkt_polish` with :data:`ACTIVE_TOL`, a bound violation of
+    10 x :data:`PRIMAL_TOL`, :data:`OBJECTIVE_RTOL`, :data:`POLISH_ROUNDS` refinements and least
+    squares (its active rows are often dependent); ``x``
+    itself when no round gives a point within the bounds and as good.
     """
-    from scipy.linalg import lstsq
-
-    Cx = C @ x
-    at_lo = (lo > -BIG) & (Cx - lo <= ACTIVE_TOL * (1.0 + np.abs(lo)))
-    at_hi = ~at_lo & (hi < BIG) & (hi - Cx <= ACTIVE_TOL * (1.0 + np.abs(hi)))
-
-    def objective(v: np.ndarray) -> float:
-        return 0.5 * v @ (H @ v) + g @ v
-
-    k = len(x)
-    for _ in range(POLISH_ROUNDS):  # a row the solve crosses joins the active set
-        rows = np.flatnonzero(at_lo | at_hi)
-        K = np.zeros((k + len(rows), k + len(rows)))
-        K[:k, :k] = H
-        K[k:, :k] = C[rows]
-        K[:k, k:] = C[rows].T
-        rhs = np.r_[-g, np.where(at_hi, hi, lo)[rows]]
-        y = lstsq(K, rhs, lapack_driver="gelsy", check_finite=False)[0][:k]
-        if not np.all(np.isfinite(y)):
-            return x
-        Cy = C @ y
-        below, above = Cy < lo - 10 * PRIMAL_TOL, Cy > hi + 10 * PRIMAL_TOL
-        if not (np.any(below) or np.any(above)):
-            return y if objective(y) <= objective(x) + OBJECTIVE_RTOL * (1.0 + abs(objective(x))) else x
-        at_lo, at_hi = at_lo | below, at_hi | (above & ~below)
-    return x
+    return kkt_polish(H, g, C, lo, hi, x, ACTIVE_TOL, 10 * PRIMAL_TOL, OBJECTIVE_RTOL, POLISH_ROUNDS, lu=False)
 
 
 def gap_motion(model: ServoContactModel, gaps: np.ndarray, movable: np.ndarray) -> np.ndarray:

@@ -18,10 +18,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from numpy.linalg import solve as lapack_solve
-from scipy.linalg import lstsq as scipy_lstsq
 
-from ..._util.linalg import eye, full_row_rank_qr
+from ..._util.linalg import eye, full_row_rank_qr, kkt_polish
 from .problem import GraspForceQP
 from .result import CHECK_TOL
 
@@ -216,48 +214,10 @@ POLISH_ACTIVE_TOL = 1e-9
 
 
 def polish(red: ReducedQP, y: np.ndarray) -> np.ndarray:
-    """The optimum of ``red`` on the active set of ProxQP's answer ``y``, by one KKT solve.
+    """The optimum of ``red`` on the active set of ProxQP's answer ``y`` (:func:`~fivehand._util.linalg.kkt_polish`).
 
-    ProxSuite's SIMD builds sum in an order that depends on where their internal
-    buffers land in memory, so one problem solved in two processes can give answers
-    a few ulps apart. The optimum is unique (strictly convex objective); on the rows
-    active at ``y`` (within
-    :data:`POLISH_ACTIVE_TOL`) it solves
-    [[H, C_Aᵀ], [C_A, 0]] [y; λ] = [−g; bounds_A] (LAPACK LU, or least squares when
-    the active rows are dependent), a
-    function of the problem and the active set only, so it repeats bit for bit.
-    ``y`` itself is returned when the polished point is not feasible (to
-    :data:`CHECK_TOL`) or not at least as good.
+    Rows within :data:`POLISH_ACTIVE_TOL` of a bound are active; ``y`` itself is returned when the
+    polished point is not feasible (to :data:`CHECK_TOL`) or not at least as good. The optimum is
+    unique (strictly convex objective), so the answer repeats bit for bit across processes.
     """
-    y = np.asarray(y, dtype=float)
-    if y.size == 0 or not np.all(np.isfinite(y)):
-        return y
-    H, g, C, lo, up = red.H, red.g, red.C, red.l, red.u
-    Cy = C @ y
-    with np.errstate(invalid="ignore"):
-        at_lo = np.isfinite(lo) & (Cy - lo <= POLISH_ACTIVE_TOL * (1.0 + np.abs(lo)))
-        at_up = np.isfinite(up) & (up - Cy <= POLISH_ACTIVE_TOL * (1.0 + np.abs(up)))
-    rows = np.flatnonzero(at_lo | at_up)
-    target = np.where(at_up, up, lo)[rows]
-    k, a = H.shape[0], rows.size
-    K = np.zeros((k + a, k + a))
-    K[:k, :k] = H
-    K[k:, :k] = C[rows]
-    K[:k, k:] = C[rows].T
-    rhs = np.r_[-g, target]
-    try:  # LU when the active rows are independent, else least squares (QR with pivoting)
-        sol = lapack_solve(K, rhs) if a <= k else None
-    except np.linalg.LinAlgError:
-        sol = None
-    if sol is None or not np.all(np.isfinite(sol)):
-        sol = scipy_lstsq(K, rhs, lapack_driver="gelsy", check_finite=False)[0]
-    yp = sol[:k]
-    Cyp = C @ yp
-    feasible = np.all(np.isfinite(yp)) and np.all(Cyp >= lo - CHECK_TOL) and np.all(Cyp <= up + CHECK_TOL)
-
-    def objective(v: np.ndarray) -> float:
-        return 0.5 * v @ (H @ v) + g @ v
-
-    if feasible and objective(yp) <= objective(y) + 1e-9 * (1.0 + abs(objective(y))):
-        return yp
-    return y
+    return kkt_polish(red.H, red.g, red.C, red.l, red.u, y, POLISH_ACTIVE_TOL, CHECK_TOL)
