@@ -10,7 +10,9 @@ Coordinates, the same for every analysis (wrist frame, small displacements):
   [m] and the small rotation [rad]; a wrench w = [f; τ] (6,) about c [N; N m];
 * G (6, nc): w = G λ, block [I₃; [p_i − c]ₓ] (and [0; n_i] for the torsion);
 * J (nc, nv): the velocity of each contact point fixed on its link, rows
-  J_lin,i (3) (and n_iᵀ J_ang,i for a soft finger), from Pinocchio.
+  J_lin,i (3) (and n_iᵀ J_ang,i for a soft finger), from
+  :func:`fivehand.kinematics.jacobians.link_point_jacobians`; G from
+  :func:`fivehand.grasp.grasp_matrix.grasp_matrix_from_offsets`.
 
 The model (Prattichizzo, Malvezzi, Bicchi 2010-2012; SynGrasp's
 ``SGquasistatic``), linearised about an equilibrium with the geometric terms of
@@ -32,19 +34,18 @@ from __future__ import annotations
 
 import functools
 import math
-import threading
-import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
-import pinocchio as pin
 
 from .._util.errors import InvalidParameter
-from .._util.linalg import SKEW_MAP, cached_constant, eye
-from ._hand_tables import hand_table, link_supports, parent_joint
+from .._util.linalg import cached_constant, eye
+from ..grasp.grasp_matrix import grasp_matrix_from_offsets
+from ..hand.tables import parent_joint
+from ..kinematics.jacobians import link_point_jacobians
 from ._linalg import svd
 from .contacts import HandContact, as_hand_contacts, contact_arrays, vector3
 from .stiffness import ContactStiffness, PadModel, contact_stiffness, joint_stiffness, stiffness_vector
@@ -184,42 +185,6 @@ def coordinate_indices(models: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
     return _coordinate_indices(tuple(models))
 
 
-@functools.lru_cache(maxsize=64)
-def _eye_rows(m: int) -> np.ndarray:
-    rows = np.tile(np.eye(3), m)
-    rows.setflags(write=False)
-    return rows
-
-
-def _skews(r: np.ndarray) -> np.ndarray:
-    """[r_i]x of every row of ``r`` (m, 3), shape (m, 3, 3): one product with :data:`SKEW_MAP`."""
-    return (r @ SKEW_MAP).reshape(len(r), 3, 3)
-
-
-def _skew_rows(r: np.ndarray) -> np.ndarray:
-    """[[r_1]x, …, [r_m]x] side by side, shape (3, 3m), for ``r`` (m, 3)."""
-    return _skews(r).transpose(1, 0, 2).reshape(3, 3 * len(r))
-
-
-def _grasp_matrix(
-    positions: np.ndarray, normals: np.ndarray, trans: np.ndarray, tors: np.ndarray, c: np.ndarray
-) -> np.ndarray:
-    m = len(positions)
-    soft = tors >= 0
-    if not soft.any():  # hard fingers: contiguous blocks
-        G = np.empty((6, 3 * m))
-        G[0:3] = _eye_rows(m)
-        G[3:6] = _skew_rows(positions - c)
-        return G
-    nc = int(trans[-1, -1] + 1 + (tors[-1] >= 0))
-    G = np.zeros((6, nc))
-    cols = trans.ravel()
-    G[0:3, cols] = _eye_rows(m)
-    G[3:6, cols] = _skew_rows(positions - c)
-    G[3:6, tors[soft]] = normals[soft].T
-    return G
-
-
 @functools.lru_cache(maxsize=256)
 def _block_positions(models: tuple[str, ...]) -> np.ndarray:
     """Flat indices into an (nc, nc) matrix of the contacts' 3 x 3 blocks, shape (m, 3, 3)."""
@@ -262,32 +227,9 @@ def _stacked_jacobian(
 
 
 @functools.lru_cache(maxsize=64)
-def _hard_templates(m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For m hard fingers: G's template, the torque-row map and the contacts' block positions.
-
-    G's template is [I … I; 0] (6, 3m); the map K (3m, 9m) has (d.ravel() @ K) = the
-    torque rows [[d_1]x … [d_m]x].ravel(); the flat positions are those of the contacts'
-    3 x 3 blocks in a (3m, 3m) matrix.
-    """
-    G0 = np.zeros((6, 3 * m))
-    G0[0:3] = np.tile(np.eye(3), m)
-    K = np.zeros((3 * m, 3, 3 * m))
-    skew = SKEW_MAP.reshape(3, 3, 3)  # r @ SKEW_MAP → [r]x: skew[k, a, b] is d[k]'s weight in [r]x[a, b]
-    for i in range(m):
-        K[3 * i : 3 * i + 3, :, 3 * i : 3 * i + 3] = skew
-    at = _block_positions(("pcwf",) * m)
-    for a in (G0, K, at):
-        a.setflags(write=False)
-    return G0, K.reshape(3 * m, 9 * m), at
-
-
-def _hard_grasp_matrix(d: np.ndarray) -> np.ndarray:
-    """G (6, 3m) of hard fingers at offsets ``d`` (m, 3) from the centre: [I₃ …; [d_i]x …]."""
-    m = len(d)
-    G0, K, _ = _hard_templates(m)
-    G = G0.copy()
-    np.matmul(d.reshape(-1), K, out=G[3:].reshape(-1))
-    return G
+def _hard_block_positions(m: int) -> np.ndarray:
+    """The flat positions of m hard fingers' 3 x 3 blocks in a (3m, 3m) matrix."""
+    return _block_positions(("pcwf",) * m)
 
 
 def _hard_contact_compliance(normals: np.ndarray, ks: ContactStiffness) -> np.ndarray:
@@ -298,7 +240,7 @@ def _hard_contact_compliance(normals: np.ndarray, ks: ContactStiffness) -> np.nd
     blocks = normals[:, :, None] * (normals * a[:, None])[:, None, :]
     blocks += _EYE3 * inv_t[:, None, None]
     Cs = np.zeros((3 * m, 3 * m))
-    Cs.put(_hard_templates(m)[2], blocks)
+    Cs.put(_hard_block_positions(m), blocks)
     return Cs
 
 
@@ -338,14 +280,14 @@ def assemble_problem(
     length = max(math.sqrt(np.maximum.reduce(np.add.reduce(d * d, axis=1))), MIN_LENGTH)
     models = tuple(models)
     trans, tors = coordinate_indices(models)
+    soft = tors >= 0
+    G = grasp_matrix_from_offsets(d, normals, soft).T.copy()
     if "sfc" in models:
-        G = _grasp_matrix(positions, normals, trans, tors, c)
         nc = G.shape[1]
         J = _stacked_jacobian(J_lin, J_ang, normals, trans, tors, nc)
         Cs = _contact_compliance(normals, models, tors, ks, nc)
     else:  # hard fingers: contiguous 3 x 3 blocks, filled from templates
         nc = 3 * m
-        G = _hard_grasp_matrix(d)
         J = J_lin
         Cs = _hard_contact_compliance(normals, ks)
     nv = J.shape[1]
@@ -431,21 +373,7 @@ def problem_from_jacobians(
     return assemble_problem(positions, normals, models, JL, JA, ks, kq, center, synergies)
 
 
-# -- the hand's contact Jacobians, with one Pinocchio Data per hand and thread -----
-_LOCAL = threading.local()
-
-
-def pinocchio_data(hand: Hand) -> pin.Data:
-    """A Pinocchio ``Data`` of ``hand``'s model, one per hand and thread, kept for reuse."""
-    cache = getattr(_LOCAL, "data", None)
-    if cache is None:
-        cache = _LOCAL.data = weakref.WeakKeyDictionary()
-    data = cache.get(hand)
-    if data is None:  # createData is costly: keep one
-        data = cache[hand] = hand.model.createData()
-    return data
-
-
+# -- the hand's contact Jacobians ------------------------------------------------
 def contact_jacobians(
     hand: Hand, q: np.ndarray, contacts: Sequence[HandContact]
 ) -> tuple[np.ndarray, np.ndarray | None]:
@@ -462,57 +390,6 @@ def contact_jacobians(
     """
     links = [c.link for c in contacts]
     return link_point_jacobians(hand, q, links, np.array([c.position for c in contacts], dtype=float))
-
-
-def _row_masks(hand: Hand, links: tuple[str, ...]) -> np.ndarray:
-    """(3m, nv): 1 where joint j moves the link of the contact of row k (each mask thrice)."""
-    cache = hand_table(hand, "row_masks")
-    rows = cache.get(links)
-    if rows is None:
-        supports = link_supports(hand)
-        rows = np.repeat(np.array([supports[link] for link in links], dtype=float), 3, axis=0)
-        rows.setflags(write=False)
-        if len(cache) < 4096:
-            cache[links] = rows
-    return rows
-
-
-@functools.lru_cache(maxsize=64)
-def _point_velocity_map(m: int) -> tuple[np.ndarray, np.ndarray]:
-    """(A0 (18m,), K (3m, 18m)) with (P.ravel() @ K + A0).reshape(m, 3, 6) = [I, −[p_i]x]."""
-    A0: np.ndarray = np.zeros((m, 3, 6))
-    A0[:, :, :3] = _EYE3
-    K: np.ndarray = np.zeros((m, 3, m, 3, 6))
-    skew = SKEW_MAP.reshape(3, 3, 3)
-    for i in range(m):
-        K[i, :, i, :, 3:] = -skew
-    A0, K = A0.reshape(-1), K.reshape(3 * m, 18 * m)
-    A0.setflags(write=False)
-    K.setflags(write=False)
-    return A0, K
-
-
-def link_point_jacobians(
-    hand: Hand, q: np.ndarray, links: Sequence[str], P: np.ndarray, angular: bool = True
-) -> tuple[np.ndarray, np.ndarray | None]:
-    """:func:`contact_jacobians` of points ``P`` (m, 3) [m] fixed on ``links`` (unchecked).
-
-    With ``angular=False`` the second result is ``None`` (hard fingers do not need it).
-    """
-    model = hand.model
-    data = pinocchio_data(hand)
-    pin.computeJointJacobians(model, data, q)
-    Jw = data.J  # (6, nv) [v_O; ω], a view into data
-    rows = _row_masks(hand, tuple(links))
-    m = len(links)
-    # v_p = v_O + ω × p = [I, −[p]x] [v_O; ω] for every contact: one (3m, 6) @ (6, nv) product,
-    # [I, −[p]x] (m, 3, 6) itself one product of p with a fixed map
-    A0, K = _point_velocity_map(m)
-    A = P.reshape(-1) @ K
-    A += A0
-    J_lin = (A.reshape(3 * m, 6) @ Jw) * rows
-    J_ang = np.tile(Jw[3:], (m, 1)) * rows if angular else None
-    return J_lin, J_ang
 
 
 def build_compliance_problem(

@@ -43,7 +43,7 @@ import numpy as np
 from .._util.errors import InvalidParameter, UnknownName
 from .._util.validation import number_in_range
 from ..hand.names import JOINTS
-from ._hand_tables import default_joint_stiffness, hand_table, link_pad_radii, parent_joint
+from ..hand.tables import default_joint_stiffness, hand_table, link_pad_radii, parent_joint
 
 if TYPE_CHECKING:
     from ..hand import Hand

@@ -20,9 +20,11 @@ import pinocchio as pin
 
 from .._util.errors import InvalidParameter
 from .._util.validation import choice, positive_number
-from ._hand_tables import link_supports, parent_joint
+from ..grasp.grasp_matrix import grasp_matrix_from_offsets
+from ..hand.tables import parent_joint
+from ..kinematics.jacobians import pinocchio_data, point_jacobians_from_world, support_rows
 from .contacts import HAND_CONTACT_MODELS
-from .problem import coordinate_indices, pinocchio_data
+from .problem import coordinate_indices
 from .stiffness import ContactStiffness, PadModel, contact_stiffness, joint_stiffness
 
 if TYPE_CHECKING:
@@ -123,39 +125,25 @@ def stiffness_batch(
         C0 = np.array(np.broadcast_to(C0, (B, 3)))
 
     # Jacobians, grasp by grasp (Pinocchio), then everything batched.
-    mask = np.array([link_supports(hand)[link] for link in links])  # (m, nv)
     model_, data = hand.model, pinocchio_data(hand)
     Jw = np.empty((B, 6, hand.nq))
     for b in range(B):
         pin.computeJointJacobians(model_, data, Q[b])
         Jw[b] = data.J
-    Jv, Jo = Jw[:, None, :3], Jw[:, None, 3:]  # (B, 1, 3, nv)
-    x, y, z = (P[..., k, None] for k in range(3))  # (B, m, 1)
-    cross = np.stack(
-        [y * Jo[:, :, 2] - z * Jo[:, :, 1], z * Jo[:, :, 0] - x * Jo[:, :, 2], x * Jo[:, :, 1] - y * Jo[:, :, 0]],
-        axis=2,
-    )  # (B, m, 3, nv)
-    J_lin = (Jv - cross) * mask[None, :, None, :]
     soft = model == "sfc"
+    J_lin, J_ang = point_jacobians_from_world(Jw, P, support_rows(hand, links), angular=soft)
     trans, tors = coordinate_indices([model] * m)
     nc = 4 * m if soft else 3 * m
     J = np.zeros((B, nc, hand.nq))
-    J[:, trans.ravel()] = J_lin.reshape(B, 3 * m, hand.nq)
-    r = P - C0[:, None, :]
-    G = np.zeros((B, 6, nc))
-    G[:, 0:3, trans.ravel()] = np.tile(np.eye(3), m)
-    S = np.zeros((B, m, 3, 3))
-    S[..., 0, 1], S[..., 0, 2], S[..., 1, 2] = -r[..., 2], r[..., 1], -r[..., 0]
-    S[..., 1, 0], S[..., 2, 0], S[..., 2, 1] = r[..., 2], -r[..., 1], r[..., 0]
-    G[:, 3:6, trans.ravel()] = S.transpose(0, 2, 1, 3).reshape(B, 3, 3 * m)
+    J[:, trans.ravel()] = J_lin
+    G = grasp_matrix_from_offsets(P - C0[:, None, :], N, np.full(m, soft)).swapaxes(1, 2)
     nn = N[..., :, None] * N[..., None, :]
     blocks = nn / ks.normal[None, :, None, None] + (np.eye(3) - nn) / ks.tangential[None, :, None, None]
     Cs = np.zeros((B, nc, nc))
     Cs[:, trans[:, :, None], trans[:, None, :]] = blocks
     if soft:
-        J_ang = Jo * mask[None, :, None, :]  # (B, m, 3, nv)
-        J[:, tors] = np.einsum("bki,bkij->bkj", N, J_ang)
-        G[:, 3:6, tors] = N.transpose(0, 2, 1)
+        assert J_ang is not None
+        J[:, tors] = np.einsum("bki,bkij->bkj", N, J_ang.reshape(B, m, 3, hand.nq))
         Cs[:, tors, tors] = 1.0 / ks.torsional[None, :]
     C = Cs + (J * cq) @ J.transpose(0, 2, 1)
     L = np.linalg.cholesky(C)

@@ -24,17 +24,36 @@ from .contact import Contact, ContactArrays, contact_arrays
 from .wrench import check_torque_length, moment_blocks, torque_reference
 
 
+def grasp_matrix_from_offsets(
+    offsets: np.ndarray, normals: np.ndarray | None = None, soft: np.ndarray | None = None, rho: float = 1.0
+) -> np.ndarray:
+    """Gᵀ of contacts at ``offsets`` p_i − c, batched: the one construction of the grasp matrix.
+
+    Args:
+        offsets: p_i − c, shape (..., m, 3) or (m, 2) planar [m].
+        normals: unit inward normals (..., m, 3); read only for soft contacts.
+        soft: (m,) bool, True where contact i is a soft finger (one more row, m_n); default none.
+        rho: ρ [m] dividing the torque columns; 1 gives physical units.
+
+    Returns:
+        Gᵀ, shape (..., Σ n_vars_i, 6) (or (Σ n_vars_i, 3) planar): row j maps force
+        coordinate j (contact-major: f_i, then m_i if soft) to its wrench.
+    """
+    Gt = moment_blocks(offsets, rho)
+    *lead, m, d, D = Gt.shape
+    if soft is None or not soft.any():
+        return Gt.reshape(*lead, m * d, D)
+    assert normals is not None, "soft contacts need their normals"
+    tors = np.zeros((*lead, m, 1, D))
+    tors[..., 0, 3:] = normals / rho
+    keep = np.ones((m, d + 1), dtype=bool)
+    keep[:, d] = soft
+    return np.concatenate([Gt, tors], axis=-2).reshape(*lead, m * (d + 1), D)[..., keep.ravel(), :]
+
+
 def grasp_matrix_rows(arr: ContactArrays, center: np.ndarray, rho: float = 1.0) -> np.ndarray:
     """Gᵀ, shape (Σ n_vars_i, 3 | 6): row j maps force coordinate j to its wrench."""
-    Gt = moment_blocks(arr.positions - center, rho)
-    m, d, D = Gt.shape
-    if not arr.soft.any():
-        return Gt.reshape(m * d, D)
-    tors = np.zeros((m, 1, D))
-    tors[:, 0, 3:] = arr.normals / rho
-    keep = np.ones((m, d + 1), dtype=bool)
-    keep[:, d] = arr.soft
-    return np.concatenate([Gt, tors], axis=1)[keep]
+    return grasp_matrix_from_offsets(arr.positions - center, arr.normals, arr.soft, rho)
 
 
 def grasp_matrix(

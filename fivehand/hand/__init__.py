@@ -11,7 +11,8 @@ joint drives and self-collision rules.
 - :mod:`.hand`: :class:`Hand`, :func:`load_hand`, :func:`hand_from_urdf`;
 - :mod:`.poses`: named poses (``open``, ``power``, …);
 - :mod:`.actuators`: the joint-drive model (servo gains, damping, armature);
-- :mod:`.self_collision`: which link pairs are checked for self-collision, and why.
+- :mod:`.self_collision`: which link pairs are checked for self-collision, and why;
+- :mod:`.tables`: per-hand lookup tables (link → parent joint and supporting joints, pad radii, default Kq).
 """
 
 from .dh import FingerDH, dh_matrix, finger_dh, hand_dh

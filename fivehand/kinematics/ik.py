@@ -217,7 +217,7 @@ def _descend(
         if _max_distance(e) <= cfg.tolerance:
             return "converged", q, x, e, it
         pin.computeJointJacobians(model, data, q)
-        J = jacobian_from_data(model, data, points)
+        J = jacobian_from_data(hand, data, points)
         dq = solve_ik_step(build_ik_step(J, e, w, q, lower, upper, cfg.damping, cfg.max_step))
         for _ in range(20):  # backtrack until the error decreases
             q_try = np.clip(q + dq, lower, upper)

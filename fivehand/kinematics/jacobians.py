@@ -1,32 +1,121 @@
-"""Contact Jacobians of points on the hand, expressed in the wrist frame.
+"""Jacobians of points fixed on the hand's links, in wrist axes: the one place they are computed.
 
 For a point p fixed on a link, ``J`` maps joint velocities to the velocity of
-the point, written in wrist axes (Pinocchio's ``LOCAL_WORLD_ALIGNED`` at p):
+the point, written in wrist axes (Pinocchio's ``LOCAL_WORLD_ALIGNED`` at p).
+From Pinocchio's joint Jacobian in the WORLD convention, [v_O; ω] (v_O: the
+velocity of the link's point that sits at the wrist origin),
 
-    v_p = J_lin qdot,       J_lin = J_v(o) - [p - o]_x J_w
+    v_p = v_O + ω × p = [I, −[p]×] [v_O; ω],
 
-where o is the origin of the link's parent joint, J_v(o), J_w are its linear
-and angular Jacobians and [r]_x the cross-product matrix. The spatial
-Jacobian stacks [J_lin; J_w] (linear first, as Pinocchio does).
+restricted to the joints that support the link. The spatial Jacobian stacks
+[J_lin; J_ω] (linear first, as Pinocchio does). Every Jacobian of fivehand
+(IK, grasp verification, execution plans, the compliant model, its batched
+form) comes from :func:`point_jacobians_from_world`.
 """
 
 from __future__ import annotations
 
+import functools
+import threading
+import weakref
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
-from .._util.linalg import skew
+from .._util.linalg import SKEW_MAP
 from .._util.validation import choice
-from .points import LinkPoint, PointLike, joint_anchor, link_points_at
+from ..hand.tables import hand_table, link_supports
+from .points import POINT_FRAMES, LinkPoint, PointLike, as_link_point, link_frame_id
 
 if TYPE_CHECKING:
     from ..hand.hand import Hand
 
 #: ``"linear"``: 3 x 25 point-velocity Jacobian; ``"spatial"``: 6 x 25, [linear; angular].
 JACOBIAN_KINDS: tuple[str, ...] = ("linear", "spatial")
+
+_LOCAL = threading.local()
+_EYE3 = np.eye(3)
+
+
+def pinocchio_data(hand: Hand) -> pin.Data:
+    """A Pinocchio ``Data`` of ``hand``'s model, one per hand and thread, kept for reuse."""
+    cache = getattr(_LOCAL, "data", None)
+    if cache is None:
+        cache = _LOCAL.data = weakref.WeakKeyDictionary()
+    data = cache.get(hand)
+    if data is None:  # createData is costly: keep one
+        data = cache[hand] = hand.model.createData()
+    return data
+
+
+def support_rows(hand: Hand, links: Sequence[str]) -> np.ndarray:
+    """(3m, nv) read-only: 1 where a joint moves the link of row k's point (each link's mask thrice)."""
+    key = tuple(links)
+    cache = hand_table(hand, "row_masks")
+    rows = cache.get(key)
+    if rows is None:
+        supports = link_supports(hand)
+        rows = np.repeat(np.array([supports[link] for link in key], dtype=float).reshape(-1, hand.model.nv), 3, axis=0)
+        rows.setflags(write=False)
+        if len(cache) < 4096:
+            cache[key] = rows
+    return rows
+
+
+@functools.lru_cache(maxsize=64)
+def _point_velocity_map(m: int) -> tuple[np.ndarray, np.ndarray]:
+    """(A0 (18m,), K (3m, 18m)) with (P.ravel() @ K + A0).reshape(m, 3, 6) = [I, −[p_i]×]."""
+    A0: np.ndarray = np.zeros((m, 3, 6))
+    A0[:, :, :3] = _EYE3
+    K: np.ndarray = np.zeros((m, 3, m, 3, 6))
+    skew = SKEW_MAP.reshape(3, 3, 3)
+    for i in range(m):
+        K[i, :, i, :, 3:] = -skew
+    A0, K = A0.reshape(-1), K.reshape(3 * m, 18 * m)
+    A0.setflags(write=False)
+    K.setflags(write=False)
+    return A0, K
+
+
+def point_jacobians_from_world(
+    Jw: np.ndarray, P: np.ndarray, rows: np.ndarray, angular: bool = True
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Point Jacobians from the WORLD joint Jacobian: the formula of this module, batched.
+
+    Args:
+        Jw: [v_O; ω] Jacobian, shape (..., 6, nv) (Pinocchio's ``data.J`` after
+            ``computeJointJacobians``).
+        P: The points in the wrist frame, shape (..., m, 3) [m].
+        rows: :func:`support_rows` of the points' links, shape (3m, nv).
+        angular: Also return the links' angular Jacobians.
+
+    Returns:
+        ``(J_lin, J_ang)``, each shape (..., 3m, nv): point velocity [m/rad] and
+        link angular velocity [rad/rad]; ``J_ang`` is ``None`` if not ``angular``.
+    """
+    m = P.shape[-2]
+    A0, K = _point_velocity_map(m)
+    A = P.reshape(P.shape[:-2] + (3 * m,)) @ K
+    A += A0
+    J_lin = (A.reshape(A.shape[:-1] + (3 * m, 6)) @ Jw) * rows
+    if not angular:
+        return J_lin, None
+    J_ang = np.tile(Jw[..., 3:, :], (m, 1)) * rows
+    return J_lin, J_ang
+
+
+def link_point_jacobians(
+    hand: Hand, q: np.ndarray, links: Sequence[str], P: np.ndarray, angular: bool = True
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Jacobians (3m, 25) of points ``P`` (m, 3) [m, wrist frame] fixed on ``links`` at ``q`` (unchecked).
+
+    See :func:`point_jacobians_from_world`; with ``angular=False`` the second result is ``None``.
+    """
+    data = pinocchio_data(hand)
+    pin.computeJointJacobians(hand.model, data, q)
+    return point_jacobians_from_world(data.J, P, support_rows(hand, links), angular)
 
 
 def point_jacobian(
@@ -57,29 +146,40 @@ def hand_jacobian(
     :func:`point_jacobian`.
     """
     kind = choice("kind", kind, JACOBIAN_KINDS)
+    choice("point_frame", point_frame, POINT_FRAMES)
     q = hand.check_configuration(q)
-    data = hand.model.createData()
-    pin.computeJointJacobians(hand.model, data, q)
-    link_points = link_points_at(hand.model, data, points, point_frame)
-    return jacobian_from_data(hand.model, data, link_points, kind)
+    data = hand.model.createData()  # not pinocchio_data's: a caller may hold views into that one
+    pin.computeJointJacobians(hand.model, data, q)  # also the joint placements oMi
+    link_points = [as_link_point(p) for p in points]
+    if point_frame == "wrist":
+        for p in link_points:
+            link_frame_id(hand.model, p.link)  # UnknownName listing the links
+        P = np.array([p.offset for p in link_points]).reshape(-1, 3)
+    else:
+        P = wrist_positions(hand.model, data, link_points)
+    return _stacked(hand, data, [p.link for p in link_points], P, kind)
 
 
-def jacobian_from_data(
-    model: pin.Model, data: pin.Data, points: Sequence[LinkPoint], kind: str = "linear"
-) -> np.ndarray:
+def wrist_positions(model: pin.Model, data: pin.Data, points: Sequence[LinkPoint]) -> np.ndarray:
+    """Wrist-frame positions (k, 3) [m] of link points at the joint placements ``data.oMi``."""
+    out = np.empty((len(points), 3))
+    for k, p in enumerate(points):
+        frame = model.frames[link_frame_id(model, p.link)]
+        out[k] = (data.oMi[frame.parentJoint] * frame.placement).act(p.offset)
+    return out
+
+
+def jacobian_from_data(hand: Hand, data: pin.Data, points: Sequence[LinkPoint], kind: str = "linear") -> np.ndarray:
     """As :func:`hand_jacobian`, with ``computeJointJacobians`` already run on ``data``.
 
-    ``points`` must be :class:`~fivehand.kinematics.LinkPoint` s.
+    ``data`` is a ``Data`` of ``hand.model``; ``points`` are :class:`~fivehand.kinematics.LinkPoint` s.
     """
-    rows = 3 if kind == "linear" else 6
-    J = np.zeros((rows * len(points), model.nv))
-    for k, p in enumerate(points):
-        joint, local = joint_anchor(model, p)
-        Jj = pin.getJointJacobian(model, data, joint, pin.LOCAL_WORLD_ALIGNED)
-        oMi = data.oMi[joint]
-        r = oMi.rotation @ local
-        block = J[rows * k : rows * k + rows]
-        block[:3] = Jj[:3] - skew(r) @ Jj[3:]
-        if rows == 6:
-            block[3:] = Jj[3:]
-    return J
+    return _stacked(hand, data, [p.link for p in points], wrist_positions(hand.model, data, points), kind)
+
+
+def _stacked(hand: Hand, data: pin.Data, links: Sequence[str], P: np.ndarray, kind: str) -> np.ndarray:
+    J_lin, J_ang = point_jacobians_from_world(data.J, P, support_rows(hand, links), angular=kind == "spatial")
+    if J_ang is None:
+        return J_lin
+    k, nv = len(links), J_lin.shape[1]
+    return np.concatenate([J_lin.reshape(k, 3, nv), J_ang.reshape(k, 3, nv)], axis=1).reshape(6 * k, nv)

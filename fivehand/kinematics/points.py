@@ -8,7 +8,6 @@ frame at a configuration ``q`` is turned into one with
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, TypeAlias, cast
 
@@ -17,7 +16,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from .._util.errors import InvalidParameter, UnknownName
-from .._util.validation import choice, real_number
+from .._util.validation import real_number
 
 if TYPE_CHECKING:
     from ..hand.hand import Hand
@@ -91,27 +90,6 @@ def joint_anchor(model: pin.Model, point: LinkPoint) -> tuple[int, np.ndarray]:
 
 #: Frames a point's coordinates may be given in.
 POINT_FRAMES: tuple[str, ...] = ("link", "wrist")
-
-
-def link_points_at(
-    model: pin.Model, data: pin.Data, points: Iterable[PointLike], point_frame: str = "link"
-) -> list[LinkPoint]:
-    """``points`` as :class:`LinkPoint` s, their offsets in the link frames.
-
-    With ``point_frame="wrist"`` their offsets are read as wrist-frame positions [m] at the
-    configuration of ``data.oMi`` and moved into the link frames.
-    """
-    choice("point_frame", point_frame, POINT_FRAMES)
-    link_points = [as_link_point(p) for p in points]
-    if point_frame == "link":
-        return link_points
-    out = []
-    for p in link_points:
-        fid = link_frame_id(model, p.link)
-        frame = model.frames[fid]
-        oMf = data.oMi[frame.parentJoint] * frame.placement
-        out.append(LinkPoint(p.link, oMf.actInv(p.offset)))
-    return out
 
 
 def link_point_from_wrist(hand: Hand, q: np.ndarray, link: str, p_wrist: npt.ArrayLike) -> LinkPoint:

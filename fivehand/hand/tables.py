@@ -14,10 +14,10 @@ import numpy as np
 import pinocchio as pin
 
 from .._util.errors import UnknownName
-from ..hand.actuators import joint_gains
+from .actuators import joint_gains
 
 if TYPE_CHECKING:
-    from ..hand import Hand
+    from .hand import Hand
 
 _TABLES: weakref.WeakKeyDictionary[Any, dict] = weakref.WeakKeyDictionary()
 
