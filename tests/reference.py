@@ -95,3 +95,43 @@ HAND_SIZES = [
     (0.50, 0.19),  # largest HL, ratio 0.38 (smallest)
     (0.50, 0.25),  # largest HL and HB
 ]
+
+
+# Feix, Romero, Schmiedmayer, Dollar, Kragic, "The GRASP Taxonomy of Human Grasp Types",
+# IEEE Trans. Human-Machine Systems 46(1):66-77, 2016, Fig. 4: number -> (name, power class,
+# opposition type, thumb position), as transcribed in docs/grasp-types.md (its sources listed there).
+FEIX = {
+    1: ("Large Diameter", "power", "palm", "abducted"),
+    2: ("Small Diameter", "power", "palm", "abducted"),
+    3: ("Medium Wrap", "power", "palm", "abducted"),
+    4: ("Adducted Thumb", "power", "palm", "adducted"),
+    5: ("Light Tool", "power", "palm", "adducted"),
+    6: ("Prismatic 4 Finger", "precision", "pad", "abducted"),
+    7: ("Prismatic 3 Finger", "precision", "pad", "abducted"),
+    8: ("Prismatic 2 Finger", "precision", "pad", "abducted"),
+    9: ("Palmar Pinch", "precision", "pad", "abducted"),
+    10: ("Power Disk", "power", "palm", "abducted"),
+    11: ("Power Sphere", "power", "palm", "abducted"),
+    12: ("Precision Disk", "precision", "pad", "abducted"),
+    13: ("Precision Sphere", "precision", "pad", "abducted"),
+    14: ("Tripod", "precision", "pad", "abducted"),
+    15: ("Fixed Hook", "power", "palm", "adducted"),
+    16: ("Lateral", "intermediate", "side", "adducted"),
+    17: ("Index Finger Extension", "power", "palm", "adducted"),
+    18: ("Extension Type", "power", "pad", "abducted"),
+    19: ("Distal Type", "power", "pad", "abducted"),
+    20: ("Writing Tripod", "precision", "side", "abducted"),
+    21: ("Tripod Variation", "intermediate", "side", "abducted"),
+    22: ("Parallel Extension", "precision", "pad", "adducted"),
+    23: ("Adduction Grip", "intermediate", "side", "abducted"),
+    24: ("Tip Pinch", "precision", "pad", "abducted"),
+    25: ("Lateral Tripod", "intermediate", "side", "adducted"),
+    26: ("Sphere 4 Finger", "power", "pad", "abducted"),
+    27: ("Quadpod", "precision", "pad", "abducted"),
+    28: ("Sphere 3 Finger", "power", "pad", "abducted"),
+    29: ("Stick", "intermediate", "side", "adducted"),
+    30: ("Palmar", "power", "palm", "adducted"),
+    31: ("Ring", "power", "pad", "abducted"),
+    32: ("Ventral", "intermediate", "side", "adducted"),
+    33: ("Inferior Pincer", "precision", "pad", "abducted"),
+}

@@ -299,9 +299,9 @@ def test_a_frictionless_bare_document_analyses_and_prints(tmp_path, capsys):
 
 
 def test_file_reads_go_through_the_one_reading_function():
-    """Only fivehand/document/read.py parses JSON or YAML files (hand/data.py reads the package's own data;
-    object.py decodes its own cache key)."""
-    allowed = {"document/read.py", "hand/data.py", "document/object.py"}
+    """Only fivehand/document/read.py parses JSON or YAML files (hand/data.py and grasp_types/template.py
+    read the package's own data; object.py decodes its own cache key)."""
+    allowed = {"document/read.py", "hand/data.py", "grasp_types/template.py", "document/object.py"}
     for path in (ROOT / "fivehand").rglob("*.py"):
         rel = path.relative_to(ROOT / "fivehand").as_posix()
         text = path.read_text()

@@ -245,14 +245,14 @@ def _grasps_keys(schema: dict) -> list[str]:
 @pytest.mark.parametrize("name", ["job", "design"])
 def test_an_unknown_key_lists_the_keys_allowed(name, form):
     doc = copy.deepcopy(FORMATS[name][0])
-    entry = {"type": "tripod", "count": 2}
+    entry = {"style": "tripod", "count": 2}
     doc["grasps"] = entry if form == "mapping" else [entry]
     if name == "design" and form == "list":
         pytest.skip("a design sweep takes one grasps mapping")
     with pytest.raises(FivehandError) as info:
         FORMATS[name][1](doc)
     text = str(info.value)
-    where = "grasps.type" if form == "mapping" else "grasps[0].type"
+    where = "grasps.style" if form == "mapping" else "grasps[0].style"
     assert f"{where}='tripod' is invalid: allowed one of the keys " in text, text
     listed = text.split("one of the keys ")[1].split(" (")[0].split(", ")
     assert listed == _grasps_keys(json_schema(name)), text

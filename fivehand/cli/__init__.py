@@ -38,6 +38,7 @@ COMMANDS: tuple[str, ...] = (
     "paper",
     "workspace",
     "synthesize",
+    "types",
     "plan",
     "simulate",
     "design",

@@ -124,7 +124,7 @@ class Sweep:
         objects: ``(name, object spec)`` pairs, mesh paths absolute.
         mus: Friction coefficients.
         seeds: Seeds of every (hand, object, mu).
-        kind, count, max_attempts, best_of: Grasps wanted per run (as in job files).
+        kind, count, max_attempts, best_of, grasp_type: Grasps wanted per run (as in job files).
         gravity, worst_axis, tau_max: As in job files.
         grid: Workspace grid intervals per joint.
         grasp_metrics: The optional per-grasp metrics switched on.
@@ -145,6 +145,7 @@ class Sweep:
     worst_axis: bool = False
     tau_max: float = 1.0
     grid: int = 6
+    grasp_type: str | None = None
     grasp_metrics: tuple[GraspMetric, ...] = ()
     pareto: tuple[str, str] = ("mass_kg", "success_rate")
     optimize: OptimizeSettings = field(default_factory=OptimizeSettings)
@@ -163,6 +164,7 @@ class Sweep:
             tau_max=self.tau_max,
             max_attempts=self.max_attempts,
             best_of=self.best_of,
+            grasp_type=self.grasp_type,
         )
 
     def cells(self, hands: Iterable[DesignHand] | None = None) -> Iterator[tuple]:
@@ -286,6 +288,7 @@ def expand_sweep(data: Any, path: str | Path = "<sweep file>") -> Sweep:
         count=model.grasps.count,
         max_attempts=model.grasps.max_attempts,
         best_of=model.grasps.best_of,
+        grasp_type=model.grasps.type,
         gravity=g,
         worst_axis=model.worst_axis,
         tau_max=model.tau_max,

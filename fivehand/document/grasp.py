@@ -28,7 +28,8 @@ shows a complete, annotated one):
   ``synthesize``, absent from a document that has no hand or object. A
   document read without one (a ``/1`` document) gets its plan computed when
   it is executed (:attr:`Grasp.execution_plan`; ``fivehand plan DOC`` writes it);
-* ``kind`` (``precision | power``), ``metrics`` (typed: booleans, integers,
+* ``kind`` (``precision | power``), ``grasp_type`` (the Feix type the grasp meets, a name of
+  :func:`fivehand.grasp_types.grasp_types`, when it was synthesised by type), ``metrics`` (typed: booleans, integers,
   numbers; see :data:`METRIC_TYPES`), ``provenance`` (``fivehand_version``,
   ``created_by``, ``job_id``, ``seed``, ``attempt``).
 
@@ -168,6 +169,9 @@ class GraspModel(FileModel):
 
     format: Literal["fivehand-grasp/1", "fivehand-grasp/2"] | None = None
     kind: Literal["precision", "power"] | None = None
+    grasp_type: Annotated[str | None, Field(min_length=1, max_length=64, description="grasp type (fivehand types)")] = (
+        None
+    )
     units: UnitsModel | None = None
     frame: Literal["wrist"] | None = None
     hand: HandRecord | None = None
@@ -282,6 +286,7 @@ class Grasp:
     max_normal_force: float | None = None
     objective: str = "l2"
     kind: str | None = None
+    grasp_type: str | None = None
     #: The :class:`fivehand.execution.ExecutionPlan`, or None (see :attr:`execution_plan`).
     plan: Any = None
     metrics: Mapping[str, bool | int | float] = field(default_factory=dict)
@@ -325,6 +330,8 @@ class Grasp:
         d: dict[str, Any] = {"format": FORMAT}
         if self.kind is not None:
             d["kind"] = self.kind
+        if self.grasp_type is not None:
+            d["grasp_type"] = self.grasp_type
         d["units"] = dict(UNITS)
         if not self.planar:
             d["frame"] = "wrist"
@@ -413,6 +420,7 @@ class Grasp:
             max_normal_force=m.max_normal_force,
             objective=m.objective,
             kind=m.kind,
+            grasp_type=m.grasp_type,
             plan=None if m.plan is None else plan_from(_hand(hand), raw["plan"], m.plan),
             metrics=dict(m.metrics),
             provenance={} if m.provenance is None else m.provenance.model_dump(exclude_none=True),
@@ -544,6 +552,10 @@ def _check(g: Grasp) -> None:
         setattr_("mu", number_in_range("mu", g.mu, 0.0, MAX_MU))
     if g.kind is not None:
         choice("kind", g.kind, GRASP_KINDS)
+    if g.grasp_type is not None:
+        from ..grasp_types import grasp_type
+
+        grasp_type(g.grasp_type)  # UnknownName listing the types
     choice("objective", g.objective, ("l2", "normal"))
     if g.planar and (g.hand is not None or g.object is not None):
         raise InvalidParameter("planar", True, "false for a document with a hand or an object")

@@ -34,7 +34,15 @@ class GraspsWanted(FileModel):
     """Grasps wanted of each (object, hand, mu)."""
 
     kind: Literal["any", "precision", "power"] = "any"
-    count: Annotated[int, Field(ge=1, le=10_000, description="grasps wanted")] = 5
+    type: Annotated[
+        str | None,
+        Field(
+            min_length=1,
+            max_length=64,
+            description="a grasp type (`fivehand types`), or `all`: every type that applies to the object",
+        ),
+    ] = None
+    count: Annotated[int, Field(ge=1, le=10_000, description="grasps wanted (of each type with `type: all`)")] = 5
     max_attempts: Annotated[int, Field(ge=1, le=10**7, description="candidates tried")] = 200
     best_of: Annotated[
         int | None,

@@ -39,6 +39,9 @@ import coal
 import numpy as np
 import pinocchio as pin
 
+from .._util.linalg import skew
+from ..grasp_types.definition import THUMB_ABDUCTED, THUMB_ADDUCTED
+from ..grasp_types.template import GraspType
 from ..hand.names import FINGERS
 from ..objects.base import SurfaceSamples
 from .closing import SCREEN, close_finger
@@ -60,6 +63,12 @@ PAD_SINK = 1e-3
 IK_TOL = 1e-4
 #: Pre-shapes of a power grasp drawn before giving up on self-collision.
 PRESHAPE_TRIES = 10
+#: A ``row`` type's finger pads take surface points whose outward normal is within this angle
+#: [deg] of the thumb-to-finger line (any two then within twice of it, the row's bound).
+ROW_TARGET_DEG = 20.0
+#: A long object in a ``wrap`` type lies across the palm, its long axis within this angle [deg] of
+#: the wrist's radial axis y.
+ACROSS_PALM_DEG = 15.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -157,16 +166,36 @@ def _supports(om: ObjectModel, R: np.ndarray, U: np.ndarray) -> np.ndarray:
 
 
 def precision_candidate(
-    sh: SynthesisHand, om: ObjectModel, samples: SurfaceSamples, rng: np.random.Generator, data: pin.Data
+    sh: SynthesisHand,
+    om: ObjectModel,
+    samples: SurfaceSamples,
+    rng: np.random.Generator,
+    data: pin.Data,
+    gtype: GraspType | None = None,
 ) -> Candidate | Rejected:
-    """A fingertip grasp of the thumb and 2-4 neighbouring fingers (see module doc)."""
-    n_fingers = int(rng.integers(2, 5))  # opposing fingers, 2..4
-    start = int(rng.integers(0, len(OPPOSING) - n_fingers + 1))
-    fingers = ("thumb",) + OPPOSING[start : start + n_fingers]
+    """A fingertip grasp of the thumb and 2-4 neighbouring fingers (see module doc).
+
+    With a ``pads`` grasp type ``gtype`` the digits are the type's, every one of them must
+    reach, the thumb starts from cloud samples where it is abducted, and a ``row`` type's
+    fingers take surface points facing the thumb (:data:`ROW_TARGET_DEG`).
+    """
+    if gtype is None:
+        n_fingers = int(rng.integers(2, 5))  # opposing fingers, 2..4
+        start = int(rng.integers(0, len(OPPOSING) - n_fingers + 1))
+        fingers = ("thumb",) + OPPOSING[start : start + n_fingers]
+    else:
+        fingers = gtype.fingers
     R = object_rotation(om, rng)
-    thumb, first = sh.clouds["thumb"], sh.clouds[fingers[1]]
+    # a type's object spans the thumb and its middle finger of the set (the others reach it better)
+    anchor = fingers[1] if gtype is None else fingers[len(fingers) // 2]
+    thumb, first = sh.clouds["thumb"], sh.clouds[anchor]
     # placement: the object spans a thumb-tip / fingertip pair
-    t = thumb.tips[int(rng.integers(len(thumb.tips)))]
+    pool = np.arange(len(thumb.tips))
+    if gtype is not None:
+        pool = pool[_thumb_in_position(sh, thumb.Q, gtype.thumb)]
+        if not len(pool):
+            return Rejected("thumb_position")
+    t = thumb.tips[int(pool[rng.integers(len(pool))])]
     sub = rng.choice(len(first.tips), size=min(400, len(first.tips)), replace=False)
     S = first.tips[sub]
     gaps = np.linalg.norm(S - t, axis=1)
@@ -192,11 +221,12 @@ def precision_candidate(
         ok = np.isfinite(d)
         ok[ok] &= np.einsum("ij,ij->i", c.axes[j[ok]], N[ok]) < POINTING
         side = N @ u
-        ok &= (side < -0.2) if f == "thumb" else (side > 0.2)
+        facing = np.cos(np.radians(ROW_TARGET_DEG)) if gtype is not None and gtype.arrangement == "row" else 0.2
+        ok &= (side < -0.2) if f == "thumb" else (side > facing)
         for other_target, other_r in chosen:
             ok &= np.linalg.norm(targets - other_target, axis=1) > other_r + c.pad_radius + 0.002
         good = np.flatnonzero(ok)
-        optional = len(chosen) >= 3  # the thumb and two fingers are needed, more are a bonus
+        optional = len(chosen) >= 3 and gtype is None  # the thumb and two fingers are needed, more are a bonus
         reached, clash = False, False
         pending = fingers[fingers.index(f) + 1 :]
         for i in rng.permutation(good)[:IK_TRIES]:
@@ -216,6 +246,12 @@ def precision_candidate(
             continue
         chosen.append((targets[i], c.pad_radius))
     return Candidate("precision", q, T)
+
+
+def _thumb_in_position(sh: SynthesisHand, Q: np.ndarray, position: str) -> np.ndarray:
+    """Mask (N,) of the thumb cloud's configurations ``Q`` (N, 5) with the thumb ``position``."""
+    col = list(sh.clouds["thumb"].q_indices).index(sh.hand.q_index["thumb_tm_abd"])
+    return Q[:, col] >= THUMB_ABDUCTED if position == "abducted" else Q[:, col] <= THUMB_ADDUCTED
 
 
 def _hits_hand(sh: SynthesisHand, data: pin.Data, finger: str, ignore: Collection[str]) -> bool:
@@ -252,7 +288,11 @@ _HAND_REQUEST = coal.DistanceRequest()
 
 
 def _preshape(
-    sh: SynthesisHand, rng: np.random.Generator, data: pin.Data, gdata: pin.GeometryData | None
+    sh: SynthesisHand,
+    rng: np.random.Generator,
+    data: pin.Data,
+    gdata: pin.GeometryData | None,
+    thumb: str | None = None,
 ) -> np.ndarray | None:
     """The open pre-shape of a power grasp, or None when every draw collides.
 
@@ -262,11 +302,14 @@ def _preshape(
     Drawn again (up to :data:`PRESHAPE_TRIES` times) while the hand collides with itself
     (``pinocchio.computeCollisions``): a pre-shape in self-collision never gives a valid
     grasp (closing only adds contacts), and was the main power rejection. None if every
-    draw collides.
+    draw collides. ``thumb`` (``abducted`` | ``adducted``) draws ``thumb_tm_abd`` on that side
+    of :data:`~fivehand.grasp_types.definition.THUMB_ABDUCTED` /
+    :data:`~fivehand.grasp_types.definition.THUMB_ADDUCTED`.
     """
     hand = sh.hand
     lower, upper = hand.lower, hand.upper
     gdata = pin.GeometryData(hand.collision_model) if gdata is None else gdata
+    tm = hand.q_index["thumb_tm_abd"]
     for _ in range(PRESHAPE_TRIES):
         q = np.clip(hand.q_neutral(), lower, upper)
         for f in FINGERS:
@@ -277,6 +320,10 @@ def _preshape(
                     q[i] = rng.uniform(lower[i], upper[i])
                 else:
                     q[i] = rng.uniform(0.5 * lower[i], 0.5 * upper[i])
+        if thumb == "abducted":
+            q[tm] = rng.uniform(THUMB_ABDUCTED, upper[tm])
+        elif thumb == "adducted":
+            q[tm] = rng.uniform(lower[tm], THUMB_ADDUCTED)
         if not pin.computeCollisions(hand.model, data, hand.collision_model, gdata, q, True):
             return q
     return None
@@ -289,10 +336,16 @@ def power_candidate(
     rng: np.random.Generator,
     data: pin.Data,
     gdata: pin.GeometryData | None = None,
+    gtype: GraspType | None = None,
 ) -> Candidate | Rejected:
-    """An enveloping grasp: the object on the palm, the fingers closed on it (see module doc)."""
+    """An enveloping grasp: the object on the palm, the fingers closed on it (see module doc).
+
+    With a ``wrap`` grasp type ``gtype`` the thumb is pre-shaped where the type puts it (and
+    left open when the type does not close it), and an object of class ``long`` lies across
+    the palm (:data:`ACROSS_PALM_DEG`), a ``disk`` flat on it.
+    """
     hand, model = sh.hand, sh.hand.model
-    R = object_rotation(om, rng)
+    R = object_rotation(om, rng) if gtype is None else _typed_rotation(om, rng)
     palm = sh.palm
     centre, half = palm.placement.translation, palm.half_sides
     face = centre[2] - half[2]  # the palm faces -z
@@ -302,7 +355,7 @@ def power_candidate(
     origin = np.array([xy[0] - com_world[0], xy[1] - com_world[1], face - top])
     T = om.own_pose(R, origin)  # object (file) frame -> wrist
     Tc = coal_transform(T)
-    q = _preshape(sh, rng, data, gdata)
+    q = _preshape(sh, rng, data, gdata, None if gtype is None else gtype.thumb)
     if q is None:
         return Rejected("preshape_collision")
     lower = hand.lower
@@ -314,6 +367,47 @@ def power_candidate(
             pin.forwardKinematics(model, data, q)
     if min_distance(sh, data, sh.shapes, om, Tc, SCREEN)[0] < -1e-3:
         return Rejected("start_penetration")
-    for f in FINGERS[1:] + FINGERS[:1]:  # the thumb last, against the closed fingers
+    closing = FINGERS[1:] + FINGERS[:1]  # the thumb last, against the closed fingers
+    if gtype is not None and not gtype.closes_thumb:
+        closing = FINGERS[1:]
+    for f in closing:
         close_finger(sh, data, q, f, om, Tc, origin)  # origin: the own frame's, the centre of bound_radius
     return Candidate("power", q, T)
+
+
+def own_extents(om: ObjectModel) -> np.ndarray:
+    """The object's widths (3,) [m] along the axes of its own frame."""
+    E = np.eye(3)
+    return om.own_supports(E) + om.own_supports(-E)
+
+
+def _typed_rotation(om: ObjectModel, rng: np.random.Generator) -> np.ndarray:
+    """A random rotation that lays a long object across the palm (along ±y) and a disk flat on it (±z)."""
+    from ..grasp_types.shape import shape_class
+
+    e = own_extents(om)
+    shape, _ = shape_class(e)
+    R = random_rotation(rng)
+    if shape == "compact":
+        return R
+    axis = int(np.argmax(e)) if shape == "long" else int(np.argmin(e))
+    if shape == "long":
+        tilt = np.radians(ACROSS_PALM_DEG) * rng.uniform(-1.0, 1.0)
+        target = np.array([np.sin(tilt), np.cos(tilt), 0.0])
+    else:
+        target = np.array([0.0, 0.0, 1.0])
+    return _align(R[:, axis], target * rng.choice([-1.0, 1.0])) @ R
+
+
+def _align(v: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The smallest rotation (3, 3) taking unit ``v`` to unit ``w`` (Rodrigues)."""
+    axis = np.cross(v, w)
+    s, c = np.linalg.norm(axis), float(v @ w)
+    if s < 1e-12:
+        if c > 0:
+            return np.eye(3)
+        p = np.cross(v, [1.0, 0.0, 0.0] if abs(v[0]) < 0.9 else [0.0, 1.0, 0.0])
+        p /= np.linalg.norm(p)
+        return 2.0 * np.outer(p, p) - np.eye(3)
+    K = skew(axis / s)
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)

@@ -60,6 +60,10 @@ class SynthesisJob:
             (by score), in [count, 10^7]; ``None`` (the default) stops at ``count``, the
             fastest. The search ends at ``best_of`` grasps or ``max_attempts`` attempts, whichever
             comes first: ``best_of=max_attempts`` returns the best ``count`` of the whole budget.
+        grasp_type: A grasp type of :func:`fivehand.grasp_types.grasp_types` (e.g. ``"tripod"``):
+            only grasps that meet its definition are kept, and they record it; ``"all"``: ``count``
+            grasps of every type that applies to the object (by its shape and width); ``None``
+            (the default): by ``kind`` alone. A type sets the kind: leave ``kind`` at ``"any"``.
     """
 
     hand: HandParameters
@@ -75,6 +79,7 @@ class SynthesisJob:
     simulate: bool = False
     plan_check: bool = True
     best_of: int | None = None
+    grasp_type: str | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.hand, HandParameters):
@@ -101,6 +106,15 @@ class SynthesisJob:
         object.__setattr__(self, "max_attempts", _count("max_attempts", self.max_attempts, 1, 10**7))
         if self.best_of is not None:
             object.__setattr__(self, "best_of", _count("best_of", self.best_of, self.count, 10**7))
+        if self.grasp_type is not None:
+            from ..grasp_types import grasp_type
+
+            if self.grasp_type != "all":
+                grasp_type(self.grasp_type)  # UnknownName listing the types
+            if self.kind != "any":
+                raise InvalidParameter(
+                    "kind", self.kind, f"'any' with grasp_type {self.grasp_type!r} (it sets the kind)"
+                )
 
     @property
     def search_count(self) -> int:
@@ -115,8 +129,8 @@ class SynthesisJob:
     def to_dict(self) -> dict[str, Any]:
         """JSON-able description; ``SynthesisJob.from_dict(job.to_dict()) == job``.
 
-        ``simulate`` appears only when True, ``plan_check`` only when False and ``best_of`` only
-        when set, so the ids of the jobs written before they existed (and of every job on their
+        ``simulate`` appears only when True, ``plan_check`` only when False and ``best_of`` and
+        ``grasp_type`` only when set, so the ids of the jobs written before they existed (and of every job on their
         defaults) stay what they were; for the same reason ``count`` is written ``n_grasps``.
         """
         d = {_FILE_KEYS.get(k, k): v for k, v in asdict(self).items()}
@@ -127,6 +141,8 @@ class SynthesisJob:
             del d["plan_check"]
         if self.best_of is None:
             del d["best_of"]
+        if self.grasp_type is None:
+            del d["grasp_type"]
         return d
 
     @classmethod

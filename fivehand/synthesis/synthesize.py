@@ -5,8 +5,13 @@ For attempt k = 0, 1, … (up to ``job.max_attempts``, stopping at
 ``job.count`` are kept) a generator of :mod:`.candidates` proposes
 ``(q, object pose)`` from the random stream ``default_rng([job.seed, k])``:
 precision for ``kind="precision"``, power for ``"power"``, alternating for
-``"any"``. :func:`.verify.verify_grasp` checks it from scratch; a grasp is
-kept when it passes, its kind is the one asked for (or ``"any"``), and it
+``"any"``; for a ``job.grasp_type``, the type's generator (:mod:`fivehand.grasp_types`), from
+``default_rng([job.seed, k, feix])``, and a grasp is kept only when it meets the type's definition
+(:func:`fivehand.grasp_types.type_mismatch`; rejected as ``type_<reason>``), its document
+recording ``grasp_type``. ``grasp_type="all"`` searches every type that applies to the object
+in turn, ``job.count`` grasps (and ``job.max_attempts`` attempts) each.
+:func:`.verify.verify_grasp` checks it from scratch; a grasp is kept when it passes,
+its kind is the one asked for (or ``"any"``), and it
 differs from those already kept. Its execution plan
 (:func:`fivehand.execution.plan_grasp`: pregrasp, grasp and squeeze servo
 targets) is computed and checked with the compliant model; with
@@ -50,10 +55,12 @@ from threadpoolctl import threadpool_limits
 from ..compliance.document import compliance_columns
 from ..document.grasp import Grasp, GraspContact
 from ..execution.plan import plan_grasp
-from .candidates import Candidate, power_candidate, precision_candidate
-from .hand_model import synthesis_hand
+from ..grasp_types import GraspType, grasp_type, grasp_types, shape_class, type_mismatch
+from ..objects.base import SurfaceSamples
+from .candidates import Candidate, own_extents, power_candidate, precision_candidate
+from .hand_model import SynthesisHand, synthesis_hand
 from .job import SynthesisJob, SynthesisResult
-from .object_model import object_model
+from .object_model import ObjectModel, object_model
 from .score import grasp_score
 from .verify import CONTACT_MODEL, FRICTION_EDGES, verify_grasp
 
@@ -113,16 +120,68 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
     samples = om.obj.surface_points(SURFACE_SAMPLES, seed=job.seed)
     data = sh.hand.model.createData()
     gdata = pin.GeometryData(sh.hand.collision_model)
-    found: list[tuple[float, int, Grasp]] = []
+    types: list[GraspType | None] = [None]
+    if job.grasp_type is not None:
+        types = list(job_grasp_types(job, om))
+        if not types:
+            shape, w = shape_class(own_extents(om))
+            reason = f"no grasp type applies to a {shape} object {100 * w:.1f} cm wide (fivehand types)"
+            return SynthesisResult(job, (), 0, time.perf_counter() - t0, reason)
+    grasps: list[Grasp] = []
     rejected: Counter = Counter()
+    attempts = n_verified = 0
+    for gtype in types:
+        found, n = _search(job, sh, om, samples, data, gdata, gtype, rejected)
+        attempts += n
+        n_verified += len(found)
+        found.sort(key=lambda e: (-e[0], e[1]))
+        grasps.extend(g for _, _, g in found[: job.count])
+    wanted = job.count * len(types)
+    reason = None
+    if len(grasps) < wanted:
+        counts = ", ".join(f"{name} {n}" for name, n in sorted(rejected.items(), key=lambda e: (-e[1], e[0])))
+        reason = f"found {len(grasps)} of {wanted} grasps in {attempts} attempts" + (
+            f"; rejected: {counts}" if counts else ""
+        )
+    return SynthesisResult(job, tuple(grasps), attempts, time.perf_counter() - t0, reason, n_verified)
+
+
+def job_grasp_types(job: SynthesisJob, om: ObjectModel) -> tuple[GraspType, ...]:
+    """The grasp types a typed job asks for: its one type, or every type that applies to the object."""
+    if job.grasp_type != "all":
+        return (grasp_type(cast(str, job.grasp_type)),)
+    shape, width = shape_class(own_extents(om))
+    return tuple(t for t in grasp_types().values() if t.applies_to(shape, width, job.hand.hl))
+
+
+def _search(
+    job: SynthesisJob,
+    sh: SynthesisHand,
+    om: ObjectModel,
+    samples: SurfaceSamples,
+    data: pin.Data,
+    gdata: pin.GeometryData,
+    gtype: GraspType | None,
+    rejected: Counter,
+) -> tuple[list[tuple[float, int, Grasp]], int]:
+    """The verified grasps (score, attempt, document) of one search, and its attempts; counts rejections."""
+    found: list[tuple[float, int, Grasp]] = []
     attempts = 0
+    tm = sh.hand.q_index["thumb_tm_abd"]
     for k in range(job.max_attempts):
         if len(found) >= job.search_count:
             break
         attempts += 1
-        rng = np.random.default_rng([job.seed, k])
-        kind = job.kind if job.kind != "any" else ("precision" if k % 2 == 0 else "power")
-        if kind == "precision":
+        rng = np.random.default_rng([job.seed, k] if gtype is None else [job.seed, k, gtype.feix])
+        if gtype is not None:
+            kind = gtype.kind
+        else:
+            kind = job.kind if job.kind != "any" else ("precision" if k % 2 == 0 else "power")
+        if gtype is not None and gtype.generator == "pads":
+            cand = precision_candidate(sh, om, samples, rng, data, gtype)
+        elif gtype is not None:
+            cand = power_candidate(sh, om, samples, rng, data, gdata, gtype)
+        elif kind == "precision":
             cand = precision_candidate(sh, om, samples, rng, data)
         else:
             cand = power_candidate(sh, om, samples, rng, data, gdata)
@@ -135,9 +194,16 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
         if not v.ok:
             rejected[v.reason] += 1
             continue
-        if job.kind != "any" and v.kind != job.kind:
+        if (gtype is not None or job.kind != "any") and v.kind != kind:
             rejected[f"kind_{v.kind}"] += 1
             continue
+        if gtype is not None:
+            links = [str(c.link) for c in v.contacts]
+            normals = np.array([c.normal for c in v.contacts], dtype=float)
+            mismatch = type_mismatch(gtype, links, normals, float(cand.q[tm]))
+            if mismatch is not None:
+                rejected[f"type_{mismatch}"] += 1
+                continue
         if any(g.kind == v.kind and np.max(np.abs(g.q - cand.q)) < DUPLICATE_Q for _, _, g in found):
             rejected["duplicate"] += 1
             continue
@@ -158,6 +224,8 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
             for c in v.contacts
         )
         doc = _document(job, om.mass, v.kind, cand, contacts, metrics, k, getattr(om.obj, "repairs", ()))
+        if gtype is not None:
+            doc = replace(doc, grasp_type=gtype.name)
         planned = plan_grasp(doc, sh, om)
         if job.plan_check and not planned.prediction.holds:
             rejected["plan_not_held"] += 1
@@ -180,15 +248,7 @@ def _synthesize(job: SynthesisJob) -> SynthesisResult:
                 continue
             doc = replace(doc, metrics={**doc.metrics, **held})
         found.append((metrics["score"], k, doc))
-    found.sort(key=lambda e: (-e[0], e[1]))
-    grasps = tuple(g for _, _, g in found[: job.count])
-    reason = None
-    if len(grasps) < job.count:
-        counts = ", ".join(f"{name} {n}" for name, n in sorted(rejected.items(), key=lambda e: (-e[1], e[0])))
-        reason = f"found {len(grasps)} of {job.count} grasps in {attempts} attempts" + (
-            f"; rejected: {counts}" if counts else ""
-        )
-    return SynthesisResult(job, grasps, attempts, time.perf_counter() - t0, reason, len(found))
+    return found, attempts
 
 
 def _simulated_hold(doc: Grasp, worst_axis: bool) -> dict | None:

@@ -11,7 +11,9 @@ A job file is a mapping; every key but ``objects`` and ``mu`` is optional::
       - {hl: 0.17, hb: 0.08, side: left}   # proportions, radius_scale, density
     mu: [0.5, 1.0]                 # required: a number or a list, each in [0, 10]
     grasps: {kind: any, count: 5}  # or a list of them; kind: any | precision | power;
-                                   # count: grasps wanted >= 1 (default 5);
+                                   # or type: a grasp type (fivehand types), or all (every
+                                   # type that applies to the object), instead of kind;
+                                   # count: grasps wanted >= 1 (default 5; of each type);
                                    # max_attempts: candidates tried (default 200)
     seed: 0                        # seed of every job (default 0)
     gravity: [0, 0, -9.81]         # wrist frame [m/s^2] (default [0, 0, -9.81])
@@ -165,6 +167,7 @@ def expand_jobs(data: Any, path: str | Path = "<job file>") -> JobList:
                             count=want.count,
                             max_attempts=want.max_attempts,
                             best_of=want.best_of,
+                            grasp_type=want.type,
                             **common,
                         )
                     except FivehandError as exc:  # gravity beyond SynthesisJob's bound

@@ -6,7 +6,7 @@ Layout of ``DIR``::
     jobs/<job_id>.json       SynthesisResult.to_dict() of each finished job (its grasps as documents)
     grasps/<job_id>-<k>.json grasp k (1 = best), a grasp document ``fivehand-grasp/1``
                              (:mod:`fivehand.document.grasp`; ``fivehand analyze`` / ``view --grasp``)
-    results.csv              one row per grasp: job_id, object, job fields, rank, kind,
+    results.csv              one row per grasp: job_id, object, job fields, rank, kind, grasp type,
                              contact links, grasp file and every metric (then the hold-test
                              columns :data:`SIM_COLUMNS`, when any grasp has them)
     jobs.csv                 one row per finished job: job fields, grasps found,
@@ -109,6 +109,7 @@ JOB_COLUMNS: tuple[str, ...] = (
     "hand_density",
     "mu",
     "kind_wanted",
+    "type_wanted",
     "n_grasps",
     "seed",
     "gravity_x",
@@ -435,7 +436,7 @@ class ResultStore:
         present |= {k for columns in self.sims.values() for k in columns}
         extra = sorted(present - set(CORE_METRICS) - set(SIM_COLUMNS))
         metrics = (*CORE_METRICS, *extra, *(c for c in SIM_COLUMNS if c in present))
-        grasp_cols = [*JOB_COLUMNS, "attempts", "rank", "kind", "links", "grasp_file", *metrics]
+        grasp_cols = [*JOB_COLUMNS, "attempts", "rank", "kind", "grasp_type", "links", "grasp_file", *metrics]
         job_cols = [*JOB_COLUMNS, "n_found", "attempts", "seconds", "reason"]
         lines = [self._table_lines(job_id, metrics) for job_id in done]
         write_text_atomic(self.root / RESULTS_CSV, _csv(grasp_cols, []) + "".join(g for _, g in lines))
@@ -453,7 +454,7 @@ class ResultStore:
                 }
                 for g in grasps
             ]
-            grasp_cols = [*JOB_COLUMNS, "attempts", "rank", "kind", "links", "grasp_file", *metrics]
+            grasp_cols = [*JOB_COLUMNS, "attempts", "rank", "kind", "grasp_type", "links", "grasp_file", *metrics]
             job_cols = [*JOB_COLUMNS, "n_found", "attempts", "seconds", "reason"]
             cached = (metrics, _csv(job_cols, [job_row], header=False), _csv(grasp_cols, grasp_rows, header=False))
             self._lines[job_id] = cached
@@ -501,6 +502,7 @@ class ResultStore:
             "hand_density": h.density,
             "mu": job.mu,
             "kind_wanted": job.kind,
+            "type_wanted": job.grasp_type or "",
             "n_grasps": job.count,
             "seed": job.seed,
             "gravity_x": job.gravity[0],
@@ -517,6 +519,7 @@ class ResultStore:
         return {
             "rank": rank,
             "kind": grasp.kind,
+            "grasp_type": grasp.grasp_type or "",
             "links": ";".join(cast(str, c.link) for c in grasp.contacts),  # synthesis names every link
             "grasp_file": path.as_posix(),
         }
