@@ -4,8 +4,9 @@ For every object of ``bench/jobs/types.yaml`` (cylinders of 2 and 6 cm diameter,
 disk 7 cm across and 1.5 cm thick, a 5 cm cube, a pen-sized rod, the cup mesh) and every grasp
 type that applies to it (``type: all``), runs ``synthesize`` for ``count`` grasps, and prints per
 type: the objects tried, grasps found of wanted, grasps per attempt, seconds per grasp found, the
-share of grasps that meet the type's definition re-checked here from the saved document's JSON
-(link names, ``q`` by joint name, normals; not fivehand's checker), and with ``--simulate`` the
+share of grasps that meet the type's definition re-checked from the saved document's JSON
+(``tests/type_recheck.py``: link names, ``q`` by joint name, normals, yourdfpy's FK; not fivehand's
+checker), and with ``--simulate`` the
 share held along gravity in the MuJoCo hold test (``fivehand[sim]``). Then the types achieved.
 
 Run: .venv/bin/python bench/bench_types.py [--count N] [--attempts N] [--simulate]
@@ -15,15 +16,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import tempfile
 import time
 from collections import defaultdict
 from dataclasses import replace
 from pathlib import Path
-
-import numpy as np
 
 from fivehand.batch import load_job_file
 from fivehand.grasp_types import grasp_type
@@ -32,31 +30,8 @@ from fivehand.synthesis.object_model import object_model
 from fivehand.synthesis.synthesize import job_grasp_types
 
 ROOT = Path(__file__).resolve().parents[1]
-PALM = {"wrist", "index_metacarpal", "middle_metacarpal", "ring_metacarpal", "little_metacarpal"}
-DIGITS = ("thumb", "index", "middle", "ring", "little")
-
-
-def meets(doc: dict, name: str) -> bool:
-    """The type's definition from the document's JSON alone (docs/grasp-types.md, "The check")."""
-    t = grasp_type(name).to_dict()
-    touched: dict[str, set] = defaultdict(set)
-    for c in doc["contacts"]:
-        link = c["link"]
-        part = "palm" if link in PALM else link.split("_")[0]
-        touched[part].add(link if part == "palm" else ("pad" if link.endswith("_tip") else link.split("_", 1)[1]))
-    for part in (*DIGITS, "palm"):
-        rule, got = t["contacts"].get(part, "none"), touched.get(part, set())
-        if (rule in ("pad", "any") and not got) or (rule == "pad" and got != {"pad"}) or (rule == "none" and got):
-            return False
-    if sum(f in touched for f in DIGITS[1:]) < t["min_fingers"]:
-        return False
-    abd = doc["q"]["thumb_tm_abd"]
-    if (t["thumb"] == "abducted" and abd < math.radians(20)) or (t["thumb"] == "adducted" and abd > math.radians(6)):
-        return False
-    pads = [np.asarray(c["normal"]) for c in doc["contacts"] if c["link"].endswith("_tip") and c["link"] != "thumb_tip"]
-    cos = min((float(a @ b) / np.linalg.norm(a) / np.linalg.norm(b) for a in pads for b in pads), default=1.0)
-    spread = math.degrees(math.acos(max(-1.0, min(1.0, cos))))
-    return {"row": spread <= 40.0, "circle": spread >= 45.0}.get(t["arrangement"], True)
+sys.path.insert(0, str(ROOT / "tests"))
+from type_recheck import meets_definition  # noqa: E402  (the independent re-check the tests use)
 
 
 def main(argv=None) -> int:
@@ -87,7 +62,7 @@ def main(argv=None) -> int:
             for k, g in enumerate(r.grasps):
                 path = tmp / f"{t.name}-{obj}-{k}.json"
                 g.save(path)
-                s["meets"] += meets(json.loads(path.read_text()), t.name)
+                s["meets"] += meets_definition(json.loads(path.read_text()), t.name)
                 if args.simulate:
                     from fivehand.sim import build_scene, hold_along_gravity
 

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from reference import FEIX
+from type_recheck import meets_definition
 
 from fivehand import HandParameters, InvalidParameter, SynthesisJob, UnknownName
 from fivehand.document.grasp import Grasp
@@ -32,19 +33,17 @@ from fivehand.grasp_types.template import parse_template
 from fivehand.synthesis import synthesize
 
 HAND = HandParameters()
-DIGITS = ("thumb", "index", "middle", "ring", "little")
-PALM = {"wrist", "index_metacarpal", "middle_metacarpal", "ring_metacarpal", "little_metacarpal"}
 
 
 def test_the_templates_name_feix_types_as_the_taxonomy_does():
     types = grasp_types()
-    assert len(types) >= 14
+    assert len(types) >= 16
     for t in types.values():
         title, power, opposition, thumb = FEIX[t.feix]
         assert (t.title, t.power, t.opposition, t.thumb) == (title, power, opposition, thumb), t.name
         assert t.definition and t.name == t.title.lower().replace(" ", "_")
     assert {t.thumb for t in types.values()} == {"abducted", "adducted"}
-    assert {"palm", "pad"} <= {t.opposition for t in types.values()}
+    assert {t.opposition for t in types.values()} == {"palm", "pad", "side"}
     assert [t.feix for t in types.values()] == sorted(t.feix for t in types.values())
 
 
@@ -140,45 +139,30 @@ def test_type_mismatch_reasons():
     assert type_mismatch(hook, wrap[:3], n[:3], 0.0) == "palm_missing"
 
 
+def test_the_side_rule_needs_a_contact_pressing_along_the_segments_radial_direction():
+    lateral = grasp_type("lateral")
+    links = ["thumb_tip", "index_middle", "index_proximal"]
+    normals = np.array([[0, -1.0, 0], [0, 1.0, 0], [0, 1.0, 0]])
+    radial = np.array([[0, 0, 0], [0, 1.0, 0], [0, 1.0, 0]])
+    adducted = THUMB_ADDUCTED
+    assert type_mismatch(lateral, links, normals, adducted, radial) is None
+    assert type_mismatch(lateral, links, normals, adducted, None) == "index_not_side"
+    tilted = np.array([[0, -1.0, 0], _unit(90 - 44), _unit(90 - 44)])  # 44 degrees off the radial y
+    assert type_mismatch(lateral, links, tilted, adducted, radial) is None
+    off = np.array([[0, -1.0, 0], _unit(90 - 46), _unit(90 - 46)])
+    assert type_mismatch(lateral, links, off, adducted, radial) == "index_not_side"
+    pads_only = ["thumb_tip", "index_tip"]
+    assert type_mismatch(lateral, pads_only, normals[:2], adducted, radial[:2]) == "index_not_side"
+
+
 # -- typed synthesis, each grasp re-checked from its document as plain JSON ---------------------------
 
 CYL60 = {"type": "cylinder", "radius": 0.03, "height": 0.14, "mass": 0.2}
 CYL20 = {"type": "cylinder", "radius": 0.01, "height": 0.12, "mass": 0.05}
 BALL = {"type": "sphere", "radius": 0.03, "mass": 0.1}
 CUBE = {"type": "box", "size": [0.05, 0.05, 0.05], "mass": 0.12}
-
-
-def _angle_deg(a, b):
-    a, b = np.asarray(a) / np.linalg.norm(a), np.asarray(b) / np.linalg.norm(b)
-    return math.degrees(math.acos(max(-1.0, min(1.0, float(a @ b)))))
-
-
-def _meets_definition(doc: dict, name: str) -> bool:
-    """The type's definition, from the document's JSON alone (docs/grasp-types.md)."""
-    t = grasp_type(name).to_dict()
-    touched: dict[str, set] = {}
-    for c in doc["contacts"]:
-        link = c["link"]
-        part = "palm" if link in PALM else link.split("_")[0]
-        segment = link if part == "palm" else ("pad" if link.endswith("_tip") else link.split("_", 1)[1])
-        touched.setdefault(part, set()).add(segment)
-    for part in (*DIGITS, "palm"):
-        rule = t["contacts"].get(part, "none")
-        got = touched.get(part, set())
-        if (rule in ("pad", "any") and not got) or (rule == "pad" and got != {"pad"}) or (rule == "none" and got):
-            return False
-    if sum(f in touched for f in DIGITS[1:]) < t["min_fingers"]:
-        return False
-    abd = doc["q"]["thumb_tm_abd"]
-    if (t["thumb"] == "abducted" and abd < math.radians(20)) or (t["thumb"] == "adducted" and abd > math.radians(6)):
-        return False
-    pads = [c["normal"] for c in doc["contacts"] if c["link"].endswith("_tip") and not c["link"].startswith("thumb")]
-    spread = max((_angle_deg(a, b) for a in pads for b in pads), default=0.0)
-    if t["arrangement"] == "row":
-        return spread <= 40.0
-    if t["arrangement"] == "circle":
-        return spread >= 45.0
-    return True
+DISK = {"type": "cylinder", "radius": 0.035, "height": 0.015, "mass": 0.05}
+PEN = {"type": "cylinder", "radius": 0.005, "height": 0.14, "mass": 0.02}
 
 
 @pytest.mark.parametrize(
@@ -191,6 +175,8 @@ def _meets_definition(doc: dict, name: str) -> bool:
         ("adducted_thumb", CYL60),
         ("fixed_hook", CYL20),
         ("power_sphere", BALL),
+        ("lateral", DISK),
+        ("writing_tripod", PEN),
     ],
 )
 def test_typed_grasps_meet_their_definition_read_from_the_document(name, obj, tmp_path):
@@ -201,7 +187,7 @@ def test_typed_grasps_meet_their_definition_read_from_the_document(name, obj, tm
     g.save(tmp_path / "g.json")
     doc = json.loads((tmp_path / "g.json").read_text())
     assert doc["grasp_type"] == name and doc["kind"] == grasp_type(name).kind
-    assert _meets_definition(doc, name)
+    assert meets_definition(doc, name)
     assert Grasp.load(tmp_path / "g.json").grasp_type == name
     # verified like any grasp: force closure and a plan predicted to hold
     assert g.metrics["force_closure"] is True and g.metrics["plan_holds"] is True
@@ -255,7 +241,7 @@ def test_type_all_in_a_job_file_gives_several_types_in_results_csv(tmp_path):
     assert {r["type_wanted"] for r in rows} == {"all"}
     for r in rows:
         doc = json.loads((out / r["grasp_file"]).read_text())
-        assert doc["grasp_type"] == r["grasp_type"] and _meets_definition(doc, r["grasp_type"])
+        assert doc["grasp_type"] == r["grasp_type"] and meets_definition(doc, r["grasp_type"])
 
 
 def test_cli_types_lists_every_type_with_its_definition():
@@ -274,3 +260,54 @@ def test_the_docs_page_defines_every_type():
     text = (Path(__file__).parents[1] / "docs" / "grasp-types.md").read_text()
     for t in grasp_types().values():
         assert f"### {t.feix} {t.title}" in text
+
+
+# -- the design study's types_achieved ------------------------------------------------------------------------
+
+
+def test_types_achieved_counts_distinct_types_over_the_object_set_per_seed():
+    from fivehand.design.outputs import summarize
+    from fivehand.design.sweep import expand_sweep
+    from fivehand.design.table import TYPES_ACHIEVED, DesignTable
+
+    sweep = expand_sweep(
+        {
+            "hands": {"grid": {"hl": [0.17, 0.2], "ratio": [0.45]}},
+            "objects": [BALL, CYL60],
+            "mu": 0.8,
+            "seeds": 2,
+            "grasps": {"type": "all", "count": 1},
+        }
+    )
+    assert all(job.grasp_type == "all" for *_, job in sweep.cells())
+    small, large = sweep.hands
+    found = {  # (hand, object, seed) -> the types its run found
+        (small, "sphere0", 0): "tripod;power_sphere",
+        (small, "cylinder1", 0): "large_diameter;tripod",
+        (small, "sphere0", 1): "tripod",
+        (small, "cylinder1", 1): "",
+        (large, "sphere0", 0): "quadpod",
+        (large, "cylinder1", 0): "fixed_hook",
+        (large, "sphere0", 1): "quadpod;tripod",
+        (large, "cylinder1", 1): "adducted_thumb",
+    }
+    info = {(h.hand_id, o, 0.8, s): {"types": t} for (h, o, s), t in found.items()}
+    table = DesignTable(sweep, {}, {}, info)
+    assert table.types_achieved(small) == [{"tripod", "power_sphere", "large_diameter"}, {"tripod"}]
+    assert table.hand_values(TYPES_ACHIEVED, small) == [3.0, 1.0]
+    assert table.hand_values(TYPES_ACHIEVED, large) == [2.0, 3.0]
+    assert table.direction(TYPES_ACHIEVED) == "max" and TYPES_ACHIEVED in table.metric_names
+    partial = DesignTable(sweep, {}, {}, {k: v for k, v in list(info.items())[1:]})
+    assert partial.types_achieved(small) is None and partial.hand_values(TYPES_ACHIEVED, small) == []
+    hands = {h["hand_id"]: h for h in summarize(table)["hands"]}
+    s = hands[small.hand_id]
+    assert s["types"] == ["large_diameter", "power_sphere", "tripod"] and s["types_every_seed"] == ["tripod"]
+    assert s[TYPES_ACHIEVED]["mean"] == 2.0 and s[TYPES_ACHIEVED]["n"] == 2
+
+
+def test_the_percentile_types_example_sweep_asks_for_every_type():
+    from fivehand.design.sweep import load_sweep
+
+    sweep = load_sweep(Path(__file__).parents[1] / "examples" / "design" / "percentile_types.yaml")
+    assert sweep.grasp_type == "all" and len(sweep.hands) == 6
+    assert {job.grasp_type for *_, job in sweep.cells()} == {"all"}

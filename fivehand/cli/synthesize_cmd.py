@@ -89,11 +89,13 @@ def _print_table(out: Path) -> None:
     print(f"{'object':<14} {'HL':>6} {'HB':>6} {'mu':>5} {'kind':<9} {'found':>5} {'best score':>10} {'epsilon':>8}")
     for row in jobs[:TABLE_ROWS]:
         top = best.get(row["job_id"])
+        want = row.get("type_wanted") or row["kind_wanted"]  # a grasp type, else the kind
+        wanted = f"{int(row['n_grasps']):<2}" if want != "all" else "* "  # type all: count per type (reason: total)
         score = f"{float(top['score']):10.4g}" if top else f"{'-':>10}"
         eps = f"{float(top['epsilon']):8.4g}" if top else f"{'-':>8}"
         line = (
             f"{row['object'][:14]:<14} {float(row['hl']):6.3f} {float(row['hb']):6.3f} {float(row['mu']):5.2f} "
-            f"{row['kind_wanted']:<9} {int(row['n_found']):>2}/{int(row['n_grasps']):<2} {score} {eps}"
+            f"{want:<9} {int(row['n_found']):>2}/{wanted} {score} {eps}"
         )
         print(line + (f"  ({row['reason']})" if row["reason"] else ""))
     if len(jobs) > TABLE_ROWS:

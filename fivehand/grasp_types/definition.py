@@ -9,6 +9,9 @@ A grasp meets a :class:`~.template.GraspType` when (reasons in brackets):
   when the thumb's trapeziometacarpal abduction ``thumb_tm_abd`` is at least
   :data:`THUMB_ABDUCTED` (the thumb swung out of the palm's plane, facing the finger pads),
   adducted when it is at most :data:`THUMB_ADDUCTED` (the thumb alongside the index);
+* a digit with the rule ``side`` touches with the radial side of one of its segments other than
+  the pad: that contact's inward normal within :data:`SIDE_DEG` of the segment's radial direction
+  (:mod:`.sides`; ``<part>_not_side``);
 * the fingers' pad contacts are arranged as the type says (``not_row``, ``not_circle``): in a
   ``row`` every two fingers' contact normals are within :data:`ROW_DEG` of each other (the pads
   side by side, pushing one way against the thumb); in a ``circle`` some two are at least
@@ -21,8 +24,7 @@ other links of a digit are its segments, and the wrist and the four finger metac
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
-from typing import Any
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -34,6 +36,8 @@ from .template import GraspType
 THUMB_ABDUCTED = math.radians(20.0)
 #: ``thumb_tm_abd`` [rad] at and below which the thumb is adducted (6 degrees).
 THUMB_ADDUCTED = math.radians(6.0)
+#: Largest angle [deg] between a side contact's inward normal and its segment's radial direction.
+SIDE_DEG = 45.0
 #: Largest angle [deg] between two fingers' contact normals in a ``row``.
 ROW_DEG = 40.0
 #: Smallest largest angle [deg] between two fingers' contact normals in a ``circle``.
@@ -50,7 +54,13 @@ def link_part(link: str) -> tuple[str, str]:
     return "palm", link
 
 
-def type_mismatch(gtype: GraspType, links: Sequence[str], normals: np.ndarray, thumb_tm_abd: float) -> str | None:
+def type_mismatch(
+    gtype: GraspType,
+    links: Sequence[str],
+    normals: np.ndarray,
+    thumb_tm_abd: float,
+    radial: np.ndarray | None = None,
+) -> str | None:
     """Why a grasp is not of type ``gtype`` (a reason of the module doc), or None when it is.
 
     Args:
@@ -58,6 +68,8 @@ def type_mismatch(gtype: GraspType, links: Sequence[str], normals: np.ndarray, t
         links: The link of each contact (m,).
         normals: The contacts' unit inward normals, shape (m, 3), any one frame.
         thumb_tm_abd: The grasp's ``thumb_tm_abd`` joint angle [rad].
+        radial: The radial direction of each contact's link (m, 3), the frame of ``normals``
+            (:func:`.sides.radial_directions`); needed by a type with a ``side`` rule.
     """
     touched: dict[str, set[str]] = {}
     for link in links:
@@ -65,8 +77,10 @@ def type_mismatch(gtype: GraspType, links: Sequence[str], normals: np.ndarray, t
         touched.setdefault(part, set()).add(segment)
     for part, rule in gtype.contacts.items():
         segs = touched.get(part, set())
-        if rule in ("pad", "any") and not segs:
+        if rule in ("pad", "any", "side") and not segs:
             return f"{part}_missing"
+        if rule == "side" and not _touches_side(part, links, normals, radial):
+            return f"{part}_not_side"
         if rule == "pad" and segs != {"pad"}:
             return f"{part}_not_pad"
         if rule == "none" and segs:
@@ -88,16 +102,23 @@ def type_mismatch(gtype: GraspType, links: Sequence[str], normals: np.ndarray, t
     return None
 
 
+def _touches_side(part: str, links: Sequence[str], normals: np.ndarray, radial: np.ndarray | None) -> bool:
+    """Whether a contact of ``part`` off its pad presses along its segment's radial direction."""
+    if radial is None:
+        return False
+    n, r = np.asarray(normals, dtype=float), np.asarray(radial, dtype=float)
+    cos = math.cos(math.radians(SIDE_DEG))
+    for k, link in enumerate(links):
+        if link_part(link)[0] == part and not link.endswith("_tip"):
+            norm = np.linalg.norm(n[k]) * np.linalg.norm(r[k])
+            if norm > 0 and float(n[k] @ r[k]) / norm >= cos:
+                return True
+    return False
+
+
 def _largest_angle(N: np.ndarray) -> float:
     """The largest angle [deg] between two rows of ``N`` (k, 3), 0 for fewer than two."""
     if len(N) < 2:
         return 0.0
     U = N / np.linalg.norm(N, axis=1, keepdims=True)
     return float(np.degrees(np.arccos(np.clip(np.min(U @ U.T), -1.0, 1.0))))
-
-
-def grasp_type_mismatch(gtype: GraspType, contacts: Sequence[Any], q: Mapping[str, float]) -> str | None:
-    """:func:`type_mismatch` of a grasp's contacts (objects with ``link`` and ``normal``) and ``q`` by joint name."""
-    links = [str(c.link) for c in contacts]
-    normals = np.asarray([c.normal for c in contacts], dtype=float).reshape(-1, 3)
-    return type_mismatch(gtype, links, normals, float(q["thumb_tm_abd"]))

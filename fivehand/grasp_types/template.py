@@ -24,15 +24,17 @@ from ..hand.names import FINGERS
 #: The parts a contact rule names: the five digits and the palm.
 PARTS: tuple[str, ...] = (*FINGERS, "palm")
 #: Contact rules: ``pad`` touches with its distal pad only, ``any`` touches with some segment,
-#: ``optional`` may touch, ``none`` must not touch.
-RULES: tuple[str, ...] = ("pad", "any", "optional", "none")
+#: ``side`` touches with the radial side of a segment (:mod:`.sides`), ``optional`` may touch,
+#: ``none`` must not touch.
+RULES: tuple[str, ...] = ("pad", "any", "side", "optional", "none")
 #: Feix's power classes, opposition types and thumb positions.
 POWER_CLASSES: tuple[str, ...] = ("power", "intermediate", "precision")
 OPPOSITIONS: tuple[str, ...] = ("palm", "pad", "side")
 THUMB_POSITIONS: tuple[str, ...] = ("abducted", "adducted")
-#: How a template's candidates are made: fingertip pads placed by IK (``pads``) or the
-#: object on the palm with the fingers closed round it (``wrap``).
-GENERATORS: tuple[str, ...] = ("pads", "wrap")
+#: How a template's candidates are made: fingertip pads placed by IK (``pads``), the
+#: object on the palm with the fingers closed round it (``wrap``), or the object against the
+#: radial side of a curled finger and the thumb's pad pressing it there (``side``).
+GENERATORS: tuple[str, ...] = ("pads", "wrap", "side")
 #: How the fingers' pad contacts lie against the thumb's: side by side pushing one way
 #: (``row``) or spread round the object (``circle``); ``None``: not checked.
 ARRANGEMENTS: tuple[str, ...] = ("row", "circle")
@@ -86,9 +88,14 @@ class GraspType:
         return "precision" if all(r in ("pad", "none") for r in self.contacts.values()) else "power"
 
     @property
+    def side_digit(self) -> str | None:
+        """The digit whose radial side the object rests against (rule ``side``), if any."""
+        return next((f for f in FINGERS if self.contacts[f] == "side"), None)
+
+    @property
     def fingers(self) -> tuple[str, ...]:
         """The digits that must touch (rule ``pad`` or ``any``), thumb first."""
-        return tuple(f for f in FINGERS if self.contacts[f] in ("pad", "any"))
+        return tuple(f for f in FINGERS if self.contacts[f] in ("pad", "any", "side"))
 
     def applies_to(self, shape: str, width: float, hl: float) -> bool:
         """Whether an object of shape class ``shape`` and grasp width ``width`` [m] suits it (hand length ``hl``)."""
@@ -154,7 +161,7 @@ def parse_template(name: str, d: Mapping[str, Any]) -> GraspType:
     if not (isinstance(width, list) and len(width) == 2 and 0 < width[0] < width[1] <= 1):
         raise InvalidParameter(f"{name}.objects.width", width, "[lo, hi] with 0 < lo < hi <= 1 (fractions of HL)")
     arrangement = d.get("arrangement")
-    n_fingers = sum(contacts[f] in ("pad", "any") for f in FINGERS[1:])
+    n_fingers = sum(contacts[f] in ("pad", "any", "side") for f in FINGERS[1:])
     t = GraspType(
         name=name,
         feix=feix,
@@ -175,6 +182,8 @@ def parse_template(name: str, d: Mapping[str, Any]) -> GraspType:
     )
     if t.generator == "pads" and (t.contacts["thumb"] != "pad" or len(t.fingers) < 3):
         raise InvalidParameter(f"{name}.contacts", dict(raw), "the thumb's pad and at least two fingers' pads (pads)")
+    if t.generator == "side" and (t.contacts["thumb"] != "pad" or t.side_digit is None):
+        raise InvalidParameter(f"{name}.contacts", dict(raw), "the thumb's pad and one finger's side (side)")
     return t
 
 

@@ -150,6 +150,39 @@ types:
     arrangement: circle
     objects: {shapes: [compact, disk], width: [0.05, 0.35]}
     contacts: {thumb: pad, index: pad, middle: pad}
+  lateral:
+    definition: "The adducted thumb's pad presses a flat object against the radial side of the curled index finger; the other fingers curl out of the way."
+    feix: 16
+    title: Lateral
+    power: intermediate
+    opposition: side
+    thumb: adducted
+    vf2: [index]
+    generator: side
+    objects: {shapes: [disk], width: [0.1, 0.5]}
+    contacts: {thumb: pad, index: side}
+  writing_tripod:
+    definition: "A pen rests on the radial side of the middle finger's distal segments and is pinched there between the pads of the abducted thumb and the index."
+    feix: 20
+    title: Writing Tripod
+    power: precision
+    opposition: side
+    thumb: abducted
+    vf2: [middle]
+    generator: side
+    objects: {shapes: [long], width: [0.03, 0.12]}
+    contacts: {thumb: pad, index: pad, middle: side}
+  lateral_tripod:
+    definition: "The adducted thumb's pad presses a thin object against the radial side of the middle finger, the index pad on top of it."
+    feix: 25
+    title: Lateral Tripod
+    power: intermediate
+    opposition: side
+    thumb: adducted
+    vf2: [middle]
+    generator: side
+    objects: {shapes: [long], width: [0.03, 0.15]}
+    contacts: {thumb: pad, index: pad, middle: side}
   fixed_hook:
     definition: "The four fingers hooked round a handle against the palm; the adducted thumb stays off the object."
     feix: 15

@@ -375,6 +375,133 @@ def power_candidate(
     return Candidate("power", q, T)
 
 
+def side_candidate(
+    sh: SynthesisHand,
+    om: ObjectModel,
+    samples: SurfaceSamples,
+    rng: np.random.Generator,
+    data: pin.Data,
+    gtype: GraspType,
+) -> Candidate | Rejected:
+    """A side-opposition grasp of a ``side`` grasp type: the object against a curled finger's radial side.
+
+    The type's side finger is curled part-way (flexions 35-70 % of their range from 0) and the
+    other fingers further (50-80 %), out of the way; the object is turned with its thinnest own
+    axis along the finger's radial direction r (:func:`fivehand.grasp_types.sides.radial_directions`
+    of its middle segment), spun at random about it, and placed with its face on the plane
+    tangent to the finger's segments on their radial side, shifted along the finger by up to
+    half a segment; the thumb then puts its pad by IK on a surface point of the far face
+    (outward normal within 30 degrees of r) near the finger, from cloud samples where it is where
+    the type puts it, and the type's other pad digits (open until then) put theirs on a point not
+    facing the finger (:func:`_place_pad`). Rejections: ``start_penetration``, ``unreachable``,
+    ``finger_clash``, ``ik``.
+    """
+    from ..grasp_types.sides import radial_directions
+    from ..hand.self_collision import PALM_PAD_LINKS
+
+    hand, model = sh.hand, sh.hand.model
+    side = gtype.side_digit
+    assert side is not None, "a side type names its side digit"  # parse_template checks it
+    lower, upper = hand.lower, hand.upper
+    pads = [f for f in gtype.fingers if f not in ("thumb", side)]  # other digits on their pads
+    q = open_configuration(sh, ["thumb", *pads])
+    for f in FINGERS[1:]:
+        if f in pads:
+            continue
+        for i in hand.finger_q_indices(f):
+            if i in sh.closing_joints[f]:
+                lo = max(0.0, lower[i])
+                frac = rng.uniform(0.35, 0.7) if f == side else rng.uniform(0.5, 0.8)
+                q[i] = lo + frac * (upper[i] - lo)
+            else:
+                q[i] = min(max(0.0, lower[i]), upper[i])  # abductions straight
+    pin.forwardKinematics(model, data, q)
+    r = radial_directions(hand, data, [f"{side}_middle"])[0]
+    shapes = [x for x in sh.finger_shapes(side) if x.link not in PALM_PAD_LINKS]
+    plane = max(_radial_support(sh, data, x, r) for x in shapes)
+    mid = sh.shape_transform(data, next(x for x in shapes if x.link == f"{side}_middle"))
+    along = mid.rotation[:, 2]  # the capsule's axis
+    e = own_extents(om)
+    R = random_rotation(rng)
+    R = _align(R[:, int(np.argmin(e))], r * rng.choice([-1.0, 1.0])) @ R
+    s_near = om.own_support(R.T @ -r)  # the object's extent from its own origin toward the finger
+    anchor = mid.translation + (plane - mid.translation @ r) * r
+    centre = anchor + along * rng.uniform(-0.5, 0.5) * 2 * float(np.max(e)) * 0.25
+    origin = centre + (s_near + (anchor - centre) @ r) * r
+    T = om.own_pose(R, origin)
+    Tc = coal_transform(T)
+    if min_distance(sh, data, sh.shapes, om, Tc, SCREEN)[0] < -PAD_SINK:
+        return Rejected("start_penetration")
+    P = samples.points @ T[:3, :3].T + T[:3, 3]
+    N = samples.normals @ T[:3, :3].T
+    far = np.flatnonzero(N @ r > np.cos(np.radians(30.0)))
+    near = far[np.argsort(np.linalg.norm(np.cross(P[far] - anchor, r), axis=1))[:24]]
+    mask = np.zeros(len(P), dtype=bool)
+    mask[near] = True
+    placed: list[tuple[np.ndarray, float]] = []
+    for f, allowed in (("thumb", mask), *((f, N @ r > -0.2) for f in pads)):
+        status = _place_pad(sh, om, data, q, f, P, N, allowed, placed, Tc, rng, gtype.thumb if f == "thumb" else None)
+        if status:
+            return Rejected(status)
+    return Candidate("power", q, T)
+
+
+def _place_pad(
+    sh: SynthesisHand,
+    om: ObjectModel,
+    data: pin.Data,
+    q: np.ndarray,
+    finger: str,
+    P: np.ndarray,
+    N: np.ndarray,
+    allowed: np.ndarray,
+    placed: list[tuple[np.ndarray, float]],
+    Tc: coal.Transform3s,
+    rng: np.random.Generator,
+    thumb: str | None = None,
+) -> str:
+    """Put ``finger`` 's pad by IK on one of the ``allowed`` surface points (P, N (k, 3), wrist frame).
+
+    The point's pad-centre target must be near the finger's cloud, the finger pointing into the
+    surface, away from the pads ``placed`` so far (appended to on success), and, for the thumb,
+    from cloud samples with the thumb in position ``thumb``. Updates ``q``; returns ``""`` on
+    success, else the rejection (``unreachable``, ``finger_clash``, ``ik``).
+    """
+    c = sh.clouds[finger]
+    targets = P + c.pad_radius * N
+    d, j = c.tree.query(targets, k=1, distance_upper_bound=REACH)
+    ok = np.isfinite(d) & allowed
+    ok[ok] &= np.einsum("ij,ij->i", c.axes[j[ok]], N[ok]) < POINTING
+    if thumb is not None:
+        ok[ok] &= _thumb_in_position(sh, c.Q[j[ok]], thumb)
+    for other, radius in placed:
+        ok &= np.linalg.norm(targets - other, axis=1) > radius + c.pad_radius + 0.002
+    good = np.flatnonzero(ok)
+    if not len(good):
+        return "unreachable"
+    idx = list(c.q_indices)
+    clash = False
+    for i in rng.permutation(good)[:IK_TRIES]:
+        q[idx] = c.Q[j[i]]
+        if finger_ik(sh, data, q, finger, targets[i]):
+            sink = min_distance(sh, data, sh.finger_shapes(finger), om, Tc, SCREEN)[0]
+            if _hits_hand(sh, data, finger, ()) or sink < -PAD_SINK:
+                clash = True
+                continue
+            placed.append((targets[i], c.pad_radius))
+            return ""
+    q[idx] = open_configuration(sh, [finger])[idx]
+    return "finger_clash" if clash else "ik"
+
+
+def _radial_support(sh: SynthesisHand, data: pin.Data, shape: object, r: np.ndarray) -> float:
+    """Max over a capsule's or sphere's surface of x . r [m], at ``data.oMi``."""
+    M = sh.shape_transform(data, shape)  # type: ignore[arg-type]
+    g = shape.geometry  # type: ignore[attr-defined]
+    half = float(getattr(g, "halfLength", 0.0))
+    return float(M.translation @ r + half * abs(M.rotation[:, 2] @ r) + g.radius)
+
+
 def own_extents(om: ObjectModel) -> np.ndarray:
     """The object's widths (3,) [m] along the axes of its own frame."""
     E = np.eye(3)

@@ -56,8 +56,9 @@ from ..compliance.document import compliance_columns
 from ..document.grasp import Grasp, GraspContact
 from ..execution.plan import plan_grasp
 from ..grasp_types import GraspType, grasp_type, grasp_types, shape_class, type_mismatch
+from ..grasp_types.sides import radial_directions
 from ..objects.base import SurfaceSamples
-from .candidates import Candidate, own_extents, power_candidate, precision_candidate
+from .candidates import Candidate, own_extents, power_candidate, precision_candidate, side_candidate
 from .hand_model import SynthesisHand, synthesis_hand
 from .job import SynthesisJob, SynthesisResult
 from .object_model import ObjectModel, object_model
@@ -179,6 +180,8 @@ def _search(
             kind = job.kind if job.kind != "any" else ("precision" if k % 2 == 0 else "power")
         if gtype is not None and gtype.generator == "pads":
             cand = precision_candidate(sh, om, samples, rng, data, gtype)
+        elif gtype is not None and gtype.generator == "side":
+            cand = side_candidate(sh, om, samples, rng, data, gtype)
         elif gtype is not None:
             cand = power_candidate(sh, om, samples, rng, data, gdata, gtype)
         elif kind == "precision":
@@ -200,7 +203,9 @@ def _search(
         if gtype is not None:
             links = [str(c.link) for c in v.contacts]
             normals = np.array([c.normal for c in v.contacts], dtype=float)
-            mismatch = type_mismatch(gtype, links, normals, float(cand.q[tm]))
+            pin.forwardKinematics(sh.hand.model, data, cand.q)
+            radial = radial_directions(sh.hand, data, links)
+            mismatch = type_mismatch(gtype, links, normals, float(cand.q[tm]), radial)
             if mismatch is not None:
                 rejected[f"type_{mismatch}"] += 1
                 continue
