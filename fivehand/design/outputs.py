@@ -3,10 +3,12 @@
 * ``seeds.csv`` and ``design.csv`` (:mod:`.table`; ``pandas.read_csv`` opens them);
 * ``summary.json``: the sweep's settings; every metric's unit, direction and
   description; per hand its kinematic metrics and each grasp metric's spread
-  over seeds (averaged over objects and mu); the best hand per metric; the
-  Pareto front over the sweep's two ``pareto`` metrics;
+  over seeds (averaged over objects and mu); for a typed sweep (``grasps: {type: ...}``)
+  ``types_achieved`` (the spread over seeds of the count of distinct grasp types achieved over
+  the object set), ``types`` (every type achieved in some seed) and ``types_every_seed``; the
+  best hand per metric; the Pareto front over the sweep's two ``pareto`` metrics;
 * ``figures/heatmap-<metric>.png``: the metric over HL (x) and HB/HL (y), one
-  panel per (object, mu) for grasp metrics; each hand is a cell (a grid of
+  panel per (object, mu) for grasp metrics, one panel for ``types_achieved``; each hand is a cell (a grid of
   hands) or a square marker, coloured by the mean and labelled ``mean ± std``
   over the seeds;
 * ``figures/pareto.png``: the two Pareto metrics of every hand, error bars
@@ -28,7 +30,7 @@ import numpy as np
 from .._util.atomic import write_bytes_atomic, write_text_atomic
 from .grasp_metrics import GRASP_METRICS, RESULT_METRICS
 from .kinematic_metrics import KINEMATIC_COLUMNS
-from .table import DesignTable, design_table, pareto_front
+from .table import TYPES_ACHIEVED, DesignTable, design_table, pareto_front
 
 if TYPE_CHECKING:
     import os
@@ -79,7 +81,7 @@ def write_outputs(sweep: Sweep, store: DesignStore, synth: ResultStore, figures:
     summary = summarize(table)
     write_text_atomic(store.root / SUMMARY, json.dumps(finite_json(summary), indent=2) + "\n")
     if figures:
-        for name in [*table.grasp_metric_names, *KINEMATIC_MAPS]:
+        for name in [*table.grasp_metric_names, *table.hand_metric_names, *KINEMATIC_MAPS]:
             write_bytes_atomic(store.root / "figures" / f"heatmap-{name}.png", heatmap_png(table, name))
         write_bytes_atomic(store.root / "figures" / "pareto.png", pareto_png(table))
     return table
@@ -118,6 +120,7 @@ def summarize(table: DesignTable) -> dict[str, Any]:
                 "complete": table.complete(hand),
                 "kinematics": None if kin is None else kin.columns(),
                 "grasp": {m: table.hand_summary(m, hand) for m in table.grasp_metric_names},
+                **_types_fields(table, hand),
             }
         )
     best = {}
@@ -141,7 +144,12 @@ def summarize(table: DesignTable) -> dict[str, Any]:
             "objects": [n for n, _ in sweep.objects],
             "mu": list(sweep.mus),
             "seeds": list(sweep.seeds),
-            "grasps": {"kind": sweep.kind, "count": sweep.count, "max_attempts": sweep.max_attempts},
+            "grasps": {
+                "kind": sweep.kind,
+                "count": sweep.count,
+                "max_attempts": sweep.max_attempts,
+                **({"type": sweep.grasp_type} if sweep.grasp_type is not None else {}),
+            },
             "kinematics_grid": sweep.grid,
             "grasp_metrics": [m.name for m in sweep.grasp_metrics],
         },
@@ -156,6 +164,18 @@ def summarize(table: DesignTable) -> dict[str, Any]:
             "directions": [table.direction(x), table.direction(y)],
             "front": pareto_front(points, (table.direction(x), table.direction(y))),
         },
+    }
+
+
+def _types_fields(table: DesignTable, hand: DesignHand) -> dict[str, Any]:
+    """A typed sweep's per-hand entries of ``summary.json``: the types achieved, their count's spread."""
+    if not table.hand_metric_names:
+        return {}
+    per_seed = table.types_achieved(hand)
+    return {
+        TYPES_ACHIEVED: table.hand_summary(TYPES_ACHIEVED, hand),
+        "types": None if per_seed is None else sorted(set().union(*per_seed)),
+        "types_every_seed": None if per_seed is None else sorted(set.intersection(*per_seed)) if per_seed else [],
     }
 
 
@@ -194,7 +214,7 @@ def heatmap_png(table: DesignTable, name: str) -> bytes:
     """PNG of metric ``name`` over HL x HB/HL (module doc)."""
     plt = new_figure()
     sweep = table.sweep
-    kinematic = name in KINEMATIC_COLUMNS
+    kinematic = name in KINEMATIC_COLUMNS or name in table.hand_metric_names  # one value per hand
     panels = [(None, None)] if kinematic else [(o, mu) for o, _ in sweep.objects for mu in sweep.mus]
     ncols = 2 if len(panels) == 4 else min(len(panels), 3)
     nrows = math.ceil(len(panels) / ncols)

@@ -11,7 +11,10 @@ the synthesis runs) into a :class:`DesignTable`, which gives
   (:func:`.grasp_metrics.spread`);
 * :meth:`~DesignTable.hand_values`: one metric of one hand, per seed, averaged
   over the sweep's objects and mu (the finite cells), or the kinematic value:
-  what the summary, the Pareto front and the optimiser compare.
+  what the summary, the Pareto front and the optimiser compare;
+* for a sweep that asks for grasp types (``grasps: {type: ...}``), :data:`TYPES_ACHIEVED`:
+  per seed, how many distinct grasp types the hand achieved over all the objects and mu
+  (:meth:`~DesignTable.types_achieved` gives which).
 """
 
 from __future__ import annotations
@@ -26,6 +29,9 @@ import numpy as np
 from .grasp_metrics import RESULT_METRICS, STATS, metric_direction, run_values, spread
 from .kinematic_metrics import KINEMATIC_COLUMNS, KinematicMetrics
 from .sweep import DesignHand, Sweep
+
+#: The per-hand metric of a typed sweep: distinct grasp types achieved over the object set, per seed.
+TYPES_ACHIEVED = "types_achieved"
 
 if TYPE_CHECKING:
     from ..synthesis.batch.store import ResultStore
@@ -54,13 +60,34 @@ class DesignTable:
         return [*RESULT_METRICS, *(m.name for m in self.sweep.grasp_metrics)]
 
     @property
+    def hand_metric_names(self) -> list[str]:
+        """Metrics of a hand over the whole object set: :data:`TYPES_ACHIEVED` for a typed sweep."""
+        return [TYPES_ACHIEVED] if self.sweep.grasp_type is not None else []
+
+    @property
     def metric_names(self) -> list[str]:
-        """Every metric: grasp metrics, then the numeric kinematic columns."""
-        return [*self.grasp_metric_names, *KINEMATIC_COLUMNS]
+        """Every metric: grasp metrics, the hand metrics, then the numeric kinematic columns."""
+        return [*self.grasp_metric_names, *self.hand_metric_names, *KINEMATIC_COLUMNS]
 
     def direction(self, name: str) -> str:
         """``"max"`` or ``"min"``: which way metric ``name`` is better."""
+        if name == TYPES_ACHIEVED:
+            return "max"
         return metric_direction(name, KINEMATIC_COLUMNS)
+
+    def types_achieved(self, hand: DesignHand) -> list[set[str]] | None:
+        """Per seed, the grasp types ``hand`` achieved over every (object, mu); None until all are finished."""
+        out = []
+        for seed in self.sweep.seeds:
+            found: set[str] = set()
+            for obj, _ in self.sweep.objects:
+                for mu in self.sweep.mus:
+                    info = self.run_info.get((hand.hand_id, obj, mu, seed))
+                    if info is None:
+                        return None
+                    found.update(t for t in str(info.get("types", "")).split(";") if t)
+            out.append(found)
+        return out
 
     def hand_fields(self, hand: DesignHand) -> dict[str, Any]:
         """The columns that name ``hand``: id, label, source, hl [m], hb [m], ratio, proportions, side."""
@@ -133,6 +160,9 @@ class DesignTable:
         if name in KINEMATIC_COLUMNS:
             kin = self.kinematics.get(hand.hand_id)
             return [] if kin is None else [float(kin.columns()[name])]
+        if name == TYPES_ACHIEVED:
+            per_seed = self.types_achieved(hand)
+            return [] if per_seed is None else [float(len(t)) for t in per_seed]
         out = []
         for seed in self.sweep.seeds:
             cells = [
@@ -169,6 +199,7 @@ def design_table(sweep: Sweep, store: DesignStore, synth: ResultStore) -> Design
             "found": len(result.grasps),
             "reason": result.reason or "",
             "seconds": result.seconds,
+            "types": ";".join(sorted({g.grasp_type for g in result.grasps if g.grasp_type})),
         }
     return DesignTable(sweep, dict(store.hands), runs, info)
 
