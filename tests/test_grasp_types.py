@@ -311,3 +311,12 @@ def test_the_percentile_types_example_sweep_asks_for_every_type():
     sweep = load_sweep(Path(__file__).parents[1] / "examples" / "design" / "percentile_types.yaml")
     assert sweep.grasp_type == "all" and len(sweep.hands) == 6
     assert {job.grasp_type for *_, job in sweep.cells()} == {"all"}
+
+
+def test_an_unknown_name_lists_whole_names_and_their_count():
+    valid = [f"a_rather_long_type_name_{i}" for i in range(40)]
+    text = str(UnknownName("grasp type", "nope", valid))
+    listed, more = text.split("expected one of ")[1].rsplit(", ... ", 1)
+    assert more == "(40 names)"
+    assert all(name in valid for name in listed.split(", "))
+    assert str(UnknownName("grasp type", "nope", valid[:3])).endswith(", ".join(valid[:3]))

@@ -160,9 +160,13 @@ class UnknownName(FivehandError, KeyError):
         self.kind = kind
         self.name = name
         self.valid = tuple(valid)
-        names = ", ".join(escape(v) for v in self.valid[:MAX_LISTED])
-        more = f", ... ({len(self.valid)} names)" if len(self.valid) > MAX_LISTED else ""
-        super().__init__(f"unknown {kind} {brief(name)}: expected one of {shorten(names + more, 200)}")
+        listed: list[str] = []  # whole names, as many as fit in 200 characters with the count after them
+        for v in self.valid[:MAX_LISTED]:
+            if len(", ".join([*listed, escape(v)])) > 180:
+                break
+            listed.append(escape(v))
+        more = f", ... ({len(self.valid)} names)" if len(listed) < len(self.valid) else ""
+        super().__init__(f"unknown {kind} {brief(name)}: expected one of {shorten(', '.join(listed), 200)}{more}")
 
     def __str__(self) -> str:  # KeyError would otherwise quote the message
         return str(self.args[0])
