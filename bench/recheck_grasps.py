@@ -267,9 +267,32 @@ class PolyObj(Obj):
         return np.unique(np.round(n, 12), axis=0)
 
 
+def winding_numbers(mesh: trimesh.Trimesh, P: np.ndarray, chunk: int = 64) -> np.ndarray:
+    """The generalised winding number of each point of P (k, 3) in a closed mesh: 1 inside, 0 outside.
+
+    The sum over the triangles of their solid angles at the point over 4 pi (van Oosterom and
+    Strackee's formula), in chunks of points.
+    """
+    tri = np.asarray(mesh.triangles, dtype=float)
+    out = np.empty(len(P))
+    for i in range(0, len(P), chunk):
+        T = tri[None] - P[i : i + chunk, None, None, :]  # (c, f, 3, 3)
+        a, b, c = T[..., 0, :], T[..., 1, :], T[..., 2, :]
+        la, lb, lc = (np.linalg.norm(x, axis=-1) for x in (a, b, c))
+        num = np.einsum("...i,...i->...", a, np.cross(b, c))
+        den = (
+            la * lb * lc
+            + np.einsum("...i,...i->...", a, b) * lc
+            + np.einsum("...i,...i->...", b, c) * la
+            + np.einsum("...i,...i->...", c, a) * lb
+        )
+        out[i : i + chunk] = np.sum(2.0 * np.arctan2(num, den), axis=-1) / (4.0 * np.pi)
+    return out
+
+
 class MeshObj(Obj):
     """A triangle mesh, by trimesh (in millimetres, see MM): closest points over all faces near
-    the point, inside/outside by its ray tests."""
+    the point, inside/outside by its ray tests, an inside confirmed by the winding number."""
 
     convex = False
 
@@ -280,7 +303,16 @@ class MeshObj(Obj):
         self.max_radius = float(np.max(np.linalg.norm(mesh.vertices - self.com, axis=1)))
 
     def sdf(self, P):
-        return -trimesh.proximity.signed_distance(self.mm, np.atleast_2d(P) * MM) / MM
+        P = np.atleast_2d(P)
+        d = -trimesh.proximity.signed_distance(self.mm, P * MM) / MM
+        # trimesh's sign can be wrong near thin features of a fine mesh (a point 1 mm outside a
+        # 100k-face blob read as 1 mm inside): every point it calls inside is confirmed by the
+        # winding number, exact for a closed surface
+        inside = np.flatnonzero(d < -1e-6)
+        if len(inside):
+            outside = inside[winding_numbers(self.mesh, P[inside]) < 0.5]
+            d[outside] = -d[outside]
+        return d
 
     def project(self, p):
         c, _, _ = trimesh.proximity.closest_point(self.mm, np.asarray(p)[None] * MM)
