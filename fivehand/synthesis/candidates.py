@@ -13,7 +13,8 @@ Two generators, each drawing every random choice from the ``rng`` it is given
   pad centre there (the pad then touches the surface at p). A finger that
   then hits the hand placed so far (its registered self-collision pairs) or
   sinks more than :data:`PAD_SINK` into the object tries its next surface
-  point (up to :data:`IK_TRIES` in all). The thumb and the first two fingers
+  point (up to :data:`IK_TRIES` in all, :data:`IK_TRIES_NONCONVEX` on a non-convex
+  object, where most sinks happen). The thumb and the first two fingers
   must succeed; a third or fourth that cannot is left out.
   Fingers not used are hyperextended, out of the way.
 * Both place and turn the object by its own frame
@@ -57,6 +58,9 @@ REACH = 0.006
 POINTING = -0.2
 #: Surface points a finger tries IK on before the candidate is given up.
 IK_TRIES = 4
+#: ... on a non-convex object, where a pad put on a point in or near a pocket often sinks the
+#: finger's other segments into the surface (the candidate's ``finger_clash``).
+IK_TRIES_NONCONVEX = 12
 #: A placed finger may sink this deep [m] into the object (the verifier's penetration bound).
 PAD_SINK = 1e-3
 #: IK tolerance on the pad centre [m].
@@ -229,7 +233,7 @@ def precision_candidate(
         optional = len(chosen) >= 3 and gtype is None  # the thumb and two fingers are needed, more are a bonus
         reached, clash = False, False
         pending = fingers[fingers.index(f) + 1 :]
-        for i in rng.permutation(good)[:IK_TRIES]:
+        for i in rng.permutation(good)[: IK_TRIES if om.is_convex else IK_TRIES_NONCONVEX]:
             q[list(c.q_indices)] = c.Q[j[i]]
             if finger_ik(sh, data, q, f, targets[i]):
                 # the finger must not hit the hand placed so far nor sink into the object
