@@ -253,7 +253,8 @@ def test_cli_types_lists_every_type_with_its_definition():
     (one,) = json.loads(js.stdout)
     assert one["feix"] == 14 and one["contacts"]["middle"] == "pad"
     bad = subprocess.run([sys.executable, "-m", "fivehand", "types", "nope"], capture_output=True, text=True)
-    assert bad.returncode == 2 and "tripod" in bad.stderr and "Traceback" not in bad.stderr
+    assert bad.returncode == 2 and "unknown grasp type 'nope'" in bad.stderr and "Traceback" not in bad.stderr
+    assert f"({len(grasp_types())} names)" in bad.stderr
 
 
 def test_the_docs_page_defines_every_type():
