@@ -47,7 +47,7 @@ from ..hand.names import FINGERS
 from ..objects.base import SurfaceSamples
 from .closing import SCREEN, close_finger
 from .distances import coal_transform, min_distance
-from .hand_model import SynthesisHand
+from .hand_model import ContactShape, SynthesisHand
 from .object_model import ObjectModel
 
 #: Fingers opposing the thumb, radial to ulnar.
@@ -218,37 +218,16 @@ def precision_candidate(
     Tc = coal_transform(T)
     q = open_configuration(sh, [f for f in FINGERS if f not in fingers])
     chosen: list[tuple[np.ndarray, float]] = []
-    for f in fingers:
-        c = sh.clouds[f]
-        targets = P + c.pad_radius * N
-        d, j = c.tree.query(targets, k=1, distance_upper_bound=REACH)
-        ok = np.isfinite(d)
-        ok[ok] &= np.einsum("ij,ij->i", c.axes[j[ok]], N[ok]) < POINTING
-        side = N @ u
-        facing = np.cos(np.radians(ROW_TARGET_DEG)) if gtype is not None and gtype.arrangement == "row" else 0.2
-        ok &= (side < -0.2) if f == "thumb" else (side > facing)
-        for other_target, other_r in chosen:
-            ok &= np.linalg.norm(targets - other_target, axis=1) > other_r + c.pad_radius + 0.002
-        good = np.flatnonzero(ok)
-        optional = len(chosen) >= 3 and gtype is None  # the thumb and two fingers are needed, more are a bonus
-        reached, clash = False, False
-        pending = fingers[fingers.index(f) + 1 :]
-        for i in rng.permutation(good)[: IK_TRIES if om.is_convex else IK_TRIES_NONCONVEX]:
-            q[list(c.q_indices)] = c.Q[j[i]]
-            if finger_ik(sh, data, q, f, targets[i]):
-                # the finger must not hit the hand placed so far nor sink into the object
-                sink = min_distance(sh, data, sh.finger_shapes(f), om, Tc, SCREEN)[0]
-                if _hits_hand(sh, data, f, pending) or sink < -PAD_SINK:
-                    clash = True
-                    continue
-                reached = True
-                break
-        if not reached:
-            if not optional:
-                return Rejected("unreachable" if not len(good) else ("finger_clash" if clash else "ik"))
-            q[list(c.q_indices)] = open_configuration(sh, [f])[list(c.q_indices)]
-            continue
-        chosen.append((targets[i], c.pad_radius))
+    facing = np.cos(np.radians(ROW_TARGET_DEG)) if gtype is not None and gtype.arrangement == "row" else 0.2
+    tries = IK_TRIES if om.is_convex else IK_TRIES_NONCONVEX
+    side = N @ u
+    for k, f in enumerate(fingers):
+        allowed = (side < -0.2) if f == "thumb" else (side > facing)
+        # the finger must not hit the hand placed so far (not the fingers after it) nor sink into the object
+        status = _place_pad(sh, om, data, q, f, P, N, allowed, chosen, Tc, rng, ignore=fingers[k + 1 :], tries=tries)
+        optional = k >= 3 and gtype is None  # the thumb and two fingers are needed, more are a bonus
+        if status and not optional:
+            return Rejected(status)
     return Candidate("precision", q, T)
 
 
@@ -393,10 +372,10 @@ def side_candidate(
     other fingers further (50-80 %), out of the way; the object is turned with its thinnest own
     axis along the finger's radial direction r (:func:`fivehand.grasp_types.sides.radial_directions`
     of its middle segment), spun at random about it, and placed with its face on the plane
-    tangent to the finger's segments on their radial side, shifted along the finger by up to
-    half a segment; the thumb then puts its pad by IK on a surface point of the far face
-    (outward normal within 30 degrees of r) near the finger, from cloud samples where it is where
-    the type puts it, and the type's other pad digits (open until then) put theirs on a point not
+    tangent to the finger's segments on their radial side, shifted along the finger by up to a
+    quarter of the object's largest extent; the thumb then puts its pad by IK on a surface point
+    of the far face (outward normal within 30 degrees of r) near the finger, from cloud samples
+    where it is where the type puts it, and the type's other pad digits (open until then) put theirs on a point not
     facing the finger (:func:`_place_pad`). Rejections: ``start_penetration``, ``unreachable``,
     ``finger_clash``, ``ik``.
     """
@@ -463,15 +442,21 @@ def _place_pad(
     Tc: coal.Transform3s,
     rng: np.random.Generator,
     thumb: str | None = None,
+    ignore: Collection[str] = (),
+    tries: int = IK_TRIES,
 ) -> str:
     """Put ``finger`` 's pad by IK on one of the ``allowed`` surface points (P, N (k, 3), wrist frame).
 
     The point's pad-centre target must be near the finger's cloud, the finger pointing into the
     surface, away from the pads ``placed`` so far (appended to on success), and, for the thumb,
-    from cloud samples with the thumb in position ``thumb``. Updates ``q``; returns ``""`` on
-    success, else the rejection (``unreachable``, ``finger_clash``, ``ik``).
+    from cloud samples with the thumb in position ``thumb``. Up to ``tries`` points, in random
+    order, are tried; a placed finger must not hit the hand (leaving out the fingers ``ignore``,
+    not placed yet) nor sink more than :data:`PAD_SINK` into the object. Updates ``q``; returns
+    ``""`` on success, else the rejection (``unreachable``, ``finger_clash``, ``ik``) with the
+    finger opened again.
     """
     c = sh.clouds[finger]
+    idx = list(c.q_indices)
     targets = P + c.pad_radius * N
     d, j = c.tree.query(targets, k=1, distance_upper_bound=REACH)
     ok = np.isfinite(d) & allowed
@@ -481,27 +466,24 @@ def _place_pad(
     for other, radius in placed:
         ok &= np.linalg.norm(targets - other, axis=1) > radius + c.pad_radius + 0.002
     good = np.flatnonzero(ok)
-    if not len(good):
-        return "unreachable"
-    idx = list(c.q_indices)
     clash = False
-    for i in rng.permutation(good)[:IK_TRIES]:
+    for i in rng.permutation(good)[:tries]:
         q[idx] = c.Q[j[i]]
         if finger_ik(sh, data, q, finger, targets[i]):
             sink = min_distance(sh, data, sh.finger_shapes(finger), om, Tc, SCREEN)[0]
-            if _hits_hand(sh, data, finger, ()) or sink < -PAD_SINK:
+            if _hits_hand(sh, data, finger, ignore) or sink < -PAD_SINK:
                 clash = True
                 continue
             placed.append((targets[i], c.pad_radius))
             return ""
     q[idx] = open_configuration(sh, [finger])[idx]
-    return "finger_clash" if clash else "ik"
+    return "unreachable" if not len(good) else ("finger_clash" if clash else "ik")
 
 
-def _radial_support(sh: SynthesisHand, data: pin.Data, shape: object, r: np.ndarray) -> float:
+def _radial_support(sh: SynthesisHand, data: pin.Data, shape: ContactShape, r: np.ndarray) -> float:
     """Max over a capsule's or sphere's surface of x . r [m], at ``data.oMi``."""
-    M = sh.shape_transform(data, shape)  # type: ignore[arg-type]
-    g = shape.geometry  # type: ignore[attr-defined]
+    M = sh.shape_transform(data, shape)
+    g = shape.geometry
     half = float(getattr(g, "halfLength", 0.0))
     return float(M.translation @ r + half * abs(M.rotation[:, 2] @ r) + g.radius)
 
