@@ -83,20 +83,38 @@ def test_unknown_type_names_the_types():
         ((0.07, 0.07, 0.015), "disk", 0.07),  # a lid: its diameter
         ((0.05, 0.05, 0.05), "compact", 0.05),  # a cube
         ((0.06, 0.06, 0.06), "compact", 0.06),  # a ball
-        ((0.1, 0.07, 0.015), "disk", 0.1),  # a slab, a / b = 1.43 ... is long
+        ((0.1, 0.07, 0.015), "long", 0.07),  # a slab: a / b = 1.43 >= 1.3, across its width
+        ((0.12, 0.1, 0.03), "disk", 0.12),  # a plate: a / b = 1.2, c / b = 0.3
     ],
 )
 def test_shape_class_of_closed_form_extents(extents, shape, width):
-    a, b, c = sorted(extents, reverse=True)
-    expected = ("long", b) if a >= 1.3 * b else (("disk", a) if c <= 0.6 * b else ("compact", a))
-    assert shape_class(extents) == expected
-    if extents != (0.1, 0.07, 0.015):
-        assert shape_class(extents) == (shape, width)
+    assert shape_class(extents) == (shape, width)
 
 
 def test_shape_class_refuses_bad_extents():
     with pytest.raises(InvalidParameter, match="extents"):
         shape_class([0.1, 0.0, 0.1])
+
+
+def test_bad_definition_and_side_inputs_are_named():
+    tripod = grasp_type("tripod")
+    with pytest.raises(InvalidParameter, match="normals.shape"):
+        type_mismatch(tripod, ["thumb_tip", "index_tip"], np.zeros((3, 3)), 0.5)
+    with pytest.raises(InvalidParameter, match="radial.shape"):
+        type_mismatch(tripod, ["thumb_tip"], np.zeros((1, 3)), 0.5, np.zeros((2, 3)))
+    from fivehand import load_hand
+    from fivehand.grasp_types import radial_directions
+
+    hand = load_hand()
+    data = hand.model.createData()
+    import pinocchio as pin
+
+    pin.forwardKinematics(hand.model, data, hand.q_neutral())
+    for bad in ("index_midle", "elbow"):
+        with pytest.raises(UnknownName, match="index_middle"):
+            radial_directions(hand, data, [bad])
+    r = radial_directions(hand, data, ["index_middle", "thumb_tip", "wrist"])
+    assert np.allclose(r[0], [0, 1, 0], atol=0.3) and not r[1:].any()  # toward the thumb (+y), at rest
 
 
 def test_links_map_to_digits_segments_and_the_palm():

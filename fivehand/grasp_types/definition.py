@@ -28,6 +28,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .._util.errors import InvalidParameter
 from ..hand.names import FINGERS
 from ..hand.self_collision import PALM_PAD_LINKS
 from .template import GraspType
@@ -71,6 +72,11 @@ def type_mismatch(
         radial: The radial direction of each contact's link (m, 3), the frame of ``normals``
             (:func:`.sides.radial_directions`); needed by a type with a ``side`` rule.
     """
+    n = np.asarray(normals, dtype=float)
+    if n.shape != (len(links), 3):
+        raise InvalidParameter("normals.shape", n.shape, f"({len(links)}, 3), one normal per link")
+    if radial is not None and np.shape(radial) != (len(links), 3):
+        raise InvalidParameter("radial.shape", np.shape(radial), f"({len(links)}, 3), one direction per link")
     touched: dict[str, set[str]] = {}
     for link in links:
         part, segment = link_part(link)

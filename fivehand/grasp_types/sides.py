@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..hand.names import FINGERS
+from ..kinematics.points import link_frame_id
 from .definition import link_part
 
 if TYPE_CHECKING:
@@ -26,16 +27,15 @@ def radial_directions(hand: Hand, data: pin.Data, links: Sequence[str]) -> np.nd
     """Unit radial directions (m, 3), wrist frame, of ``links`` at the joint placements of ``data``.
 
     ``data`` must hold ``forwardKinematics`` of ``hand.model`` at the configuration of interest;
-    rows of thumb and palm links are 0.
+    rows of thumb and palm links are 0. Raises UnknownName for a link the hand does not have.
     """
     model = hand.model
     sign = 1.0 if hand.params.side == "right" else -1.0
     out = np.zeros((len(links), 3))
     for k, link in enumerate(links):
-        digit = link_part(link)[0]
-        if digit not in FINGERS[1:]:
+        frame = model.frames[link_frame_id(model, link)]  # UnknownName listing the links
+        if link_part(link)[0] not in FINGERS[1:]:
             continue
-        frame = model.frames[model.getFrameId(link, pin.FrameType.BODY)]
         R = data.oMi[frame.parentJoint].rotation @ frame.placement.rotation
         out[k] = sign * R[:, 1]
     return out
