@@ -35,6 +35,7 @@ if TYPE_CHECKING:
     from ..synthesis.hand_model import SynthesisHand
     from ..synthesis.object_model import ObjectModel
     from .prediction import HoldPrediction
+    from .servo_model import ServoContactModel
 
 #: Distance each servo-moved contact backs off along its normal at the pregrasp [m].
 BACKOFF = 0.01
@@ -129,15 +130,59 @@ class PlannedGrasp:
         }
 
 
+@dataclass(frozen=True, eq=False)
+class PlannedSqueeze:
+    """The first half of a plan (:func:`plan_squeeze`): the squeeze and its compliant check, no pregrasp yet.
+
+    Attributes:
+        q: The contact pose (25,) [rad].
+        squeeze: Servo targets of the squeeze (25,) [rad].
+        kp: Servo stiffness assumed per joint (25,) [N m/rad].
+        forces: ``f*`` (m, 3) [N], wrist frame.
+        prediction: The compliant check of the squeeze.
+        cases: The load cases the squeeze forces were chosen for.
+        servo_model: The grasp's :class:`~.servo_model.ServoContactModel`.
+        movable: Which contacts a servo moves (m,).
+    """
+
+    q: np.ndarray
+    squeeze: np.ndarray
+    kp: np.ndarray
+    forces: np.ndarray
+    prediction: HoldPrediction
+    cases: tuple[str, ...]
+    servo_model: ServoContactModel
+    movable: np.ndarray
+
+
 def plan_grasp(
     grasp: Grasp, synthesis_hand: SynthesisHand | None = None, object_model: ObjectModel | None = None
 ) -> PlannedGrasp:
     """The execution plan of a grasp document with a hand, q, object, mu and forces (module doc).
 
+    :func:`plan_squeeze`, then :func:`with_pregrasp`.
+
     Args:
         grasp: A :class:`fivehand.Grasp` (e.g. one ``synthesize`` made).
         synthesis_hand: Its :class:`~fivehand.synthesis.hand_model.SynthesisHand` (built when None).
         object_model: Its :class:`~fivehand.synthesis.object_model.ObjectModel` (built when None).
+
+    Raises:
+        InvalidParameter: the grasp lacks a hand, q, an object or mu.
+    """
+    return with_pregrasp(plan_squeeze(grasp, synthesis_hand), grasp, synthesis_hand, object_model)
+
+
+def plan_squeeze(
+    grasp: Grasp, synthesis_hand: SynthesisHand | None = None, first_failure: bool = False
+) -> PlannedSqueeze:
+    """The squeeze of a grasp document and its compliant check (steps 3 and the check of the module doc).
+
+    Args:
+        grasp: As :func:`plan_grasp`.
+        synthesis_hand: As :func:`plan_grasp`.
+        first_failure: End the check at the first load case that fails
+            (:func:`~.prediction.predict_hold`): enough to reject the grasp.
 
     Raises:
         InvalidParameter: the grasp lacks a hand, q, an object or mu.
@@ -148,18 +193,15 @@ def plan_grasp(
     from ..hand.self_collision import PALM_PAD_LINKS
     from ..kinematics import hand_jacobian
     from ..synthesis.hand_model import synthesis_hand as make_synthesis_hand
-    from ..synthesis.object_model import object_model as make_object_model
-    from .geometry import contact_gaps, pregrasp_state
+    from .geometry import contact_gaps
     from .prediction import load_cases, predict_hold
     from .servo_model import ServoContactModel, contact_forces
-    from .squeeze import gap_motion, normal_motion, squeeze_press
+    from .squeeze import gap_motion, squeeze_press
 
     grasp.require_physical("has no execution plan")
     hand = cast("Hand", grasp.load_hand())  # the grasp has a hand (checked above)
     sh = make_synthesis_hand(grasp.hand) if synthesis_hand is None else synthesis_hand
-    # checked above: the grasp has an object; the document check sets its mass from it
-    obj, mass = cast(Mapping[str, Any], grasp.object), cast(float, grasp.mass)
-    om = make_object_model(dict(obj)) if object_model is None else object_model
+    mass = cast(float, grasp.mass)  # the document check sets it from the object
     q = np.asarray(grasp.q, dtype=float)
     contacts = grasp.contacts
     # hand_jacobian refuses a contact without a link
@@ -184,12 +226,31 @@ def plan_grasp(
     sp = squeeze_press(model, weight, loads, grasp.tau_max, (hand.lower - q - dq_c, hand.upper - q - dq_c))
     target = np.clip(q + dq_c + sp.dq, hand.lower, hand.upper)
     dq = target - q - dq_c
-    prediction = predict_hold(model, dq, loads, grasp.tau_max)
+    prediction = predict_hold(model, dq, loads, grasp.tau_max, first_failure)
     forces = next((p.forces for p in prediction.loads if np.array_equal(p.wrench, weight)), None)
     if forces is None:
         forces = contact_forces(model, dq, weight).forces
+    return PlannedSqueeze(q, target, kp, forces, prediction, sp.cases, model, movable)
 
-    back = normal_motion(model, np.full(len(links), -BACKOFF), movable)
-    pre, clearance = pregrasp_state(sh, om, grasp.pose, q, back, movable, links, BACKOFF_SCALES)
-    plan = ExecutionPlan(pre, q.copy(), target, kp, grasp.tau_max, forces, CONTACT_STIFFNESS)
-    return PlannedGrasp(plan, prediction, sp.cases, clearance, float(np.einsum("ij,ij->", forces, normals)))
+
+def with_pregrasp(
+    squeeze: PlannedSqueeze,
+    grasp: Grasp,
+    synthesis_hand: SynthesisHand | None = None,
+    object_model: ObjectModel | None = None,
+) -> PlannedGrasp:
+    """The whole plan: ``squeeze`` (:func:`plan_squeeze` of ``grasp``) and its pregrasp (step 1 of the module doc)."""
+    from ..synthesis.hand_model import synthesis_hand as make_synthesis_hand
+    from ..synthesis.object_model import object_model as make_object_model
+    from .geometry import pregrasp_state
+    from .squeeze import normal_motion
+
+    sh = make_synthesis_hand(grasp.hand) if synthesis_hand is None else synthesis_hand
+    # plan_squeeze checked that the grasp has an object
+    om = make_object_model(dict(cast(Mapping[str, Any], grasp.object))) if object_model is None else object_model
+    model, movable, q = squeeze.servo_model, squeeze.movable, squeeze.q
+    back = normal_motion(model, np.full(model.m, -BACKOFF), movable)
+    pre, clearance = pregrasp_state(sh, om, grasp.pose, q, back, movable, model.links, BACKOFF_SCALES)
+    plan = ExecutionPlan(pre, q.copy(), squeeze.squeeze, squeeze.kp, grasp.tau_max, squeeze.forces, CONTACT_STIFFNESS)
+    normal_force = float(np.einsum("ij,ij->", squeeze.forces, model.normals))
+    return PlannedGrasp(plan, squeeze.prediction, squeeze.cases, clearance, normal_force)

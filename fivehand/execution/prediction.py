@@ -116,11 +116,17 @@ def metric_suffix(label: str) -> str:
 
 
 def predict_hold(
-    model: ServoContactModel, dq: np.ndarray, loads: Mapping[str, np.ndarray], tau_max: float | None
+    model: ServoContactModel,
+    dq: np.ndarray,
+    loads: Mapping[str, np.ndarray],
+    tau_max: float | None,
+    first_failure: bool = False,
 ) -> HoldPrediction:
     """Predict every load case of ``loads`` (label -> wrench (6,)) for a servo offset ``dq``.
 
-    ``dq`` (25,) [rad] is the offset past the contact pose (module doc).
+    ``dq`` (25,) [rad] is the offset past the contact pose (module doc). With ``first_failure``
+    the prediction ends at the first load case that does not hold (in the order of ``loads``):
+    its verdict is the same, its cases only those up to that one.
     """
     out = []
     cache: dict = {}
@@ -128,6 +134,8 @@ def predict_hold(
         cf = contact_forces(model, dq, w, cache)
         if not cf.held:
             out.append(LoadPrediction(label, w, cf.forces, cf.active, FREE_MARGIN, 0.0, False))
+            if first_failure:
+                break
             continue
         stick = cf.active & ~cf.sliding
         margin = friction_margins(cf.forces[stick], model.normals[stick], model.mu[stick])
@@ -145,6 +153,8 @@ def predict_hold(
                 worst >= REQUIRED_MARGIN and ratio <= 1.0,
             )
         )
+        if first_failure and not out[-1].holds:
+            break
     return HoldPrediction(tuple(out))
 
 

@@ -54,7 +54,7 @@ from threadpoolctl import threadpool_limits
 
 from ..compliance.document import compliance_columns
 from ..document.grasp import Grasp, GraspContact
-from ..execution.plan import plan_grasp
+from ..execution.plan import plan_squeeze, with_pregrasp
 from ..grasp_types import GraspType, grasp_type, grasp_types, shape_class, type_mismatch
 from ..grasp_types.sides import radial_directions
 from ..objects.base import SurfaceSamples
@@ -63,7 +63,7 @@ from .hand_model import SynthesisHand, synthesis_hand
 from .job import SynthesisJob, SynthesisResult
 from .object_model import ObjectModel, object_model
 from .score import grasp_score
-from .verify import CONTACT_MODEL, FRICTION_EDGES, verify_grasp
+from .verify import CONTACT_MODEL, FRICTION_EDGES, contact_epsilon, verify_grasp
 
 #: Object surface samples used to choose contact points.
 SURFACE_SAMPLES = 512
@@ -192,7 +192,18 @@ def _search(
             rejected[cand.reason] += 1
             continue
         v = verify_grasp(
-            sh, om, cand.q, cand.object_pose, job.mu, job.gravity, job.tau_max, samples, job.worst_axis, data, gdata
+            sh,
+            om,
+            cand.q,
+            cand.object_pose,
+            job.mu,
+            job.gravity,
+            job.tau_max,
+            samples,
+            job.worst_axis,
+            data,
+            gdata,
+            epsilon=False,
         )
         if not v.ok:
             rejected[v.reason] += 1
@@ -212,34 +223,32 @@ def _search(
         if any(g.kind == v.kind and np.max(np.abs(g.q - cand.q)) < DUPLICATE_Q for _, _, g in found):
             rejected["duplicate"] += 1
             continue
-        metrics = {name: round(float(x), DECIMALS) for name, x in v.metrics.items()}
-        metrics["score"] = round(grasp_score(metrics), DECIMALS)
-        T = cand.object_pose  # stiffness_min, sigma_min_G about the object's COM, torques / its max radius
-        metrics.update(
-            {
-                name: round(x, DECIMALS)
-                for name, x in compliance_columns(
-                    sh.hand, cand.q, v.contacts, T[:3, :3] @ om.com + T[:3, 3], om.max_radius, CONTACT_MODEL
-                ).items()
-            }
-        )
         # a verified grasp's contacts carry their forces
         contacts = tuple(
             GraspContact(c.link, c.position, c.normal, np.round(cast(np.ndarray, c.force), DECIMALS))
             for c in v.contacts
         )
-        doc = _document(job, om.mass, v.kind, cand, contacts, metrics, k, getattr(om.obj, "repairs", ()))
-        if gtype is not None:
-            doc = replace(doc, grasp_type=gtype.name)
-        planned = plan_grasp(doc, sh, om)
-        if job.plan_check and not planned.prediction.holds:
+        doc = _document(job, om.mass, v.kind, cand, contacts, {}, k, getattr(om.obj, "repairs", ()))
+        # the plan check before the metrics that only rank (epsilon, the compliance columns)
+        squeeze = plan_squeeze(doc, sh, first_failure=job.plan_check)
+        if job.plan_check and not squeeze.prediction.holds:
             rejected["plan_not_held"] += 1
             continue
+        planned = with_pregrasp(squeeze, doc, sh, om)
+        T = cand.object_pose  # epsilon, stiffness_min, sigma_min_G about the object's COM, torques / its max radius
+        com = T[:3, :3] @ om.com + T[:3, 3]
+        measured = {"epsilon": contact_epsilon(v.contacts, job.mu, com, om.max_radius), **v.metrics}
+        metrics = {name: round(float(x), DECIMALS) for name, x in measured.items()}
+        metrics["score"] = round(grasp_score(metrics), DECIMALS)
+        columns = compliance_columns(sh.hand, cand.q, v.contacts, com, om.max_radius, CONTACT_MODEL)
+        metrics.update({name: round(x, DECIMALS) for name, x in columns.items()})
+        if gtype is not None:
+            doc = replace(doc, grasp_type=gtype.name)
         doc = replace(
             doc,
             plan=planned.plan,
             metrics={
-                **doc.metrics,
+                **metrics,
                 **{
                     name: (x if isinstance(x, bool) else round(float(x), DECIMALS))
                     for name, x in planned.metrics().items()

@@ -39,6 +39,7 @@ directions that are feasible) and ``worst_axis_infeasible`` (their count).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -202,8 +203,13 @@ def verify_grasp(
     worst_axis: bool = False,
     data: pin.Data | None = None,
     geometry_data: pin.GeometryData | None = None,
+    epsilon: bool = True,
 ) -> Verification:
-    """Check a grasp from scratch (see module doc). ``samples``: object surface samples (object frame)."""
+    """Check a grasp from scratch (see module doc). ``samples``: object surface samples (object frame).
+
+    With ``epsilon`` False the metrics leave out ``epsilon`` (a score, not a check: a caller with
+    checks of its own to run first adds it with :func:`contact_epsilon`).
+    """
     hand = sh.hand
     model = hand.model
     data = model.createData() if data is None else data
@@ -227,7 +233,6 @@ def verify_grasp(
     fc = force_closure(contacts, FRICTION_EDGES, com, om.max_radius)
     if not fc.is_force_closure:
         return Verification(False, "not_force_closure", kind)
-    eps = epsilon_l1(primitive_wrenches(contacts, FRICTION_EDGES, com, om.max_radius))
     J = hand_jacobian(hand, q, [(link, p) for link, p, _, _ in found], point_frame="wrist")
     g = np.asarray(gravity, dtype=float)
     weight_wrench = np.r_[om.mass * g, np.zeros(3)]
@@ -244,7 +249,7 @@ def verify_grasp(
         return Verification(False, "force_infeasible", kind)
     tau = J.T @ res.x
     metrics = {
-        "epsilon": float(eps),
+        **({"epsilon": _epsilon(contacts, com, om.max_radius)} if epsilon else {}),
         "force_closure": 1.0,
         "total_normal_force": float(res.total_normal_force),
         "equilibrium_residual": float(res.equilibrium_residual),
@@ -273,3 +278,13 @@ def verify_grasp(
         for (link, p, n, _), f in zip(found, res.forces, strict=False)
     )
     return Verification(True, "", kind, grasp_contacts, metrics)
+
+
+def contact_epsilon(contacts: Sequence[GraspContact], mu: float, com: np.ndarray, max_radius: float) -> float:
+    """The ``epsilon`` metric of :func:`verify_grasp` for its verified ``contacts`` (mu, COM (3,) [m], radius [m])."""
+    return _epsilon([Contact(c.position, c.normal, mu, CONTACT_MODEL) for c in contacts], com, max_radius)
+
+
+def _epsilon(contacts: Sequence[Contact], com: np.ndarray, max_radius: float) -> float:
+    """ε L1 of point contacts (step 5 of the module doc)."""
+    return float(epsilon_l1(primitive_wrenches(contacts, FRICTION_EDGES, com, max_radius)))
