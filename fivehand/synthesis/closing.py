@@ -7,7 +7,9 @@ Each joint sweeps from where it is towards its upper limit in steps of
 rest of the hand (the hand's registered self-collision pairs). Between the
 last free step and the first touching one, the stop is found by false
 position on the signed gap (Illinois rule; bisection when the touching end is
-blocked by the hand), until the gap is in (0, CLOSE_GAP]. A touch by the
+blocked by the hand), until the gap is in (0, CLOSE_GAP], or, while the
+touching end is blocked by the hand, until the bracket is narrower than
+:data:`BLOCKED_TOL` (the stop is then its free end). A touch by the
 joint's own link lets the next joint close; a touch by a more distal link
 ends the finger.
 
@@ -45,6 +47,9 @@ OBSTACLE_GAP = 1e-3
 CLOSE_STEP = 0.12
 #: Most gap evaluations when refining a stop.
 REFINE_STEPS = 30
+#: Width [rad] at which a bracket whose closed end is blocked by the hand ends (at ~10 cm from the
+#: joint, 0.1 mm of the 1 mm the finger keeps from the hand).
+BLOCKED_TOL = 1e-3
 #: Gaps above this [m] may be lower bounds (a non-convex mesh measured by its hull, see
 #: :mod:`.distances`): every decision of the closing is made below it.
 SCREEN = 5e-3
@@ -239,7 +244,7 @@ def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: 
     """The stop between ``a`` (gap ``da`` > CLOSE_GAP) and ``b`` (gap ``db`` <= 0, or blocked).
 
     ``b`` may be ``blocked_b`` by the hand. False position on gap - CLOSE_GAP / 2 (Illinois), bisection
-    while ``b`` is blocked. Returns (angle with a gap in (0, CLOSE_GAP] or the last free
+    while ``b`` is blocked, down to :data:`BLOCKED_TOL`. Returns (angle with a gap in (0, CLOSE_GAP] or the last free
     one, nearest shape there or -1).
     """
     target = 0.5 * CLOSE_GAP
@@ -247,6 +252,8 @@ def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: 
     side = 0
     k = -1
     for _ in range(REFINE_STEPS):
+        if blocked_b and b - a < BLOCKED_TOL:
+            break
         if blocked_b or fa == fb:
             m = 0.5 * (a + b)
         else:
