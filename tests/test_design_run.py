@@ -214,7 +214,7 @@ def test_a_per_grasp_metric_runs_in_the_workers_and_fills_its_column(tmp_path, m
         {
             **SWEEP,
             "hands": {"explicit": [{"hl": 0.19, "hb": 0.09}]},
-            "seeds": [4],
+            "seeds": [0],  # a seed whose 15 attempts find grasps (the hook needs at least one)
             "kinematics": {"grid": 2},
             "grasp_metrics": ["contacts"],
         },

@@ -21,7 +21,8 @@ Two generators, each drawing every random choice from the ``rng`` it is given
   (:attr:`.object_model.ObjectModel.frame`: a mesh's centre of mass and
   principal axes), never by its file's origin and axes.
 * :func:`power_candidate`: the object is pressed against the palm (its top at
-  the palm face), the fingers are pre-shaped (abductions, thumb opposition)
+  the palm face), the fingers are pre-shaped (abductions, thumb opposition:
+  abducted, as in most of the Feix power types, unless a grasp type says otherwise)
   (drawn again while the hand collides with itself) and then closed joint by
   joint, proximal first, each joint stopping when a link it moves first
   touches the object or nears the rest of the hand
@@ -63,6 +64,10 @@ IK_TRIES = 4
 IK_TRIES_NONCONVEX = 12
 #: A placed finger may sink this deep [m] into the object (the verifier's penetration bound).
 PAD_SINK = 1e-3
+#: A power pre-shape's finger deeper than this [m] in the object is opened. Not 0: the object is
+#: placed with its top on the palm face, so a metacarpal pad touches it at a distance of 0 up to
+#: rounding, which would otherwise open the finger in one frame of the file and not in another.
+START_DEPTH = 1e-6
 #: IK tolerance on the pad centre [m].
 IK_TOL = 1e-4
 #: Pre-shapes of a power grasp drawn before giving up on self-collision.
@@ -338,13 +343,16 @@ def power_candidate(
     origin = np.array([xy[0] - com_world[0], xy[1] - com_world[1], face - top])
     T = om.own_pose(R, origin)  # object (file) frame -> wrist
     Tc = coal_transform(T)
-    q = _preshape(sh, rng, data, gdata, None if gtype is None else gtype.thumb)
+    # the thumb abducted, opposing the fingers, unless a type puts it elsewhere: of untyped power
+    # grasps with a thumb drawn over its whole range, those without a thumb contact passed the
+    # plan check half as often (bench/README.md, "The execution plan")
+    q = _preshape(sh, rng, data, gdata, "abducted" if gtype is None else gtype.thumb)
     if q is None:
         return Rejected("preshape_collision")
     lower = hand.lower
     pin.forwardKinematics(model, data, q)
     for f in FINGERS:  # a finger that starts inside the object is opened
-        if min_distance(sh, data, sh.finger_shapes(f), om, Tc, SCREEN)[0] < 0.0:
+        if min_distance(sh, data, sh.finger_shapes(f), om, Tc, SCREEN)[0] < -START_DEPTH:
             for i in sh.closing_joints[f]:
                 q[i] = lower[i]
             pin.forwardKinematics(model, data, q)

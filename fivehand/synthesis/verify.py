@@ -69,6 +69,9 @@ MERGE = 0.004
 #: At most this many contacts are loaded (a farthest-point subset of the touching
 #: points; force closure of a subset implies it of the whole set).
 MAX_CONTACTS = 8
+#: Points whose farthest-point distances differ by less than this [m] are tied (two pads touching
+#: the same point): the first in link order is picked, so rounding does not decide.
+TIE = 1e-9
 #: A palm patch holds object surface samples whose outward normal faces the palm face
 #: within this angle [rad] (:func:`_palm_patch`).
 PATCH_ANGLE = math.radians(1.0)
@@ -183,8 +186,8 @@ def collect_contacts(
         P = np.array([k[1] for k in kept])
         pick = [0]
         dmin = np.linalg.norm(P - P[0], axis=1)
-        while len(pick) < MAX_CONTACTS:
-            j = int(np.argmax(dmin))
+        while len(pick) < MAX_CONTACTS:  # ties (within TIE) go to the first in link order, in any frame
+            j = int(np.flatnonzero(dmin >= dmin.max() - TIE)[0])
             pick.append(j)
             dmin = np.minimum(dmin, np.linalg.norm(P - P[j], axis=1))
         kept = [kept[j] for j in sorted(pick)]
