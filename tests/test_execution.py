@@ -106,6 +106,29 @@ def _mujoco_forces(scene, data) -> dict[str, np.ndarray]:
     return out
 
 
+def test_the_squeeze_is_planned_for_three_times_the_loads_when_it_can_be(pinch):
+    """The press QP is homogeneous in its loads (no joint-limit rows here, the pinch's torques far
+    below tau_max): planned for 3 x the loads, the internal force is 3 x that for the loads alone,
+    and a factor below 1 is refused."""
+    from fivehand.execution import plan_squeeze
+    from fivehand.execution.squeeze import LOAD_SAFETY, squeeze_press
+
+    g, _ = pinch
+    model = plan_squeeze(g).servo_model
+    weight = np.r_[MASS * G, np.zeros(3)]
+    loads = load_cases(MASS, G)
+    Kc, R, P = model.response()
+    A = P @ Kc @ model.jacobian
+    once = squeeze_press(model, weight, loads, g.tau_max, safety=1.0)
+    thrice = squeeze_press(model, weight, loads, g.tau_max, safety=3.0)
+    assert len(once.cases) == len(thrice.cases) == len(loads)
+    assert np.linalg.norm(A @ thrice.dq) == pytest.approx(3.0 * np.linalg.norm(A @ once.dq), rel=1e-4)
+    default = squeeze_press(model, weight, loads, g.tau_max, safety=LOAD_SAFETY)
+    assert np.allclose(squeeze_press(model, weight, loads, g.tau_max).dq, default.dq)
+    with pytest.raises(InvalidParameter, match="safety"):
+        squeeze_press(model, weight, loads, g.tau_max, safety=0.5)
+
+
 def test_a_box_pinch_squeeze_gives_the_planned_forces_in_mujoco(pinch):
     g, planned = pinch
     plan = planned.plan

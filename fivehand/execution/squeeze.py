@@ -18,7 +18,10 @@ the joint limits. The cases fall in two groups, rest and gravity first and then
 all seven, each with a slack on its rows (an exact penalty, the first group's a
 thousand times heavier), so the QP always has a solution; ProxQP's answer is
 polished on its active set (:func:`polish`, so that it repeats bit for bit);
-the press is then the least servo-energy offset with the QP's forces (:func:`least_energy`). The
+the press is then the least servo-energy offset with the QP's forces (:func:`least_energy`).
+The QP is posed first for test loads :data:`LOAD_SAFETY` times the weight (a safety factor on
+the servo model, which predicts less squeeze than the MuJoCo hold test needs), and for the test
+loads themselves when that cannot meet every case. The
 squeeze forces are ``f* = lambda(m g) = f_hold + f_int``, with ``f_hold = -R m g``
 balancing the weight along the grasp's gravity; :attr:`SqueezePress.cases` names
 the load cases met, and the compliant check (:mod:`.prediction`) judges the
@@ -50,6 +53,11 @@ from .servo_model import ServoContactModel
 
 #: The squeeze forces keep inside the pyramid of this fraction of mu under every load case.
 CONE_FRACTION = 0.7
+#: The squeeze is planned first for the test loads times this (the rest case unchanged). Replayed
+#: in MuJoCo on both plan job sets, factors 1.5, 2 and 3 raised the compliant check's agreement
+#: from 86 / 76 % to 90-93 / 85-89 % and the all-six hold rate of the grasps it keeps from 88 / 75 %
+#: to 91-94 / 88 % (bench/README.md, "The execution plan").
+LOAD_SAFETY = 3.0
 #: ... and their joint torques within this fraction of tau_max.
 TORQUE_FRACTION = 0.9
 #: Edges of the friction pyramids.
@@ -92,6 +100,7 @@ def squeeze_press(
     loads: Mapping[str, np.ndarray],
     tau_max: float | None,
     bounds: tuple[np.ndarray, np.ndarray] | None = None,
+    safety: float = LOAD_SAFETY,
 ) -> SqueezePress:
     """The squeeze press (module doc).
 
@@ -102,7 +111,30 @@ def squeeze_press(
             and ``rest`` are the load cases that must hold first.
         tau_max: Servo torque bound [N m], or None.
         bounds: ``(lower, upper)`` (25,) [rad] of the press (the joint limits less the pose), or None.
+        safety: The loads are first scaled by this (>= 1; 1: planned for the loads alone); the press
+            of the loads themselves when the scaled ones cannot all be met. :attr:`SqueezePress.cases`
+            names the cases met at the scale used.
     """
+    if not (math.isfinite(safety) and safety >= 1.0):
+        from .._util.errors import InvalidParameter
+
+        raise InvalidParameter("safety", safety, "a load factor >= 1")
+    if safety > 1.0:
+        scaled = {k: safety * np.asarray(w, dtype=float) for k, w in loads.items()}
+        sp = _press(model, safety * np.asarray(weight, dtype=float), scaled, tau_max, bounds)
+        if len(sp.cases) == len(loads):
+            return sp
+    return _press(model, weight, loads, tau_max, bounds)
+
+
+def _press(
+    model: ServoContactModel,
+    weight: np.ndarray,
+    loads: Mapping[str, np.ndarray],
+    tau_max: float | None,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
+) -> SqueezePress:
+    """:func:`squeeze_press` for the loads as given."""
     resp = model.response()
     if resp is None:
         return SqueezePress(np.zeros_like(model.kp), ())
