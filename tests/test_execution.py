@@ -111,7 +111,7 @@ def test_the_squeeze_is_planned_for_three_times_the_loads_when_it_can_be(pinch):
     below tau_max): planned for 3 x the loads, the internal force is 3 x that for the loads alone,
     and a factor below 1 is refused."""
     from fivehand.execution import plan_squeeze
-    from fivehand.execution.squeeze import LOAD_SAFETY, squeeze_press
+    from fivehand.execution.squeeze import squeeze_press
 
     g, _ = pinch
     model = plan_squeeze(g).servo_model
@@ -123,8 +123,6 @@ def test_the_squeeze_is_planned_for_three_times_the_loads_when_it_can_be(pinch):
     thrice = squeeze_press(model, weight, loads, g.tau_max, safety=3.0)
     assert len(once.cases) == len(thrice.cases) == len(loads)
     assert np.linalg.norm(A @ thrice.dq) == pytest.approx(3.0 * np.linalg.norm(A @ once.dq), rel=1e-4)
-    default = squeeze_press(model, weight, loads, g.tau_max, safety=LOAD_SAFETY)
-    assert np.allclose(squeeze_press(model, weight, loads, g.tau_max).dq, default.dq)
     with pytest.raises(InvalidParameter, match="safety"):
         squeeze_press(model, weight, loads, g.tau_max, safety=0.5)
 

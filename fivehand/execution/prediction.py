@@ -30,10 +30,9 @@ from .servo_model import ServoContactModel, contact_forces
 
 #: The load cases, in order: no load, then the six pulls of the hold test.
 LOAD_LABELS: tuple[str, ...] = ("rest", "+x", "-x", "+y", "-y", "+z", "-z")
-#: Smallest friction margin of a load case that holds: 1 % of the friction limit. The squeeze
-#: itself is planned inside 0.7 mu (:data:`.squeeze.CONE_FRACTION`); a larger required margin
-#: (0.05) rejected grasps MuJoCo holds without raising the hold rate of those kept
-#: (bench/README.md, "The execution plan").
+#: Smallest friction margin of a load case that holds: 1 % of the friction limit (the squeeze
+#: itself is planned inside :data:`.squeeze.CONE_FRACTION` of mu; the choice is measured in
+#: bench/README.md, "The execution plan").
 REQUIRED_MARGIN = 0.01
 #: The margin reported for a load case under which the object comes free.
 FREE_MARGIN = -1.0

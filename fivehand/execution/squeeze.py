@@ -53,10 +53,8 @@ from .servo_model import ServoContactModel
 
 #: The squeeze forces keep inside the pyramid of this fraction of mu under every load case.
 CONE_FRACTION = 0.7
-#: The squeeze is planned first for the test loads times this (the rest case unchanged). Replayed
-#: in MuJoCo on both plan job sets, factors 1.5, 2 and 3 raised the compliant check's agreement
-#: from 86 / 76 % to 90-93 / 85-89 % and the all-six hold rate of the grasps it keeps from 88 / 75 %
-#: to 91-94 / 88 % (bench/README.md, "The execution plan").
+#: The squeeze is planned first for the test loads times this (the rest case unchanged); the
+#: choice is measured in bench/README.md, "The execution plan".
 LOAD_SAFETY = 3.0
 #: ... and their joint torques within this fraction of tau_max.
 TORQUE_FRACTION = 0.9
@@ -119,27 +117,29 @@ def squeeze_press(
         from .._util.errors import InvalidParameter
 
         raise InvalidParameter("safety", safety, "a load factor >= 1")
-    if safety > 1.0:
-        scaled = {k: safety * np.asarray(w, dtype=float) for k, w in loads.items()}
-        sp = _press(model, safety * np.asarray(weight, dtype=float), scaled, tau_max, bounds)
-        if len(sp.cases) == len(loads):
-            return sp
-    return _press(model, weight, loads, tau_max, bounds)
-
-
-def _press(
-    model: ServoContactModel,
-    weight: np.ndarray,
-    loads: Mapping[str, np.ndarray],
-    tau_max: float | None,
-    bounds: tuple[np.ndarray, np.ndarray] | None = None,
-) -> SqueezePress:
-    """:func:`squeeze_press` for the loads as given."""
     resp = model.response()
     if resp is None:
         return SqueezePress(np.zeros_like(model.kp), ())
     Kc, R, P = resp
     A = P @ Kc @ model.jacobian  # internal force per unit dq, (3m, 25) [N/rad]
+    if safety > 1.0:
+        scaled = {k: safety * np.asarray(w, dtype=float) for k, w in loads.items()}
+        sp = _press(model, A, R, safety * np.asarray(weight, dtype=float), scaled, tau_max, bounds)
+        if len(sp.cases) == len(loads):
+            return sp
+    return _press(model, A, R, weight, loads, tau_max, bounds)
+
+
+def _press(
+    model: ServoContactModel,
+    A: np.ndarray,
+    R: np.ndarray,
+    weight: np.ndarray,
+    loads: Mapping[str, np.ndarray],
+    tau_max: float | None,
+    bounds: tuple[np.ndarray, np.ndarray] | None,
+) -> SqueezePress:
+    """:func:`squeeze_press` for the loads as given, with the model's ``A = P Kc J`` (3m, 25) and ``R`` (3m, 6)."""
     labels = tuple(loads)
     first = [k == "rest" or np.allclose(loads[k], weight, rtol=0, atol=1e-12) for k in labels]
     shares = [R @ loads[k] for k in labels]

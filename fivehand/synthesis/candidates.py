@@ -343,9 +343,8 @@ def power_candidate(
     origin = np.array([xy[0] - com_world[0], xy[1] - com_world[1], face - top])
     T = om.own_pose(R, origin)  # object (file) frame -> wrist
     Tc = coal_transform(T)
-    # the thumb abducted, opposing the fingers, unless a type puts it elsewhere: of untyped power
-    # grasps with a thumb drawn over its whole range, those without a thumb contact passed the
-    # plan check half as often (bench/README.md, "The execution plan")
+    # the thumb abducted, opposing the fingers, unless a type puts it elsewhere (why: bench/README.md,
+    # "The execution plan")
     q = _preshape(sh, rng, data, gdata, "abducted" if gtype is None else gtype.thumb)
     if q is None:
         return Rejected("preshape_collision")
