@@ -74,6 +74,9 @@ SLACK_TOL = 1e-6
 PRIMAL_TOL = 1e-6
 #: "No bound" for the QP.
 BIG = 1e20
+#: Relative tolerance of the QP's residuals: the slack weights make ``|g|`` ~1e6, so its dual residual
+#: is met to ~1e-3 of the objective's scale; :func:`polish` then puts the answer on its active set.
+EPS_REL = 1e-9
 #: Iteration cap of the QP (it is always feasible; a few hundred iterations suffice).
 MAX_ITER = 1000
 
@@ -240,7 +243,7 @@ def _solve(
     w = np.array([SLACK_WEIGHT_FIRST, SLACK_WEIGHT])
     H[n:, n:] = np.diag(w)
     g = np.r_[np.zeros(n), w]  # the linear part makes the penalty exact: no slack where none is needed
-    res = proxsuite.proxqp.dense.solve(H, g, None, None, C, lo, hi, eps_abs=1e-7, max_iter=MAX_ITER)
+    res = proxsuite.proxqp.dense.solve(H, g, None, None, C, lo, hi, eps_abs=1e-7, eps_rel=EPS_REL, max_iter=MAX_ITER)
     x = np.asarray(res.x, dtype=float)
     solved = res.info.status == proxsuite.proxqp.PROXQP_SOLVED or res.info.pri_res <= PRIMAL_TOL
     if not solved or not np.all(np.isfinite(x)):
