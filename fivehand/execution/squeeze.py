@@ -75,7 +75,9 @@ PRIMAL_TOL = 1e-6
 #: "No bound" for the QP.
 BIG = 1e20
 #: Relative tolerance of the QP's residuals: the slack weights make ``|g|`` ~1e6, so its dual residual
-#: is met to ~1e-3 of the objective's scale; :func:`polish` then puts the answer on its active set.
+#: is met to ~1e-3 of the objective's scale; :func:`polish` then puts the answer on its active set,
+#: and the QP is solved again with ``eps_rel`` 0 when it cannot (ProxQP's own answer does not repeat
+#: bit for bit).
 EPS_REL = 1e-9
 #: Iteration cap of the QP (it is always feasible; a few hundred iterations suffice).
 MAX_ITER = 1000
@@ -243,12 +245,19 @@ def _solve(
     w = np.array([SLACK_WEIGHT_FIRST, SLACK_WEIGHT])
     H[n:, n:] = np.diag(w)
     g = np.r_[np.zeros(n), w]  # the linear part makes the penalty exact: no slack where none is needed
-    res = proxsuite.proxqp.dense.solve(H, g, None, None, C, lo, hi, eps_abs=1e-7, eps_rel=EPS_REL, max_iter=MAX_ITER)
-    x = np.asarray(res.x, dtype=float)
-    solved = res.info.status == proxsuite.proxqp.PROXQP_SOLVED or res.info.pri_res <= PRIMAL_TOL
-    if not solved or not np.all(np.isfinite(x)):
+    polished = None
+    for eps_rel in (EPS_REL, 0.0):  # the tight solve only when the loose one's answer does not polish
+        res = proxsuite.proxqp.dense.solve(H, g, None, None, C, lo, hi, eps_abs=1e-7, eps_rel=eps_rel, max_iter=MAX_ITER)
+        x = np.asarray(res.x, dtype=float)
+        solved = res.info.status == proxsuite.proxqp.PROXQP_SOLVED or res.info.pri_res <= PRIMAL_TOL
+        if not solved or not np.all(np.isfinite(x)):
+            break
+        polished = polish(H, g, C, lo, hi, x)
+        if polished is not x:
+            break
+    if polished is None:
         return np.zeros(n), np.full(L, np.inf)
-    dq = polish(H, g, C, lo, hi, x)[:n]
+    dq = polished[:n]
     # each case's own shortfall (in weights): how far its rows are from their bounds
     out = []
     for s in shares:
