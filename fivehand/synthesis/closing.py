@@ -141,7 +141,7 @@ class _Closing:
         self.q[plan.q_index] = theta
         pin.forwardKinematics(self.model, data, self.q)
         M = [data.oMi[s.joint] * s.placement for s in plan.moving]
-        Mc = [coal_transform(m) for m in M]
+        Mc = _Poses(M)
         C = self.centres
         C[plan.moving_index] = [m.translation for m in M]
         if len(plan.pair_a) and self._blocked(Mc):
@@ -162,7 +162,7 @@ class _Closing:
                 best, arg = d, int(k)
         return float(best), arg
 
-    def _blocked(self, Mc: Sequence[coal.Transform3s]) -> bool:
+    def _blocked(self, Mc: _Poses) -> bool:
         """True when a moving shape (coal poses ``Mc``) is within :data:`OBSTACLE_GAP` of an obstacle.
 
         Bounding spheres first, coal for the pairs they do not clear.
@@ -181,6 +181,20 @@ class _Closing:
             ):
                 return True
         return False
+
+
+class _Poses:
+    """The coal poses of the moving shapes (pin poses ``M``), each converted when first used."""
+
+    def __init__(self, M: Sequence[pin.SE3]) -> None:
+        self.M = M
+        self.cache: dict[int, coal.Transform3s] = {}
+
+    def __getitem__(self, k: int) -> coal.Transform3s:
+        hit = self.cache.get(k)
+        if hit is None:
+            hit = self.cache[k] = coal_transform(self.M[k])
+        return hit
 
 
 def close_finger(
