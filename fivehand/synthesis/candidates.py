@@ -5,8 +5,10 @@ Two generators, each drawing every random choice from the ``rng`` it is given
 
 * :func:`precision_candidate`: the thumb and 2-4 neighbouring fingers touch
   the object with their fingertip pads. The object is placed so that it spans
-  a sampled thumb-tip / fingertip pair from the fingertip clouds (its width
-  along the pair's line plus the pad radii equals their distance); then each
+  a sampled thumb tip and a point opposite it from the fingertip clouds (its width
+  along their line plus the pad radii equals their distance): the midpoint of a
+  sampled pair of tips of the first two fingers, so that the thumb opposes both
+  (a grasp type's: a tip of its middle finger); then each
   finger picks a surface sample whose pad-centre target ``p + r n`` (n the
   outward normal) its cloud reaches with the finger pointing into the surface,
   and a few damped Gauss-Newton steps on that finger's joints alone put the
@@ -68,6 +70,12 @@ PAD_SINK = 1e-3
 #: placed with its top on the palm face, so a metacarpal pad touches it at a distance of 0 up to
 #: rounding, which would otherwise open the finger in one frame of the file and not in another.
 START_DEPTH = 1e-6
+#: Fingertip samples an object placement tries, opposite the thumb tip.
+TIP_SAMPLES = 400
+#: ... untyped, where the point opposite is the midpoint of two fingertips: a thumb opposite one
+#: finger of a pair resists a turn about their line by friction alone, so those pinches were rarely
+#: force closure. Midpoints fit the object less often than tips, hence more of them.
+MIDPOINT_SAMPLES = 1000
 #: IK tolerance on the pad centre [m].
 IK_TOL = 1e-4
 #: Pre-shapes of a power grasp drawn before giving up on self-collision.
@@ -195,18 +203,24 @@ def precision_candidate(
     else:
         fingers = gtype.fingers
     R = object_rotation(om, rng)
-    # a type's object spans the thumb and its middle finger of the set (the others reach it better)
+    # placement: the object spans a thumb tip and a point opposite; a type's point is its middle
+    # finger's tip (the others reach it better), an untyped one's is between its first two fingers
     anchor = fingers[1] if gtype is None else fingers[len(fingers) // 2]
     thumb, first = sh.clouds["thumb"], sh.clouds[anchor]
-    # placement: the object spans a thumb-tip / fingertip pair
     pool = np.arange(len(thumb.tips))
     if gtype is not None:
         pool = pool[_thumb_in_position(sh, thumb.Q, gtype.thumb)]
         if not len(pool):
             return Rejected("thumb_position")
     t = thumb.tips[int(pool[rng.integers(len(pool))])]
-    sub = rng.choice(len(first.tips), size=min(400, len(first.tips)), replace=False)
-    S = first.tips[sub]
+    if gtype is None:  # the midpoint of the first two opposing fingertips, paired at random
+        second = sh.clouds[fingers[2]]
+        sub = rng.choice(len(first.tips), size=min(MIDPOINT_SAMPLES, len(first.tips)), replace=False)
+        pair = rng.choice(len(second.tips), size=len(sub), replace=len(second.tips) < len(sub))
+        S = 0.5 * (first.tips[sub] + second.tips[pair])
+    else:
+        sub = rng.choice(len(first.tips), size=min(TIP_SAMPLES, len(first.tips)), replace=False)
+        S = first.tips[sub]
     gaps = np.linalg.norm(S - t, axis=1)
     U = (S - t) / gaps[:, None]
     span = _supports(om, R, U) + _supports(om, R, -U) + thumb.pad_radius + first.pad_radius
