@@ -3,8 +3,9 @@
 On seeded random hand configurations near an object: the bounding-sphere
 screened hand clearance of :mod:`fivehand.synthesis.closing` decides "blocked"
 exactly as coal on every registered pair does, and its screened object gap
-and nearest shape equal coal on every moving shape. Pre-shapes are free of
-self-collision.
+and nearest shape equal coal on every moving shape. The verifier's and the
+candidates' bounding-sphere screens skip only shapes that coal puts farther
+than their bound. Pre-shapes are free of self-collision.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from fivehand import HandParameters
 from fivehand.hand.names import FINGERS
 from fivehand.synthesis.candidates import _preshape
 from fivehand.synthesis.closing import OBSTACLE_GAP, _Closing, closing_plan, obstacle_clearance
-from fivehand.synthesis.distances import coal_transform, min_distance
+from fivehand.synthesis.distances import all_distances, coal_transform, min_distance, near_distances
 from fivehand.synthesis.hand_model import synthesis_hand
 from fivehand.synthesis.object_model import object_model
 
@@ -61,6 +62,36 @@ def test_screened_gaps_equal_coal_on_every_pair(sh, name):
                 assert d == pytest.approx(d_ref, abs=1e-12)
                 assert plan.moving[k] is plan.moving[k_ref] or abs(d - d_ref) < 1e-12
     assert blocked > 0 and free > 0  # both branches were exercised
+
+
+@pytest.mark.parametrize("name", sorted(OBJECTS))
+def test_screened_object_distances_skip_only_shapes_beyond_their_bound(sh, name):
+    om = object_model(OBJECTS[name])
+    hand = sh.hand
+    data = hand.model.createData()
+    rng = np.random.default_rng(11)
+    skipped = kept = 0
+    for trial in range(30):
+        q = rng.uniform(hand.lower, hand.upper)
+        T = np.eye(4)
+        T[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        T[:3, 3] = sh.palm.placement.translation + rng.uniform(-0.04, 0.04, 3) - [0.0, 0.0, 0.03]
+        pin.forwardKinematics(hand.model, data, q)
+        full = all_distances(sh, data, om, T)  # coal on every shape
+        for within in (0.0, 1e-3):
+            near = near_distances(sh, data, om, T, within)
+            for d, ref in zip(near, full, strict=True):
+                if d is None:
+                    skipped += 1
+                    assert ref.distance > within, (trial, within)
+                else:
+                    kept += 1
+                    assert d.distance == ref.distance
+                    assert np.array_equal(d.point_object, ref.point_object)
+            best, _ = min_distance(sh, data, sh.shapes, om, coal_transform(T), within=within)
+            true = min(r.distance for r in full)
+            assert best == true if true <= within else best > within
+    assert skipped > 0 and kept > 0
 
 
 def test_preshapes_are_free_of_self_collision(sh):

@@ -365,11 +365,11 @@ def power_candidate(
     lower = hand.lower
     pin.forwardKinematics(model, data, q)
     for f in FINGERS:  # a finger that starts inside the object is opened
-        if min_distance(sh, data, sh.finger_shapes(f), om, Tc, SCREEN)[0] < -START_DEPTH:
+        if min_distance(sh, data, sh.finger_shapes(f), om, Tc, SCREEN, within=0.0)[0] < -START_DEPTH:
             for i in sh.closing_joints[f]:
                 q[i] = lower[i]
             pin.forwardKinematics(model, data, q)
-    if min_distance(sh, data, sh.shapes, om, Tc, SCREEN)[0] < -1e-3:
+    if min_distance(sh, data, sh.shapes, om, Tc, SCREEN, within=0.0)[0] < -1e-3:
         return Rejected("start_penetration")
     closing = FINGERS[1:] + FINGERS[:1]  # the thumb last, against the closed fingers
     if gtype is not None and not gtype.closes_thumb:
@@ -434,7 +434,7 @@ def side_candidate(
     origin = centre + (s_near + (anchor - centre) @ r) * r
     T = om.own_pose(R, origin)
     Tc = coal_transform(T)
-    if min_distance(sh, data, sh.shapes, om, Tc, SCREEN)[0] < -PAD_SINK:
+    if min_distance(sh, data, sh.shapes, om, Tc, SCREEN, within=0.0)[0] < -PAD_SINK:
         return Rejected("start_penetration")
     P = samples.points @ T[:3, :3].T + T[:3, 3]
     N = samples.normals @ T[:3, :3].T
@@ -491,7 +491,7 @@ def _place_pad(
     for i in rng.permutation(good)[:tries]:
         q[idx] = c.Q[j[i]]
         if finger_ik(sh, data, q, finger, targets[i]):
-            sink = min_distance(sh, data, sh.finger_shapes(finger), om, Tc, SCREEN)[0]
+            sink = min_distance(sh, data, sh.finger_shapes(finger), om, Tc, SCREEN, within=0.0)[0]
             if _hits_hand(sh, data, finger, ignore) or sink < -PAD_SINK:
                 clash = True
                 continue

@@ -241,14 +241,23 @@ def min_distance(
     om: ObjectModel,
     object_pose: coal.Transform3s,
     screen: float = math.inf,
+    within: float = math.inf,
 ) -> tuple[float, int]:
     """Smallest signed distance [m] of ``shapes`` at ``data.oMi`` and the index of the nearest.
 
-    Exact below ``screen``.
+    Exact below ``screen``. A shape whose bounding sphere stays farther than ``within`` [m] from the
+    object's is skipped (it is farther than that): ``(inf, -1)`` when every shape is.
     """
     best, arg = np.inf, -1
     result = coal.DistanceResult()
+    if within < math.inf:
+        c = np.asarray(object_pose.getRotation()) @ om.centre + np.asarray(object_pose.getTranslation())
+        bound = om.bound_radius + within
     for k, s in enumerate(shapes):
+        if within < math.inf:
+            centre = data.oMi[s.joint].act(s.placement.translation)
+            if np.linalg.norm(centre - c) - sh.bounds[sh.index[s]] > bound:
+                continue
         d = shape_gap(s, coal_transform(sh.shape_transform(data, s)), om, object_pose, result, screen)
         if d < best:
             best, arg = d, k
@@ -265,3 +274,28 @@ def all_distances(
     """:func:`distance_to_object` for every shape of ``sh`` at ``data.oMi``, in ``sh.shapes`` order."""
     T = coal_transform(object_pose)
     return [distance_to_object(s, coal_transform(sh.shape_transform(data, s)), om, T, screen) for s in sh.shapes]
+
+
+def near_distances(
+    sh: SynthesisHand,
+    data: pin.Data,
+    om: ObjectModel,
+    object_pose: npt.ArrayLike,
+    within: float,
+) -> list[ShapeDistance | None]:
+    """:func:`all_distances`, None for a shape whose bounding sphere stays farther than ``within`` [m] from the object's.
+
+    The spheres' gap is a lower bound of the signed distance, so a None shape is farther than
+    ``within`` from the object and does not penetrate it.
+    """
+    T = np.asarray(object_pose, dtype=float)
+    lower = (
+        np.linalg.norm(sh.shape_centres(data) - (T[:3, :3] @ om.centre + T[:3, 3]), axis=1)
+        - sh.bounds
+        - om.bound_radius
+    )
+    Tc = coal_transform(T)
+    return [
+        distance_to_object(s, coal_transform(sh.shape_transform(data, s)), om, Tc) if lower[k] <= within else None
+        for k, s in enumerate(sh.shapes)
+    ]

@@ -58,7 +58,7 @@ from ..grasp import (
 )
 from ..kinematics import hand_jacobian
 from ..objects.base import SurfaceSamples
-from .distances import ShapeDistance, all_distances
+from .distances import ShapeDistance, near_distances
 from .hand_model import ContactShape, SynthesisHand
 from .object_model import ObjectModel
 
@@ -165,12 +165,19 @@ def _palm_patch(
 
 
 def collect_contacts(
-    sh: SynthesisHand, data: pin.Data, T: np.ndarray, distances: list[ShapeDistance], samples: SurfaceSamples
+    sh: SynthesisHand,
+    data: pin.Data,
+    T: np.ndarray,
+    distances: Sequence[ShapeDistance | None],
+    samples: SurfaceSamples,
 ) -> list[tuple[str, np.ndarray, np.ndarray, float]]:
-    """(link, point, inward normal, gap) of every touching shape, merged per finger (see the module doc)."""
+    """(link, point, inward normal, gap) of every touching shape, merged per finger (see the module doc).
+
+    ``distances``: each shape's (:func:`.distances.near_distances`; None: not touching).
+    """
     raw = []
     for s, d in zip(sh.shapes, distances, strict=False):
-        if d.distance > CONTACT_TOL:
+        if d is None or d.distance > CONTACT_TOL:
             continue
         points = _palm_patch(s, sh.shape_transform(data, s), T, samples, d) if s.kind == "box" else []
         if not points:
@@ -223,8 +230,8 @@ def verify_grasp(
     if pin.computeCollisions(model, data, hand.collision_model, gdata, q, True):
         return Verification(False, "self_collision")
     T = np.asarray(object_pose, dtype=float)
-    distances = all_distances(sh, data, om, T)
-    depth = max(0.0, -min(d.distance for d in distances))
+    distances = near_distances(sh, data, om, T, CONTACT_TOL)  # None: farther than CONTACT_TOL
+    depth = max(0.0, -min((d.distance for d in distances if d is not None), default=np.inf))
     if depth > CONTACT_TOL:
         return Verification(False, "penetration", metrics={"max_penetration": depth})
     found = collect_contacts(sh, data, T, distances, samples)
