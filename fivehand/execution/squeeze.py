@@ -247,7 +247,9 @@ def _solve(
     g = np.r_[np.zeros(n), w]  # the linear part makes the penalty exact: no slack where none is needed
     polished = None
     for eps_rel in (EPS_REL, 0.0):  # the tight solve only when the loose one's answer does not polish
-        res = proxsuite.proxqp.dense.solve(H, g, None, None, C, lo, hi, eps_abs=1e-7, eps_rel=eps_rel, max_iter=MAX_ITER)
+        res = proxsuite.proxqp.dense.solve(
+            H, g, None, None, C, lo, hi, eps_abs=1e-7, eps_rel=eps_rel, max_iter=MAX_ITER
+        )
         x = np.asarray(res.x, dtype=float)
         solved = res.info.status == proxsuite.proxqp.PROXQP_SOLVED or res.info.pri_res <= PRIMAL_TOL
         if not solved or not np.all(np.isfinite(x)):

@@ -283,7 +283,7 @@ def near_distances(
     object_pose: npt.ArrayLike,
     within: float,
 ) -> list[ShapeDistance | None]:
-    """:func:`all_distances`, None for a shape whose bounding sphere stays farther than ``within`` [m] from the object's.
+    """:func:`all_distances`, None for a shape whose bounding sphere stays ``within`` [m] clear of the object's.
 
     The spheres' gap is a lower bound of the signed distance, so a None shape is farther than
     ``within`` from the object and does not penetrate it.
