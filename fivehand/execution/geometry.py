@@ -65,23 +65,25 @@ def pregrasp_state(
     """
     import pinocchio as pin
 
-    from ..synthesis.distances import all_distances
+    from ..synthesis.distances import coal_transform, min_distance
 
     hand = sh.hand
     model = hand.model
     data = model.createData()
     gdata = pin.GeometryData(hand.collision_model)
-    T = np.asarray(object_pose, dtype=float)
+    Tc = coal_transform(np.asarray(object_pose, dtype=float))
     pin.forwardKinematics(model, data, q)
-    floor = min(0.0, min(d.distance for d in all_distances(sh, data, om, T))) - 1e-6
+    # the deepest shape (exact when inside the object; shapes clear of it are skipped)
+    floor = min(0.0, min_distance(sh, data, sh.shapes, om, Tc, within=0.0)[0]) - 1e-6
     moved = {link for link, mv in zip(links, movable, strict=False) if mv}
+    moved_shapes = [shape for shape in sh.shapes if shape.link in moved]
     for s in scales:
         qp = np.clip(q + s * back, hand.lower, hand.upper)
         if pin.computeCollisions(model, data, hand.collision_model, gdata, qp, True):
             continue
-        ds = all_distances(sh, data, om, T)  # computeCollisions ran the forward kinematics at qp
-        if min(d.distance for d in ds) < floor:
+        # computeCollisions ran the forward kinematics at qp
+        if min_distance(sh, data, sh.shapes, om, Tc, within=floor)[0] < floor:
             continue
-        near = [d.distance for shape, d in zip(sh.shapes, ds, strict=False) if shape.link in moved]
-        return qp, float(min(near)) if near else 0.0
+        near = min_distance(sh, data, moved_shapes, om, Tc)[0] if moved_shapes else 0.0
+        return qp, float(near)
     return np.asarray(q, dtype=float).copy(), 0.0
