@@ -65,6 +65,37 @@ def test_screened_gaps_equal_coal_on_every_pair(sh, name):
 
 
 @pytest.mark.parametrize("name", sorted(OBJECTS))
+def test_a_sweep_that_reuses_its_pair_distances_decides_blocked_as_coal_does(sh, name):
+    """Along a sweep one joint's checker skips pairs its earlier coal distances clear: same verdicts."""
+    om = object_model(OBJECTS[name])
+    hand = sh.hand
+    data = hand.model.createData()
+    rng = np.random.default_rng(5)
+    blocked = free = 0
+    for trial in range(12):
+        q = rng.uniform(hand.lower, hand.upper)
+        T = np.eye(4)
+        T[:3, 3] = sh.palm.placement.translation + rng.uniform(-0.03, 0.03, 3) - [0.0, 0.0, 0.04]
+        Tc = coal_transform(T)
+        for f in FINGERS:
+            for plan in closing_plan(sh, f):
+                pin.forwardKinematics(hand.model, data, q)
+                gap = _Closing(sh, data, q.copy(), plan, om, Tc, T[:3, 3])
+                i = plan.q_index
+                # forward in sweep steps, then back and forth in smaller ones, as a refinement does
+                angles = list(np.linspace(hand.lower[i], hand.upper[i], 9)) + list(
+                    rng.uniform(hand.lower[i], hand.upper[i], 6)
+                )
+                for theta in angles:
+                    d, k = gap(float(theta))
+                    reference = obstacle_clearance(sh, data, plan.moving) < OBSTACLE_GAP
+                    assert (k == -1) == reference, (trial, f, i, theta)
+                    blocked += reference
+                    free += not reference
+    assert blocked > 0 and free > 0
+
+
+@pytest.mark.parametrize("name", sorted(OBJECTS))
 def test_screened_object_distances_skip_only_shapes_beyond_their_bound(sh, name):
     om = object_model(OBJECTS[name])
     hand = sh.hand

@@ -18,8 +18,11 @@ hand (:func:`closing_plan`): the moving shapes, their obstacle pairs and the
 bounding-sphere radii. Per step only the moving shapes are placed; bounding
 spheres screen both the object (shapes whose sphere cannot be the nearest are
 skipped) and the hand pairs (coal only for pairs whose spheres are within
-:data:`OBSTACLE_GAP`). The screens are exact: a bounding-sphere gap is a
-lower bound of the signed distance (also of minus a penetration depth).
+:data:`OBSTACLE_GAP`, and within one joint's sweep only for pairs whose last coal
+distance, less the most the turn since can have closed it, does not clear it).
+The screens are exact: a bounding-sphere gap is a lower bound of the signed
+distance (also of minus a penetration depth), and a turn of ``d_theta`` moves no
+point of a moving shape farther than its distance from the joint times ``d_theta``.
 Gaps to the object are :mod:`.distances`' (cores swept by balls, the object's
 real surface; a non-convex mesh screened by its hull above :data:`SCREEN`).
 Nothing here is trusted: :func:`.verify.verify_grasp` checks every candidate.
@@ -50,6 +53,9 @@ REFINE_STEPS = 30
 #: Width [rad] at which a bracket whose closed end is blocked by the hand ends (at ~10 cm from the
 #: joint, 0.1 mm of the 1 mm the finger keeps from the hand).
 BLOCKED_TOL = 1e-3
+#: A hand pair is cleared without coal when its last distance, less the most the joint has turned
+#: it since, exceeds OBSTACLE_GAP by this [m] (100 x coal's GJK tolerance: the same decision as coal's).
+SWEEP_MARGIN = 1e-4
 #: Gaps above this [m] may be lower bounds (a non-convex mesh measured by its hull, see
 #: :mod:`.distances`): every decision of the closing is made below it.
 SCREEN = 5e-3
@@ -71,6 +77,7 @@ class JointPlan:
         pair_b: Per pair, the index of the other shape in ``sh.shapes``, (p,).
         pair_bounds: Per pair, the sum of the two bounding-sphere radii [m], (p,).
         static: The obstacle shapes the joint does not move, with their indices in ``sh.shapes``.
+        joint: The joint's id in the model.
     """
 
     q_index: int
@@ -82,6 +89,7 @@ class JointPlan:
     pair_b: np.ndarray
     pair_bounds: np.ndarray
     static: tuple[tuple[int, ContactShape], ...]
+    joint: int
 
 
 @functools.lru_cache(maxsize=64)
@@ -99,7 +107,7 @@ def closing_plan(sh: SynthesisHand, finger: str) -> tuple[JointPlan, ...]:
         b = np.array([int(j) for s in moving for j in sh.obstacle_index[sh.index[s]]], dtype=int)
         static = tuple((j, sh.shapes[j]) for j in sorted(set(b.tolist()) - set(index.tolist())))
         plans.append(
-            JointPlan(i, moving, own, index, sh.bounds[index], a, b, sh.bounds[index][a] + sh.bounds[b], static)
+            JointPlan(i, moving, own, index, sh.bounds[index], a, b, sh.bounds[index][a] + sh.bounds[b], static, jid)
         )
     return tuple(plans)
 
@@ -131,6 +139,14 @@ class _Closing:
         self.position = {int(j): k for k, j in enumerate(plan.moving_index)}
         self.result = coal.DistanceResult()
         self.model = sh.hand.model
+        # per obstacle pair: the last distance coal gave and the angle it was at; turning by d_theta moves
+        # a point of the moving shape by at most its distance from the joint's origin times d_theta
+        origin = data.oMi[plan.joint].translation
+        reach = np.array([np.linalg.norm(sh.shape_transform(data, m).translation - origin) for m in plan.moving])
+        self.speed = (reach + plan.moving_bounds)[plan.pair_a] if len(plan.pair_a) else np.zeros(0)
+        self.last = np.full(len(plan.pair_a), -np.inf)
+        self.last_theta = np.zeros(len(plan.pair_a))
+        self.theta = float(q[plan.q_index])
 
     def __call__(self, theta: float) -> tuple[float, int]:
         """(signed gap [m] to the object, position in ``moving`` of the nearest shape) at ``theta``.
@@ -139,6 +155,7 @@ class _Closing:
         """
         plan, data = self.plan, self.data
         self.q[plan.q_index] = theta
+        self.theta = theta
         pin.forwardKinematics(self.model, data, self.q)
         M = [data.oMi[s.joint] * s.placement for s in plan.moving]
         Mc = _Poses(M)
@@ -165,20 +182,23 @@ class _Closing:
     def _blocked(self, Mc: _Poses) -> bool:
         """True when a moving shape (coal poses ``Mc``) is within :data:`OBSTACLE_GAP` of an obstacle.
 
-        Bounding spheres first, coal for the pairs they do not clear.
+        Bounding spheres first, then the pair's last coal distance less the most the joint's turn
+        since can have closed it (:data:`SWEEP_MARGIN` to spare), coal for the pairs neither clears.
         """
         plan, C, sh = self.plan, self.centres, self.sh
         gaps = np.linalg.norm(C[plan.moving_index][plan.pair_a] - C[plan.pair_b], axis=1) - plan.pair_bounds
         result = self.result
+        theta = self.theta
         for p in np.flatnonzero(gaps < OBSTACLE_GAP):
+            if self.last[p] - self.speed[p] * abs(theta - self.last_theta[p]) > OBSTACLE_GAP + SWEEP_MARGIN:
+                continue
             a, b = int(plan.pair_a[p]), int(plan.pair_b[p])
             k = self.position.get(b)
             Mb = Mc[k] if k is not None else self.poses[b]
             result.clear()
-            if (
-                coal.distance(plan.moving[a].geometry, Mc[a], sh.shapes[b].geometry, Mb, _HAND_REQ, result)
-                < OBSTACLE_GAP
-            ):
+            d = coal.distance(plan.moving[a].geometry, Mc[a], sh.shapes[b].geometry, Mb, _HAND_REQ, result)
+            self.last[p], self.last_theta[p] = d, theta
+            if d < OBSTACLE_GAP:
                 return True
         return False
 
