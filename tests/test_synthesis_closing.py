@@ -95,18 +95,32 @@ def test_a_sweep_that_reuses_its_pair_distances_decides_blocked_as_coal_does(sh,
     assert blocked > 0 and free > 0
 
 
-@pytest.mark.parametrize("name", sorted(OBJECTS))
-def test_screened_object_distances_skip_only_shapes_beyond_their_bound(sh, name):
-    om = object_model(OBJECTS[name])
+@pytest.fixture(scope="module")
+def torus_file(tmp_path_factory):
+    """A non-convex mesh whose file frame is neither at its centre of mass nor along its axes."""
+    import trimesh
+
+    m = trimesh.creation.torus(0.035, 0.012)
+    m.apply_transform(trimesh.transformations.rotation_matrix(0.7, [1.0, 2.0, 0.5]))
+    m.apply_translation([0.2, -0.1, 0.05])
+    path = tmp_path_factory.mktemp("mesh") / "torus.stl"
+    m.export(path)
+    return str(path)
+
+
+@pytest.mark.parametrize("name", [*sorted(OBJECTS), "torus"])
+def test_screened_object_distances_skip_only_shapes_beyond_their_bound(sh, name, torus_file):
+    spec = {"type": "mesh", "path": torus_file, "mass": 0.08} if name == "torus" else OBJECTS[name]
+    om = object_model(spec)
     hand = sh.hand
     data = hand.model.createData()
     rng = np.random.default_rng(11)
     skipped = kept = 0
     for trial in range(30):
         q = rng.uniform(hand.lower, hand.upper)
-        T = np.eye(4)
-        T[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
-        T[:3, 3] = sh.palm.placement.translation + rng.uniform(-0.04, 0.04, 3) - [0.0, 0.0, 0.03]
+        R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        R[:, 2] *= np.sign(np.linalg.det(R))  # a rotation
+        T = om.own_pose(R, sh.palm.placement.translation + rng.uniform(-0.04, 0.04, 3) - [0.0, 0.0, 0.03])
         pin.forwardKinematics(hand.model, data, q)
         full = all_distances(sh, data, om, T)  # coal on every shape
         for within in (0.0, 1e-3):

@@ -189,9 +189,8 @@ class _Closing:
         gaps = np.linalg.norm(C[plan.moving_index][plan.pair_a] - C[plan.pair_b], axis=1) - plan.pair_bounds
         result = self.result
         theta = self.theta
-        for p in np.flatnonzero(gaps < OBSTACLE_GAP):
-            if self.last[p] - self.speed[p] * abs(theta - self.last_theta[p]) > OBSTACLE_GAP + SWEEP_MARGIN:
-                continue
+        left = self.last - self.speed * np.abs(theta - self.last_theta)  # lower bounds of the distances
+        for p in np.flatnonzero((gaps < OBSTACLE_GAP) & (left <= OBSTACLE_GAP + SWEEP_MARGIN)):
             a, b = int(plan.pair_a[p]), int(plan.pair_b[p])
             k = self.position.get(b)
             Mb = Mc[k] if k is not None else self.poses[b]

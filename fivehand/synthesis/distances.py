@@ -245,23 +245,46 @@ def min_distance(
 ) -> tuple[float, int]:
     """Smallest signed distance [m] of ``shapes`` at ``data.oMi`` and the index of the nearest.
 
-    Exact below ``screen``. A shape whose bounding sphere stays farther than ``within`` [m] from the
-    object's is skipped (it is farther than that): ``(inf, -1)`` when every shape is.
+    Exact below ``screen``. A shape whose :func:`lower_bounds` exceeds ``within`` [m] is skipped (it
+    is farther than that): ``(inf, -1)`` when every shape is.
     """
     best, arg = np.inf, -1
     result = coal.DistanceResult()
-    if within < math.inf:
-        c = np.asarray(object_pose.getRotation()) @ om.centre + np.asarray(object_pose.getTranslation())
-        bound = om.bound_radius + within
+    skip = np.zeros(len(shapes), dtype=bool)
+    if within < math.inf and len(shapes):
+        R, t = np.asarray(object_pose.getRotation()), np.asarray(object_pose.getTranslation())
+        skip = lower_bounds(sh, data, shapes, om, R, t) > within
     for k, s in enumerate(shapes):
-        if within < math.inf:
-            centre = data.oMi[s.joint].act(s.placement.translation)
-            if np.linalg.norm(centre - c) - sh.bounds[sh.index[s]] > bound:
-                continue
+        if skip[k]:
+            continue
         d = shape_gap(s, coal_transform(sh.shape_transform(data, s)), om, object_pose, result, screen)
         if d < best:
             best, arg = d, k
     return float(best), arg
+
+
+def lower_bounds(
+    sh: SynthesisHand,
+    data: pin.Data,
+    shapes: Sequence[ContactShape],
+    om: ObjectModel,
+    R: np.ndarray,
+    t: np.ndarray,
+) -> np.ndarray:
+    """Lower bounds (k,) [m] of the signed distance of each of ``shapes`` (at ``data.oMi``) to the object.
+
+    The object posed by rotation ``R`` (3, 3) and translation ``t`` (3,) in the wrist frame. The larger
+    of two gaps to a shape's bounding sphere (centre c, radius r): from the object's bounding sphere
+    (about its centre p), and from the object's supporting plane of normal u = (c - p) / |c - p|,
+    ``u . c - r - h(u)`` with ``h`` the object's support function: the object lies behind that plane.
+    """
+    C = np.array([data.oMi[s.joint].act(s.placement.translation) for s in shapes]).reshape(-1, 3)
+    r = sh.bounds[[sh.index[s] for s in shapes]]
+    D = C - (R @ om.centre + t)
+    dist = np.sqrt((D * D).sum(axis=1))
+    U = D / np.maximum(dist, 1e-12)[:, None]
+    plane = (U * C).sum(axis=1) - r - (om.supports(U @ R) + U @ t)
+    return np.maximum(dist - r - om.bound_radius, plane)
 
 
 def all_distances(
@@ -283,17 +306,12 @@ def near_distances(
     object_pose: npt.ArrayLike,
     within: float,
 ) -> list[ShapeDistance | None]:
-    """:func:`all_distances`, None for a shape whose bounding sphere stays ``within`` [m] clear of the object's.
+    """:func:`all_distances`, None for a shape whose :func:`lower_bounds` exceeds ``within`` [m].
 
-    The spheres' gap is a lower bound of the signed distance, so a None shape is farther than
-    ``within`` from the object and does not penetrate it.
+    A None shape is farther than ``within`` from the object and does not penetrate it.
     """
     T = np.asarray(object_pose, dtype=float)
-    lower = (
-        np.linalg.norm(sh.shape_centres(data) - (T[:3, :3] @ om.centre + T[:3, 3]), axis=1)
-        - sh.bounds
-        - om.bound_radius
-    )
+    lower = lower_bounds(sh, data, sh.shapes, om, T[:3, :3], T[:3, 3])
     Tc = coal_transform(T)
     return [
         distance_to_object(s, coal_transform(sh.shape_transform(data, s)), om, Tc) if lower[k] <= within else None
