@@ -41,6 +41,7 @@ from fivehand.sim import (
     Thresholds,
     build_scene,
     hold_along_gravity,
+    hold_test_gravity_first,
     hold_test,
     object_geoms,
     object_inertia,
@@ -242,6 +243,21 @@ def test_gravity_off_the_axes_gets_its_own_run(fist):
     assert result.gravity.force == pytest.approx(ROD["mass"] * 5.0)
     assert hold_along_gravity(tilted, SHORT) == result.gravity  # the one run alone is the same run
     assert hold_along_gravity(g, SHORT) == hold_test(g, SHORT).axes[list(AXES).index("-z")]
+
+
+def test_the_gravity_first_test_is_the_hold_test_or_none_when_its_first_pull_fails(fist):
+    g = fist[1.0]
+    tilted = Grasp.from_dict({**g.to_dict(), "gravity": [0.0, -3.0, -4.0]})
+    slippery = fist[0.0]
+    outcomes = []
+    for doc in (g, tilted, slippery):
+        full, first = hold_test(doc, SHORT), hold_test_gravity_first(doc, SHORT)
+        outcomes.append(full.gravity.held)
+        if full.gravity.held:
+            assert first.axes == full.axes and first.gravity == full.gravity
+        else:
+            assert first is None
+    assert outcomes[0] and not outcomes[2]  # both branches
 
 
 # -- the criterion, the result --------------------------------------------------------------------------------

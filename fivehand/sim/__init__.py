@@ -19,7 +19,17 @@ from __future__ import annotations
 from .._util.lazy import attach
 
 _LAZY: dict[str, str] = {
-    **dict.fromkeys(("HoldProtocol", "hold_test", "hold_along_gravity", "pose_change", "STANDARD_GRAVITY"), "protocol"),
+    **dict.fromkeys(
+        (
+            "HoldProtocol",
+            "hold_test",
+            "hold_test_gravity_first",
+            "hold_along_gravity",
+            "pose_change",
+            "STANDARD_GRAVITY",
+        ),
+        "protocol",
+    ),
     **dict.fromkeys(("AXES", "AXIS_LABELS", "DirectionHold", "HoldResult", "Thresholds", "Trajectory"), "result"),
     **dict.fromkeys(("HoldScene", "build_scene"), "scene"),
     **dict.fromkeys(("PhysicsSettings",), "physics"),

@@ -201,6 +201,31 @@ def hold_test(
         InvalidParameter: a grasp without hand, q, object or mu; a bad parameter.
         MissingDependency: MuJoCo is not installed (``pip install fivehand[sim]``).
     """
+    result = _hold_test(grasp, protocol, physics, record_fps, gravity_first=False)
+    assert result is not None  # only a gravity-first test stops early
+    return result
+
+
+def hold_test_gravity_first(
+    grasp: Grasp | HoldScene, protocol: HoldProtocol | None = None, physics: PhysicsSettings | None = None
+) -> HoldResult | None:
+    """:func:`hold_test`, its pull along gravity first: None, the other pulls not run, when that one fails.
+
+    The result is :func:`hold_test` 's when the object is held along gravity (or the grasp has
+    none): the same settled state, the same pulls. Synthesis with ``simulate: true`` rejects on
+    the first pull (most grasps that fail, fail there) for the cost of one close and one pull.
+    """
+    return _hold_test(grasp, protocol, physics, None, gravity_first=True)
+
+
+def _hold_test(
+    grasp: Grasp | HoldScene,
+    protocol: HoldProtocol | None,
+    physics: PhysicsSettings | None,
+    record_fps: float | None,
+    gravity_first: bool,
+) -> HoldResult | None:
+    """:func:`hold_test`; with ``gravity_first``, None when the pull along gravity, run first, fails."""
     t_wall = time.perf_counter()
     protocol = HoldProtocol() if protocol is None else protocol
     if not isinstance(protocol, HoldProtocol):
@@ -212,13 +237,29 @@ def hold_test(
     g_norm = 0.0 if g is None else float(np.linalg.norm(g))
     trajectory = None if record_fps is None else Trajectory.empty()
     settled = _close(scene, protocol, record_fps)
-    axes = tuple(_pull(scene, settled, label, AXES[label], force, protocol, trajectory) for label in AXIS_LABELS)
+    d = None if g is None or not g_norm > 0 else g / g_norm
+    along = (
+        None
+        if d is None
+        else next((lab for lab in AXIS_LABELS if np.allclose(d, AXES[lab], rtol=0.0, atol=1e-12)), "gravity")
+    )
+    done: dict[str, DirectionHold] = {}
+    if gravity_first and d is not None and along is not None:
+        direction = AXES[along] if along != "gravity" else tuple(float(x) for x in d)
+        done[along] = _pull(scene, settled, along, direction, force, protocol, trajectory)
+        if not done[along].held:
+            return None
+    axes = tuple(
+        done[label] if label in done else _pull(scene, settled, label, AXES[label], force, protocol, trajectory)
+        for label in AXIS_LABELS
+    )
     gravity = None
-    if g is not None and g_norm > 0:
-        d = g / g_norm
-        gravity = next((r for r in axes if np.allclose(d, r.direction, rtol=0.0, atol=1e-12)), None)
+    if d is not None:
+        gravity = next((r for r in axes if r.label == along), None)
         if gravity is None:
-            gravity = _pull(scene, settled, "gravity", tuple(float(x) for x in d), force, protocol, trajectory)
+            gravity = done.get("gravity") or _pull(
+                scene, settled, "gravity", tuple(float(x) for x in d), force, protocol, trajectory
+            )
     return HoldResult(
         axes,
         gravity,

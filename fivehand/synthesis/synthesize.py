@@ -270,13 +270,11 @@ def _simulated_hold(doc: Grasp, worst_axis: bool) -> dict | None:
 
     The run along gravity first: most grasps that fail, fail there, for a sixth of the cost.
     """
-    from ..sim import build_scene, hold_along_gravity, hold_test
+    from ..sim import build_scene, hold_test_gravity_first
 
-    scene = build_scene(doc)
-    first = hold_along_gravity(scene)
-    if first is not None and not first.held:
+    result = hold_test_gravity_first(build_scene(doc))
+    if result is None:
         return None
-    result = hold_test(scene)  # the same run again among the six: deterministic, the same answer
     ok = result.held_all if worst_axis else result.held_gravity is not False
     return result.metrics() if ok else None
 
