@@ -276,12 +276,16 @@ def _settle(gap: _Closing, q: np.ndarray, i: int) -> None:
 def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: bool) -> tuple[float, int]:
     """The stop between ``a`` (gap ``da`` > CLOSE_GAP) and ``b`` (gap ``db`` <= 0, or blocked).
 
-    ``b`` may be ``blocked_b`` by the hand. False position on gap - CLOSE_GAP / 2 (Illinois), bisection
-    while ``b`` is blocked, down to :data:`BLOCKED_TOL`. Returns (angle with a gap in (0, CLOSE_GAP] or the last free
-    one, nearest shape there or -1).
+    ``b`` may be ``blocked_b`` by the hand. False position on gap - CLOSE_GAP / 2 (Illinois; a gap
+    inside a non-convex mesh counts as 0), bisection while ``b`` is blocked, down to
+    :data:`BLOCKED_TOL`. Returns (angle with a gap in (0, CLOSE_GAP] or the last free one, nearest
+    shape there or -1).
     """
     target = 0.5 * CLOSE_GAP
-    fa, fb = da - target, db - target
+    # a non-convex mesh's penetration depth is that of one triangle pair, which the BVH's order (and
+    # so the file's frame) picks: only its sign is used, so the stop does not depend on the frame
+    convex = gap.om.is_convex
+    fa, fb = da - target, (db if convex else 0.0) - target
     side = 0
     k = -1
     for _ in range(REFINE_STEPS):
@@ -300,7 +304,7 @@ def _refine(gap: _Closing, a: float, da: float, b: float, db: float, blocked_b: 
                 fb *= 0.5
             side = 1
         elif d <= 0.0:
-            b, fb = m, d - target
+            b, fb = m, (d if convex else 0.0) - target
             blocked_b = k == -1
             if side == -1:
                 fa *= 0.5
