@@ -1,7 +1,6 @@
 """``best_of``: the best ``count`` grasps of a larger search (issue 25's example: power grasps of a
-3 cm ball, mu 0.8, seed 0; stopping at 2 gives best epsilon 0.323, the best of 10 gives 0.639,
-with the power generator's object between -0.2 and 0.75 palm half-lengths from the palm's centre;
-0.329 and 0.617 before)."""
+3 cm ball, mu 0.8, seed 0; stopping at 2 gives best epsilon 0.329, the best of 10 gives 0.617,
+with the power generator's thumb pre-shaped abducted; 0.568 before)."""
 
 from __future__ import annotations
 
@@ -31,14 +30,14 @@ def runs():
 def test_count_alone_stops_at_count(runs):
     stop, _, _ = runs
     assert stop.attempts == 3 and len(stop.grasps) == 2
-    assert stop.grasps[0].metrics["epsilon"] == pytest.approx(0.323, abs=5e-4)
+    assert stop.grasps[0].metrics["epsilon"] == pytest.approx(0.329, abs=5e-4)
 
 
 def test_best_of_returns_the_best_count_of_the_larger_search(runs):
     _, ten, best = runs
-    assert best.attempts == ten.attempts == 11
+    assert best.attempts == ten.attempts == 12
     assert len(best.grasps) == 2 and best.n_verified == 10
-    assert best.grasps[0].metrics["epsilon"] == pytest.approx(0.639, abs=5e-4)
+    assert best.grasps[0].metrics["epsilon"] == pytest.approx(0.617, abs=5e-4)
     # the same candidates (attempt k draws from default_rng([seed, k])): the first two of the ten, by score
     assert [(g.provenance["attempt"], g.metrics) for g in best.grasps] == [
         (g.provenance["attempt"], g.metrics) for g in ten.grasps[:2]
@@ -48,7 +47,7 @@ def test_best_of_returns_the_best_count_of_the_larger_search(runs):
 
 def test_success_rate_means_the_same_with_or_without_best_of(runs):
     _, ten, best = runs
-    assert success_rate(best) == success_rate(ten) == pytest.approx(10 / 11)
+    assert success_rate(best) == success_rate(ten) == pytest.approx(10 / 12)
 
 
 def test_best_of_leaves_the_ids_of_jobs_without_it_alone():

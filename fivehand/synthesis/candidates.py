@@ -76,11 +76,6 @@ TIP_SAMPLES = 400
 #: finger of a pair resists a turn about their line by friction alone, so those pinches were rarely
 #: force closure. Midpoints fit the object less often than tips, hence more of them.
 MIDPOINT_SAMPLES = 1000
-#: Where a power candidate puts the object's centre of mass on the palm, in units of the palm's
-#: half sides from its centre, (low, high) along the palm's x and y. Not nearer the wrist than
-#: -0.2, where the fingers seldom reach round the object, nor the fingers than 0.75, where the
-#: grasps verified as often but held less often in MuJoCo (bench/README.md, "The execution plan").
-PALM_SPAN = ((-0.2, -0.6), (0.75, 0.6))
 #: IK tolerance on the pad centre [m].
 IK_TOL = 1e-4
 #: Pre-shapes of a power grasp drawn before giving up on self-collision.
@@ -356,7 +351,7 @@ def power_candidate(
     palm = sh.palm
     centre, half = palm.placement.translation, palm.half_sides
     face = centre[2] - half[2]  # the palm faces -z
-    xy = centre[:2] + rng.uniform(PALM_SPAN[0], PALM_SPAN[1]) * half[:2]
+    xy = centre[:2] + rng.uniform([-0.5, -0.6], [1.0, 0.6]) * half[:2]
     top = om.own_support(R.T @ np.array([0.0, 0.0, 1.0]))
     com_world = R @ om.own_com
     origin = np.array([xy[0] - com_world[0], xy[1] - com_world[1], face - top])
