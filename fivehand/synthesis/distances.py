@@ -275,7 +275,7 @@ def lower_bounds(
 
     The object posed by rotation ``R`` (3, 3) and translation ``t`` (3,) in the wrist frame. The larger
     of two gaps to a shape's bounding sphere (centre c, radius r): from the object's bounding sphere
-    (about its centre p), and from the object's supporting plane of normal u = (c - p) / |c - p|,
+    (about its centre p), and from the object's supporting plane of normal ``u = (c - p) / norm(c - p)``,
     ``u . c - r - h(u)`` with ``h`` the object's support function: the object lies behind that plane.
     """
     C = np.array([data.oMi[s.joint].act(s.placement.translation) for s in shapes]).reshape(-1, 3)
