@@ -35,6 +35,15 @@ def sh():
     return synthesis_hand(HandParameters())
 
 
+def _near_the_palm(sh, rng):
+    """A random q (25,) within the limits and an unturned object pose (4, 4) near the palm, and its coal pose."""
+    hand = sh.hand
+    q = rng.uniform(hand.lower, hand.upper)
+    T = np.eye(4)
+    T[:3, 3] = sh.palm.placement.translation + rng.uniform(-0.03, 0.03, 3) - [0.0, 0.0, 0.04]
+    return q, T, coal_transform(T)
+
+
 @pytest.mark.parametrize("name", sorted(OBJECTS))
 def test_screened_gaps_equal_coal_on_every_pair(sh, name):
     om = object_model(OBJECTS[name])
@@ -43,10 +52,7 @@ def test_screened_gaps_equal_coal_on_every_pair(sh, name):
     rng = np.random.default_rng(7)
     blocked = free = 0
     for trial in range(40):
-        q = rng.uniform(hand.lower, hand.upper)
-        T = np.eye(4)
-        T[:3, 3] = sh.palm.placement.translation + rng.uniform(-0.03, 0.03, 3) - [0.0, 0.0, 0.04]
-        Tc = coal_transform(T)
+        q, T, Tc = _near_the_palm(sh, rng)
         pin.forwardKinematics(hand.model, data, q)
         for f in FINGERS:
             for plan in closing_plan(sh, f):
@@ -73,10 +79,7 @@ def test_a_sweep_that_reuses_its_pair_distances_decides_blocked_as_coal_does(sh,
     rng = np.random.default_rng(5)
     blocked = free = 0
     for trial in range(12):
-        q = rng.uniform(hand.lower, hand.upper)
-        T = np.eye(4)
-        T[:3, 3] = sh.palm.placement.translation + rng.uniform(-0.03, 0.03, 3) - [0.0, 0.0, 0.04]
-        Tc = coal_transform(T)
+        q, T, Tc = _near_the_palm(sh, rng)
         for f in FINGERS:
             for plan in closing_plan(sh, f):
                 pin.forwardKinematics(hand.model, data, q)
@@ -135,7 +138,7 @@ def test_screened_object_distances_skip_only_shapes_beyond_their_bound(sh, name,
                     assert np.array_equal(d.point_object, ref.point_object)
             best, _ = min_distance(sh, data, sh.shapes, om, coal_transform(T), within=within)
             true = min(r.distance for r in full)
-            assert best == true if true <= within else best > within
+            assert (best == true) if true <= within else (best > within)
     assert skipped > 0 and kept > 0
 
 

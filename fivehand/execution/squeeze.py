@@ -48,6 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .._util.errors import InvalidParameter
 from .._util.linalg import kkt_polish
 from .servo_model import ServoContactModel
 
@@ -119,8 +120,6 @@ def squeeze_press(
             names the cases met at the scale used.
     """
     if not (math.isfinite(safety) and safety >= 1.0):
-        from .._util.errors import InvalidParameter
-
         raise InvalidParameter("safety", safety, "a load factor >= 1")
     resp = model.response()
     if resp is None:

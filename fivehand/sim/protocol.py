@@ -234,31 +234,27 @@ def _hold_test(
     if record_fps is not None:
         number_in_range("record_fps", record_fps, 0.0, 1000.0, "frames/s", lo_open=True)
     g, force = _gravity_and_pull(scene, protocol)
-    g_norm = 0.0 if g is None else float(np.linalg.norm(g))
     trajectory = None if record_fps is None else Trajectory.empty()
     settled = _close(scene, protocol, record_fps)
-    d = None if g is None or not g_norm > 0 else g / g_norm
-    along = (
-        None
-        if d is None
-        else next((lab for lab in AXIS_LABELS if np.allclose(d, AXES[lab], rtol=0.0, atol=1e-12)), "gravity")
-    )
+    along = _gravity_pull(g)
     done: dict[str, DirectionHold] = {}
-    if gravity_first and d is not None and along is not None:
-        direction = AXES[along] if along != "gravity" else tuple(float(x) for x in d)
-        done[along] = _pull(scene, settled, along, direction, force, protocol, trajectory)
-        if not done[along].held:
+    if gravity_first and along is not None:
+        label, direction = along
+        done[label] = _pull(scene, settled, label, direction, force, protocol, trajectory)
+        if not done[label].held:
             return None
     axes = tuple(
         done[label] if label in done else _pull(scene, settled, label, AXES[label], force, protocol, trajectory)
         for label in AXIS_LABELS
     )
     gravity = None
-    if d is not None:
-        gravity = next((r for r in axes if r.label == along), None)
-        if gravity is None:
-            gravity = done.get("gravity") or _pull(
-                scene, settled, "gravity", tuple(float(x) for x in d), force, protocol, trajectory
+    if along is not None:
+        label, direction = along
+        if label in AXIS_LABELS:
+            gravity = axes[AXIS_LABELS.index(label)]
+        else:
+            gravity = (
+                done[label] if label in done else _pull(scene, settled, label, direction, force, protocol, trajectory)
             )
     return HoldResult(
         axes,
@@ -280,12 +276,23 @@ def hold_along_gravity(
     protocol = HoldProtocol() if protocol is None else protocol
     scene = grasp if isinstance(grasp, HoldScene) else build_scene(grasp, physics)
     g, force = _gravity_and_pull(scene, protocol)
+    along = _gravity_pull(g)
+    if along is None:
+        return None
+    label, direction = along
+    return _pull(scene, _close(scene, protocol, None), label, direction, force, protocol, None)
+
+
+def _gravity_pull(g: np.ndarray | None) -> tuple[str, tuple[float, ...]] | None:
+    """``(label, unit direction (3,))`` of the pull along gravity ``g`` (3,), None without gravity.
+
+    The label of the axis direction it lies along, else ``"gravity"``.
+    """
     if g is None or not np.linalg.norm(g) > 0:
         return None
     d = g / np.linalg.norm(g)
     label = next((lab for lab in AXIS_LABELS if np.allclose(d, AXES[lab], rtol=0.0, atol=1e-12)), "gravity")
-    direction = AXES[label] if label != "gravity" else tuple(float(x) for x in d)
-    return _pull(scene, _close(scene, protocol, None), label, direction, force, protocol, None)
+    return label, (AXES[label] if label != "gravity" else tuple(float(x) for x in d))
 
 
 def _gravity_and_pull(scene: HoldScene, protocol: HoldProtocol) -> tuple[np.ndarray | None, float]:

@@ -146,7 +146,6 @@ class _Closing:
         self.speed = (reach + plan.moving_bounds)[plan.pair_a] if len(plan.pair_a) else np.zeros(0)
         self.last = np.full(len(plan.pair_a), -np.inf)
         self.last_theta = np.zeros(len(plan.pair_a))
-        self.theta = float(q[plan.q_index])
 
     def __call__(self, theta: float) -> tuple[float, int]:
         """(signed gap [m] to the object, position in ``moving`` of the nearest shape) at ``theta``.
@@ -155,13 +154,12 @@ class _Closing:
         """
         plan, data = self.plan, self.data
         self.q[plan.q_index] = theta
-        self.theta = theta
         pin.forwardKinematics(self.model, data, self.q)
         M = [data.oMi[s.joint] * s.placement for s in plan.moving]
         Mc = _Poses(M)
         C = self.centres
         C[plan.moving_index] = [m.translation for m in M]
-        if len(plan.pair_a) and self._blocked(Mc):
+        if len(plan.pair_a) and self._blocked(Mc, theta):
             return -1.0, -1
         lower = (
             np.linalg.norm(C[plan.moving_index] - self.object_centre, axis=1)
@@ -179,16 +177,16 @@ class _Closing:
                 best, arg = d, int(k)
         return float(best), arg
 
-    def _blocked(self, Mc: _Poses) -> bool:
+    def _blocked(self, Mc: _Poses, theta: float) -> bool:
         """True when a moving shape (coal poses ``Mc``) is within :data:`OBSTACLE_GAP` of an obstacle.
 
-        Bounding spheres first, then the pair's last coal distance less the most the joint's turn
-        since can have closed it (:data:`SWEEP_MARGIN` to spare), coal for the pairs neither clears.
+        ``theta`` [rad] is the joint's angle. Bounding spheres first, then the pair's last coal
+        distance less the most the joint's turn since can have closed it (:data:`SWEEP_MARGIN` to
+        spare), coal for the pairs neither clears.
         """
         plan, C, sh = self.plan, self.centres, self.sh
         gaps = np.linalg.norm(C[plan.moving_index][plan.pair_a] - C[plan.pair_b], axis=1) - plan.pair_bounds
         result = self.result
-        theta = self.theta
         left = self.last - self.speed * np.abs(theta - self.last_theta)  # lower bounds of the distances
         for p in np.flatnonzero((gaps < OBSTACLE_GAP) & (left <= OBSTACLE_GAP + SWEEP_MARGIN)):
             a, b = int(plan.pair_a[p]), int(plan.pair_b[p])
