@@ -479,8 +479,11 @@ def _place_pad(
     c = sh.clouds[finger]
     idx = list(c.q_indices)
     targets = P + c.pad_radius * N
-    d, j = c.tree.query(targets, k=1, distance_upper_bound=REACH)
-    ok = np.isfinite(d) & allowed
+    j = np.zeros(len(P), dtype=int)
+    where = np.flatnonzero(allowed)  # the cloud is searched for the allowed points only
+    d, j[where] = c.tree.query(targets[where], k=1, distance_upper_bound=REACH)
+    ok = np.zeros(len(P), dtype=bool)
+    ok[where] = np.isfinite(d)
     ok[ok] &= np.einsum("ij,ij->i", c.axes[j[ok]], N[ok]) < POINTING
     if thumb is not None:
         ok[ok] &= _thumb_in_position(sh, c.Q[j[ok]], thumb)

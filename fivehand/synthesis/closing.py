@@ -131,12 +131,13 @@ class _Closing:
         # the obstacles the joint does not move keep their centres and poses; the moving
         # shapes' are set per angle
         self.centres = np.zeros((len(sh.shapes), 3))
+        self.placed: dict[int, pin.SE3] = {}  # coal's poses are made from these when first needed
         self.poses: dict[int, coal.Transform3s] = {}
         for j, t in plan.static:
-            M = sh.shape_transform(data, t)
+            M = self.placed[j] = sh.shape_transform(data, t)
             self.centres[j] = M.translation
-            self.poses[j] = coal_transform(M)
         self.position = {int(j): k for k, j in enumerate(plan.moving_index)}
+        self.mounts = [(s.joint, s.placement) for s in plan.moving]
         self.result = coal.DistanceResult()
         self.model = sh.hand.model
         # per obstacle pair: the last distance coal gave and the angle it was at; turning by d_theta moves
@@ -155,17 +156,13 @@ class _Closing:
         plan, data = self.plan, self.data
         self.q[plan.q_index] = theta
         pin.forwardKinematics(self.model, data, self.q)
-        M = [data.oMi[s.joint] * s.placement for s in plan.moving]
+        oMi = data.oMi
+        M = [oMi[j] * placement for j, placement in self.mounts]
         Mc = _Poses(M)
-        C = self.centres
-        C[plan.moving_index] = [m.translation for m in M]
-        if len(plan.pair_a) and self._blocked(Mc, theta):
+        Cm = np.array([m.translation for m in M])
+        if len(plan.pair_a) and self._blocked(Mc, Cm, theta):
             return -1.0, -1
-        lower = (
-            np.linalg.norm(C[plan.moving_index] - self.object_centre, axis=1)
-            - plan.moving_bounds
-            - self.om.bound_radius
-        )
+        lower = _norms(Cm - self.object_centre) - plan.moving_bounds - self.om.bound_radius
         best, arg = np.inf, -1
         result = self.result
         for k in np.argsort(lower, kind="stable"):
@@ -177,27 +174,42 @@ class _Closing:
                 best, arg = d, int(k)
         return float(best), arg
 
-    def _blocked(self, Mc: _Poses, theta: float) -> bool:
-        """True when a moving shape (coal poses ``Mc``) is within :data:`OBSTACLE_GAP` of an obstacle.
+    def _blocked(self, Mc: _Poses, Cm: np.ndarray, theta: float) -> bool:
+        """True when a moving shape is within :data:`OBSTACLE_GAP` of an obstacle.
 
-        ``theta`` [rad] is the joint's angle. Bounding spheres first, then the pair's last coal
-        distance less the most the joint's turn since can have closed it (:data:`SWEEP_MARGIN` to
-        spare), coal for the pairs neither clears.
+        ``Mc`` are the moving shapes' coal poses, ``Cm`` (m, 3) [m] their centres, ``theta`` [rad]
+        the joint's angle. Bounding spheres first, then the pair's last coal distance less the most
+        the joint's turn since can have closed it (:data:`SWEEP_MARGIN` to spare), coal for the
+        pairs neither clears.
         """
         plan, C, sh = self.plan, self.centres, self.sh
-        gaps = np.linalg.norm(C[plan.moving_index][plan.pair_a] - C[plan.pair_b], axis=1) - plan.pair_bounds
+        C[plan.moving_index] = Cm
+        near = np.flatnonzero(_norms(Cm[plan.pair_a] - C[plan.pair_b]) - plan.pair_bounds < OBSTACLE_GAP)
+        if not len(near):
+            return False
         result = self.result
-        left = self.last - self.speed * np.abs(theta - self.last_theta)  # lower bounds of the distances
-        for p in np.flatnonzero((gaps < OBSTACLE_GAP) & (left <= OBSTACLE_GAP + SWEEP_MARGIN)):
+        # lower bounds of the distances
+        left = self.last[near] - self.speed[near] * np.abs(theta - self.last_theta[near])
+        for p in near[left <= OBSTACLE_GAP + SWEEP_MARGIN]:
             a, b = int(plan.pair_a[p]), int(plan.pair_b[p])
             k = self.position.get(b)
-            Mb = Mc[k] if k is not None else self.poses[b]
+            if k is not None:
+                Mb = Mc[k]
+            else:
+                Mb = self.poses.get(b)
+                if Mb is None:
+                    Mb = self.poses[b] = coal_transform(self.placed[b])
             result.clear()
             d = coal.distance(plan.moving[a].geometry, Mc[a], sh.shapes[b].geometry, Mb, _HAND_REQ, result)
             self.last[p], self.last_theta[p] = d, theta
             if d < OBSTACLE_GAP:
                 return True
         return False
+
+
+def _norms(D: np.ndarray) -> np.ndarray:
+    """Row norms (k,) of ``D`` (k, 3): ``np.linalg.norm(D, axis=1)``'s arithmetic, without its overhead."""
+    return np.sqrt(np.add.reduce(D * D, axis=1))
 
 
 class _Poses:
