@@ -29,6 +29,8 @@ at ``ctrl_pregrasp``.
 
 from __future__ import annotations
 
+import copy
+import functools
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, cast
@@ -45,7 +47,8 @@ if TYPE_CHECKING:
 
     from ..document.grasp import Grasp
     from ..execution.plan import ExecutionPlan
-    from ..hand import Hand
+    from ..export.mjcf import MjcfOptions
+    from ..hand import Hand, HandParameters
     from ..objects import RigidObject
 
 
@@ -133,6 +136,14 @@ class HoldScene:
         return data.qpos[self.hand_qpos].copy()
 
 
+@functools.lru_cache(maxsize=16)
+def _hand_mjcf(params: HandParameters, options: MjcfOptions, hand: Hand) -> ET.Element:
+    """The hand's MJCF tree (cached: a job's grasps share it; callers change a copy)."""
+    from ..export.mjcf import build_mjcf
+
+    return build_mjcf(params, options, hand=hand)
+
+
 def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: ExecutionPlan | None = None) -> HoldScene:
     """The hold-test scene of ``grasp`` (see the module doc).
 
@@ -148,7 +159,7 @@ def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: Exec
         MissingDependency: MuJoCo is not installed (``pip install fivehand[sim]``).
     """
     from ..execution.plan import ExecutionPlan
-    from ..export.mjcf import MjcfOptions, build_mjcf, joint_qpos_index, to_text
+    from ..export.mjcf import MjcfOptions, joint_qpos_index, to_text
 
     mujoco = mujoco_module()
     check_simulable(grasp)
@@ -164,11 +175,8 @@ def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: Exec
     physics = PhysicsSettings() if physics is None else physics
     hand = cast("Hand", grasp.load_hand())  # check_simulable: the grasp has a hand
     mu = float(mu_grasp)
-    root = build_mjcf(
-        grasp.hand,
-        MjcfOptions(tau_max=grasp.tau_max, timestep=physics.timestep, friction=min(mu, 10.0), keyframes=False),
-        hand=hand,
-    )
+    options = MjcfOptions(tau_max=grasp.tau_max, timestep=physics.timestep, friction=min(mu, 10.0), keyframes=False)
+    root = copy.deepcopy(_hand_mjcf(grasp.hand, options, hand))
     _set_physics(root, physics, mu)
     add_object_body(root, cast("RigidObject", grasp.rigid_object), grasp.pose, mu, physics)  # ... and an object
     ET.indent(root, space="  ")
