@@ -335,6 +335,41 @@ def test_synthesised_documents_carry_a_plan_that_holds(tmp_path):
     assert np.all(g.plan.squeeze >= hand.lower) and np.all(g.plan.squeeze <= hand.upper)
 
 
+@pytest.mark.parametrize(
+    ("spec", "rule"),
+    [
+        ({"type": "box", "size": [0.05, 0.05, 0.05], "mass": 0.12}, "loaded"),  # a cube
+        ({"type": "box", "size": [0.1, 0.07, 0.015], "mass": 0.15}, "worst"),  # a slab
+    ],
+)
+def test_a_press_the_check_refuses_is_planned_again_for_fewer_contacts(monkeypatch, spec, rule):
+    """Seeded jobs of bench/jobs/physical.yaml: some grasps hold only with the squeeze planned again.
+    The cube's first press leaves contacts unloaded at rest (planned again for the loaded ones); the
+    slab's loads them all (planned again without its worst contact). Checked with every contact, the
+    second plan holds, and MuJoCo executing it holds the object along gravity."""
+    import fivehand.execution.plan as plan_module
+    from fivehand.execution.plan import plan_squeeze
+    from fivehand.sim import hold_test
+    from fivehand.synthesis import SynthesisJob, synthesize
+
+    job = SynthesisJob(HandParameters(hl=0.19, hb=0.09), spec, mu=1.0, kind="any", count=3, max_attempts=200)
+    grasps = synthesize(job).grasps
+    assert grasps and all(plan_squeeze(g).prediction.holds for g in grasps)
+    with monkeypatch.context() as m:
+        m.setattr(plan_module, "_replan_subsets", lambda *args: [])  # the first plan alone
+        firsts = [plan_squeeze(g).prediction for g in grasps]
+    again = [(g, p) for g, p in zip(grasps, firsts, strict=True) if not p.holds]
+    assert again  # a grasp that holds only as planned again
+    for g, first in again:
+        normals = np.array([c.normal for c in g.contacts])
+        loaded = np.einsum("ij,ij->i", first["rest"].forces, normals) > 0
+        if rule == "loaded":
+            assert 3 <= loaded.sum() < len(g.contacts)
+        else:
+            assert loaded.sum() in (0, len(g.contacts))  # none to leave out (or not held at rest)
+        assert hold_test(build_scene(g)).held_gravity
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     st.lists(st.floats(0.01, 0.05), min_size=3, max_size=3),

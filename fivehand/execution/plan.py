@@ -12,7 +12,12 @@ position servos get there and produce a grip:
 2. **grasp**: the document's ``q``;
 3. **squeeze**: the servo targets of :mod:`.squeeze`, planned from the forces
    ``f*`` for the hand's servo gains ``kp`` (:func:`fivehand.hand.actuators.joint_gains`,
-   those of the MJCF export) and ``tau_max``.
+   those of the MJCF export) and ``tau_max``. When the check refuses that squeeze, it is
+   planned again for fewer contacts (the others free to come off or slide) and checked with
+   every contact: first the contacts the first press loads at rest, when it leaves some
+   unloaded; then all but the one it puts farthest outside its cone
+   (:func:`.squeeze.worst_contact`); at least :data:`MIN_LOADED` contacts; the first that
+   passes is kept.
 
 :func:`plan_grasp` also returns the compliant check of that squeeze
 (:func:`.prediction.predict_hold`). Angles in rad, ``kp`` in N m/rad, forces
@@ -45,6 +50,8 @@ BACKOFF_SCALES = (1.0, 0.7, 0.5, 0.3, 0.15)
 #: hold test's MuJoCo contacts are stiff) and a softer tangential one; the choice is argued in
 #: docs/execution-plan.md.
 CONTACT_STIFFNESS = (1.0e5, 1.0e4)
+#: Fewest contacts a squeeze is planned for when the first press leaves some unloaded.
+MIN_LOADED = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -223,14 +230,46 @@ def plan_squeeze(
     weight = np.r_[mass * gravity, np.zeros(3)]
     loads = load_cases(mass, gravity)
     dq_c = gap_motion(model, gaps, movable)
-    sp = squeeze_press(model, weight, loads, grasp.tau_max, (hand.lower - q - dq_c, hand.upper - q - dq_c))
-    target = np.clip(q + dq_c + sp.dq, hand.lower, hand.upper)
-    dq = target - q - dq_c
-    prediction = predict_hold(model, dq, loads, grasp.tau_max, first_failure)
+    bounds = (hand.lower - q - dq_c, hand.upper - q - dq_c)
+
+    def planned(press_model: ServoContactModel) -> tuple:
+        sp = squeeze_press(press_model, weight, loads, grasp.tau_max, bounds)
+        target = np.clip(q + dq_c + sp.dq, hand.lower, hand.upper)
+        dq = target - q - dq_c
+        return sp, target, dq, predict_hold(model, dq, loads, grasp.tau_max, first_failure)
+
+    sp, target, dq, prediction = planned(model)
+    if not prediction.holds:  # planned again without the contacts the press could not load (module doc)
+        for keep in _replan_subsets(model, sp.dq, prediction, weight):
+            again = planned(model.subset(keep))
+            if again[3].holds:
+                sp, target, dq, prediction = again
+                break
     forces = next((p.forces for p in prediction.loads if np.array_equal(p.wrench, weight)), None)
     if forces is None:
         forces = contact_forces(model, dq, weight).forces
     return PlannedSqueeze(q, target, kp, forces, prediction, sp.cases, model, movable)
+
+
+def _replan_subsets(
+    model: ServoContactModel, press: np.ndarray, prediction: HoldPrediction, weight: np.ndarray
+) -> list[np.ndarray]:
+    """The contacts (m,) bool to plan the squeeze for again when the first ``press`` (25,) does not hold.
+
+    First the contacts it loads at rest, when it leaves some unloaded; then every contact but the one
+    its forces put farthest outside the cone (:func:`.squeeze.worst_contact`). Each keeps at least
+    :data:`MIN_LOADED` contacts.
+    """
+    from .squeeze import worst_contact
+
+    out = []
+    rest = prediction["rest"]  # zero forces when the press does not hold at rest
+    loaded = np.einsum("ij,ij->i", rest.forces, model.normals) > 0.0
+    if MIN_LOADED <= loaded.sum() < model.m:
+        out.append(loaded)
+    if model.m > MIN_LOADED:
+        out.append(np.arange(model.m) != worst_contact(model, press, weight))
+    return out
 
 
 def with_pregrasp(

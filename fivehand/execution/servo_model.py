@@ -89,6 +89,20 @@ class ServoContactModel:
         """Number of contacts."""
         return len(self.links)
 
+    def subset(self, keep: np.ndarray) -> ServoContactModel:
+        """The model of the contacts ``keep`` (m,) bool alone, the same servos and springs."""
+        keep = np.asarray(keep, dtype=bool)
+        return ServoContactModel(
+            tuple(link for link, k in zip(self.links, keep, strict=True) if k),
+            self.points[keep],
+            self.normals[keep],
+            self.mu[keep],
+            self.center,
+            self.jacobian[_rows(self.m, keep)],
+            self.kp,
+            self.contact_stiffness,
+        )
+
     def grasp_matrix(self, active: np.ndarray | None = None) -> np.ndarray:
         """``G`` (6, 3m_a) of the active contacts (all by default), torques about :attr:`center`."""
         from ..grasp.wrench import moment_blocks

@@ -162,6 +162,27 @@ def _press(
     return SqueezePress(dq, cases)
 
 
+def worst_contact(model: ServoContactModel, dq: np.ndarray, weight: np.ndarray) -> int:
+    """The contact whose force the press ``dq`` (25,) puts farthest outside its planned cone.
+
+    Over rest and the ``weight`` (6,) [N, N m], with every contact held (no separation): the largest
+    ``|f_t| - mu' f_n`` [N], ``mu'`` the pyramid's inscribed :data:`CONE_FRACTION` x mu.
+    """
+    resp = model.response()
+    if resp is None:
+        return 0
+    Kc, R, P = resp
+    internal = P @ Kc @ model.jacobian @ dq
+    inscribed = CONE_FRACTION * model.mu * math.cos(math.pi / PYRAMID_EDGES)
+    worst = np.full(model.m, -np.inf)
+    for w in (np.zeros(6), weight):
+        lam = (internal - R @ w).reshape(-1, 3)
+        fn = np.einsum("ij,ij->i", lam, model.normals)
+        ft = np.linalg.norm(lam - fn[:, None] * model.normals, axis=1)
+        worst = np.maximum(worst, ft - inscribed * fn)
+    return int(np.argmax(worst))
+
+
 def least_energy(A: np.ndarray, dq: np.ndarray, kp: np.ndarray) -> np.ndarray:
     """The least servo-energy offset (25,) with the internal forces ``A dq`` of ``dq``.
 
