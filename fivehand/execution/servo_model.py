@@ -28,6 +28,7 @@ N m/rad (joints); every vector in the wrist frame, joints in Pinocchio's q order
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -134,14 +135,30 @@ class ServoContactModel:
 
         With the pseudo-inverse of ``G Kc G^T`` (cut-off :data:`SINGULAR_RTOL`): a direction the
         contacts do not resist (a pinch's turn about the line of its pads) takes no load, and
-        :func:`contact_forces` checks that none is asked of it.
+        :func:`contact_forces` checks that none is asked of it. Computed once per contact state
+        (the arrays are read-only).
         """
         if active is not None and not np.any(active):
             return None
-        Kc = self.stiffness(active, sliding)
-        G = self.grasp_matrix(active)
-        R = Kc @ G.T @ np.linalg.pinv(G @ Kc @ G.T, rcond=SINGULAR_RTOL, hermitian=True)
-        return Kc, R, np.eye(len(Kc)) - R @ G
+        key = (
+            None if active is None or np.all(active) else np.asarray(active, dtype=bool).tobytes(),
+            None if sliding is None or not np.any(sliding) else np.asarray(sliding, dtype=bool).tobytes(),
+        )
+        hit = self._responses.get(key)
+        if hit is None:
+            Kc = self.stiffness(active, sliding)
+            G = self.grasp_matrix(active)
+            R = Kc @ G.T @ np.linalg.pinv(G @ Kc @ G.T, rcond=SINGULAR_RTOL, hermitian=True)
+            hit = (Kc, R, np.eye(len(Kc)) - R @ G)
+            for a in hit:
+                a.setflags(write=False)
+            self._responses[key] = hit
+        return hit
+
+    @functools.cached_property
+    def _responses(self) -> dict:
+        """The responses computed so far, by contact state (the model is immutable)."""
+        return {}
 
 
 @dataclass(frozen=True, eq=False)

@@ -42,6 +42,7 @@ to the joint limits.
 from __future__ import annotations
 
 import math
+import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -193,6 +194,36 @@ def least_energy(A: np.ndarray, dq: np.ndarray, kp: np.ndarray) -> np.ndarray:
     return AK.T @ (np.linalg.pinv(AK @ A.T, rcond=RCOND, hermitian=True) @ (A @ dq))
 
 
+#: cos and sin of the pyramid's edge angles 2 pi e / PYRAMID_EDGES, (E, 1) each.
+_EDGE_COS = np.array([[math.cos(2 * math.pi * e / PYRAMID_EDGES)] for e in range(PYRAMID_EDGES)])
+_EDGE_SIN = np.array([[math.sin(2 * math.pi * e / PYRAMID_EDGES)] for e in range(PYRAMID_EDGES)])
+_CONE_ROWS: weakref.WeakKeyDictionary[ServoContactModel, np.ndarray] = weakref.WeakKeyDictionary()
+
+
+def cone_rows(model: ServoContactModel) -> np.ndarray:
+    """The friction-pyramid rows (E m, 3m) of the model's contacts: ``rows @ lambda >= 0`` inside (cached).
+
+    Per contact ``k`` and edge ``e``: ``mu' n_k - cos(a_e) t1 - sin(a_e) t2``, with ``mu'`` the
+    inscribed :data:`CONE_FRACTION` x mu and ``(t1, t2)`` tangents of ``n_k``.
+    """
+    hit = _CONE_ROWS.get(model)
+    if hit is not None:
+        return hit
+    m = model.m
+    rows = np.zeros((PYRAMID_EDGES * m, 3 * m))
+    for k in range(m):
+        nk = model.normals[k]
+        t1 = np.cross(nk, [0.0, 0.0, 1.0] if abs(nk[2]) < 0.9 else [1.0, 0.0, 0.0])
+        t1 /= np.linalg.norm(t1)
+        t2 = np.cross(nk, t1)
+        inscribed = CONE_FRACTION * model.mu[k] * math.cos(math.pi / PYRAMID_EDGES)
+        rows[PYRAMID_EDGES * k : PYRAMID_EDGES * (k + 1), 3 * k : 3 * k + 3] = (
+            inscribed * nk - _EDGE_COS * t1 - _EDGE_SIN * t2
+        )
+    _CONE_ROWS[model] = rows
+    return rows
+
+
 def _solve(
     model: ServoContactModel,
     A: np.ndarray,
@@ -210,21 +241,9 @@ def _solve(
     """
     import proxsuite
 
-    m, n, L = model.m, len(model.kp), len(shares)
+    n, L = len(model.kp), len(shares)
     F = max(float(np.linalg.norm(weight[:3])), 1e-6)  # [N]: forces in units of the weight
-    row_list = []
-    for k in range(m):
-        nk = model.normals[k]
-        t1 = np.cross(nk, [0.0, 0.0, 1.0] if abs(nk[2]) < 0.9 else [1.0, 0.0, 0.0])
-        t1 /= np.linalg.norm(t1)
-        t2 = np.cross(nk, t1)
-        inscribed = CONE_FRACTION * model.mu[k] * math.cos(math.pi / PYRAMID_EDGES)
-        for edge in range(PYRAMID_EDGES):  # (mu' n - t_e) . f >= 0
-            a = 2 * math.pi * edge / PYRAMID_EDGES
-            row = np.zeros(3 * m)
-            row[3 * k : 3 * k + 3] = inscribed * nk - math.cos(a) * t1 - math.sin(a) * t2
-            row_list.append(row)
-    rows = np.array(row_list)
+    rows = cone_rows(model)
     Cf = rows @ A / F  # cone rows on the internal force, per unit dq
     JT = model.jacobian.T
     tau = None if tau_max is None else TORQUE_FRACTION * tau_max
