@@ -365,9 +365,14 @@ def test_a_press_the_check_refuses_is_planned_again_for_fewer_contacts(monkeypat
         loaded = np.einsum("ij,ij->i", first["rest"].forces, normals) > 0
         if rule == "loaded":
             assert 3 <= loaded.sum() < len(g.contacts)
+            assert g.metrics["plan_contacts"] == loaded.sum()
         else:
             assert loaded.sum() in (0, len(g.contacts))  # none to leave out (or not held at rest)
+            assert g.metrics["plan_contacts"] == len(g.contacts) - 1
         assert hold_test(build_scene(g)).held_gravity
+    for g, first in zip(grasps, firsts, strict=True):
+        if first.holds:
+            assert g.metrics["plan_contacts"] == g.metrics["n_contacts"]
 
 
 @settings(max_examples=60, deadline=None)

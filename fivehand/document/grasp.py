@@ -113,6 +113,7 @@ METRIC_TYPES: Mapping[str, type] = {
     "sim_hold_gravity": bool,
     "sim_hold_6": int,
     "plan_holds": bool,
+    "plan_contacts": int,
 }
 CONTACT_MODELS = ("fpc", "pcwf", "sfc")
 GRASP_KINDS = ("precision", "power")

@@ -117,6 +117,8 @@ class PlannedGrasp:
         pregrasp_clearance: Smallest gap [m] between a servo-moved contact's link and the object
             at the pregrasp (0 when the pregrasp is the grasp).
         squeeze_normal_force: Sum of the normal components of ``f*`` [N].
+        planned_for: The contacts the squeeze was planned for (m,) bool: all of them unless the
+            first plan was refused (module doc).
     """
 
     plan: ExecutionPlan
@@ -124,14 +126,17 @@ class PlannedGrasp:
     cases: tuple[str, ...]
     pregrasp_clearance: float
     squeeze_normal_force: float
+    planned_for: np.ndarray
 
-    def metrics(self) -> dict[str, float | bool]:
+    def metrics(self) -> dict[str, float | bool | int]:
         """The grasp-document metrics of the plan.
 
-        The prediction's ``plan_*``, ``squeeze_normal_force`` [N] and ``pregrasp_clearance`` [m].
+        The prediction's ``plan_*``, ``plan_contacts`` (how many contacts the squeeze was planned
+        for), ``squeeze_normal_force`` [N] and ``pregrasp_clearance`` [m].
         """
         return {
             **self.prediction.metrics(),
+            "plan_contacts": int(np.count_nonzero(self.planned_for)),
             "squeeze_normal_force": self.squeeze_normal_force,
             "pregrasp_clearance": self.pregrasp_clearance,
         }
@@ -150,6 +155,7 @@ class PlannedSqueeze:
         cases: The load cases the squeeze forces were chosen for.
         servo_model: The grasp's :class:`~.servo_model.ServoContactModel`.
         movable: Which contacts a servo moves (m,).
+        planned_for: The contacts the squeeze was planned for (m,) bool (all unless planned again).
     """
 
     q: np.ndarray
@@ -160,6 +166,7 @@ class PlannedSqueeze:
     cases: tuple[str, ...]
     servo_model: ServoContactModel
     movable: np.ndarray
+    planned_for: np.ndarray
 
 
 def plan_grasp(
@@ -239,16 +246,17 @@ def plan_squeeze(
         return sp, target, dq, predict_hold(model, dq, loads, grasp.tau_max, first_failure)
 
     sp, target, dq, prediction = planned(model)
+    planned_for = np.ones(model.m, dtype=bool)
     if not prediction.holds:  # planned again without the contacts the press could not load (module doc)
         for keep in _replan_subsets(model, sp.dq, prediction, weight):
             again = planned(model.subset(keep))
             if again[3].holds:
-                sp, target, dq, prediction = again
+                (sp, target, dq, prediction), planned_for = again, keep
                 break
     forces = next((p.forces for p in prediction.loads if np.array_equal(p.wrench, weight)), None)
     if forces is None:
         forces = contact_forces(model, dq, weight).forces
-    return PlannedSqueeze(q, target, kp, forces, prediction, sp.cases, model, movable)
+    return PlannedSqueeze(q, target, kp, forces, prediction, sp.cases, model, movable, planned_for)
 
 
 def _replan_subsets(
@@ -292,4 +300,4 @@ def with_pregrasp(
     pre, clearance = pregrasp_state(sh, om, grasp.pose, q, back, movable, model.links, BACKOFF_SCALES)
     plan = ExecutionPlan(pre, q.copy(), squeeze.squeeze, squeeze.kp, grasp.tau_max, squeeze.forces, CONTACT_STIFFNESS)
     normal_force = float(np.einsum("ij,ij->", squeeze.forces, model.normals))
-    return PlannedGrasp(plan, squeeze.prediction, squeeze.cases, clearance, normal_force)
+    return PlannedGrasp(plan, squeeze.prediction, squeeze.cases, clearance, normal_force, squeeze.planned_for)
