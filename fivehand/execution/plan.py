@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, cast
+from typing import TYPE_CHECKING, Any, NamedTuple, cast
 
 import numpy as np
 
@@ -41,6 +41,7 @@ if TYPE_CHECKING:
     from ..synthesis.object_model import ObjectModel
     from .prediction import HoldPrediction
     from .servo_model import ServoContactModel
+    from .squeeze import SqueezePress
 
 #: Distance each servo-moved contact backs off along its normal at the pregrasp [m].
 BACKOFF = 0.01
@@ -239,24 +240,42 @@ def plan_squeeze(
     dq_c = gap_motion(model, gaps, movable)
     bounds = (hand.lower - q - dq_c, hand.upper - q - dq_c)
 
-    def planned(press_model: ServoContactModel) -> tuple:
-        sp = squeeze_press(press_model, weight, loads, grasp.tau_max, bounds)
+    def planned(keep: np.ndarray) -> _Press:  # the press planned for the contacts keep, checked with all
+        sp = squeeze_press(model.subset(keep) if not keep.all() else model, weight, loads, grasp.tau_max, bounds)
         target = np.clip(q + dq_c + sp.dq, hand.lower, hand.upper)
         dq = target - q - dq_c
-        return sp, target, dq, predict_hold(model, dq, loads, grasp.tau_max, first_failure)
+        return _Press(sp, target, dq, predict_hold(model, dq, loads, grasp.tau_max, first_failure), keep)
 
-    sp, target, dq, prediction = planned(model)
-    planned_for = np.ones(model.m, dtype=bool)
-    if not prediction.holds:  # planned again without the contacts the press could not load (module doc)
-        for keep in _replan_subsets(model, sp.dq, prediction, weight):
-            again = planned(model.subset(keep))
-            if again[3].holds:
-                (sp, target, dq, prediction), planned_for = again, keep
+    press = planned(np.ones(model.m, dtype=bool))
+    if not press.prediction.holds:  # planned again without the contacts it could not load (module doc)
+        for keep in _replan_subsets(model, press.squeeze.dq, press.prediction, weight):
+            again = planned(keep)
+            if again.prediction.holds:
+                press = again
                 break
+    sp, target, dq, prediction, planned_for = press
     forces = next((p.forces for p in prediction.loads if np.array_equal(p.wrench, weight)), None)
     if forces is None:
         forces = contact_forces(model, dq, weight).forces
     return PlannedSqueeze(q, target, kp, forces, prediction, sp.cases, model, movable, planned_for)
+
+
+class _Press(NamedTuple):
+    """One press planned by :func:`plan_squeeze`.
+
+    Attributes:
+        squeeze: The QP's answer.
+        target: The squeeze's servo targets (25,) [rad].
+        dq: Their offset past the contact pose less the gap motion (25,) [rad].
+        prediction: Its check, with every contact.
+        planned_for: The contacts it was planned for (m,) bool.
+    """
+
+    squeeze: SqueezePress
+    target: np.ndarray
+    dq: np.ndarray
+    prediction: HoldPrediction
+    planned_for: np.ndarray
 
 
 def _replan_subsets(

@@ -28,7 +28,7 @@ N m/rad (joints); every vector in the wrist frame, joints in Pinocchio's q order
 
 from __future__ import annotations
 
-import functools
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -144,7 +144,8 @@ class ServoContactModel:
             None if active is None or np.all(active) else np.asarray(active, dtype=bool).tobytes(),
             None if sliding is None or not np.any(sliding) else np.asarray(sliding, dtype=bool).tobytes(),
         )
-        hit = self._responses.get(key)
+        known = _RESPONSES.setdefault(self, {})
+        hit = known.get(key)
         if hit is None:
             Kc = self.stiffness(active, sliding)
             G = self.grasp_matrix(active)
@@ -152,13 +153,12 @@ class ServoContactModel:
             hit = (Kc, R, np.eye(len(Kc)) - R @ G)
             for a in hit:
                 a.setflags(write=False)
-            self._responses[key] = hit
+            known[key] = hit
         return hit
 
-    @functools.cached_property
-    def _responses(self) -> dict:
-        """The responses computed so far, by contact state (the model is immutable)."""
-        return {}
+
+#: Per model (immutable), its responses by contact state.
+_RESPONSES: weakref.WeakKeyDictionary[ServoContactModel, dict] = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True, eq=False)

@@ -201,7 +201,7 @@ _CONE_ROWS: weakref.WeakKeyDictionary[ServoContactModel, np.ndarray] = weakref.W
 
 
 def cone_rows(model: ServoContactModel) -> np.ndarray:
-    """The friction-pyramid rows (E m, 3m) of the model's contacts: ``rows @ lambda >= 0`` inside (cached).
+    """The friction-pyramid rows (E m, 3m) of the model's contacts: ``rows @ lambda >= 0`` inside (cached, read-only).
 
     Per contact ``k`` and edge ``e``: ``mu' n_k - cos(a_e) t1 - sin(a_e) t2``, with ``mu'`` the
     inscribed :data:`CONE_FRACTION` x mu and ``(t1, t2)`` tangents of ``n_k``.
@@ -220,6 +220,7 @@ def cone_rows(model: ServoContactModel) -> np.ndarray:
         rows[PYRAMID_EDGES * k : PYRAMID_EDGES * (k + 1), 3 * k : 3 * k + 3] = (
             inscribed * nk - _EDGE_COS * t1 - _EDGE_SIN * t2
         )
+    rows.setflags(write=False)
     _CONE_ROWS[model] = rows
     return rows
 
