@@ -13,9 +13,10 @@ Every returned document is then hold-tested in MuJoCo executing its own plan (pr
 grasp -> squeeze), under fivehand's protocol (pull m|g| for 2 s, 2 cm / 15 deg, condim 3) and
 under DexGraspBench's settings (pull 10 m/s^2 x m for 2 s, 5 cm / 15 deg, condim 4 with torsional
 friction), on a pool of processes. Printed: hold rates (along gravity, all six directions,
-precision grasps along gravity, directions), the confusion matrix (predicted: every load case
-holds; simulated: held in all six directions), valid grasps per second of synthesis and grasps
-found per attempt. Run::
+precision grasps along gravity, directions; and those of the grasps whose squeeze was planned
+again for fewer contacts, ``plan_contacts`` < their contacts), the confusion matrix (predicted:
+every load case holds; simulated: held in all six directions), valid grasps per second of
+synthesis and grasps found per attempt. Run::
 
     .venv/bin/python bench/bench_plan.py                      # both job sets, ~5 min on 2 cores
     .venv/bin/python bench/bench_plan.py --jobs bench/jobs/physical.yaml --out /tmp/plan
@@ -75,6 +76,7 @@ def hold(path: str) -> dict:
     d = hold_test(build_scene(g, PhysicsSettings.dexgraspbench()), HoldProtocol.dexgraspbench(gn))
     return {
         "kind": g.kind,
+        "replanned": int(g.metrics.get("plan_contacts", len(g.contacts))) < len(g.contacts),
         "predicted": bool(g.metrics["plan_holds"]),
         "n": sum(a.held for a in r.axes),
         "g": bool(r.held_gravity),
@@ -117,6 +119,8 @@ def main() -> None:
             )
             print(f"  fivehand protocol:  {rates(s['holds'])}")
             print(f"  DexGraspBench:      {rates(s['holds'], 'dn', 'dg')}")
+            again = [r for r in s["holds"] if r["replanned"]]
+            print(f"  squeezes planned again for fewer contacts: {rates(again)}")
         hs = runs[False]["holds"]
         tp = sum(r["predicted"] and r["n"] == 6 for r in hs)
         fp = sum(r["predicted"] and r["n"] < 6 for r in hs)
