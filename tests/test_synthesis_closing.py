@@ -44,29 +44,39 @@ def _near_the_palm(sh, rng):
     return q, T, coal_transform(T)
 
 
+def _joint_checkers(sh, om, seed, trials):
+    """Per seeded random trial near the palm, each closing joint's checker at that q.
+
+    Yields ``(trial, finger, plan, gap, data, q, Tc, rng)``: ``data`` holds the forward kinematics
+    of ``q`` and ``gap`` works on a copy of ``q``; ``Tc`` is the object's coal pose, ``rng`` the
+    trials' generator (drawing from it moves the next trials).
+    """
+    hand = sh.hand
+    data = hand.model.createData()
+    rng = np.random.default_rng(seed)
+    for trial in range(trials):
+        q, T, Tc = _near_the_palm(sh, rng)
+        for f in FINGERS:
+            for plan in closing_plan(sh, f):
+                pin.forwardKinematics(hand.model, data, q)
+                yield trial, f, plan, _Closing(sh, data, q.copy(), plan, om, Tc, T[:3, 3]), data, q, Tc, rng
+
+
 @pytest.mark.parametrize("name", sorted(OBJECTS))
 def test_screened_gaps_equal_coal_on_every_pair(sh, name):
     om = object_model(OBJECTS[name])
-    hand = sh.hand
-    data = hand.model.createData()
-    rng = np.random.default_rng(7)
     blocked = free = 0
-    for trial in range(40):
-        q, T, Tc = _near_the_palm(sh, rng)
-        pin.forwardKinematics(hand.model, data, q)
-        for f in FINGERS:
-            for plan in closing_plan(sh, f):
-                gap = _Closing(sh, data, q, plan, om, Tc, T[:3, 3])
-                d, k = gap(q[plan.q_index])  # same angle: data unchanged
-                reference = obstacle_clearance(sh, data, plan.moving) < OBSTACLE_GAP
-                assert (k == -1) == reference, (trial, f, plan.q_index)
-                if reference:
-                    blocked += 1
-                    continue
-                free += 1
-                d_ref, k_ref = min_distance(sh, data, list(plan.moving), om, Tc)
-                assert d == pytest.approx(d_ref, abs=1e-12)
-                assert plan.moving[k] is plan.moving[k_ref] or abs(d - d_ref) < 1e-12
+    for trial, f, plan, gap, data, q, Tc, _ in _joint_checkers(sh, om, 7, 40):
+        d, k = gap(q[plan.q_index])  # same angle: data unchanged
+        reference = obstacle_clearance(sh, data, plan.moving) < OBSTACLE_GAP
+        assert (k == -1) == reference, (trial, f, plan.q_index)
+        if reference:
+            blocked += 1
+            continue
+        free += 1
+        d_ref, k_ref = min_distance(sh, data, list(plan.moving), om, Tc)
+        assert d == pytest.approx(d_ref, abs=1e-12)
+        assert plan.moving[k] is plan.moving[k_ref] or abs(d - d_ref) < 1e-12
     assert blocked > 0 and free > 0  # both branches were exercised
 
 
@@ -75,26 +85,17 @@ def test_a_sweep_that_reuses_its_pair_distances_decides_blocked_as_coal_does(sh,
     """Along a sweep one joint's checker skips pairs its earlier coal distances clear: same verdicts."""
     om = object_model(OBJECTS[name])
     hand = sh.hand
-    data = hand.model.createData()
-    rng = np.random.default_rng(5)
     blocked = free = 0
-    for trial in range(12):
-        q, T, Tc = _near_the_palm(sh, rng)
-        for f in FINGERS:
-            for plan in closing_plan(sh, f):
-                pin.forwardKinematics(hand.model, data, q)
-                gap = _Closing(sh, data, q.copy(), plan, om, Tc, T[:3, 3])
-                i = plan.q_index
-                # forward in sweep steps, then back and forth in smaller ones, as a refinement does
-                angles = list(np.linspace(hand.lower[i], hand.upper[i], 9)) + list(
-                    rng.uniform(hand.lower[i], hand.upper[i], 6)
-                )
-                for theta in angles:
-                    d, k = gap(float(theta))
-                    reference = obstacle_clearance(sh, data, plan.moving) < OBSTACLE_GAP
-                    assert (k == -1) == reference, (trial, f, i, theta)
-                    blocked += reference
-                    free += not reference
+    for trial, f, plan, gap, data, _, _, rng in _joint_checkers(sh, om, 5, 12):
+        i = plan.q_index
+        # forward in sweep steps, then back and forth in smaller ones, as a refinement does
+        angles = list(np.linspace(hand.lower[i], hand.upper[i], 9)) + list(rng.uniform(hand.lower[i], hand.upper[i], 6))
+        for theta in angles:
+            d, k = gap(float(theta))
+            reference = obstacle_clearance(sh, data, plan.moving) < OBSTACLE_GAP
+            assert (k == -1) == reference, (trial, f, i, theta)
+            blocked += reference
+            free += not reference
     assert blocked > 0 and free > 0
 
 
