@@ -202,6 +202,24 @@ def test_the_servo_model_of_a_pinch_is_two_springs_in_series():
     np.testing.assert_allclose(cf.forces[:, 1], [-0.05, -0.05], rtol=1e-9)
 
 
+@pytest.mark.parametrize("keep", [[True], [1, 0], np.array([True, False, True])])
+def test_a_subset_of_contacts_is_one_boolean_per_contact(keep):
+    model = ServoContactModel(
+        ("a", "b"),
+        np.array([[-0.01, 0, 0], [0.01, 0, 0]]),
+        np.array([[1.0, 0, 0], [-1.0, 0, 0]]),
+        np.array([1.0, 1.0]),
+        np.zeros(3),
+        np.eye(6)[:, :2],
+        np.array([1.0, 1.0]),
+        (1e4, 1e4),
+    )
+    with pytest.raises(InvalidParameter, match="keep.*2 booleans"):
+        model.subset(keep)
+    one = model.subset(np.array([False, True]))
+    assert one.links == ("b",) and one.jacobian.shape == (3, 2) and np.array_equal(one.jacobian, np.eye(6)[3:, :2])
+
+
 def test_a_squeeze_set_too_weak_is_refused_and_drops_in_mujoco(pinch):
     g, planned = pinch
     plan = planned.plan

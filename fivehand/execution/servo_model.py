@@ -91,8 +91,18 @@ class ServoContactModel:
         return len(self.links)
 
     def subset(self, keep: np.ndarray) -> ServoContactModel:
-        """The model of the contacts ``keep`` (m,) bool alone, the same servos and springs."""
-        keep = np.asarray(keep, dtype=bool)
+        """The model of the contacts ``keep`` (m,) bool alone, the same servos and springs.
+
+        Raises:
+            InvalidParameter: ``keep`` not one boolean per contact.
+        """
+        keep = np.asarray(keep)
+        if keep.shape != (self.m,) or keep.dtype != bool:
+            raise InvalidParameter(
+                "keep",
+                keep.tolist() if keep.size < 40 else f"<shape {keep.shape}>",
+                f"{self.m} booleans, one per contact",
+            )
         return ServoContactModel(
             tuple(link for link, k in zip(self.links, keep, strict=True) if k),
             self.points[keep],
