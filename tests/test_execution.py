@@ -194,12 +194,68 @@ def test_the_servo_model_of_a_pinch_is_two_springs_in_series():
     cf = contact_forces(model, dq, np.array([w, 0, 0, 0, 0, 0]))
     assert cf.held and cf.active.all() and not cf.sliding.any()
     np.testing.assert_allclose(cf.forces, [[k1 * (r1 * dq[0] - du), 0, 0], [-k2 * du, 0, 0]], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(cf.motion, [du, 0, 0, 0, 0, 0], rtol=1e-9, atol=1e-15)
     cf = contact_forces(model, dq, np.array([0.3, 0, 0, 0, 0, 0]))  # k1 (r1 dq1 - du) < 0: it separates
     assert cf.held and cf.active.tolist() == [False, True]
     np.testing.assert_allclose(cf.forces, [[0, 0, 0], [-0.3, 0, 0]], atol=1e-12)
     # pulled sideways (along y) the pinch holds by friction, each contact's tangential spring kt taking half
     cf = contact_forces(model, dq, np.array([-0.3, 0.1, 0, 0, 0, 0]))
     np.testing.assert_allclose(cf.forces[:, 1], [-0.05, -0.05], rtol=1e-9)
+
+
+def _couple(d: float) -> tuple[ServoContactModel, np.ndarray, float]:
+    """Two pads pressing a held object along +-x at (-a, 0, h) and (a, 0, -h), each moved along
+    x, y and z by a joint of its own (J = I, kp each): per contact a normal spring
+    k_n' = 1/(1/k_n + 1/kp) and tangential ones k_t' = 1/(1/k_t + 1/kp). Pressed in by d each, the
+    pads push with k_n' d and -k_n' d: no net force, a couple 2 k_n' d h about +y. Let go, the
+    object turns about y until the springs balance it: each pad moves by theta (h, 0, a) (contact
+    1; minus that for 2), so the restoring couple is 2 (k_n' h^2 + k_t' a^2) theta (the two pads are
+    symmetric about the centre: no translation), and theta = k_n' d h / (k_n' h^2 + k_t' a^2)."""
+    a, h, kp, kn, kt = 0.02, 0.01, 0.5, 1e5, 1e4
+    model = ServoContactModel(
+        ("a", "b"),
+        np.array([[-a, 0, h], [a, 0, -h]]),
+        np.array([[1.0, 0, 0], [-1.0, 0, 0]]),
+        np.array([5.0, 5.0]),
+        np.zeros(3),
+        np.eye(6),
+        np.full(6, kp),
+        (kn, kt),
+    )
+    kn_, kt_ = 1 / (1 / kn + 1 / kp), 1 / (1 / kt + 1 / kp)
+    dq = np.array([d, 0, 0, -d, 0, 0])
+    return model, dq, kn_ * d * h / (kn_ * h**2 + kt_ * a**2)
+
+
+def test_a_press_that_does_not_balance_turns_the_object_by_the_closed_form():
+    """:func:`_couple`: the predicted motion is the closed-form turn about y and no translation, and
+    the contact forces are the springs' at that turn."""
+    model, dq, theta = _couple(1e-4)
+    cf = contact_forces(model, dq, np.zeros(6))
+    assert cf.held and cf.active.all() and not cf.sliding.any()
+    np.testing.assert_allclose(cf.motion, [0, 0, 0, 0, theta, 0], rtol=1e-9, atol=1e-15)
+    kn_, kt_ = 1 / (1 / 1e5 + 1 / 0.5), 1 / (1 / 1e4 + 1 / 0.5)
+    np.testing.assert_allclose(
+        cf.forces[0], [kn_ * (1e-4 - 0.01 * theta), 0, -kt_ * 0.02 * theta], rtol=1e-9, atol=1e-15
+    )
+
+
+def test_the_check_refuses_a_squeeze_that_turns_the_object_past_the_hold_test_threshold():
+    """The hold test fails a run whose object turns 15 degrees; a press predicted to turn it that
+    far fails the check at rest though its forces stay inside the cones, one that turns it less
+    passes."""
+    from fivehand.execution.prediction import MAX_ROTATION, MAX_TRANSLATION
+    from fivehand.sim.result import Thresholds
+
+    assert (MAX_TRANSLATION, MAX_ROTATION) == (Thresholds().translation, Thresholds().rotation)
+    rest = {"rest": np.zeros(6)}
+    per_press = _couple(1.0)[2]  # the turn is linear in the press
+    for fraction, holds in ((1.2, False), (0.8, True)):  # of MAX_ROTATION
+        model, dq, theta = _couple(fraction * MAX_ROTATION / per_press)
+        p = predict_hold(model, dq, rest, None)["rest"]
+        assert p.rotation == pytest.approx(theta, rel=1e-9)
+        assert p.margin > 0.5  # the forces are well inside their cones either way
+        assert p.holds is holds, (np.degrees(theta), p)
 
 
 @pytest.mark.parametrize("keep", [[True], [1, 0], np.array([True, False, True])])
@@ -424,6 +480,12 @@ def test_forces_balance_the_load_and_respect_the_contacts_whenever_held(dq, load
     stick = cf.active & ~cf.sliding
     assert np.all(ft[stick] <= 0.5 * fn[stick] + 1e-9)
     assert np.all(cf.forces[~cf.active] == 0)
+    # the forces are the springs' once the object has moved by the predicted motion du:
+    # lambda = Kc (J dq - G^T du) over the contacts that stay touching
+    Ga = model.grasp_matrix(cf.active)
+    rows = np.flatnonzero(np.repeat(cf.active, 3))
+    spring = model.stiffness(cf.active, cf.sliding) @ (J[rows] @ np.array(dq) - Ga.T @ cf.motion)
+    np.testing.assert_allclose(spring, cf.forces[cf.active].ravel(), rtol=0, atol=1e-6 * scale)
 
 
 def test_a_plan_repeats_bit_for_bit_while_the_heap_moves():

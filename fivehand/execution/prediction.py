@@ -10,9 +10,16 @@ and judged:
   normal force, 0 on the friction cone, negative outside it; the load case's
   margin is the smallest over the contacts that stay in contact;
 * **torque ratio**: ``max_j |(J^T f)_j| / tau_max``;
+* **motion**: how far the object's COM moves [m] and how far it turns [rad]
+  from its pose in the document (:attr:`.servo_model.ContactForces.motion`:
+  the press's unbalanced part and the load's compliant share);
 * the load **holds** when the contacts that stay touching still hold the
   object (their ``G Kc G^T`` is regular), its margin is at least
-  :data:`REQUIRED_MARGIN` and its torque ratio at most 1.
+  :data:`REQUIRED_MARGIN`, its torque ratio at most 1, and the object moves
+  less than :data:`MAX_TRANSLATION` and turns less than :data:`MAX_ROTATION`,
+  the MuJoCo hold test's own thresholds (:class:`fivehand.sim.result.Thresholds`):
+  a grip that settles the object farther than that fails the hold test however
+  well its forces hold.
 
 A grasp's prediction holds when every load case holds.
 """
@@ -36,6 +43,9 @@ LOAD_LABELS: tuple[str, ...] = ("rest", "+x", "-x", "+y", "-y", "+z", "-z")
 REQUIRED_MARGIN = 0.01
 #: The margin reported for a load case under which the object comes free.
 FREE_MARGIN = -1.0
+#: Largest predicted motion of a load case that holds: the COM's translation [m] and the turn [rad]
+#: at which the MuJoCo hold test fails a run (:class:`fivehand.sim.result.Thresholds`).
+MAX_TRANSLATION, MAX_ROTATION = 0.02, math.radians(15.0)
 
 
 def load_cases(mass: float, gravity: npt.ArrayLike) -> dict[str, np.ndarray]:
@@ -68,6 +78,8 @@ class LoadPrediction:
         margin: Smallest friction margin over the active contacts (:data:`FREE_MARGIN` when free).
         torque_ratio: ``max |J^T f| / tau_max``.
         holds: See the module doc.
+        translation: Predicted motion of the object's COM [m] (0 when free).
+        rotation: Predicted turn of the object [rad] (0 when free).
     """
 
     label: str
@@ -77,6 +89,8 @@ class LoadPrediction:
     margin: float
     torque_ratio: float
     holds: bool
+    translation: float = 0.0
+    rotation: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,12 +116,15 @@ class HoldPrediction:
         """Grasp-document metrics of the prediction.
 
         ``plan_margin_<case>`` per load case (``rest``, ``px``, ``mx``, ``py``, ``my``, ``pz``,
-        ``mz``, ``gravity``), ``plan_margin`` (the smallest), ``plan_torque_ratio`` (the largest)
-        and ``plan_holds``.
+        ``mz``, ``gravity``), ``plan_margin`` (the smallest), ``plan_torque_ratio`` (the largest),
+        ``plan_translation`` [m] and ``plan_rotation`` [rad] (the largest predicted motion) and
+        ``plan_holds``.
         """
         out: dict[str, float | bool] = {f"plan_margin_{metric_suffix(p.label)}": p.margin for p in self.loads}
         out["plan_margin"] = self.margin
         out["plan_torque_ratio"] = max(p.torque_ratio for p in self.loads)
+        out["plan_translation"] = max(p.translation for p in self.loads)
+        out["plan_rotation"] = max(p.rotation for p in self.loads)
         out["plan_holds"] = self.holds
         return out
 
@@ -144,6 +161,7 @@ def predict_hold(
         worst = float(np.min(margin)) if len(margin) else FREE_MARGIN
         tau = model.jacobian.T @ cf.forces.ravel()
         ratio = 0.0 if tau_max is None else float(np.max(np.abs(tau)) / tau_max)
+        shift, turn = float(np.linalg.norm(cf.motion[:3])), float(np.linalg.norm(cf.motion[3:]))
         out.append(
             LoadPrediction(
                 label,
@@ -152,7 +170,9 @@ def predict_hold(
                 cf.active,
                 max(worst, FREE_MARGIN),
                 ratio,
-                worst >= REQUIRED_MARGIN and ratio <= 1.0,
+                worst >= REQUIRED_MARGIN and ratio <= 1.0 and shift < MAX_TRANSLATION and turn < MAX_ROTATION,
+                shift,
+                turn,
             )
         )
         if first_failure and not out[-1].holds:

@@ -12,9 +12,13 @@ with ``J`` (3m, 25) the contacts' point Jacobian in the wrist frame. With the
 object held fixed, a servo offset ``dq`` presses the contacts with
 ``Kc J dq``. Let go, and loaded by an external wrench ``w`` (6,) [N, N m]
 about the reference point ``c``, the object moves by ``du`` until
-``G lambda + w = 0``; then::
+``G lambda + w = 0``, with ``lambda = Kc (J dq - G^T du)``; then::
 
+    du        = (G Kc G^T)^-1 (G Kc J dq + w)
     lambda(w) = P Kc J dq - R w,      R = Kc G^T (G Kc G^T)^-1,      P = I - R G
+
+(``du`` the translation of ``c`` and the rotation vector, to first order: a press whose forces
+do not balance on the held object moves it when it is let go).
 
 ``G`` (6, 3m) the grasp matrix ``[I; [p_k - c]x]`` (unscaled torques),
 ``P`` projects a preload onto its internal part (``G P = 0``) and ``R w`` is
@@ -29,7 +33,7 @@ N m/rad (joints); every vector in the wrist frame, joints in Pinocchio's q order
 from __future__ import annotations
 
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -180,12 +184,16 @@ class ContactForces:
         active: Which contacts stay in contact (m,).
         sliding: Which of them slide (carry a normal force only) (m,).
         held: False when the contacts left leave the object free (``G Kc G^T`` singular).
+        motion: The object's motion from its pose at the contact pose (6,): the translation of the
+            reference point [m] and the rotation vector [rad], ``(G Kc G^T)^+ (G Kc J dq + w)``
+            (module doc); zeros when not held.
     """
 
     forces: np.ndarray
     active: np.ndarray
     sliding: np.ndarray
     held: bool
+    motion: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
 
 def contact_forces(
@@ -255,7 +263,10 @@ def contact_forces(
             continue
         forces = np.zeros((m, 3))
         forces[active] = lam
-        return ContactForces(forces, active, sliding, True)
+        # R = Kc G^T (G Kc G^T)^+, so R^T J dq = (G Kc G^T)^+ G Kc J dq
+        K = G @ Kc @ G.T
+        motion = R.T @ press[_rows(m, active)] + np.linalg.pinv(K, rcond=SINGULAR_RTOL, hermitian=True) @ wrench
+        return ContactForces(forces, active, sliding, True, motion)
     return ContactForces(np.zeros((m, 3)), active, sliding, False)
 
 
