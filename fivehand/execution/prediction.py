@@ -117,8 +117,8 @@ class HoldPrediction:
 
         ``plan_margin_<case>`` per load case (``rest``, ``px``, ``mx``, ``py``, ``my``, ``pz``,
         ``mz``, ``gravity``), ``plan_margin`` (the smallest), ``plan_torque_ratio`` (the largest),
-        ``plan_translation`` [m] and ``plan_rotation`` [rad] (the largest predicted motion) and
-        ``plan_holds``.
+        ``plan_translation`` [m] and ``plan_rotation`` [rad] (the largest predicted motion; a load
+        case under which the object comes free counts 0, its margin says so) and ``plan_holds``.
         """
         out: dict[str, float | bool] = {f"plan_margin_{metric_suffix(p.label)}": p.margin for p in self.loads}
         out["plan_margin"] = self.margin
