@@ -8,7 +8,11 @@ Two generators, each drawing every random choice from the ``rng`` it is given
   a sampled thumb tip and a point opposite it from the fingertip clouds (its width
   along their line plus the pad radii equals their distance): the midpoint of a
   sampled pair of tips of the first two fingers, so that the thumb opposes both
-  (a grasp type's: a tip of its middle finger); then each
+  (a grasp type's: a tip of its middle finger). An untyped candidate's object is
+  turned so that a face of its convex hull, drawn by area, faces the thumb
+  (a pinch across two flat faces, the way a box is picked up), spun at random about
+  the thumb's line; when it has no flat face (a sphere, a cylinder) or no pair of tips
+  fits that face's width, it is turned at random; then each
   finger picks a surface sample whose pad-centre target ``p + r n`` (n the
   outward normal) its cloud reaches with the finger pointing into the surface,
   and a few damped Gauss-Newton steps on that finger's joints alone put the
@@ -76,6 +80,9 @@ TIP_SAMPLES = 400
 #: finger of a pair resists a turn about their line by friction alone, so those pinches were rarely
 #: force closure. Midpoints fit the object less often than tips, hence more of them.
 MIDPOINT_SAMPLES = 1000
+#: A placement fits when the object's width along the thumb's line plus the pad radii is within
+#: this [m] of the gap between the thumb tip and the point opposite.
+PLACEMENT_FIT = 0.003
 #: IK tolerance on the pad centre [m].
 IK_TOL = 1e-4
 #: Pre-shapes of a power grasp drawn before giving up on self-collision.
@@ -223,11 +230,16 @@ def precision_candidate(
         S = first.tips[sub]
     gaps = np.linalg.norm(S - t, axis=1)
     U = (S - t) / gaps[:, None]
-    span = _supports(om, R, U) + _supports(om, R, -U) + thumb.pad_radius + first.pad_radius
-    fit = np.flatnonzero(np.abs(gaps - span) < 0.003)
-    if not len(fit):
-        return Rejected("no_placement")
-    k = int(fit[rng.integers(len(fit))])
+    pads = thumb.pad_radius + first.pad_radius
+    faced = _facing_placement(om, rng, U, gaps, pads) if gtype is None else None
+    if faced is not None:
+        R, k = faced
+    else:
+        span = _supports(om, R, U) + _supports(om, R, -U) + pads
+        fit = np.flatnonzero(np.abs(gaps - span) < PLACEMENT_FIT)
+        if not len(fit):
+            return Rejected("no_placement")
+        k = int(fit[rng.integers(len(fit))])
     u = U[k]
     centre_shift = thumb.pad_radius + om.own_support(R.T @ -u)  # the own frame's origin from t along u
     origin = t + u * centre_shift
@@ -248,6 +260,48 @@ def precision_candidate(
         if status and not optional:
             return Rejected(status)
     return Candidate("precision", q, T)
+
+
+def _facing_placement(
+    om: ObjectModel, rng: np.random.Generator, U: np.ndarray, gaps: np.ndarray, pads: float
+) -> tuple[np.ndarray, int] | None:
+    """An object turned so that a face of its hull faces the thumb, and the pair it fits; or None.
+
+    A face of :attr:`.object_model.ObjectModel.own_faces` drawn by area, its outward normal n: the
+    pairs (thumb tip, opposite point) at ``gaps`` (k,) [m] along ``U`` (k, 3) whose gap is the
+    object's width along n plus ``pads`` [m] (within :data:`PLACEMENT_FIT`) fit; of those one at
+    random, and the rotation (3, 3) that turns n to face the thumb (``-u``), spun at random about u.
+    None when the object has no flat face (a sphere, a cylinder) or no pair fits: the caller's
+    random turn is used then.
+    """
+    faces = om.own_faces
+    if faces is None:
+        return None
+    normals, areas = faces
+    n = normals[int(rng.choice(len(areas), p=areas / areas.sum()))]
+    width = om.own_support(n) + om.own_support(-n)
+    fit = np.flatnonzero(np.abs(gaps - width - pads) < PLACEMENT_FIT)
+    if not len(fit):
+        return None
+    k = int(fit[rng.integers(len(fit))])
+    return _turn(n, -U[k]) @ _spin(n, rng.uniform(0.0, 2.0 * np.pi)), k
+
+
+def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The rotation (3, 3) taking unit ``a`` to unit ``b`` about their common normal (Rodrigues)."""
+    v, c = np.cross(a, b), float(a @ b)
+    if c < -1.0 + 1e-12:  # opposite: a half turn about any axis normal to a
+        w = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+        w /= np.linalg.norm(w)
+        return 2.0 * np.outer(w, w) - np.eye(3)
+    K = skew(v)
+    return np.eye(3) + K + K @ K / (1.0 + c)
+
+
+def _spin(axis: np.ndarray, angle: float) -> np.ndarray:
+    """The rotation (3, 3) by ``angle`` [rad] about the unit ``axis``."""
+    K = skew(axis)
+    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * K @ K
 
 
 def _thumb_in_position(sh: SynthesisHand, Q: np.ndarray, position: str) -> np.ndarray:

@@ -124,6 +124,30 @@ class ObjectModel:
             return float(np.hypot(o.radius, 0.5 * o.height))
         return float(np.max(np.linalg.norm(self.vertices - self.centre, axis=1)))
 
+    @functools.cached_property
+    def own_faces(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """Outward unit normals (k, 3) in :attr:`frame` and areas (k,) [m^2] of the faces of the convex hull.
+
+        A box's six faces; a polyhedron's or a mesh's hull triangles; None for a sphere or a cylinder
+        (no flat face a pinch can span but a cylinder's caps).
+        """
+        o = self.obj
+        if isinstance(o, Box):
+            h = np.asarray(o.half_extents, dtype=float)
+            areas = 4.0 * np.array([h[1] * h[2], h[0] * h[2], h[0] * h[1]])
+            return np.vstack([np.eye(3), -np.eye(3)]), np.r_[areas, areas]
+        if self.vertices is None or self.faces is None:
+            return None
+        t = self.vertices[self.faces]
+        n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+        area = 0.5 * np.linalg.norm(n, axis=1)
+        keep = area > 0
+        n = n[keep] / (2.0 * area[keep, None])
+        n *= np.where(np.einsum("ij,ij->i", n, t[keep, 0] - self.vertices.mean(axis=0)) < 0, -1.0, 1.0)[:, None]
+        if self.frame is not None:
+            n = n @ self.frame[:3, :3]  # file frame -> own frame
+        return n, area[keep]
+
     @property
     def centre(self) -> np.ndarray:
         """shape=(3,) [m], object frame: the origin of :attr:`frame` (a mesh's COM), else 0."""

@@ -1,0 +1,93 @@
+"""Precision placement: the object's hull faces and the rotation that turns one to face the thumb.
+
+Independent sources: closed-form areas and normals of a box and a square pyramid, the principal
+axes of a box-shaped mesh (a box's axes of inertia are its edges), trimesh's hull area, and the
+defining properties of a rotation.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fivehand.objects import MeshObject, make_object
+from fivehand.synthesis.candidates import _facing_placement, _spin, _turn
+from fivehand.synthesis.object_model import object_model
+
+
+def test_a_box_has_six_faces_of_the_closed_form_areas():
+    om = object_model(make_object({"type": "box", "size": [0.1, 0.07, 0.015], "mass": 0.1}))
+    normals, areas = om.own_faces
+    np.testing.assert_array_equal(normals, np.vstack([np.eye(3), -np.eye(3)]))
+    np.testing.assert_allclose(areas, [0.07 * 0.015, 0.1 * 0.015, 0.1 * 0.07] * 2, rtol=1e-12)
+
+
+def test_a_pyramid_s_faces_are_outward_and_add_up_to_its_surface():
+    """Base s^2 plus four triangles of slant height sqrt(h^2 + s^2/4): area s^2 + 2 s slant; each
+    normal has every vertex on its inner side."""
+    s, h = 0.06, 0.05
+    om = object_model(make_object({"type": "pyramid", "base_side": s, "height": h, "mass": 0.1}))
+    normals, areas = om.own_faces
+    assert areas.sum() == pytest.approx(s**2 + 2 * s * math.hypot(h, s / 2), rel=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, rtol=1e-12)
+    V = om.vertices
+    for n, tri in zip(normals, om.faces, strict=True):
+        assert np.all((V - V[tri[0]]) @ n <= 1e-12)
+
+
+def test_a_turned_box_mesh_s_faces_are_its_own_frame_s_axes():
+    """A box mesh turned in its file: its own frame is its principal axes of inertia, the box's
+    edges, so every hull face's normal is +-e_i there, and the areas are trimesh's."""
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=4)
+    R = trimesh.transformations.quaternion_matrix(q / np.linalg.norm(q))
+    box = trimesh.creation.box(extents=[0.08, 0.05, 0.03])
+    box.apply_transform(R)
+    om = object_model(MeshObject(box.vertices, box.faces, mass=0.1))
+    normals, areas = om.own_faces
+    np.testing.assert_allclose(np.abs(normals).max(axis=1), 1.0, atol=1e-9)
+    assert areas.sum() == pytest.approx(box.convex_hull.area, rel=1e-9)
+
+
+unit = st.tuples(*[st.floats(-1, 1)] * 3).map(np.array).filter(lambda v: np.linalg.norm(v) > 0.1)
+
+
+@settings(max_examples=100, deadline=None)
+@given(unit, unit, st.floats(0, 2 * math.pi))
+def test_turn_and_spin_are_rotations_that_do_what_they_say(a, b, angle):
+    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+    for R in (_turn(a, b), _turn(a, -a), _spin(a, angle)):
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+        assert np.linalg.det(R) == pytest.approx(1.0, abs=1e-12)
+    np.testing.assert_allclose(_turn(a, b) @ a, b, atol=1e-12)
+    np.testing.assert_allclose(_turn(a, -a) @ a, -a, atol=1e-12)
+    S = _spin(a, angle)
+    np.testing.assert_allclose(S @ a, a, atol=1e-12)
+    w = np.cross(a, b if abs(a @ b) < 0.99 else [1.0, 0, 0] if abs(a[0]) < 0.9 else [0, 1.0, 0])
+    w /= np.linalg.norm(w)
+    assert (S @ w) @ w == pytest.approx(math.cos(angle), abs=1e-12)  # turned by the angle about a
+
+
+def test_the_facing_placement_puts_a_face_across_the_thumb_s_line():
+    """Of the pairs at the gaps given, only those whose gap is the box's width along the drawn
+    face plus the pads fit, and the rotation turns that face's normal to -u."""
+    om = object_model(make_object({"type": "box", "size": [0.05, 0.04, 0.03], "mass": 0.1}))
+    U = np.tile([0.0, 0.0, 1.0], (3, 1))
+    widths = [0.05, 0.04, 0.03]
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        k_wanted = seed % 3
+        gaps = np.full(3, 1.0)
+        gaps[k_wanted] = widths[k_wanted] + 0.02  # only this pair fits its face
+        out = _facing_placement(om, rng, U, gaps, 0.02)
+        if out is None:  # the face drawn was of another width: no pair fits
+            continue
+        R, k = out
+        assert k == k_wanted
+        faced = R.T @ -U[k]  # the face normal turned to -u, in the object's own frame
+        np.testing.assert_allclose(np.abs(faced), np.eye(3)[k], atol=1e-12)
