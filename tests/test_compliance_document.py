@@ -209,9 +209,14 @@ def test_the_page_draws_the_closed_form_compliance_ellipsoid(docs, capsys, tmp_p
 
 
 def singular_document(docs, tmp_path):
-    """The precision grasp with two hard-finger contacts: free to spin about the line through them."""
+    """The precision grasp with two hard-finger contacts: free to spin about the line through them.
+
+    The first contact and the one whose normal opposes it most (on the opposite face), so that a
+    soft finger's torsion, about each normal, has a component about that line.
+    """
     data = json.loads(docs["precision"].read_text())
-    data["contacts"] = data["contacts"][:2]
+    normals = np.array([c["normal"] for c in data["contacts"]])
+    data["contacts"] = [data["contacts"][0], data["contacts"][int(np.argmin(normals @ normals[0]))]]
     data.pop("metrics")
     data.pop("plan")  # the plan of three contacts is not this document's
     path = tmp_path / "two.json"

@@ -28,16 +28,18 @@ def test_a_box_has_six_faces_of_the_closed_form_areas():
 
 
 def test_a_pyramid_s_faces_are_outward_and_add_up_to_its_surface():
-    """Base s^2 plus four triangles of slant height sqrt(h^2 + s^2/4): area s^2 + 2 s slant; each
-    normal has every vertex on its inner side."""
+    """Five faces: the base s^2 and four triangles of slant height sqrt(h^2 + s^2/4), s slant / 2
+    each; each normal is a supporting plane's, touching the pyramid along a face (>= 3 vertices)."""
     s, h = 0.06, 0.05
     om = object_model(make_object({"type": "pyramid", "base_side": s, "height": h, "mass": 0.1}))
     normals, areas = om.own_faces
-    assert areas.sum() == pytest.approx(s**2 + 2 * s * math.hypot(h, s / 2), rel=1e-12)
+    slant = math.hypot(h, s / 2)
+    np.testing.assert_allclose(np.sort(areas), [s * slant / 2] * 4 + [s**2], rtol=1e-12)
     np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, rtol=1e-12)
     V = om.vertices
-    for n, tri in zip(normals, om.faces, strict=True):
-        assert np.all((V - V[tri[0]]) @ n <= 1e-12)
+    for n in normals:
+        top = V @ n
+        assert np.count_nonzero(top >= top.max() - 1e-12) >= 3
 
 
 def test_a_turned_box_mesh_s_faces_are_its_own_frame_s_axes():
@@ -50,8 +52,10 @@ def test_a_turned_box_mesh_s_faces_are_its_own_frame_s_axes():
     box.apply_transform(R)
     om = object_model(MeshObject(box.vertices, box.faces, mass=0.1))
     normals, areas = om.own_faces
+    assert len(normals) == 6  # the 12 hull triangles merged into the box's faces
     np.testing.assert_allclose(np.abs(normals).max(axis=1), 1.0, atol=1e-9)
     assert areas.sum() == pytest.approx(box.convex_hull.area, rel=1e-9)
+    np.testing.assert_allclose(np.sort(areas), np.repeat([0.05 * 0.03, 0.08 * 0.03, 0.08 * 0.05], 2), rtol=1e-9)
 
 
 unit = st.tuples(*[st.floats(-1, 1)] * 3).map(np.array).filter(lambda v: np.linalg.norm(v) > 0.1)

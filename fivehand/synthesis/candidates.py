@@ -40,6 +40,7 @@ checks each from scratch.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Collection, Iterable
 from dataclasses import dataclass
 
@@ -289,13 +290,13 @@ def _facing_placement(
 
 def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The rotation (3, 3) taking unit ``a`` to unit ``b`` about their common normal (Rodrigues)."""
-    v, c = np.cross(a, b), float(a @ b)
-    if c < -1.0 + 1e-12:  # opposite: a half turn about any axis normal to a
+    if float(a @ b) < 0.0:  # a half turn about an axis normal to a, then the (well-conditioned) rest
         w = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
         w /= np.linalg.norm(w)
-        return 2.0 * np.outer(w, w) - np.eye(3)
-    K = skew(v)
-    return np.eye(3) + K + K @ K / (1.0 + c)
+        return _turn(-a, b) @ (2.0 * np.outer(w, w) - np.eye(3))
+    v = np.cross(a, b)
+    s = float(np.linalg.norm(v))
+    return np.eye(3) if s == 0.0 else _spin(v / s, math.atan2(s, float(a @ b)))
 
 
 def _spin(axis: np.ndarray, angle: float) -> np.ndarray:

@@ -36,6 +36,8 @@ from ..objects.polyhedron import coal_convex
 from ..objects.pseudonormals import PseudoNormals
 from .width import face_widths
 
+#: Hull triangles whose unit normals agree to this many decimals are one face (:attr:`ObjectModel.own_faces`).
+FACE_DECIMALS = 6
 #: Corners of the unit cube [-1, 1]^3 and its 12 outward-wound triangles.
 _CUBE_CORNERS = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
 _CUBE_TRIANGLES = np.array(
@@ -128,8 +130,10 @@ class ObjectModel:
     def own_faces(self) -> tuple[np.ndarray, np.ndarray] | None:
         """Outward unit normals (k, 3) in :attr:`frame` and areas (k,) [m^2] of the faces of the convex hull.
 
-        A box's six faces; a polyhedron's or a mesh's hull triangles; None for a sphere or a cylinder
-        (no flat face a pinch can span but a cylinder's caps).
+        A box's six faces; a polyhedron's or a mesh's hull triangles merged by normal (to
+        :data:`FACE_DECIMALS` decimals in :attr:`frame`, so a face split into triangles is one
+        face), sorted by normal: the same faces in the same order wherever the file puts the mesh.
+        None for a sphere or a cylinder (no flat face a pinch can span but a cylinder's caps).
         """
         o = self.obj
         if isinstance(o, Box):
@@ -146,7 +150,12 @@ class ObjectModel:
         n *= np.where(np.einsum("ij,ij->i", n, t[keep, 0] - self.vertices.mean(axis=0)) < 0, -1.0, 1.0)[:, None]
         if self.frame is not None:
             n = n @ self.frame[:3, :3]  # file frame -> own frame
-        return n, area[keep]
+        area = area[keep]
+        _, group = np.unique(np.round(n, FACE_DECIMALS) + 0.0, axis=0, return_inverse=True)  # + 0.0: no -0
+        group = group.ravel()
+        total = np.bincount(group, weights=area)
+        mean = np.stack([np.bincount(group, weights=area * n[:, j]) for j in range(3)], axis=1)
+        return mean / np.linalg.norm(mean, axis=1, keepdims=True), total
 
     @property
     def centre(self) -> np.ndarray:
