@@ -167,6 +167,20 @@ def test_a_box_pinch_squeeze_gives_the_planned_forces_in_mujoco(pinch):
         assert sim[finger] @ c.normal == pytest.approx(f @ c.normal, rel=0.1), finger
 
 
+def _x_pinch(J: np.ndarray, kp: np.ndarray, k: float) -> ServoContactModel:
+    """Two contacts 2 cm apart on the x axis pressing inwards (mu 1, springs k_n = k_t = ``k``)."""
+    return ServoContactModel(
+        ("a", "b"),
+        np.array([[-0.01, 0, 0], [0.01, 0, 0]]),
+        np.array([[1.0, 0, 0], [-1.0, 0, 0]]),
+        np.array([1.0, 1.0]),
+        np.zeros(3),
+        J,
+        kp,
+        (k, k),
+    )
+
+
 def test_the_servo_model_of_a_pinch_is_two_springs_in_series():
     """Two contacts on the x axis, one joint each (lever arms r1, r2): finger k is a spring of
     stiffness 1/k_k = 1/k_n + r_k^2/kp_k along x. A servo offset dq1 and a load w along x move the
@@ -176,16 +190,7 @@ def test_the_servo_model_of_a_pinch_is_two_springs_in_series():
     J = np.zeros((6, 2))
     J[0, 0] = r1  # contact 1 moves along +x with joint 1
     J[3, 1] = -r2  # contact 2 along -x with joint 2
-    model = ServoContactModel(
-        ("a", "b"),
-        np.array([[-0.01, 0, 0], [0.01, 0, 0]]),
-        np.array([[1.0, 0, 0], [-1.0, 0, 0]]),
-        np.array([1.0, 1.0]),
-        np.zeros(3),
-        J,
-        np.array([kp1, kp2]),
-        (kn, kn),
-    )
+    model = _x_pinch(J, np.array([kp1, kp2]), kn)
     k1 = 1 / (1 / kn + r1**2 / kp1)
     k2 = 1 / (1 / kn + r2**2 / kp2)
     dq = np.array([0.02, 0.0])
@@ -260,16 +265,7 @@ def test_the_check_refuses_a_squeeze_that_turns_the_object_past_the_hold_test_th
 
 @pytest.mark.parametrize("keep", [[True], [1, 0], np.array([True, False, True])])
 def test_a_subset_of_contacts_is_one_boolean_per_contact(keep):
-    model = ServoContactModel(
-        ("a", "b"),
-        np.array([[-0.01, 0, 0], [0.01, 0, 0]]),
-        np.array([[1.0, 0, 0], [-1.0, 0, 0]]),
-        np.array([1.0, 1.0]),
-        np.zeros(3),
-        np.eye(6)[:, :2],
-        np.array([1.0, 1.0]),
-        (1e4, 1e4),
-    )
+    model = _x_pinch(np.eye(6)[:, :2], np.array([1.0, 1.0]), 1e4)
     with pytest.raises(InvalidParameter, match="keep.*2 booleans"):
         model.subset(keep)
     one = model.subset(np.array([False, True]))

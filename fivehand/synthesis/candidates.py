@@ -289,8 +289,13 @@ def _facing_placement(
 
 
 def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """The rotation (3, 3) taking unit ``a`` to unit ``b`` about their common normal (Rodrigues)."""
-    if float(a @ b) < 0.0:  # a half turn about an axis normal to a, then the (well-conditioned) rest
+    """A rotation (3, 3) taking unit ``a`` to unit ``b``.
+
+    About their common normal when ``a . b >= 0``; otherwise a half turn about an axis normal to
+    ``a`` (taking it to ``-a``) followed by that turn from ``-a``, which stays well-conditioned as
+    ``b`` nears ``-a``.
+    """
+    if float(a @ b) < 0.0:
         w = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
         w /= np.linalg.norm(w)
         return _turn(-a, b) @ (2.0 * np.outer(w, w) - np.eye(3))
@@ -300,7 +305,7 @@ def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _spin(axis: np.ndarray, angle: float) -> np.ndarray:
-    """The rotation (3, 3) by ``angle`` [rad] about the unit ``axis``."""
+    """The rotation (3, 3) by ``angle`` [rad] about the unit ``axis`` (Rodrigues)."""
     K = skew(axis)
     return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * K @ K
 
