@@ -95,3 +95,35 @@ def test_the_facing_placement_puts_a_face_across_the_thumb_s_line():
         assert k == k_wanted
         faced = R.T @ -U[k]  # the face normal turned to -u, in the object's own frame
         np.testing.assert_allclose(np.abs(faced), np.eye(3)[k], atol=1e-12)
+
+
+def test_the_facing_placement_takes_only_pairs_that_point_into_their_faces():
+    """A pair that fits the face's width but whose digits do not point into it is never drawn."""
+    om = object_model(make_object({"type": "box", "size": [0.05, 0.05, 0.05], "mass": 0.1}))
+    U = np.tile([0.0, 0.0, 1.0], (4, 1))
+    gaps = np.full(4, 0.07)  # every pair fits: the cube is 5 cm wide along every face, pads 2 cm
+    pointing = np.array([False, True, False, False])
+    for seed in range(10):
+        out = _facing_placement(om, np.random.default_rng(seed), U, gaps, 0.02, pointing)
+        assert out is not None and out[1] == 1
+    assert _facing_placement(om, np.random.default_rng(0), U, gaps, 0.02, np.zeros(4, dtype=bool)) is None
+
+
+def test_a_box_s_pinch_candidates_are_built_when_the_digits_point_into_its_faces():
+    """The thumb's cloud sample and the two anchor fingertips must point into the faces they meet
+    (the test the pad placement applies), so fewer placements end with a digit that cannot reach
+    its face pointing into it: of 60 seeded candidates of a 5 x 4 x 6 cm box, 30 are built (17
+    when any fitting pair was drawn); the bound lies between the two."""
+    from fivehand import HandParameters
+    from fivehand.synthesis.candidates import Candidate, precision_candidate
+    from fivehand.synthesis.hand_model import synthesis_hand
+
+    sh = synthesis_hand(HandParameters())
+    data = sh.hand.model.createData()
+    om = object_model(make_object({"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.1}))
+    samples = om.obj.surface_points(512, seed=0)
+    built = sum(
+        isinstance(precision_candidate(sh, om, samples, np.random.default_rng([0, k]), data), Candidate)
+        for k in range(60)
+    )
+    assert built >= 25

@@ -11,8 +11,10 @@ Two generators, each drawing every random choice from the ``rng`` it is given
   (a grasp type's: a tip of its middle finger). An untyped candidate's object is
   turned so that a face of its convex hull, drawn by area, faces the thumb
   (a pinch across two flat faces, the way a box is picked up), spun at random about
-  the thumb's line; when it has no flat face (a sphere, a cylinder) or no pair of tips
-  fits that face's width, it is turned at random; then each
+  the thumb's line; of the pairs of tips that fit that face's width, only those are drawn
+  where the thumb's sample and both fingertips point along their line into the object (the
+  test the pads' placement below applies to the faces they touch); when it has no flat face
+  (a sphere, a cylinder) or no such pair fits, it is turned at random; then each
   finger picks a surface sample whose pad-centre target ``p + r n`` (n the
   outward normal) its cloud reaches with the finger pointing into the surface,
   and a few damped Gauss-Newton steps on that finger's joints alone put the
@@ -220,7 +222,8 @@ def precision_candidate(
         pool = pool[_thumb_in_position(sh, thumb.Q, gtype.thumb)]
         if not len(pool):
             return Rejected("thumb_position")
-    t = thumb.tips[int(pool[rng.integers(len(pool))])]
+    ti = int(pool[rng.integers(len(pool))])
+    t = thumb.tips[ti]
     if gtype is None:  # the midpoint of the first two opposing fingertips, paired at random
         second = sh.clouds[fingers[2]]
         sub = rng.choice(len(first.tips), size=min(MIDPOINT_SAMPLES, len(first.tips)), replace=False)
@@ -232,7 +235,11 @@ def precision_candidate(
     gaps = np.linalg.norm(S - t, axis=1)
     U = (S - t) / gaps[:, None]
     pads = thumb.pad_radius + first.pad_radius
-    faced = _facing_placement(om, rng, U, gaps, pads) if gtype is None else None
+    faced = None
+    if gtype is None:  # the thumb and both fingertips pointing into the faces they meet (as _place_pad asks)
+        pointing = (U @ thumb.axes[ti] > -POINTING) & (np.einsum("ij,ij->i", first.axes[sub], U) < POINTING)
+        pointing &= np.einsum("ij,ij->i", second.axes[pair], U) < POINTING
+        faced = _facing_placement(om, rng, U, gaps, pads, pointing)
     if faced is not None:
         R, k = faced
     else:
@@ -264,14 +271,20 @@ def precision_candidate(
 
 
 def _facing_placement(
-    om: ObjectModel, rng: np.random.Generator, U: np.ndarray, gaps: np.ndarray, pads: float
+    om: ObjectModel,
+    rng: np.random.Generator,
+    U: np.ndarray,
+    gaps: np.ndarray,
+    pads: float,
+    pointing: np.ndarray | None = None,
 ) -> tuple[np.ndarray, int] | None:
     """An object turned so that a face of its hull faces the thumb, and the pair it fits; or None.
 
     A face of :attr:`.object_model.ObjectModel.own_faces` drawn by area, its outward normal n: the
     pairs (thumb tip, opposite point) at ``gaps`` (k,) [m] along ``U`` (k, 3) whose gap is the
-    object's width along n plus ``pads`` [m] (within :data:`PLACEMENT_FIT`) fit; of those one at
-    random, and the rotation (3, 3) that turns n to face the thumb (``-u``), spun at random about u.
+    object's width along n plus ``pads`` [m] (within :data:`PLACEMENT_FIT`) fit, of those only the
+    ``pointing`` ones (k,) bool when given; of those one at random, and the rotation (3, 3) that
+    turns n to face the thumb (``-u``), spun at random about u.
     None when the object has no flat face (a sphere, a cylinder) or no pair fits: the caller's
     random turn is used then.
     """
@@ -281,7 +294,8 @@ def _facing_placement(
     normals, areas = faces
     n = normals[int(rng.choice(len(areas), p=areas / areas.sum()))]
     width = om.own_support(n) + om.own_support(-n)
-    fit = np.flatnonzero(np.abs(gaps - width - pads) < PLACEMENT_FIT)
+    fits = np.abs(gaps - width - pads) < PLACEMENT_FIT
+    fit = np.flatnonzero(fits if pointing is None else fits & pointing)
     if not len(fit):
         return None
     k = int(fit[rng.integers(len(fit))])
