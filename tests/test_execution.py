@@ -127,6 +127,35 @@ def test_the_squeeze_is_planned_for_three_times_the_loads_when_it_can_be(pinch):
         squeeze_press(model, weight, loads, g.tau_max, safety=0.5)
 
 
+def test_scaled_loads_are_never_met_when_the_loads_themselves_are_not(pinch):
+    """With rest among the cases, scaling the loads up only tightens each group's rows, so the
+    press for 3 x the loads meets them all only when the one for the loads does. Over servo torque
+    bounds from far too weak to ample and three weights, both presses solved in full (all three
+    outcomes occur); ``squeeze_press``, which skips the scaled QP when the loads fail, returns the
+    same press as solving both."""
+    from fivehand.execution import plan_squeeze
+    from fivehand.execution.squeeze import _press, squeeze_press
+
+    g, _ = pinch
+    model = plan_squeeze(g).servo_model
+    Kc, R, P = model.response()
+    A = P @ Kc @ model.jacobian
+    seen = set()
+    for tau in np.geomspace(1e-2, 1.0, 7):
+        for scale in (1.0, 10.0, 100.0):
+            weight = np.r_[scale * MASS * G, np.zeros(3)]
+            loads = load_cases(scale * MASS, G)
+            base = _press(model, A, R, weight, loads, tau, None)
+            scaled = _press(model, A, R, 3 * weight, {k: 3 * w for k, w in loads.items()}, tau, None)
+            met, met3 = len(base.cases) == len(loads), len(scaled.cases) == len(loads)
+            assert met or not met3
+            seen.add((met, met3))
+            np.testing.assert_array_equal(
+                squeeze_press(model, weight, loads, tau, safety=3.0).dq, (scaled if met3 else base).dq
+            )
+    assert seen == {(True, True), (True, False), (False, False)}
+
+
 def test_a_box_pinch_squeeze_gives_the_planned_forces_in_mujoco(pinch):
     g, planned = pinch
     plan = planned.plan

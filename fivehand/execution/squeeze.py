@@ -21,7 +21,12 @@ polished on its active set (:func:`polish`, so that it repeats bit for bit);
 the press is then the least servo-energy offset with the QP's forces (:func:`least_energy`).
 The QP is posed first for test loads :data:`LOAD_SAFETY` times the weight (a safety factor on
 the servo model, which predicts less squeeze than the MuJoCo hold test needs), and for the test
-loads themselves when that cannot meet every case. The
+loads themselves when that cannot meet every case. With the zero load among the cases (``rest``,
+in both groups), each group's rows only tighten as the loads are scaled up: a group's cone bound
+``max_j rows . R w_j`` is >= 0 and grows with the scale, and its torque band
+``[max_j J^T s_j, min_j J^T s_j] +- tau`` narrows. So when the test loads themselves cannot
+all be met, the scaled ones cannot either, and that QP is skipped (the loads' own is solved
+first). The
 squeeze forces are ``f* = lambda(m g) = f_hold + f_int``, with ``f_hold = -R m g``
 balancing the weight along the grasp's gravity; :attr:`SqueezePress.cases` names
 the load cases met, and the compliant check (:mod:`.prediction`) judges the
@@ -127,12 +132,19 @@ def squeeze_press(
         return SqueezePress(np.zeros_like(model.kp), ())
     Kc, R, P = resp
     A = P @ Kc @ model.jacobian  # internal force per unit dq, (3m, 25) [N/rad]
+    press = None
+    if safety > 1.0 and any(not np.any(w) for w in loads.values()):
+        # With a zero load in every group of cases, scaling the loads only tightens each group's
+        # rows (module doc): when the loads themselves cannot all be met, the scaled ones cannot.
+        press = _press(model, A, R, weight, loads, tau_max, bounds)
+        if len(press.cases) < len(loads):
+            return press
     if safety > 1.0:
         scaled = {k: safety * np.asarray(w, dtype=float) for k, w in loads.items()}
         sp = _press(model, A, R, safety * np.asarray(weight, dtype=float), scaled, tau_max, bounds)
         if len(sp.cases) == len(loads):
             return sp
-    return _press(model, A, R, weight, loads, tau_max, bounds)
+    return press if press is not None else _press(model, A, R, weight, loads, tau_max, bounds)
 
 
 def _press(
