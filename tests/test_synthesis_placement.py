@@ -127,3 +127,33 @@ def test_a_box_s_pinch_candidates_are_built_when_the_digits_point_into_its_faces
         for k in range(60)
     )
     assert built >= 25
+
+
+def test_a_cylinder_is_turned_across_the_thumb_s_line_along_the_fingers_spread():
+    """Only pairs whose gap is the diameter plus the pads (and that point into the object) fit; the
+    axis is turned normal to the pair's line, along the fingertips' spread less its part along the
+    line, so the thumb and the point opposite are the two ends of a diameter (support r each way)."""
+    from fivehand.objects import Cylinder
+    from fivehand.synthesis.candidates import _across_axis_placement
+
+    cyl = make_object({"type": "cylinder", "radius": 0.01, "height": 0.12, "mass": 0.05})
+    assert isinstance(cyl, Cylinder)
+    om = object_model(cyl)
+    rng = np.random.default_rng(4)
+    U = rng.normal(size=(5, 3))
+    U /= np.linalg.norm(U, axis=1)[:, None]
+    gaps = np.array([0.05, 0.04, 0.04, 0.04, 0.07])  # 2 cm + 2 cm of pads: pairs 1-3 fit
+    pointing = np.array([True, True, False, True, True])
+    spread = rng.normal(size=(5, 3))
+    for seed in range(10):
+        R, k = _across_axis_placement(cyl, np.random.default_rng(seed), U, gaps, 0.02, pointing, spread)
+        assert k in (1, 3)
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+        axis, u = R[:, 2], U[k]
+        assert axis @ u == pytest.approx(0.0, abs=1e-12)
+        along = spread[k] - (spread[k] @ u) * u
+        np.testing.assert_allclose(axis, along / np.linalg.norm(along), atol=1e-12)
+        assert om.own_support(R.T @ u) == pytest.approx(0.01, abs=1e-12)
+        assert om.own_support(R.T @ -u) == pytest.approx(0.01, abs=1e-12)
+    none = _across_axis_placement(cyl, rng, U, gaps, 0.02, np.zeros(5, dtype=bool), spread)
+    assert none is None

@@ -13,8 +13,11 @@ Two generators, each drawing every random choice from the ``rng`` it is given
   (a pinch across two flat faces, the way a box is picked up), spun at random about
   the thumb's line; of the pairs of tips that fit that face's width, only those are drawn
   where the thumb's sample and both fingertips point along their line into the object (the
-  test the pads' placement below applies to the faces they touch); when it has no flat face
-  (a sphere, a cylinder) or no such pair fits, it is turned at random; then each
+  test the pads' placement below applies to the faces they touch). A cylinder is turned instead
+  with its axis across the thumb's line, along the spread of the two fingertips, so that the thumb
+  and the fingers meet its side at the two ends of a diameter (a pen held between the thumb and
+  two fingers). When it has no flat face (a sphere) or no such pair fits, it is turned at
+  random; then each
   finger picks a surface sample whose pad-centre target ``p + r n`` (n the
   outward normal) its cloud reaches with the finger pointing into the surface,
   and a few damped Gauss-Newton steps on that finger's joints alone put the
@@ -54,6 +57,7 @@ from .._util.linalg import skew
 from ..grasp_types.definition import THUMB_ABDUCTED, THUMB_ADDUCTED
 from ..grasp_types.template import GraspType
 from ..hand.names import FINGERS
+from ..objects import Cylinder
 from ..objects.base import SurfaceSamples
 from .closing import SCREEN, close_finger
 from .distances import coal_transform, min_distance
@@ -239,7 +243,11 @@ def precision_candidate(
     if gtype is None:  # the thumb and both fingertips pointing into the faces they meet (as _place_pad asks)
         pointing = (U @ thumb.axes[ti] > -POINTING) & (np.einsum("ij,ij->i", first.axes[sub], U) < POINTING)
         pointing &= np.einsum("ij,ij->i", second.axes[pair], U) < POINTING
-        faced = _facing_placement(om, rng, U, gaps, pads, pointing)
+        if isinstance(om.obj, Cylinder):
+            spread = second.tips[pair] - first.tips[sub]
+            faced = _across_axis_placement(om.obj, rng, U, gaps, pads, pointing, spread)
+        else:
+            faced = _facing_placement(om, rng, U, gaps, pads, pointing)
     if faced is not None:
         R, k = faced
     else:
@@ -300,6 +308,34 @@ def _facing_placement(
         return None
     k = int(fit[rng.integers(len(fit))])
     return _turn(n, -U[k]) @ _spin(n, rng.uniform(0.0, 2.0 * np.pi)), k
+
+
+def _across_axis_placement(
+    cylinder: Cylinder,
+    rng: np.random.Generator,
+    U: np.ndarray,
+    gaps: np.ndarray,
+    pads: float,
+    pointing: np.ndarray,
+    spread: np.ndarray,
+) -> tuple[np.ndarray, int] | None:
+    """A cylinder turned so that its axis lies across the thumb's line, and the pair it fits; or None.
+
+    The pairs along ``U`` (k, 3) at ``gaps`` (k,) [m] whose gap is the diameter plus ``pads`` [m]
+    (within :data:`PLACEMENT_FIT`) and ``pointing`` (k,) fit; of those one at random, and a rotation
+    (3, 3) taking the axis (its frame's z) to a random direction normal to that pair's line, so
+    that the thumb and the fingertips meet the side at the two ends of a diameter. None when no
+    pair fits.
+    """
+    fit = np.flatnonzero((np.abs(gaps - 2.0 * cylinder.radius - pads) < PLACEMENT_FIT) & pointing)
+    if not len(fit):
+        return None
+    k = int(fit[rng.integers(len(fit))])
+    u = U[k]
+    a = spread[k] - (spread[k] @ u) * u
+    if a @ a < 1e-12:
+        a = np.cross(u, [1.0, 0.0, 0.0] if abs(u[0]) < 0.9 else [0.0, 1.0, 0.0])
+    return _turn(np.array([0.0, 0.0, 1.0]), a / np.linalg.norm(a)), k
 
 
 def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
