@@ -435,23 +435,23 @@ def test_synthesised_documents_carry_a_plan_that_holds(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("spec", "rule"),
+    ("spec", "mu", "seed", "rule"),
     [
-        ({"type": "box", "size": [0.05, 0.05, 0.05], "mass": 0.12}, "loaded"),  # a cube
-        ({"type": "box", "size": [0.1, 0.07, 0.015], "mass": 0.15}, "worst"),  # a slab
+        ({"type": "box", "size": [0.05, 0.05, 0.05], "mass": 0.12}, 1.0, 0, "loaded"),  # a cube
+        ({"type": "pyramid", "base_side": 0.06, "height": 0.05, "mass": 0.1}, 0.5, 0, "worst"),  # a pyramid
     ],
 )
-def test_a_press_the_check_refuses_is_planned_again_for_fewer_contacts(monkeypatch, spec, rule):
-    """Seeded jobs of bench/jobs/physical.yaml: some grasps hold only with the squeeze planned again.
-    The cube's first press leaves contacts unloaded at rest (planned again for the loaded ones); the
-    slab's loads them all (planned again without its worst contact). Checked with every contact, the
-    second plan holds, and MuJoCo executing it holds the object along gravity."""
+def test_a_press_the_check_refuses_is_planned_again_for_fewer_contacts(monkeypatch, spec, mu, seed, rule):
+    """Seeded jobs of objects of bench/jobs/physical.yaml: some grasps hold only with the squeeze
+    planned again. The cube's first press leaves contacts unloaded at rest (planned again for the
+    loaded ones); the pyramid's loads them all (planned again without its worst contact). Checked
+    with every contact, the second plan holds, and MuJoCo executing it holds the object along gravity."""
     import fivehand.execution.plan as plan_module
     from fivehand.execution.plan import plan_squeeze
     from fivehand.sim import hold_test
     from fivehand.synthesis import SynthesisJob, synthesize
 
-    job = SynthesisJob(HandParameters(hl=0.19, hb=0.09), spec, mu=1.0, kind="any", count=3, max_attempts=200)
+    job = SynthesisJob(HandParameters(hl=0.19, hb=0.09), spec, mu=mu, kind="any", count=3, max_attempts=200, seed=seed)
     grasps = synthesize(job).grasps
     assert grasps and all(plan_squeeze(g).prediction.holds for g in grasps)
     with monkeypatch.context() as m:

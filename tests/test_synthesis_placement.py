@@ -157,3 +157,47 @@ def test_a_cylinder_is_turned_across_the_thumb_s_line_along_the_fingers_spread()
         assert om.own_support(R.T @ -u) == pytest.approx(0.01, abs=1e-12)
     none = _across_axis_placement(cyl, rng, U, gaps, 0.02, np.zeros(5, dtype=bool), spread)
     assert none is None
+
+
+def test_a_face_is_drawn_by_area_whatever_the_order_of_the_faces():
+    """The faces' solid angles at the centre of mass add up to the whole sphere (4 pi: the hull
+    closes around it), a slab's by the closed form of a rectangle seen on its axis; a face is drawn
+    with the probability of its share of the area, and the face drawn does not depend on the order
+    of the faces (a symmetric mesh's may swap from file to file)."""
+    from fivehand.synthesis.candidates import _face_by_area
+
+    h = np.array([0.05, 0.035, 0.0075])  # the slab of bench/jobs/physical.yaml
+    slab = object_model(make_object({"type": "box", "size": list(2 * h), "mass": 0.15}))
+    for axis in range(3):
+        a, b = np.delete(h, axis)
+        closed = 4 * math.asin(a * b / math.sqrt((a * a + h[axis] ** 2) * (b * b + h[axis] ** 2)))
+        assert slab.own_face_angles[axis] == pytest.approx(closed, rel=1e-12)
+    pyramid = object_model(make_object({"type": "pyramid", "base_side": 0.06, "height": 0.05, "mass": 0.1}))
+    mesh = object_model(MeshObject(*_turned_box_mesh(), mass=0.1))
+    for om in (slab, pyramid, mesh):
+        assert om.own_face_angles.sum() == pytest.approx(4 * math.pi, rel=1e-9)
+    normals, areas = slab.own_faces
+    offsets = slab.own_supports(normals) - normals @ slab.own_com
+    rng = np.random.default_rng(7)
+    draws = 20000
+    counts = np.zeros(3)
+    for _ in range(draws):
+        counts[np.argmax(np.abs(_face_by_area(normals, offsets, areas, slab.own_face_angles, rng)))] += 1
+    share = (areas[:3] + areas[3:]) / areas.sum()
+    for axis in range(3):
+        p = share[axis]
+        assert counts[axis] / draws == pytest.approx(p, abs=4 * math.sqrt(p * (1 - p) / draws))
+    perm = np.random.default_rng(1).permutation(len(normals))
+    angles = slab.own_face_angles
+    for seed in range(20):
+        first = _face_by_area(normals, offsets, areas, angles, np.random.default_rng(seed))
+        again = _face_by_area(normals[perm], offsets[perm], areas[perm], angles[perm], np.random.default_rng(seed))
+        np.testing.assert_array_equal(first, again)
+
+
+def _turned_box_mesh() -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=4)
+    box = trimesh.creation.box(extents=[0.08, 0.05, 0.03])
+    box.apply_transform(trimesh.transformations.quaternion_matrix(q / np.linalg.norm(q)))
+    return box.vertices, box.faces

@@ -288,19 +288,19 @@ def _facing_placement(
 ) -> tuple[np.ndarray, int] | None:
     """An object turned so that a face of its hull faces the thumb, and the pair it fits; or None.
 
-    A face of :attr:`.object_model.ObjectModel.own_faces` drawn by area, its outward normal n: the
-    pairs (thumb tip, opposite point) at ``gaps`` (k,) [m] along ``U`` (k, 3) whose gap is the
+    A face of :attr:`.object_model.ObjectModel.own_faces` drawn by area (:func:`_face_by_area`),
+    its outward normal n: the pairs (thumb tip, opposite point) at ``gaps`` (k,) [m] along ``U`` (k, 3) whose gap is the
     object's width along n plus ``pads`` [m] (within :data:`PLACEMENT_FIT`) fit, of those only the
     ``pointing`` ones (k,) bool when given; of those one at random, and the rotation (3, 3) that
     turns n to face the thumb (``-u``), spun at random about u.
     None when the object has no flat face (a sphere, a cylinder) or no pair fits: the caller's
     random turn is used then.
     """
-    faces = om.own_faces
-    if faces is None:
+    faces, angles = om.own_faces, om.own_face_angles
+    if faces is None or angles is None:
         return None
     normals, areas = faces
-    n = normals[int(rng.choice(len(areas), p=areas / areas.sum()))]
+    n = _face_by_area(normals, om.own_supports(normals) - normals @ om.own_com, areas, angles, rng)
     width = om.own_support(n) + om.own_support(-n)
     fits = np.abs(gaps - width - pads) < PLACEMENT_FIT
     fit = np.flatnonzero(fits if pointing is None else fits & pointing)
@@ -308,6 +308,30 @@ def _facing_placement(
         return None
     k = int(fit[rng.integers(len(fit))])
     return _turn(n, -U[k]) @ _spin(n, rng.uniform(0.0, 2.0 * np.pi)), k
+
+
+def _face_by_area(
+    normals: np.ndarray, offsets: np.ndarray, areas: np.ndarray, angles: np.ndarray, rng: np.random.Generator
+) -> np.ndarray:
+    """The outward normal (3,) of a face drawn by area, whatever the order of the faces.
+
+    ``normals`` (k, 3) and ``offsets`` (k,) [m] are the faces' planes ``n . x = b`` about the centre
+    of mass, ``areas`` (k,) [m^2] their areas and ``angles`` (k,) [sr] the solid angles they subtend
+    there. A ray from the centre in a uniform direction leaves through a face with probability
+    ``angle / 4 pi``; kept with probability ``(area / angle) / max(area / angle)``, drawn again
+    otherwise, the face is drawn by area. An index drawn from the areas would depend on the faces'
+    order, which a file's rounding may change (two faces of a symmetric mesh swap).
+    """
+    weight = areas / angles
+    weight /= weight.max()
+    while True:
+        v = rng.normal(size=3)
+        cos = normals @ v
+        with np.errstate(divide="ignore"):
+            t = np.where(cos > 0.0, offsets / cos, np.inf)
+        f = int(np.argmin(t))
+        if rng.random() < weight[f]:
+            return normals[f]
 
 
 def _across_axis_placement(

@@ -23,6 +23,7 @@ the synthesised grasps (the closing's stop is a root of those gaps).
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, cast
@@ -36,7 +37,12 @@ from ..objects.polyhedron import coal_convex
 from ..objects.pseudonormals import PseudoNormals
 from .width import face_widths
 
-#: Hull triangles whose unit normals agree to this many decimals are one face (:attr:`ObjectModel.own_faces`).
+#: Hull triangles whose unit normals are within this of one another (chained) are one face
+#: (:attr:`ObjectModel.own_faces`): above the tilt that a mesh file's float32 coordinates give
+#: the small triangles of one flat face (1.4e-5 for 2 mm triangles 20 cm from the file's origin),
+#: far below the angle between two faces of a real hull (5e-4 or more on a 400-triangle hull).
+FACE_TOL = 1e-4
+#: Faces are ordered by their normals rounded to this many decimals (lexicographically).
 FACE_DECIMALS = 6
 #: Corners of the unit cube [-1, 1]^3 and its 12 outward-wound triangles.
 _CUBE_CORNERS = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
@@ -56,6 +62,37 @@ _CUBE_TRIANGLES = np.array(
         [1, 7, 3],  # z = -1, z = +1
     ]
 )
+
+
+def _triangle_angles(T: np.ndarray) -> np.ndarray:
+    """Solid angles [sr] (k,) of triangles ``T`` (k, 3, 3) seen from the origin (Van Oosterom and Strackee)."""
+    a, b, c = T[:, 0], T[:, 1], T[:, 2]
+    la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
+    triple = np.abs(np.einsum("ij,ij->i", a, np.cross(b, c)))
+    dot = np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", a, c) * lb + np.einsum("ij,ij->i", b, c) * la
+    return 2.0 * np.arctan2(triple, la * lb * lc + dot)
+
+
+def _rectangle_angle(a: float, b: float, d: float) -> float:
+    """Solid angle [sr] of a rectangle of half-sides ``a``, ``b`` seen from ``d`` on its axis."""
+    return 4.0 * math.asin(a * b / math.sqrt((a * a + d * d) * (b * b + d * d)))
+
+
+def _chained_groups(points: np.ndarray, tol: float) -> np.ndarray:
+    """Labels (k,) of the groups of ``points`` (k, d) chained by distances below ``tol``.
+
+    Two points are in one group when a chain of points, each within ``tol`` of the next, joins
+    them (connected components); labels 0..g-1 in order of each group's first point.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(points).query_pairs(tol, output_type="ndarray")
+    k = len(points)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(k, k))
+    _, labels = connected_components(graph, directed=False)
+    return np.unique(labels, return_inverse=True)[1].ravel() if k else labels
 
 
 def box_convex(half_sides: npt.ArrayLike) -> coal.Convex:
@@ -130,16 +167,30 @@ class ObjectModel:
     def own_faces(self) -> tuple[np.ndarray, np.ndarray] | None:
         """Outward unit normals (k, 3) in :attr:`frame` and areas (k,) [m^2] of the faces of the convex hull.
 
-        A box's six faces; a polyhedron's or a mesh's hull triangles merged by normal (to
-        :data:`FACE_DECIMALS` decimals in :attr:`frame`, so a face split into triangles is one
-        face), sorted by normal: the same faces in the same order wherever the file puts the mesh.
-        None for a sphere or a cylinder (no flat face a pinch can span but a cylinder's caps).
+        A box's six faces; a polyhedron's or a mesh's hull triangles merged by normal (those within
+        :data:`FACE_TOL` of one another in :attr:`frame`, so a face split into triangles is one face
+        however a file's rounding tilts them), sorted by normal (to :data:`FACE_DECIMALS`
+        decimals): the same faces wherever the file puts the mesh (not always in the same order:
+        two faces of a symmetric mesh may have normals that agree to that rounding). None for a
+        sphere or a cylinder (no flat face a pinch can span but a cylinder's caps).
         """
+        faces = self._hull_faces
+        return None if faces is None else (faces[0], faces[1])
+
+    @property
+    def own_face_angles(self) -> np.ndarray | None:
+        """The solid angle [sr] (k,) each face of :attr:`own_faces` subtends at the centre of mass."""
+        faces = self._hull_faces
+        return None if faces is None else faces[2]
+
+    @functools.cached_property
+    def _hull_faces(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         o = self.obj
         if isinstance(o, Box):
             h = np.asarray(o.half_extents, dtype=float)
             areas = 4.0 * np.array([h[1] * h[2], h[0] * h[2], h[0] * h[1]])
-            return np.vstack([np.eye(3), -np.eye(3)]), np.r_[areas, areas]
+            angles = np.array([_rectangle_angle(h[(i + 1) % 3], h[(i + 2) % 3], h[i]) for i in range(3)])
+            return np.vstack([np.eye(3), -np.eye(3)]), np.r_[areas, areas], np.r_[angles, angles]
         if self.vertices is None or self.faces is None:
             return None
         t = self.vertices[self.faces]
@@ -151,11 +202,14 @@ class ObjectModel:
         if self.frame is not None:
             n = n @ self.frame[:3, :3]  # file frame -> own frame
         area = area[keep]
-        _, group = np.unique(np.round(n, FACE_DECIMALS) + 0.0, axis=0, return_inverse=True)  # + 0.0: no -0
-        group = group.ravel()
+        angle = _triangle_angles(t[keep] - self.com)
+        group = _chained_groups(n, FACE_TOL)
         total = np.bincount(group, weights=area)
         mean = np.stack([np.bincount(group, weights=area * n[:, j]) for j in range(3)], axis=1)
-        return mean / np.linalg.norm(mean, axis=1, keepdims=True), total
+        mean = mean / np.linalg.norm(mean, axis=1, keepdims=True)
+        key = np.round(mean, FACE_DECIMALS) + 0.0  # + 0.0: no -0
+        order = np.lexsort(key.T[::-1])  # by x, then y, then z
+        return mean[order], total[order], np.bincount(group, weights=angle)[order]
 
     @property
     def centre(self) -> np.ndarray:
