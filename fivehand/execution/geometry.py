@@ -56,12 +56,15 @@ def pregrasp_state(
     movable: np.ndarray,
     links: Sequence[str],
     scales: Sequence[float],
+    geometry_data: pin.GeometryData | None = None,
 ) -> tuple[np.ndarray, float]:
     """The first collision-free ``q + s back`` over ``scales``, and its clearance [m].
 
     The first ``q + s back`` (clipped to the limits) over ``scales`` at which no shape is deeper
     in the object than at ``q`` and no registered self-collision pair collides, and the smallest
     distance [m] from the object to a shape of a movable contact's link there; ``(q, 0.0)`` when none is.
+    ``geometry_data``: the hand's collision ``pinocchio.GeometryData`` to reuse as scratch (made
+    when None; making one costs ~3 ms).
     """
     import pinocchio as pin
 
@@ -70,7 +73,7 @@ def pregrasp_state(
     hand = sh.hand
     model = hand.model
     data = model.createData()
-    gdata = pin.GeometryData(hand.collision_model)
+    gdata = pin.GeometryData(hand.collision_model) if geometry_data is None else geometry_data
     Tc = coal_transform(np.asarray(object_pose, dtype=float))
     pin.forwardKinematics(model, data, q)
     # the deepest shape (exact when inside the object; shapes clear of it are skipped)

@@ -35,6 +35,8 @@ import numpy as np
 from .._util.errors import InvalidParameter
 
 if TYPE_CHECKING:
+    import pinocchio as pin
+
     from ..document.grasp import Grasp
     from ..hand import Hand
     from ..synthesis.hand_model import SynthesisHand
@@ -304,8 +306,12 @@ def with_pregrasp(
     grasp: Grasp,
     synthesis_hand: SynthesisHand | None = None,
     object_model: ObjectModel | None = None,
+    geometry_data: pin.GeometryData | None = None,
 ) -> PlannedGrasp:
-    """The whole plan: ``squeeze`` (:func:`plan_squeeze` of ``grasp``) and its pregrasp (step 1 of the module doc)."""
+    """The whole plan: ``squeeze`` (:func:`plan_squeeze` of ``grasp``) and its pregrasp (step 1 of the module doc).
+
+    ``geometry_data``: the hand's collision ``pinocchio.GeometryData`` to reuse (made when None).
+    """
     from ..synthesis.hand_model import synthesis_hand as make_synthesis_hand
     from ..synthesis.object_model import object_model as make_object_model
     from .geometry import pregrasp_state
@@ -316,7 +322,7 @@ def with_pregrasp(
     om = make_object_model(dict(cast(Mapping[str, Any], grasp.object))) if object_model is None else object_model
     model, movable, q = squeeze.servo_model, squeeze.movable, squeeze.q
     back = normal_motion(model, np.full(model.m, -BACKOFF), movable)
-    pre, clearance = pregrasp_state(sh, om, grasp.pose, q, back, movable, model.links, BACKOFF_SCALES)
+    pre, clearance = pregrasp_state(sh, om, grasp.pose, q, back, movable, model.links, BACKOFF_SCALES, geometry_data)
     plan = ExecutionPlan(pre, q.copy(), squeeze.squeeze, squeeze.kp, grasp.tau_max, squeeze.forces, CONTACT_STIFFNESS)
     normal_force = float(np.einsum("ij,ij->", squeeze.forces, model.normals))
     return PlannedGrasp(plan, squeeze.prediction, squeeze.cases, clearance, normal_force, squeeze.planned_for)

@@ -234,7 +234,7 @@ def _search(
         if job.plan_check and not squeeze.prediction.holds:
             rejected["plan_not_held"] += 1
             continue
-        planned = with_pregrasp(squeeze, doc, sh, om)
+        planned = with_pregrasp(squeeze, doc, sh, om, gdata)
         T = cand.object_pose  # epsilon, stiffness_min, sigma_min_G about the object's COM, torques / its max radius
         com = T[:3, :3] @ om.com + T[:3, 3]
         measured = {"epsilon": contact_epsilon(v.contacts, job.mu, com, om.max_radius), **v.metrics}
