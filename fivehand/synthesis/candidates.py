@@ -92,6 +92,8 @@ MIDPOINT_SAMPLES = 1000
 PLACEMENT_FIT = 0.003
 #: IK tolerance on the pad centre [m].
 IK_TOL = 1e-4
+#: Rays :func:`_face_by_area` casts at most for one face.
+FACE_DRAWS = 1000
 #: Pre-shapes of a power grasp drawn before giving up on self-collision.
 PRESHAPE_TRIES = 10
 #: A ``row`` type's finger pads take surface points whose outward normal is within this angle
@@ -289,10 +291,10 @@ def _facing_placement(
     """An object turned so that a face of its hull faces the thumb, and the pair it fits; or None.
 
     A face of :attr:`.object_model.ObjectModel.own_faces` drawn by area (:func:`_face_by_area`),
-    its outward normal n: the pairs (thumb tip, opposite point) at ``gaps`` (k,) [m] along ``U`` (k, 3) whose gap is the
-    object's width along n plus ``pads`` [m] (within :data:`PLACEMENT_FIT`) fit, of those only the
-    ``pointing`` ones (k,) bool when given; of those one at random, and the rotation (3, 3) that
-    turns n to face the thumb (``-u``), spun at random about u.
+    its outward normal n: the pairs (thumb tip, opposite point) at ``gaps`` (k,) [m] along ``U``
+    (k, 3) whose gap is the object's width along n plus ``pads`` [m] (within :data:`PLACEMENT_FIT`)
+    fit, of those only the ``pointing`` ones (k,) bool when given; of those one at random, and the
+    rotation (3, 3) that turns n to face the thumb (``-u``), spun at random about u.
     None when the object has no flat face (a sphere, a cylinder) or no pair fits: the caller's
     random turn is used then.
     """
@@ -320,18 +322,22 @@ def _face_by_area(
     there. A ray from the centre in a uniform direction leaves through a face with probability
     ``angle / 4 pi``; kept with probability ``(area / angle) / max(area / angle)``, drawn again
     otherwise, the face is drawn by area. An index drawn from the areas would depend on the faces'
-    order, which a file's rounding may change (two faces of a symmetric mesh swap).
+    order, which a file's rounding may change (two faces of a symmetric mesh swap). After
+    :data:`FACE_DRAWS` rays none of which is kept (faces seen nearly edge-on from the centre), the
+    last face reached.
     """
-    weight = areas / angles
+    weight = areas / np.maximum(angles, 1e-300)
     weight /= weight.max()
-    while True:
+    f = 0
+    for _ in range(FACE_DRAWS):
         v = rng.normal(size=3)
         cos = normals @ v
         with np.errstate(divide="ignore"):
             t = np.where(cos > 0.0, offsets / cos, np.inf)
         f = int(np.argmin(t))
         if rng.random() < weight[f]:
-            return normals[f]
+            break
+    return normals[f]
 
 
 def _across_axis_placement(
@@ -347,9 +353,10 @@ def _across_axis_placement(
 
     The pairs along ``U`` (k, 3) at ``gaps`` (k,) [m] whose gap is the diameter plus ``pads`` [m]
     (within :data:`PLACEMENT_FIT`) and ``pointing`` (k,) fit; of those one at random, and a rotation
-    (3, 3) taking the axis (its frame's z) to a random direction normal to that pair's line, so
-    that the thumb and the fingertips meet the side at the two ends of a diameter. None when no
-    pair fits.
+    (3, 3) taking the axis (its frame's z) along that pair's ``spread`` (k, 3) (the second fingertip
+    less the first) less its part along the pair's line, so that the two fingers lie along the
+    axis and the thumb and the fingertips meet the side at the two ends of a diameter (any
+    direction normal to the line when the spread lies along it). None when no pair fits.
     """
     fit = np.flatnonzero((np.abs(gaps - 2.0 * cylinder.radius - pads) < PLACEMENT_FIT) & pointing)
     if not len(fit):
