@@ -156,6 +156,22 @@ def test_scaled_loads_are_never_met_when_the_loads_themselves_are_not(pinch):
     assert seen == {(True, True), (True, False), (False, False)}
 
 
+def test_the_pregrasp_reuses_a_geometry_data_of_the_hand_and_refuses_another(pinch):
+    """A GeometryData of the hand's collision model gives the pregrasp made without one; one of
+    another model (the hand's visual model, other geometries) or another object is refused by name."""
+    from fivehand.execution import plan_squeeze, with_pregrasp
+
+    g, planned = pinch
+    hand = g.load_hand()
+    squeeze = plan_squeeze(g)
+    again = with_pregrasp(squeeze, g, geometry_data=pin.GeometryData(hand.collision_model))
+    np.testing.assert_array_equal(again.plan.pregrasp, planned.plan.pregrasp)
+    assert again.pregrasp_clearance == planned.pregrasp_clearance
+    for wrong in (pin.GeometryData(hand.visual_model), "gdata"):
+        with pytest.raises(InvalidParameter, match="geometry_data.*GeometryData of the hand's collision model"):
+            with_pregrasp(squeeze, g, geometry_data=wrong)
+
+
 def test_a_box_pinch_squeeze_gives_the_planned_forces_in_mujoco(pinch):
     g, planned = pinch
     plan = planned.plan

@@ -311,13 +311,31 @@ def with_pregrasp(
     """The whole plan: ``squeeze`` (:func:`plan_squeeze` of ``grasp``) and its pregrasp (step 1 of the module doc).
 
     ``geometry_data``: the hand's collision ``pinocchio.GeometryData`` to reuse (made when None).
+
+    Raises:
+        InvalidParameter: ``geometry_data`` is not a ``pinocchio.GeometryData`` of the hand's
+            collision model (its geometries and collision pairs).
     """
+    import pinocchio as pin
+
     from ..synthesis.hand_model import synthesis_hand as make_synthesis_hand
     from ..synthesis.object_model import object_model as make_object_model
     from .geometry import pregrasp_state
     from .squeeze import normal_motion
 
     sh = make_synthesis_hand(grasp.hand) if synthesis_hand is None else synthesis_hand
+    collision = sh.hand.collision_model
+    if geometry_data is not None and not (
+        isinstance(geometry_data, pin.GeometryData)
+        and len(geometry_data.oMg) == collision.ngeoms
+        and len(geometry_data.collisionRequests) == len(collision.collisionPairs)
+    ):
+        raise InvalidParameter(
+            "geometry_data",
+            type(geometry_data).__name__,
+            f"a pinocchio.GeometryData of the hand's collision model ({collision.ngeoms} geometries, "
+            f"{len(collision.collisionPairs)} pairs)",
+        )
     # plan_squeeze checked that the grasp has an object
     om = make_object_model(dict(cast(Mapping[str, Any], grasp.object))) if object_model is None else object_model
     model, movable, q = squeeze.servo_model, squeeze.movable, squeeze.q

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ..sim.result import Thresholds
 from .servo_model import ServoContactModel, contact_forces
 
 #: The load cases, in order: no load, then the six pulls of the hold test.
@@ -44,8 +45,8 @@ REQUIRED_MARGIN = 0.01
 #: The margin reported for a load case under which the object comes free.
 FREE_MARGIN = -1.0
 #: Largest predicted motion of a load case that holds: the COM's translation [m] and the turn [rad]
-#: at which the MuJoCo hold test fails a run (:class:`fivehand.sim.result.Thresholds`).
-MAX_TRANSLATION, MAX_ROTATION = 0.02, math.radians(15.0)
+#: at which the MuJoCo hold test fails a run (:class:`fivehand.sim.result.Thresholds`' defaults).
+MAX_TRANSLATION, MAX_ROTATION = Thresholds().translation, Thresholds().rotation
 
 
 def load_cases(mass: float, gravity: npt.ArrayLike) -> dict[str, np.ndarray]:

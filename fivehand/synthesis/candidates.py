@@ -298,11 +298,10 @@ def _facing_placement(
     None when the object has no flat face (a sphere, a cylinder) or no pair fits: the caller's
     random turn is used then.
     """
-    faces, angles = om.own_faces, om.own_face_angles
-    if faces is None or angles is None:
+    faces, offsets, angles = om.own_faces, om.own_face_offsets, om.own_face_angles
+    if faces is None or offsets is None or angles is None:
         return None
-    normals, areas = faces
-    n = _face_by_area(normals, om.own_supports(normals) - normals @ om.own_com, areas, angles, rng)
+    n = _face_by_area(faces[0], offsets, faces[1], angles, rng)
     width = om.own_support(n) + om.own_support(-n)
     fits = np.abs(gaps - width - pads) < PLACEMENT_FIT
     fit = np.flatnonzero(fits if pointing is None else fits & pointing)

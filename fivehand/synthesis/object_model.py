@@ -184,6 +184,12 @@ class ObjectModel:
         return None if faces is None else faces[2]
 
     @functools.cached_property
+    def own_face_offsets(self) -> np.ndarray | None:
+        """The distance [m] (k,) of each face plane of :attr:`own_faces` from the centre of mass."""
+        faces = self.own_faces
+        return None if faces is None else self.own_supports(faces[0]) - faces[0] @ self.own_com
+
+    @functools.cached_property
     def _hull_faces(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         o = self.obj
         if isinstance(o, Box):

@@ -21,8 +21,8 @@ carries its plan and the predicted margins (``plan_margin_<load>``,
 ``plan_margin``, ``plan_torque_ratio``, ``plan_translation``, ``plan_rotation``,
 ``plan_holds``, ``plan_contacts``, ``squeeze_normal_force``, ``pregrasp_clearance``).
 With ``job.simulate`` the MuJoCo hold test (:func:`fivehand.sim.hold_test`) is the
-last check: the grasp must hold along the job's gravity (with ``worst_axis``, along all six axes), and its metrics
-gain ``sim_hold_gravity`` and ``sim_hold_6``; a grasp that does not hold is
+last check: the grasp must hold along the job's gravity (with ``worst_axis``, along all
+six axes), and its metrics gain ``sim_hold_gravity`` and ``sim_hold_6``; a grasp that does not hold is
 rejected as ``sim_not_held``. Forces and metrics are rounded to
 :data:`DECIMALS` decimals so that a seed repeats bit for bit. Grasps are ranked by
 :func:`.score.grasp_score` (documented in :mod:`.score`), ties in order found.
