@@ -734,11 +734,13 @@ def _refuse_old_formats(data: Any) -> None:
         )
 
 
-@functools.lru_cache(maxsize=16)
-def _hand(params: HandParameters) -> Hand:
-    from ..hand.hand import load_hand
+def _hand(params: HandParameters | None) -> Hand:
+    """The shared :class:`~fivehand.Hand` of ``params`` (the checks refuse q or a plan without a hand)."""
+    from ..hand.hand import shared_hand
 
-    return load_hand(params)
+    if params is None:  # pragma: no cover - refused by the document's checks
+        raise AssertionError("a grasp document with q or a plan has a hand")
+    return shared_hand(params)
 
 
 def _vector(name: str, value: Any, n: int, bound: float = np.inf, unit: str = "") -> np.ndarray:

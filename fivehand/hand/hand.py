@@ -12,6 +12,7 @@ positions.
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -28,7 +29,7 @@ from .parameters import HandParameters
 from .render import render_urdf
 from .self_collision import PALM_LINKS, DisabledPair, KinematicTree, disabled_pairs, disabled_set
 
-__all__ = ["Hand", "hand_from_urdf", "load_hand", "rest_overlap", "PALM_LINKS"]
+__all__ = ["Hand", "hand_from_urdf", "load_hand", "shared_hand", "rest_overlap", "PALM_LINKS"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,6 +152,16 @@ def load_hand(params: HandParameters | None = None, **kwargs: Any) -> Hand:
         raise TypeError("pass either params or keyword arguments, not both")
     urdf = render_urdf(params)
     return hand_from_urdf(urdf, params)
+
+
+@functools.lru_cache(maxsize=16)
+def shared_hand(params: HandParameters) -> Hand:
+    """The :class:`Hand` for ``params``, built once per process and shared: do not modify it.
+
+    What grasp documents, synthesis and the hold scene use, so that a process builds each hand
+    once (:func:`load_hand` builds a new one on every call).
+    """
+    return load_hand(params)
 
 
 def hand_from_urdf(urdf: str, params: HandParameters) -> Hand:

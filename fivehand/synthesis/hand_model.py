@@ -31,7 +31,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.spatial import cKDTree
 
-from ..hand.hand import Hand, load_hand
+from ..hand.hand import Hand, shared_hand
 from ..hand.names import FINGER_JOINTS, FINGERS, ROOT_LINK
 from ..hand.parameters import HandParameters
 from .object_model import box_convex
@@ -279,7 +279,7 @@ def _pad_gap(clouds: dict) -> float:
 @functools.lru_cache(maxsize=8)
 def synthesis_hand(params: HandParameters) -> SynthesisHand:
     """The :class:`SynthesisHand` for ``params`` (cached per process)."""
-    hand = load_hand(params)
+    hand = shared_hand(params)
     shapes = _shapes(hand)
     pads = {s.link: s.radius for s in shapes if s.link.endswith("_tip")}
     clouds = {f: _cloud(hand, f, pads[f"{f}_tip"]) for f in FINGERS}
