@@ -302,11 +302,27 @@ def _gravity_and_pull(scene: HoldScene, protocol: HoldProtocol) -> tuple[np.ndar
     return g, protocol.load_factor * scene.mass * (g_norm if g_norm > 0 else STANDARD_GRAVITY)
 
 
+def _integration_state() -> int:
+    """``mjSTATE_INTEGRATION``: what a pull starts from.
+
+    Everything ``mj_step`` integrates (time, qpos, qvel, act, the solver's warm start, ctrl,
+    applied forces, the active equalities), so that a run from this state repeats a run from a
+    copy of the whole ``MjData`` bit for bit.
+    """
+    return int(mujoco_module().mjtState.mjSTATE_INTEGRATION)
+
+
 @dataclass
 class _Settled:
-    """The state after the approach, the squeeze and the settle (shared by every pull)."""
+    """The state after the approach, the squeeze and the settle (shared by every pull).
+
+    ``state`` is that state (``mujoco.mj_getState``, :func:`_integration_state`); every pull sets ``data``,
+    the one ``MjData`` of the test, to it and runs there (a new ``MjData`` costs more than a
+    short pull: its arena of megabytes is allocated and touched).
+    """
 
     data: mujoco.MjData
+    state: np.ndarray
     p0: np.ndarray
     R0: np.ndarray
     t0: float
@@ -337,7 +353,11 @@ def _close(scene: HoldScene, protocol: HoldProtocol, fps: float | None) -> _Sett
             _advance(scene, data, steps, t0, every, frames)
     data.eq_active[scene.hold] = 0  # release the object
     _advance(scene, data, max(1, int(round(protocol.settle_time / dt))), t0, every, frames)
-    return _Settled(data, p0, R0, t0, pose_change(p0, R0, *scene.object_pose(data)), every, frames)
+    settle = pose_change(p0, R0, *scene.object_pose(data))
+    spec = _integration_state()
+    state = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, state, spec)
+    return _Settled(data, state, p0, R0, t0, settle, every, frames)
 
 
 def _advance(scene: HoldScene, data: mujoco.MjData, n: int, t0: float, every: int | None, frames: list) -> None:
@@ -367,8 +387,8 @@ def _pull(
     mujoco = mujoco_module()
     model = scene.model
     dt = model.opt.timestep
-    data = mujoco.MjData(model)
-    mujoco.mj_copyData(data, model, settled.data)
+    data = settled.data
+    mujoco.mj_setState(model, data, settled.state, _integration_state())  # every pull: from the settled state
     frames = list(settled.frames)
     p0, R0 = settled.p0, settled.R0
     data.xfrc_applied[scene.object_body, :3] = force * np.asarray(direction)
