@@ -204,7 +204,7 @@ def main() -> None:
     jobs, sim_jobs = job_list, job_list.with_simulate()
     names = {"synthesis": "synthesis", "simulate": "simulate: true", "two-stage": "synthesize + simulate DIR"}
     modes = [names[m] for m in args.only.split(",")]
-    warm_up(jobs.jobs)  # as run_jobs does for the default synthesiser: forked workers inherit the hand
+    warm_up(sim_jobs.jobs)  # as run_jobs does for the default synthesiser: forked workers inherit the hand, MuJoCo
     print(
         f"{len(jobs)} jobs of {args.jobs}; {os.cpu_count()} CPUs; {args.rounds} rounds; "
         f"load average {os.getloadavg()[0]:.2f}",

@@ -235,6 +235,70 @@ def test_the_scene_executes_the_documents_plan_with_its_gains(fist):
     assert np.allclose(scene.model.actuator_biasprm[scene.hand_ctrl, 1], -plan.kp)
 
 
+@pytest.mark.parametrize(
+    "spec",
+    [
+        {"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.12},
+        {"type": "sphere", "radius": 0.03, "mass": 0.1},
+        {"type": "cylinder", "radius": 0.01, "height": 0.1, "mass": 0.05},
+        {"type": "pyramid", "base_side": 0.06, "height": 0.05, "mass": 0.1},
+        {"type": "prism", "sides": [0.03, 0.04, 0.05], "length": 0.07, "mass": 0.1},
+        "cup",
+    ],
+)
+def test_the_scene_text_is_the_serialisation_of_the_whole_tree(spec, tmp_path):
+    """The hand's part is serialised once per settings and the object's parts put in: the text must be
+    ElementTree's of the whole scene tree built in one piece, byte for byte, for every object kind."""
+    from scipy.spatial.transform import Rotation
+
+    from fivehand.sim.object_body import add_object_body
+    from fivehand.sim.physics import PhysicsSettings
+    from fivehand.sim.scene import _mjcf_options, _set_physics, scene_text
+
+    if spec == "cup":
+        _cup().export(tmp_path / "cup.stl")
+        spec = {"type": "mesh", "path": str(tmp_path / "cup.stl"), "mass": 0.08}
+    obj = make_object(spec)
+    hand = load_hand(HAND)
+    rng = np.random.default_rng(7)
+    for physics, mu, tau_max in ((PhysicsSettings(), 0.5, 1.0), (PhysicsSettings.dexgraspbench(), 1.25, 0.3)):
+        for _ in range(2):  # the second time from the cache
+            pose = np.eye(4)
+            pose[:3, :3] = Rotation.random(random_state=rng).as_matrix()
+            pose[:3, 3] = rng.uniform(-0.05, 0.1, 3)
+            options = _mjcf_options(tau_max, physics, mu)
+            root = build_mjcf(HAND, options, hand=hand)
+            _set_physics(root, physics, mu)
+            add_object_body(root, obj, pose, mu, physics)
+            ET.indent(root, space="  ")
+            assert scene_text(HAND, options, hand, physics, mu, obj, pose) == to_text(root)
+
+
+def test_the_warm_up_builds_the_scenes_hand_for_simulate_jobs_only(fist, monkeypatch):
+    """What forked workers inherit: the scene's hand text once per (hand, tau_max, mu) of the jobs that
+    simulate, the same that build_scene then uses; one Hand per process for documents and synthesis."""
+    from dataclasses import replace
+
+    from fivehand.sim import scene
+    from fivehand.synthesis import SynthesisJob
+    from fivehand.synthesis.hand_model import synthesis_hand
+    from fivehand.synthesis.synthesize import warm_up
+
+    g = fist[1.0]
+    job = SynthesisJob(HAND, g.object, mu=1.0, tau_max=g.tau_max)
+    scene._hand_text.cache_clear()
+    warm_up([job])
+    assert scene._hand_text.cache_info().currsize == 0
+    warm_up([replace(job, simulate=True, seed=s) for s in range(3)])
+    assert scene._hand_text.cache_info().currsize == 1
+    build_scene(g)  # the fist's hand, tau_max and mu
+    assert scene._hand_text.cache_info()[:2] == (1, 1)  # one hit, no miss after the warm-up's
+    assert g.load_hand() is synthesis_hand(HAND).hand
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # no MuJoCo: left to the jobs, which report it
+    warm_up([replace(job, simulate=True, mu=0.5)])
+    assert scene._hand_text.cache_info().currsize == 1
+
+
 def test_gravity_off_the_axes_gets_its_own_run(fist):
     g = fist[1.0]
     tilted = Grasp.from_dict({**g.to_dict(), "gravity": [0.0, -3.0, -4.0]})

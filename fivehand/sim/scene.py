@@ -29,7 +29,6 @@ at ``ctrl_pregrasp``.
 
 from __future__ import annotations
 
-import copy
 import functools
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -136,12 +135,97 @@ class HoldScene:
         return data.qpos[self.hand_qpos].copy()
 
 
-@functools.lru_cache(maxsize=16)
-def _hand_mjcf(params: HandParameters, options: MjcfOptions, hand: Hand) -> ET.Element:
-    """The hand's MJCF tree (cached: a job's grasps share it; callers change a copy)."""
-    from ..export.mjcf import build_mjcf
+def scene_text(
+    params: HandParameters,
+    options: MjcfOptions,
+    hand: Hand,
+    physics: PhysicsSettings,
+    mu: float,
+    obj: RigidObject,
+    pose: np.ndarray,
+) -> str:
+    """The scene's MJCF text: the hand's MJCF with ``physics`` and friction ``mu`` set, and ``obj`` at ``pose`` (4, 4).
 
-    return build_mjcf(params, options, hand=hand)
+    The text of the whole tree (``ET.indent`` by two spaces, :func:`fivehand.export.mjcf.to_text`),
+    made from the hand's part, serialised once per (hand, options, physics, mu), and the object's
+    parts put where the whole tree's serialisation puts them: its meshes last in ``<asset>``, its
+    body last in ``<worldbody>``, the weld in a last ``<equality>``.
+    """
+    head, bodies, tail = _hand_text(params, options, hand, physics, mu)
+    assets, body, equality = _object_text(obj, pose, mu, physics)
+    return f"{head}{assets}{_ASSET_END}{bodies}{body}{_WORLDBODY_END}{tail}{equality}{_ROOT_END}"
+
+
+#: Where the object's parts go in the scene's text (:func:`scene_text`).
+_ASSET_END, _WORLDBODY_END, _ROOT_END = "\n  </asset>", "\n  </worldbody>", "\n</mujoco>\n"
+
+
+@functools.lru_cache(maxsize=16)
+def _hand_text(
+    params: HandParameters, options: MjcfOptions, hand: Hand, physics: PhysicsSettings, mu: float
+) -> tuple[str, str, str]:
+    """The text of the hand's scene tree without the object: ``(head, bodies, tail)``.
+
+    Cut at :data:`_ASSET_END` and :data:`_WORLDBODY_END`, and without :data:`_ROOT_END`. Cached:
+    the grasps of a job share it.
+    """
+    from ..export.mjcf import build_mjcf, to_text
+
+    root = build_mjcf(params, options, hand=hand)
+    _set_physics(root, physics, mu)
+    if root.find("equality") is not None or not len(root.find("asset") or ()):  # pragma: no cover - build_mjcf's
+        raise AssertionError("the hand's MJCF has an <equality> or an empty <asset>")
+    ET.indent(root, space="  ")
+    text = to_text(root)
+    head, asset_end, rest = text.partition(_ASSET_END)
+    bodies, worldbody_end, rest = rest.partition(_WORLDBODY_END)
+    if not (asset_end and worldbody_end and rest.endswith(_ROOT_END)):  # pragma: no cover - as above
+        raise AssertionError("the hand's MJCF text has no <asset>, <worldbody> or </mujoco> at depth 1")
+    return head, bodies, rest[: -len(_ROOT_END)]
+
+
+def _object_text(obj: RigidObject, pose: np.ndarray, mu: float, physics: PhysicsSettings) -> tuple[str, str, str]:
+    """The object's parts of the scene text: ``(mesh assets, body, <equality>)``, indented as in the whole tree."""
+    root = ET.Element("mujoco")
+    ET.SubElement(root, "asset")
+    ET.SubElement(root, "worldbody")
+    add_object_body(root, obj, pose, mu, physics)
+    ET.indent(root, space="  ")
+    asset, worldbody, equality = root.find("asset"), root.find("worldbody"), root.find("equality")
+    assert asset is not None and worldbody is not None and equality is not None  # made just above
+
+    def inner(element: ET.Element) -> str:  # the children with the whitespace before each, as in the whole tree
+        if not len(element):
+            return ""
+        return cast(str, element.text) + "".join(ET.tostring(c, encoding="unicode") for c in element).rstrip(" \n")
+
+    equality.tail = None
+    return inner(asset), inner(worldbody), "\n  " + ET.tostring(equality, encoding="unicode")
+
+
+def _mjcf_options(tau_max: float | None, physics: PhysicsSettings, mu: float) -> MjcfOptions:
+    """The export options of the scene's hand: the grasp's torque bound, the physics' step, friction ``mu``."""
+    from ..export.mjcf import MjcfOptions
+
+    return MjcfOptions(tau_max=tau_max, timestep=physics.timestep, friction=min(mu, 10.0), keyframes=False)
+
+
+def warm_up(hand: HandParameters, tau_max: float | None, mu: float, physics: PhysicsSettings | None = None) -> None:
+    """Import MuJoCo and build the hand's part of the scene text that :func:`build_scene` uses for these settings.
+
+    Both are cached per process, so processes forked afterwards start their first hold test
+    without them (:func:`fivehand.synthesis.synthesize.warm_up` calls it for ``simulate`` jobs).
+
+    Raises:
+        MissingDependency: MuJoCo is not installed (``pip install fivehand[sim]``).
+    """
+    from ..hand.hand import shared_hand
+
+    mujoco_module()
+    physics = PhysicsSettings() if physics is None else physics
+    mu = float(mu)
+    hand_model = shared_hand(hand)
+    _hand_text(hand_model.params, _mjcf_options(tau_max, physics, mu), hand_model, physics, mu)
 
 
 def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: ExecutionPlan | None = None) -> HoldScene:
@@ -159,7 +243,7 @@ def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: Exec
         MissingDependency: MuJoCo is not installed (``pip install fivehand[sim]``).
     """
     from ..execution.plan import ExecutionPlan
-    from ..export.mjcf import MjcfOptions, joint_qpos_index, to_text
+    from ..export.mjcf import joint_qpos_index
 
     mujoco = mujoco_module()
     check_simulable(grasp)
@@ -175,12 +259,8 @@ def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: Exec
     physics = PhysicsSettings() if physics is None else physics
     hand = cast("Hand", grasp.load_hand())  # check_simulable: the grasp has a hand
     mu = float(mu_grasp)
-    options = MjcfOptions(tau_max=grasp.tau_max, timestep=physics.timestep, friction=min(mu, 10.0), keyframes=False)
-    root = copy.deepcopy(_hand_mjcf(grasp.hand, options, hand))
-    _set_physics(root, physics, mu)
-    add_object_body(root, cast("RigidObject", grasp.rigid_object), grasp.pose, mu, physics)  # ... and an object
-    ET.indent(root, space="  ")
-    xml = to_text(root)
+    options = _mjcf_options(grasp.tau_max, physics, mu)
+    xml = scene_text(hand.params, options, hand, physics, mu, cast("RigidObject", grasp.rigid_object), grasp.pose)
     model = mujoco.MjModel.from_xml_string(xml)
 
     qadr = joint_qpos_index(model)

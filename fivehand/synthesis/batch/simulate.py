@@ -35,10 +35,11 @@ from pathlib import Path
 from typing import Any, cast
 
 from ..._util.atomic import OutputError, write_text_atomic
-from ..._util.errors import InvalidParameter
+from ..._util.errors import InvalidParameter, MissingDependency
 from ..._util.progress import ProgressBar
 from ...document.grasp import Grasp
 from ...document.read import DocumentError
+from ...hand.parameters import HandParameters
 from .runner import RunCounts, check_workers, dask_client, run_tasks
 from .store import SIM_DIR, SIM_SUMMARY_CSV, ResultStore, sim_columns
 
@@ -183,8 +184,14 @@ def run_simulations(
                 and (workers or os.cpu_count() or 1) > 1
                 and multiprocessing.get_start_method() == "fork"
             ):
-                for task in {t.grasp.hand: t for t in pending}.values():
-                    task.grasp.load_hand()  # built once here, inherited by the forked workers
+                from ...sim.scene import warm_up
+
+                scenes = dict.fromkeys((t.grasp.hand, t.grasp.tau_max, t.grasp.mu) for t in pending)
+                try:  # MuJoCo and the hand's MJCF, built once here and inherited by the forked workers
+                    for hand, tau_max, mu in scenes:
+                        warm_up(cast(HandParameters, hand), tau_max, cast(float, mu))
+                except MissingDependency:  # no MuJoCo: each hold test reports it as it would without the warm-up
+                    pass
             run_tasks(test_fn, pending, record, workers=workers, client=client, name="simulate")
         finally:
             if bar is not None:
