@@ -343,7 +343,8 @@ def test_a_run_that_comes_to_rest_ends_early_with_the_verdict_of_the_full_pull(f
             if not x.held:  # a run that fails fails at the same check, before any rest
                 assert y.seconds == pytest.approx(x.seconds) and y.translation == x.translation
             else:
-                assert y.translation <= x.translation + 1e-12 and y.seconds >= 0.2 - 1e-9
+                earliest = HoldProtocol().rest_checks * HoldProtocol().check_every
+                assert y.translation <= x.translation + 1e-12 and y.seconds >= earliest - 1e-9
                 ended_early += y.seconds < 2.0 - 1e-9
     assert ended_early >= 6  # the fist alone holds six runs still
 

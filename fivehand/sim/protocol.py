@@ -28,7 +28,7 @@ its own.
    1.02 weights at 9.81 m/s^2; fivehand pulls with the weight itself, the
    load the synthesiser verified.
 
-Every ``check_every`` (0.1 s) of the pull and at its end the object's pose is
+Every ``check_every`` (0.05 s) of the pull and at its end the object's pose is
 compared with its pose in the document: the run **holds** when the COM has
 moved less than 2 cm and the object has turned less than 15 deg at every
 check (:class:`~.result.Thresholds`); a run that fails stops there
@@ -40,14 +40,15 @@ the ``rest_checks``-th check on, when it moved less than ``rest_speed`` x
 ``check_every`` and turned less than ``rest_turn_rate`` x ``check_every``
 since the check before, and at those rates it would stay within the
 thresholds for the rest of the pull. A constant pull on a grip that no longer
-moves decides the run; the rule is the one measured against full pulls
-(``bench/README.md``, "Hold-test cost"). ``rest_speed=None`` pulls for the
+moves decides the run; the rule (0.05 s checks, 2 mm/s, 0.02 rad/s) is the
+one measured against full pulls (``bench/README.md``, "MuJoCo hold test"). ``rest_speed=None`` pulls for the
 whole ``pull_time``.
 
 Steps 1-4 are the same for every direction, so they run once: each pull
-starts from a copy of the settled state (``mujoco.mj_copyData``). MuJoCo on
-one thread repeats a run bit for bit, so this gives the verdicts of seven
-separate runs at the cost of one close and seven pulls.
+starts from the settled state (kept by ``mujoco.mj_getState`` and set again
+with ``mj_setState``, everything ``mj_step`` integrates). MuJoCo on one thread
+repeats a run bit for bit, so this gives the verdicts of seven separate runs
+at the cost of one close and seven pulls.
 
 The test reports the count of axes held out of 6 and the hold along the
 job's own gravity (one of the six when it lies along an axis, else a
@@ -114,10 +115,10 @@ class HoldProtocol:
     close_stages: int = 10
     settle_time: float = 0.1
     pull_time: float = 2.0
-    check_every: float = 0.1
+    check_every: float = 0.05
     thresholds: Thresholds = Thresholds()
-    rest_speed: float | None = 1e-3
-    rest_turn_rate: float = 1e-2
+    rest_speed: float | None = 2e-3
+    rest_turn_rate: float = 2e-2
     rest_checks: int = 2
 
     def __post_init__(self) -> None:
