@@ -206,8 +206,8 @@ def plan_squeeze(
     """
     import pinocchio as pin
 
-    from ..hand.actuators import joint_gains
     from ..hand.self_collision import PALM_PAD_LINKS
+    from ..hand.tables import default_joint_stiffness
     from ..kinematics import hand_jacobian
     from ..synthesis.hand_model import synthesis_hand as make_synthesis_hand
     from .geometry import contact_gaps
@@ -226,7 +226,7 @@ def plan_squeeze(
     points = np.array([c.position for c in contacts], dtype=float)
     normals = np.array([c.normal for c in contacts], dtype=float)
     mu = np.array([grasp.mu if c.mu is None else c.mu for c in contacts], dtype=float)
-    kp = joint_gains(hand.params).kp_vector(hand.q_index)
+    kp = default_joint_stiffness(hand)  # joint_gains(hand.params)'s kp, cached per hand
     J = hand_jacobian(hand, q, [(link, p) for link, p in zip(links, points, strict=False)], point_frame="wrist")
     model = ServoContactModel(links, points, normals, mu, grasp.analysis_center(), J, kp, CONTACT_STIFFNESS)
     movable = np.array(
