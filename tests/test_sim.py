@@ -253,7 +253,7 @@ def test_the_scene_text_is_the_serialisation_of_the_whole_tree(spec, tmp_path):
 
     from fivehand.sim.object_body import add_object_body
     from fivehand.sim.physics import PhysicsSettings
-    from fivehand.sim.scene import _mjcf_options, _set_physics, scene_text
+    from fivehand.sim.scene import _mjcf_options, _scene_text, _set_physics
 
     if spec == "cup":
         _cup().export(tmp_path / "cup.stl")
@@ -271,7 +271,7 @@ def test_the_scene_text_is_the_serialisation_of_the_whole_tree(spec, tmp_path):
             _set_physics(root, physics, mu)
             add_object_body(root, obj, pose, mu, physics)
             ET.indent(root, space="  ")
-            assert scene_text(HAND, options, hand, physics, mu, obj, pose) == to_text(root)
+            assert _scene_text(HAND, options, hand, physics, mu, obj, pose) == to_text(root)
 
 
 def test_the_warm_up_builds_the_scenes_hand_for_simulate_jobs_only(fist, monkeypatch):

@@ -41,8 +41,8 @@ the ``rest_checks``-th check on, when it moved less than ``rest_speed`` x
 since the check before, and at those rates it would stay within the
 thresholds for the rest of the pull. A constant pull on a grip that no longer
 moves decides the run; the rule (0.05 s checks, 2 mm/s, 0.02 rad/s) is the
-one measured against full pulls (``bench/README.md``, "MuJoCo hold test"). ``rest_speed=None`` pulls for the
-whole ``pull_time``.
+one measured against full pulls (``bench/README.md``, "MuJoCo hold test").
+``rest_speed=None`` pulls for the whole ``pull_time``.
 
 Steps 1-4 are the same for every direction, so they run once: each pull
 starts from the settled state (kept by ``mujoco.mj_getState`` and set again
@@ -317,9 +317,9 @@ def _integration_state() -> int:
 class _Settled:
     """The state after the approach, the squeeze and the settle (shared by every pull).
 
-    ``state`` is that state (``mujoco.mj_getState``, :func:`_integration_state`); every pull sets ``data``,
-    the one ``MjData`` of the test, to it and runs there (a new ``MjData`` costs more than a
-    short pull: its arena of megabytes is allocated and touched).
+    ``state`` is that state (``mujoco.mj_getState``, :func:`_integration_state`); every pull
+    sets ``data``, the one ``MjData`` of the test, to it and runs there (a new ``MjData`` costs
+    more than a short pull: its arena of megabytes is allocated and touched).
     """
 
     data: mujoco.MjData

@@ -135,7 +135,7 @@ class HoldScene:
         return data.qpos[self.hand_qpos].copy()
 
 
-def scene_text(
+def _scene_text(
     params: HandParameters,
     options: MjcfOptions,
     hand: Hand,
@@ -156,7 +156,7 @@ def scene_text(
     return f"{head}{assets}{_ASSET_END}{bodies}{body}{_WORLDBODY_END}{tail}{equality}{_ROOT_END}"
 
 
-#: Where the object's parts go in the scene's text (:func:`scene_text`).
+#: Where the object's parts go in the scene's text (:func:`_scene_text`).
 _ASSET_END, _WORLDBODY_END, _ROOT_END = "\n  </asset>", "\n  </worldbody>", "\n</mujoco>\n"
 
 
@@ -173,8 +173,9 @@ def _hand_text(
 
     root = build_mjcf(params, options, hand=hand)
     _set_physics(root, physics, mu)
-    if root.find("equality") is not None or not len(root.find("asset") or ()):  # pragma: no cover - build_mjcf's
-        raise AssertionError("the hand's MJCF has an <equality> or an empty <asset>")
+    asset = root.find("asset")
+    if root.find("equality") is not None or asset is None or not len(asset):  # pragma: no cover - build_mjcf's
+        raise AssertionError("the hand's MJCF has an <equality> or no materials in <asset>")
     ET.indent(root, space="  ")
     text = to_text(root)
     head, asset_end, rest = text.partition(_ASSET_END)
@@ -210,7 +211,7 @@ def _mjcf_options(tau_max: float | None, physics: PhysicsSettings, mu: float) ->
     return MjcfOptions(tau_max=tau_max, timestep=physics.timestep, friction=min(mu, 10.0), keyframes=False)
 
 
-def warm_up(hand: HandParameters, tau_max: float | None, mu: float, physics: PhysicsSettings | None = None) -> None:
+def warm_up(params: HandParameters, tau_max: float | None, mu: float, physics: PhysicsSettings | None = None) -> None:
     """Import MuJoCo and build the hand's part of the scene text that :func:`build_scene` uses for these settings.
 
     Both are cached per process, so processes forked afterwards start their first hold test
@@ -224,8 +225,8 @@ def warm_up(hand: HandParameters, tau_max: float | None, mu: float, physics: Phy
     mujoco_module()
     physics = PhysicsSettings() if physics is None else physics
     mu = float(mu)
-    hand_model = shared_hand(hand)
-    _hand_text(hand_model.params, _mjcf_options(tau_max, physics, mu), hand_model, physics, mu)
+    hand = shared_hand(params)
+    _hand_text(hand.params, _mjcf_options(tau_max, physics, mu), hand, physics, mu)
 
 
 def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: ExecutionPlan | None = None) -> HoldScene:
@@ -260,7 +261,7 @@ def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: Exec
     hand = cast("Hand", grasp.load_hand())  # check_simulable: the grasp has a hand
     mu = float(mu_grasp)
     options = _mjcf_options(grasp.tau_max, physics, mu)
-    xml = scene_text(hand.params, options, hand, physics, mu, cast("RigidObject", grasp.rigid_object), grasp.pose)
+    xml = _scene_text(hand.params, options, hand, physics, mu, cast("RigidObject", grasp.rigid_object), grasp.pose)
     model = mujoco.MjModel.from_xml_string(xml)
 
     qadr = joint_qpos_index(model)

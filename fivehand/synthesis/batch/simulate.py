@@ -187,7 +187,7 @@ def run_simulations(
                 from ...sim.scene import warm_up
 
                 scenes = dict.fromkeys((t.grasp.hand, t.grasp.tau_max, t.grasp.mu) for t in pending)
-                try:  # MuJoCo and the hand's MJCF, built once here and inherited by the forked workers
+                try:  # MuJoCo and the scene's hand text, built once here and inherited by the forked workers
                     for hand, tau_max, mu in scenes:
                         warm_up(cast(HandParameters, hand), tau_max, cast(float, mu))
                 except MissingDependency:  # no MuJoCo: each hold test reports it as it would without the warm-up
