@@ -50,6 +50,14 @@ from fivehand.sim import (
 )
 
 HAND = HandParameters()
+#: One object of each primitive kind.
+PRIMITIVES = [
+    {"type": "box", "size": [0.05, 0.03, 0.02], "mass": 0.2},
+    {"type": "sphere", "radius": 0.03, "mass": 0.1},
+    {"type": "cylinder", "radius": 0.01, "height": 0.1, "mass": 0.05},
+    {"type": "pyramid", "base_side": 0.06, "height": 0.05, "mass": 0.1},
+    {"type": "prism", "sides": [0.03, 0.04, 0.05], "length": 0.07, "mass": 0.1},
+]
 ROD = {"radius": 0.012, "length": 0.12, "mass": 0.05}
 #: The fist's plan closes each finger flexion joint this much past the contact [rad].
 FIST_SQUEEZE = 0.05
@@ -235,17 +243,7 @@ def test_the_scene_executes_the_documents_plan_with_its_gains(fist):
     assert np.allclose(scene.model.actuator_biasprm[scene.hand_ctrl, 1], -plan.kp)
 
 
-@pytest.mark.parametrize(
-    "spec",
-    [
-        {"type": "box", "size": [0.05, 0.04, 0.06], "mass": 0.12},
-        {"type": "sphere", "radius": 0.03, "mass": 0.1},
-        {"type": "cylinder", "radius": 0.01, "height": 0.1, "mass": 0.05},
-        {"type": "pyramid", "base_side": 0.06, "height": 0.05, "mass": 0.1},
-        {"type": "prism", "sides": [0.03, 0.04, 0.05], "length": 0.07, "mass": 0.1},
-        "cup",
-    ],
-)
+@pytest.mark.parametrize("spec", [*PRIMITIVES, "cup"])
 def test_the_scene_text_is_the_serialisation_of_the_whole_tree(spec, tmp_path):
     """The hand's part is serialised once per settings and the object's parts put in: the text must be
     ElementTree's of the whole scene tree built in one piece, byte for byte, for every object kind."""
@@ -266,12 +264,11 @@ def test_the_scene_text_is_the_serialisation_of_the_whole_tree(spec, tmp_path):
             pose = np.eye(4)
             pose[:3, :3] = Rotation.random(random_state=rng).as_matrix()
             pose[:3, 3] = rng.uniform(-0.05, 0.1, 3)
-            options = _mjcf_options(tau_max, physics, mu)
-            root = build_mjcf(HAND, options, hand=hand)
+            root = build_mjcf(HAND, _mjcf_options(tau_max, physics, mu), hand=hand)
             _set_physics(root, physics, mu)
             add_object_body(root, obj, pose, mu, physics)
             ET.indent(root, space="  ")
-            assert _scene_text(HAND, options, hand, physics, mu, obj, pose) == to_text(root)
+            assert _scene_text(hand, tau_max, physics, mu, obj, pose) == to_text(root)
 
 
 def test_the_warm_up_builds_the_scenes_hand_for_simulate_jobs_only(fist, monkeypatch):
@@ -394,16 +391,7 @@ def test_the_hold_criterion_is_2_cm_and_15_degrees_and_the_result_checks_itself(
 # -- the object as MuJoCo sees it ----------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize(
-    "spec",
-    [
-        {"type": "box", "size": [0.05, 0.03, 0.02], "mass": 0.2},
-        {"type": "sphere", "radius": 0.03, "mass": 0.1},
-        {"type": "cylinder", "radius": 0.01, "height": 0.1, "mass": 0.05},
-        {"type": "pyramid", "base_side": 0.06, "height": 0.05, "mass": 0.1},
-        {"type": "prism", "sides": [0.03, 0.04, 0.05], "length": 0.07, "mass": 0.1},
-    ],
-)
+@pytest.mark.parametrize("spec", PRIMITIVES)
 def test_mass_properties_match_mujocos_own_inertia_of_the_geoms(spec):
     obj = make_object(spec)
     props = object_inertia(obj)

@@ -31,12 +31,13 @@ from __future__ import annotations
 
 import functools
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
-from .._util.errors import InvalidParameter
+from .._util.errors import InvalidParameter, MissingDependency
 from .engine import mujoco_module
 from .object_body import BODY, HOLD, add_object_body, contact_attributes
 from .physics import PhysicsSettings
@@ -136,22 +137,16 @@ class HoldScene:
 
 
 def _scene_text(
-    params: HandParameters,
-    options: MjcfOptions,
-    hand: Hand,
-    physics: PhysicsSettings,
-    mu: float,
-    obj: RigidObject,
-    pose: np.ndarray,
+    hand: Hand, tau_max: float | None, physics: PhysicsSettings, mu: float, obj: RigidObject, pose: np.ndarray
 ) -> str:
-    """The scene's MJCF text: the hand's MJCF with ``physics`` and friction ``mu`` set, and ``obj`` at ``pose`` (4, 4).
+    """The scene's MJCF text: ``hand`` 's MJCF with ``physics`` and friction ``mu`` set, and ``obj`` at ``pose`` (4, 4).
 
     The text of the whole tree (``ET.indent`` by two spaces, :func:`fivehand.export.mjcf.to_text`),
-    made from the hand's part, serialised once per (hand, options, physics, mu), and the object's
+    made from the hand's part, serialised once per (hand, tau_max, physics, mu), and the object's
     parts put where the whole tree's serialisation puts them: its meshes last in ``<asset>``, its
     body last in ``<worldbody>``, the weld in a last ``<equality>``.
     """
-    head, bodies, tail = _hand_text(params, options, hand, physics, mu)
+    head, bodies, tail = _hand_text(hand, tau_max, physics, mu)
     assets, body, equality = _object_text(obj, pose, mu, physics)
     return f"{head}{assets}{_ASSET_END}{bodies}{body}{_WORLDBODY_END}{tail}{equality}{_ROOT_END}"
 
@@ -161,9 +156,7 @@ _ASSET_END, _WORLDBODY_END, _ROOT_END = "\n  </asset>", "\n  </worldbody>", "\n<
 
 
 @functools.lru_cache(maxsize=16)
-def _hand_text(
-    params: HandParameters, options: MjcfOptions, hand: Hand, physics: PhysicsSettings, mu: float
-) -> tuple[str, str, str]:
+def _hand_text(hand: Hand, tau_max: float | None, physics: PhysicsSettings, mu: float) -> tuple[str, str, str]:
     """The text of the hand's scene tree without the object: ``(head, bodies, tail)``.
 
     Cut at :data:`_ASSET_END` and :data:`_WORLDBODY_END`, and without :data:`_ROOT_END`. Cached:
@@ -171,7 +164,7 @@ def _hand_text(
     """
     from ..export.mjcf import build_mjcf, to_text
 
-    root = build_mjcf(params, options, hand=hand)
+    root = build_mjcf(hand.params, _mjcf_options(tau_max, physics, mu), hand=hand)
     _set_physics(root, physics, mu)
     asset = root.find("asset")
     if root.find("equality") is not None or asset is None or not len(asset):  # pragma: no cover - build_mjcf's
@@ -211,22 +204,24 @@ def _mjcf_options(tau_max: float | None, physics: PhysicsSettings, mu: float) ->
     return MjcfOptions(tau_max=tau_max, timestep=physics.timestep, friction=min(mu, 10.0), keyframes=False)
 
 
-def warm_up(params: HandParameters, tau_max: float | None, mu: float, physics: PhysicsSettings | None = None) -> None:
-    """Import MuJoCo and build the hand's part of the scene text that :func:`build_scene` uses for these settings.
+def warm_up(
+    settings: Iterable[tuple[HandParameters, float | None, float]], physics: PhysicsSettings | None = None
+) -> None:
+    """Import MuJoCo and build the hand's part of the scene text of each ``(hand, tau_max, mu)`` of ``settings``.
 
-    Both are cached per process, so processes forked afterwards start their first hold test
-    without them (:func:`fivehand.synthesis.synthesize.warm_up` calls it for ``simulate`` jobs).
-
-    Raises:
-        MissingDependency: MuJoCo is not installed (``pip install fivehand[sim]``).
+    Both are what :func:`build_scene` uses, cached per process, so that processes forked afterwards
+    start their first hold test without building them (:func:`fivehand.synthesis.synthesize.warm_up`
+    and ``simulate DIR`` call it). Does nothing without MuJoCo: each hold test then reports it.
     """
     from ..hand.hand import shared_hand
 
-    mujoco_module()
+    try:
+        mujoco_module()
+    except MissingDependency:
+        return
     physics = PhysicsSettings() if physics is None else physics
-    mu = float(mu)
-    hand = shared_hand(params)
-    _hand_text(hand.params, _mjcf_options(tau_max, physics, mu), hand, physics, mu)
+    for params, tau_max, mu in dict.fromkeys(settings):
+        _hand_text(shared_hand(params), tau_max, physics, float(mu))
 
 
 def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: ExecutionPlan | None = None) -> HoldScene:
@@ -260,8 +255,7 @@ def build_scene(grasp: Grasp, physics: PhysicsSettings | None = None, plan: Exec
     physics = PhysicsSettings() if physics is None else physics
     hand = cast("Hand", grasp.load_hand())  # check_simulable: the grasp has a hand
     mu = float(mu_grasp)
-    options = _mjcf_options(grasp.tau_max, physics, mu)
-    xml = _scene_text(hand.params, options, hand, physics, mu, cast("RigidObject", grasp.rigid_object), grasp.pose)
+    xml = _scene_text(hand, grasp.tau_max, physics, mu, cast("RigidObject", grasp.rigid_object), grasp.pose)
     model = mujoco.MjModel.from_xml_string(xml)
 
     qadr = joint_qpos_index(model)

@@ -52,7 +52,6 @@ import numpy as np
 import pinocchio as pin
 from threadpoolctl import threadpool_limits
 
-from .._util.errors import MissingDependency
 from ..compliance.document import compliance_columns
 from ..document.grasp import Grasp, GraspContact
 from ..execution.plan import plan_squeeze, with_pregrasp
@@ -95,24 +94,19 @@ def warm_up(jobs: Iterable[SynthesisJob]) -> None:
     """Build, once per process, what the first call of :func:`synthesize` on ``jobs`` would.
 
     That is the synthesis hand of every distinct hand, the squeeze QP's solver module and, for
-    ``simulate`` jobs, MuJoCo and the hold scene's hand MJCF of every (hand, tau_max, mu); all
-    are cached per process, so that processes forked afterwards inherit them
-    (:func:`fivehand.synthesis.batch.runner.run_jobs` calls it).
+    ``simulate`` jobs, MuJoCo and the hold scene's hand text of every (hand, tau_max, mu)
+    (:func:`fivehand.sim.scene.warm_up`). All are cached per process, so that processes forked
+    afterwards inherit them (:func:`fivehand.synthesis.batch.runner.run_jobs` calls it).
     """
     jobs = tuple(jobs)
     for params in dict.fromkeys(job.hand for job in jobs):
         synthesis_hand(params)
     import proxsuite  # noqa: F401  (imported on the first squeeze otherwise)
 
-    simulated = dict.fromkeys((job.hand, job.tau_max, job.mu) for job in jobs if job.simulate)
-    if simulated:
-        from ..sim.scene import warm_up as warm_up_scene
+    if any(job.simulate for job in jobs):
+        from ..sim.scene import warm_up as warm_up_scenes
 
-        try:
-            for params, tau_max, mu in simulated:
-                warm_up_scene(params, tau_max, mu)
-        except MissingDependency:  # no MuJoCo: each job reports it as it would without the warm-up
-            pass
+        warm_up_scenes((job.hand, job.tau_max, job.mu) for job in jobs if job.simulate)
 
 
 def _synthesize(job: SynthesisJob) -> SynthesisResult:

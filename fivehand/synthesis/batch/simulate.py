@@ -35,7 +35,7 @@ from pathlib import Path
 from typing import Any, cast
 
 from ..._util.atomic import OutputError, write_text_atomic
-from ..._util.errors import InvalidParameter, MissingDependency
+from ..._util.errors import InvalidParameter
 from ..._util.progress import ProgressBar
 from ...document.grasp import Grasp
 from ...document.read import DocumentError
@@ -186,12 +186,8 @@ def run_simulations(
             ):
                 from ...sim.scene import warm_up
 
-                scenes = dict.fromkeys((t.grasp.hand, t.grasp.tau_max, t.grasp.mu) for t in pending)
-                try:  # MuJoCo and the scene's hand text, built once here and inherited by the forked workers
-                    for hand, tau_max, mu in scenes:
-                        warm_up(cast(HandParameters, hand), tau_max, cast(float, mu))
-                except MissingDependency:  # no MuJoCo: each hold test reports it as it would without the warm-up
-                    pass
+                # MuJoCo and the scene's hand text, built once here and inherited by the forked workers
+                warm_up((cast(HandParameters, t.grasp.hand), t.grasp.tau_max, cast(float, t.grasp.mu)) for t in pending)
             run_tasks(test_fn, pending, record, workers=workers, client=client, name="simulate")
         finally:
             if bar is not None:
