@@ -304,6 +304,28 @@ def test_a_job_does_not_depend_on_the_jobs_run_before_it():
     assert_same_grasps(alone, here.to_dict()["grasps"])
 
 
+def test_a_job_runs_blas_on_one_thread_and_restores_it(monkeypatch):
+    """threadpoolctl's own scan of the loaded libraries, inside and after the job: every BLAS at one
+    thread while the job runs (a seed must repeat bit for bit), at the caller's count afterwards."""
+    import sys
+
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    def blas_threads():
+        return sorted({lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"})
+
+    module = sys.modules["fivehand.synthesis.synthesize"]
+    seen = []
+    inner = module._synthesize
+    monkeypatch.setattr(module, "_synthesize", lambda j: (seen.append(blas_threads()), inner(j))[1])
+    tiny = SynthesisJob(HAND, SPHERE, mu=MU, kind="precision", n_grasps=1, seed=0, max_attempts=1)
+    with threadpool_limits(limits=2, user_api="blas"):
+        for _ in range(2):  # the second call reuses the process's controller
+            synthesize(tiny)
+            assert blas_threads() == [2]
+    assert seen == [[1], [1]]
+
+
 def test_box_as_a_convex_gives_the_closed_form_distances():
     """The box the synthesiser queries (a coal.Convex, see .object_model) against a small sphere:
     signed distances equal the closed form (outside: to the nearest surface point; inside: minus

@@ -42,6 +42,7 @@ Module-level and picklable: the hand is built once per process
 
 from __future__ import annotations
 
+import functools
 import time
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
@@ -50,7 +51,7 @@ from typing import Any, cast
 
 import numpy as np
 import pinocchio as pin
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from ..compliance.document import compliance_columns
 from ..document.grasp import Grasp, GraspContact
@@ -86,8 +87,18 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
         from .._util.errors import InvalidParameter
 
         raise InvalidParameter("job", job, "a fivehand.synthesis.SynthesisJob")
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _blas_libraries().limit(limits=1, user_api="blas"):
         return _synthesize(job)
+
+
+@functools.cache
+def _blas_libraries() -> ThreadpoolController:
+    """The process's thread-pool libraries, found once (a search of the loaded libraries costs ~4 ms).
+
+    numpy's and scipy's OpenBLAS are loaded when fivehand is imported, before the first call; forked
+    processes inherit them with the controller.
+    """
+    return ThreadpoolController()
 
 
 def warm_up(jobs: Iterable[SynthesisJob]) -> None:
