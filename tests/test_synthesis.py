@@ -317,7 +317,12 @@ def test_a_job_runs_blas_on_one_thread_and_restores_it(monkeypatch):
     module = sys.modules["fivehand.synthesis.synthesize"]
     seen = []
     inner = module._synthesize
-    monkeypatch.setattr(module, "_synthesize", lambda j: (seen.append(blas_threads()), inner(j))[1])
+
+    def watched(j):
+        seen.append(blas_threads())
+        return inner(j)
+
+    monkeypatch.setattr(module, "_synthesize", watched)
     tiny = SynthesisJob(HAND, SPHERE, mu=MU, kind="precision", n_grasps=1, seed=0, max_attempts=1)
     with threadpool_limits(limits=2, user_api="blas"):
         for _ in range(2):  # the second call reuses the process's controller

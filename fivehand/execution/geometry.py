@@ -64,7 +64,7 @@ def pregrasp_state(
     in the object than at ``q`` and no registered self-collision pair collides, and the smallest
     distance [m] from the object to a shape of a movable contact's link there; ``(q, 0.0)`` when none is.
     ``geometry_data``: the hand's collision ``pinocchio.GeometryData`` to reuse as scratch (made
-    when None; making one costs ~3 ms).
+    when None).
     """
     import pinocchio as pin
 

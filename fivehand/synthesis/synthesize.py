@@ -87,13 +87,13 @@ def synthesize(job: SynthesisJob) -> SynthesisResult:
         from .._util.errors import InvalidParameter
 
         raise InvalidParameter("job", job, "a fivehand.synthesis.SynthesisJob")
-    with _blas_libraries().limit(limits=1, user_api="blas"):
+    with _thread_pools().limit(limits=1, user_api="blas"):
         return _synthesize(job)
 
 
 @functools.cache
-def _blas_libraries() -> ThreadpoolController:
-    """The process's thread-pool libraries, found once (a search of the loaded libraries costs ~4 ms).
+def _thread_pools() -> ThreadpoolController:
+    """The process's thread-pool libraries (BLAS among them), searched for once per process.
 
     numpy's and scipy's OpenBLAS are loaded when fivehand is imported, before the first call; forked
     processes inherit them with the controller.

@@ -187,6 +187,7 @@ def run_simulations(
                 from ...sim.scene import warm_up
 
                 # MuJoCo and the scene's hand text, built once here and inherited by the forked workers
+                # (_read_grasps checked that every grasp has a hand and mu)
                 warm_up((cast(HandParameters, t.grasp.hand), t.grasp.tau_max, cast(float, t.grasp.mu)) for t in pending)
             run_tasks(test_fn, pending, record, workers=workers, client=client, name="simulate")
         finally:
